@@ -1,0 +1,16 @@
+# Every bench/*.cpp is one program that prints figures (no assertions, no timing in tests).
+# Each links every layer present; see bench/README.md for how to run them.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(source IN LISTS bench_sources)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_include_directories(${name} PRIVATE ${SLAMTUNE_SOURCE_ROOT})
+  foreach(layer IN LISTS SLAMTUNE_LAYERS)
+    if(TARGET slamtune_${layer})
+      target_link_libraries(${name} PRIVATE slamtune_${layer})
+    endif()
+  endforeach()
+  target_compile_definitions(${name} PRIVATE SLAMTUNE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+                                             SLAMTUNE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  slamtune_set_warnings(${name})
+endforeach()

@@ -1,0 +1,32 @@
+# One place for the warning policy: every target of the project calls slamtune_set_warnings().
+function(slamtune_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion)
+  if(SLAMTUNE_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# A library of one layer: all .cpp files of its folder, include root src/, warnings on.
+function(slamtune_add_layer name)
+  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_library(slamtune_${name} STATIC ${sources})
+  target_include_directories(slamtune_${name} PUBLIC ${SLAMTUNE_SOURCE_ROOT})
+  target_link_libraries(slamtune_${name} PUBLIC ${ARG_DEPENDS})
+  slamtune_set_warnings(slamtune_${name})
+endfunction()
+
+# A GoogleTest executable of one test folder: all .cpp files, discovered by ctest.
+function(slamtune_add_test_folder name)
+  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_executable(test_${name} ${sources})
+  target_link_libraries(test_${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(
+    test_${name} PRIVATE SLAMTUNE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+                         SLAMTUNE_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                         SLAMTUNE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  slamtune_set_warnings(test_${name})
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()

@@ -1,0 +1,68 @@
+#include "core/config.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace slamtune {
+
+std::string to_string(const ParamValue& value) {
+  if (const auto* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
+  if (const auto* i = std::get_if<std::int64_t>(&value)) return std::to_string(*i);
+  if (const auto* d = std::get_if<double>(&value)) {
+    char buffer[64];
+    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, *d);
+    std::string text(buffer, end);
+    // Keep floats recognisable as floats when written into settings files ("2" -> "2.0").
+    if (std::isfinite(*d) && text.find_first_of(".eE") == std::string::npos) text += ".0";
+    return text;
+  }
+  return std::get<std::string>(value);
+}
+
+double to_double(const ParamValue& value) {
+  if (const auto* b = std::get_if<bool>(&value)) return *b ? 1.0 : 0.0;
+  if (const auto* i = std::get_if<std::int64_t>(&value)) return static_cast<double>(*i);
+  if (const auto* d = std::get_if<double>(&value)) return *d;
+  throw std::invalid_argument("parameter value '" + std::get<std::string>(value) +
+                              "' is categorical, not a number");
+}
+
+nlohmann::json to_json(const ParamValue& value) {
+  return std::visit([](const auto& v) { return nlohmann::json(v); }, value);
+}
+
+nlohmann::json to_json(const Config& config) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, value] : config) j[name] = to_json(value);
+  return j;
+}
+
+ParamValue param_value_from_json(const nlohmann::json& j) {
+  if (j.is_boolean()) return j.get<bool>();
+  if (j.is_number_integer()) return j.get<std::int64_t>();
+  if (j.is_number_float()) return j.get<double>();
+  if (j.is_string()) return j.get<std::string>();
+  throw std::invalid_argument("parameter value must be a bool, number or string, got " + j.dump());
+}
+
+Config config_from_json(const nlohmann::json& j) {
+  if (!j.is_object()) throw std::invalid_argument("a config must be a JSON object, got " + j.dump());
+  Config config;
+  for (const auto& [name, value] : j.items()) config[name] = param_value_from_json(value);
+  return config;
+}
+
+std::string config_key(const Config& config) {
+  std::string key;
+  for (const auto& [name, value] : config) {
+    if (!key.empty()) key += ',';
+    key += name;
+    key += '=';
+    key += to_string(value);
+  }
+  return key;
+}
+
+}  // namespace slamtune
