@@ -17,11 +17,14 @@ include(cmake/warnings.cmake)
 include(cmake/dependencies.cmake)
 
 # Every library and executable sees src/ as its include root: #include "traj/trajectory.hpp".
+# All programs (slamtune, stvo, test targets, benches) land in one folder, so slamtune finds
+# stvo beside itself.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(SLAMTUNE_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(SLAMTUNE_VERSION ${PROJECT_VERSION})
 
 # Layers, bottom to top (see docs/architecture.md). A lower layer never links an upper one.
-set(SLAMTUNE_LAYERS core traj dataset vo synth target study optim method report)
+set(SLAMTUNE_LAYERS core plot traj dataset vo synth target study optim method report)
 foreach(layer IN LISTS SLAMTUNE_LAYERS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})
