@@ -1,0 +1,36 @@
+#include "dataset/stereo_images.hpp"
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/input_error.hpp"
+
+namespace slamtune::dataset {
+
+cv::Mat load_gray_image(const std::filesystem::path& file) {
+  if (!std::filesystem::is_regular_file(file)) throw InputError(file.string(), 0, "missing image");
+  cv::Mat image = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
+  if (image.empty() || image.type() != CV_8UC1)
+    throw InputError(file.string(), 0, "unreadable image (not a decodable 8-bit image)");
+  return image;
+}
+
+StereoImages load_stereo_images(const StereoSequence& sequence, std::size_t i) {
+  if (i >= sequence.frame_count())
+    throw InputError(
+        sequence.path.string(), 0,
+        fmt::format("frame {} is outside the {} frames in use", i, sequence.frame_count()));
+  StereoImages images{load_gray_image(sequence.left_images[i]),
+                      load_gray_image(sequence.right_images[i])};
+  const auto& calib = sequence.calibration;
+  for (const auto* which : {&sequence.left_images[i], &sequence.right_images[i]}) {
+    const cv::Mat& image = which == &sequence.left_images[i] ? images.left : images.right;
+    if (calib.width > 0 && (image.cols != calib.width || image.rows != calib.height))
+      throw InputError(which->string(), 0,
+                       fmt::format("image is {}x{}, the sequence's first image is {}x{}",
+                                   image.cols, image.rows, calib.width, calib.height));
+  }
+  return images;
+}
+
+}  // namespace slamtune::dataset

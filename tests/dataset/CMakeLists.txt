@@ -1,0 +1,1 @@
+slamtune_add_test_folder(dataset DEPENDS slamtune_dataset)
