@@ -1,0 +1,47 @@
+#pragma once
+// A trajectory: a sequence of rigid poses, optionally time-stamped. Stored as positions plus unit
+// quaternions (56 bytes per pose, 64 with a stamp) rather than 4x4 matrices, so a pair of
+// 1,000,000-pose trajectories fits comfortably in memory. Pose i maps the body frame at i into
+// the world frame of the trajectory: p_world = orientations[i] * p_body + positions[i].
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <vector>
+
+namespace slamtune::traj {
+
+struct Trajectory {
+  std::vector<double> stamps;  // seconds, strictly increasing; empty when the poses have none
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<Eigen::Quaterniond> orientations;  // unit quaternions
+
+  std::size_t size() const { return positions.size(); }
+  bool empty() const { return positions.empty(); }
+  bool has_stamps() const { return !stamps.empty(); }
+
+  Eigen::Isometry3d pose(std::size_t i) const;
+  // Appends a pose; `stamp` is ignored (and must not be given) for stamp-less trajectories.
+  void push_back(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation);
+  void push_back(double stamp, const Eigen::Vector3d& position,
+                 const Eigen::Quaterniond& orientation);
+  void push_back(const Eigen::Isometry3d& pose);
+  void reserve(std::size_t n, bool with_stamps);
+
+  // Copy of poses [first, first + count) (stamps included when present).
+  Trajectory slice(std::size_t first, std::size_t count) const;
+  // Subset of poses by index (stamps included when present).
+  Trajectory select(const std::vector<std::size_t>& indices) const;
+
+  // Sum of the distances between consecutive positions, metres.
+  double path_length() const;
+  // Distance travelled from pose 0 to pose i, for every i (first element 0).
+  std::vector<double> cumulative_distances() const;
+};
+
+// Applies `transform` on the left of every pose: T * P_i (moves the trajectory rigidly).
+void transform_in_place(Trajectory& trajectory, const Eigen::Isometry3d& transform);
+// Multiplies every position by `scale` (about the origin); orientations are unchanged.
+void scale_positions_in_place(Trajectory& trajectory, double scale);
+
+}  // namespace slamtune::traj

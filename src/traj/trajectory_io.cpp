@@ -1,0 +1,533 @@
+#include "traj/trajectory_io.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <memory>
+
+#include "core/input_error.hpp"
+#include "core/parse_number.hpp"
+#include "traj/rotation_projection.hpp"
+
+namespace slamtune::traj {
+namespace {
+
+// Reads a text file in large blocks and hands out its lines with their 1-based numbers. Memory
+// stays at one block however large the file is (a 1,000,000-pose KITTI file is 160 MB).
+class BlockLineReader {
+ public:
+  explicit BlockLineReader(const std::filesystem::path& file) : file_name_(file.string()) {
+    handle_.reset(std::fopen(file_name_.c_str(), "rb"));
+    if (!handle_) {
+      throw InputError(
+          file_name_, 0,
+          fmt::format("cannot open the file ({}); check the path", std::strerror(errno)));
+    }
+    buffer_.resize(kBlockSize);
+  }
+
+  // The next line without its end-of-line characters; false at the end of the file.
+  bool next(std::string_view& line) {
+    while (true) {
+      const char* begin = buffer_.data() + begin_;
+      const char* end = buffer_.data() + end_;
+      if (const void* newline = std::memchr(begin, '\n', static_cast<std::size_t>(end - begin))) {
+        const auto* nl = static_cast<const char*>(newline);
+        line = std::string_view(begin, static_cast<std::size_t>(nl - begin));
+        begin_ = static_cast<std::size_t>(nl - buffer_.data()) + 1;
+        return finish(line);
+      }
+      if (eof_) {
+        if (begin_ == end_) return false;
+        line = std::string_view(begin, end_ - begin_);
+        begin_ = end_;
+        return finish(line);
+      }
+      refill();
+    }
+  }
+
+  std::size_t line_number() const { return line_number_; }
+  const std::string& file_name() const { return file_name_; }
+
+ private:
+  static constexpr std::size_t kBlockSize = std::size_t{1} << 22;  // 4 MiB
+
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+
+  bool finish(std::string_view& line) {
+    ++line_number_;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    return true;
+  }
+
+  void refill() {
+    // Keep the unfinished line, move it to the front and read behind it; grow when one line
+    // is longer than the whole buffer.
+    const std::size_t remaining = end_ - begin_;
+    if (begin_ > 0 && remaining > 0)
+      std::memmove(buffer_.data(), buffer_.data() + begin_, remaining);
+    begin_ = 0;
+    end_ = remaining;
+    if (end_ == buffer_.size()) buffer_.resize(buffer_.size() * 2);
+    const std::size_t got =
+        std::fread(buffer_.data() + end_, 1, buffer_.size() - end_, handle_.get());
+    end_ += got;
+    if (got == 0) {
+      if (std::ferror(handle_.get())) {
+        throw InputError(file_name_, line_number_ + 1, "read error; check the file");
+      }
+      eof_ = true;
+    }
+  }
+
+  std::string file_name_;
+  std::unique_ptr<std::FILE, FileCloser> handle_;
+  std::vector<char> buffer_;
+  std::size_t begin_ = 0;
+  std::size_t end_ = 0;
+  std::size_t line_number_ = 0;
+  bool eof_ = false;
+};
+
+bool is_separator(char c) {
+  return c == ' ' || c == '\t' || c == ',' || c == '\v' || c == '\f';
+}
+
+constexpr std::size_t kMaxTokens = 32;
+struct Tokens {
+  std::array<std::string_view, kMaxTokens> items;
+  std::size_t count = 0;  // may exceed kMaxTokens; only the first kMaxTokens are kept
+  bool has_comma = false;
+};
+
+// Splits on whitespace and commas (TUM allows either; EuRoC uses ", ").
+Tokens tokenize(std::string_view line) {
+  Tokens tokens;
+  std::size_t i = 0;
+  const std::size_t n = line.size();
+  while (true) {
+    while (i < n && is_separator(line[i])) {
+      tokens.has_comma |= line[i] == ',';
+      ++i;
+    }
+    if (i >= n) break;
+    const std::size_t start = i;
+    while (i < n && !is_separator(line[i])) ++i;
+    if (tokens.count < kMaxTokens) tokens.items[tokens.count] = line.substr(start, i - start);
+    ++tokens.count;
+  }
+  return tokens;
+}
+
+// A line that carries no data: blank or a '#' comment.
+bool is_skippable(std::string_view line) {
+  for (const char c : line) {
+    if (c == '#') return true;
+    if (!std::isspace(static_cast<unsigned char>(c))) return false;
+  }
+  return true;
+}
+
+double parse_value(const Tokens& tokens, std::size_t index, const BlockLineReader& reader) {
+  const std::string_view token = tokens.items[index];
+  if (const auto value = parse_double(token)) {
+    if (std::isfinite(*value)) return *value;
+    throw InputError(reader.file_name(), reader.line_number(),
+                     fmt::format("value {} of the line is '{}'; every value must be a finite "
+                                 "number",
+                                 index + 1, token));
+  }
+  throw InputError(reader.file_name(), reader.line_number(),
+                   fmt::format("value {} of the line, '{}', is not a number; write a plain "
+                               "decimal number there",
+                               index + 1, token));
+}
+
+std::string_view format_name(TrajectoryFormat format) {
+  switch (format) {
+    case TrajectoryFormat::kitti:
+      return "KITTI";
+    case TrajectoryFormat::tum:
+      return "TUM";
+    case TrajectoryFormat::euroc:
+      return "EuRoC";
+    case TrajectoryFormat::automatic:
+      break;
+  }
+  return "auto";
+}
+
+[[noreturn]] void throw_column_count(const BlockLineReader& reader, std::size_t count,
+                                     TrajectoryFormat format) {
+  std::string expected;
+  switch (format) {
+    case TrajectoryFormat::kitti:
+      expected = "12 values (row-major 3x4 [R|t])";
+      break;
+    case TrajectoryFormat::tum:
+      expected = "8 values (t x y z qx qy qz qw)";
+      break;
+    default:
+      expected = "at least 8 values (t[ns] x y z qw qx qy qz ...)";
+      break;
+  }
+  throw InputError(reader.file_name(), reader.line_number(),
+                   fmt::format("{} values on the line, but a {} line has {}; fix the line or "
+                               "give the right format",
+                               count, format_name(format), expected));
+}
+
+Eigen::Quaterniond unit_quaternion(double w, double x, double y, double z,
+                                   const BlockLineReader& reader) {
+  Eigen::Quaterniond q(w, x, y, z);
+  const double norm = q.norm();
+  if (!(norm > 1e-12)) {
+    throw InputError(reader.file_name(), reader.line_number(),
+                     "the quaternion is zero; write a unit quaternion (for no rotation: qx qy qz "
+                     "qw = 0 0 0 1)");
+  }
+  q.coeffs() /= norm;
+  return q;
+}
+
+// Stamps must increase. Equal stamps: keep the first pose, drop the later ones, warn once.
+class StampChecker {
+ public:
+  // True when the pose at this stamp is to be kept.
+  bool accept(double stamp, const std::string& file, std::size_t line, const std::string& what) {
+    if (has_previous_) {
+      if (stamp < previous_) {
+        throw InputError(file, line,
+                         fmt::format("{} {} is earlier than the previous one ({}); poses must be "
+                                     "sorted by increasing time",
+                                     what, stamp, previous_));
+      }
+      if (stamp == previous_) {
+        if (duplicates_ == 0) first_duplicate_line_ = line;
+        ++duplicates_;
+        return false;
+      }
+    }
+    previous_ = stamp;
+    has_previous_ = true;
+    return true;
+  }
+
+  void report(const std::string& file, const WarningSink& warn) const {
+    if (duplicates_ == 0 || !warn) return;
+    warn(
+        fmt::format("{}: {} pose{} with a duplicated timestamp dropped (first on line {}); the "
+                    "first pose of each timestamp is kept",
+                    file, duplicates_, duplicates_ == 1 ? "" : "s", first_duplicate_line_));
+  }
+
+  std::size_t duplicates() const { return duplicates_; }
+
+ private:
+  double previous_ = 0.0;
+  bool has_previous_ = false;
+  std::size_t duplicates_ = 0;
+  std::size_t first_duplicate_line_ = 0;
+};
+
+bool looks_like_header(const Tokens& tokens) {
+  return tokens.count > 0 && !parse_double(tokens.items[0]).has_value();
+}
+
+void require_poses(const Trajectory& trajectory, const BlockLineReader& reader) {
+  if (trajectory.empty()) {
+    throw InputError(reader.file_name(), 0,
+                     "no poses: the file is empty or holds only comments; give one pose per line");
+  }
+}
+
+Trajectory read_kitti(const std::filesystem::path& file) {
+  BlockLineReader reader(file);
+  Trajectory trajectory;
+  std::string_view line;
+  while (reader.next(line)) {
+    if (is_skippable(line)) continue;
+    const Tokens tokens = tokenize(line);
+    if (tokens.count != 12) throw_column_count(reader, tokens.count, TrajectoryFormat::kitti);
+    std::array<double, 12> v{};
+    for (std::size_t i = 0; i < 12; ++i) v[i] = parse_value(tokens, i, reader);
+    Eigen::Matrix3d m;
+    m << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
+    const auto rotation = nearest_rotation(m);
+    if (!rotation) {
+      throw InputError(reader.file_name(), reader.line_number(),
+                       "the 3x3 rotation part is singular or a reflection (determinant <= 0); "
+                       "write a rotation matrix");
+    }
+    trajectory.positions.emplace_back(v[3], v[7], v[11]);
+    trajectory.orientations.push_back(*rotation);
+  }
+  require_poses(trajectory, reader);
+  return trajectory;
+}
+
+struct StampLines {
+  std::vector<double> stamps;
+  std::vector<std::size_t> lines;
+};
+
+StampLines read_times(const std::filesystem::path& file) {
+  BlockLineReader reader(file);
+  StampLines times;
+  std::string_view line;
+  while (reader.next(line)) {
+    if (is_skippable(line)) continue;
+    const Tokens tokens = tokenize(line);
+    if (tokens.count != 1) {
+      throw InputError(reader.file_name(), reader.line_number(),
+                       fmt::format("{} values on the line; a times file has one timestamp "
+                                   "(seconds) per line",
+                                   tokens.count));
+    }
+    times.stamps.push_back(parse_value(tokens, 0, reader));
+    times.lines.push_back(reader.line_number());
+  }
+  if (times.stamps.empty()) {
+    throw InputError(reader.file_name(), 0,
+                     "no timestamps: the file is empty or holds only comments; give one "
+                     "timestamp per pose");
+  }
+  return times;
+}
+
+// Attaches the stamps of a times file to a KITTI trajectory, applying the same rules as a
+// stamped format (increasing; duplicates dropped with a warning).
+void attach_times(Trajectory& trajectory, const std::filesystem::path& times_file,
+                  const std::filesystem::path& pose_file, const WarningSink& warn) {
+  const StampLines times = read_times(times_file);
+  if (times.stamps.size() != trajectory.size()) {
+    throw InputError(times_file.string(), 0,
+                     fmt::format("{} timestamps for {} poses in {}; give one timestamp per pose",
+                                 times.stamps.size(), trajectory.size(), pose_file.string()));
+  }
+  StampChecker checker;
+  Trajectory kept;
+  kept.reserve(trajectory.size(), true);
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    if (checker.accept(times.stamps[i], times_file.string(), times.lines[i], "timestamp")) {
+      kept.push_back(times.stamps[i], trajectory.positions[i], trajectory.orientations[i]);
+    }
+  }
+  checker.report(times_file.string(), warn);
+  trajectory = std::move(kept);
+}
+
+Trajectory read_stamped(const std::filesystem::path& file, TrajectoryFormat format,
+                        const WarningSink& warn) {
+  const bool euroc = format == TrajectoryFormat::euroc;
+  BlockLineReader reader(file);
+  Trajectory trajectory;
+  StampChecker checker;
+  std::string_view line;
+  bool first_line = true;
+  while (reader.next(line)) {
+    if (is_skippable(line)) continue;
+    const Tokens tokens = tokenize(line);
+    // EuRoC files start with a header; some writers drop its leading '#'.
+    if (euroc && first_line && looks_like_header(tokens)) {
+      first_line = false;
+      continue;
+    }
+    first_line = false;
+    if (euroc ? tokens.count < 8 : tokens.count != 8)
+      throw_column_count(reader, tokens.count, format);
+    std::array<double, 8> v{};
+    for (std::size_t i = 0; i < 8; ++i) v[i] = parse_value(tokens, i, reader);
+    const double stamp = euroc ? v[0] / 1e9 : v[0];
+    const Eigen::Quaterniond q = euroc ? unit_quaternion(v[4], v[5], v[6], v[7], reader)
+                                       : unit_quaternion(v[7], v[4], v[5], v[6], reader);
+    if (!checker.accept(stamp, reader.file_name(), reader.line_number(), "timestamp")) continue;
+    trajectory.push_back(stamp, Eigen::Vector3d(v[1], v[2], v[3]), q);
+  }
+  require_poses(trajectory, reader);
+  checker.report(reader.file_name(), warn);
+  return trajectory;
+}
+
+std::string lower(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+bool is_integer_token(std::string_view token) {
+  return !token.empty() && std::all_of(token.begin(), token.end(), [](char c) {
+    return std::isdigit(static_cast<unsigned char>(c)) != 0;
+  });
+}
+
+}  // namespace
+
+TrajectoryFormat parse_format(std::string_view text, const std::string& option) {
+  const std::string name = lower(text);
+  if (name == "auto" || name == "automatic") return TrajectoryFormat::automatic;
+  if (name == "kitti") return TrajectoryFormat::kitti;
+  if (name == "tum") return TrajectoryFormat::tum;
+  if (name == "euroc") return TrajectoryFormat::euroc;
+  throw InputError(
+      option, 0,
+      fmt::format("unknown trajectory format '{}'; use auto, kitti, tum or euroc", text));
+}
+
+std::string_view to_string(TrajectoryFormat format) {
+  switch (format) {
+    case TrajectoryFormat::kitti:
+      return "kitti";
+    case TrajectoryFormat::tum:
+      return "tum";
+    case TrajectoryFormat::euroc:
+      return "euroc";
+    case TrajectoryFormat::automatic:
+      break;
+  }
+  return "auto";
+}
+
+TrajectoryFormat detect_format(const std::filesystem::path& file) {
+  BlockLineReader reader(file);
+  std::string_view line;
+  bool euroc_header = false;
+  bool first_line = true;
+  while (reader.next(line)) {
+    if (is_skippable(line)) {
+      const std::string text = lower(line);
+      // EuRoC's header: "#timestamp [ns],p_RS_R_x [m],...,q_RS_w [],..."
+      if (text.find("[ns]") != std::string::npos || text.find("q_rs_w") != std::string::npos)
+        euroc_header = true;
+      if (!text.empty()) first_line = false;
+      continue;
+    }
+    const Tokens tokens = tokenize(line);
+    if (first_line && looks_like_header(tokens)) {
+      const std::string text = lower(line);
+      if (text.find("timestamp") != std::string::npos && tokens.has_comma) {
+        euroc_header = true;
+        first_line = false;
+        continue;
+      }
+    }
+    if (tokens.count == 12 && !euroc_header) return TrajectoryFormat::kitti;
+    const bool ns_stamp =
+        is_integer_token(tokens.items[0]) && parse_double(tokens.items[0]).value_or(0.0) >= 1e12;
+    if (tokens.count >= 8 && (euroc_header || (tokens.has_comma && ns_stamp)))
+      return TrajectoryFormat::euroc;
+    if (tokens.count == 8) return TrajectoryFormat::tum;
+    throw InputError(reader.file_name(), reader.line_number(),
+                     fmt::format("cannot tell the trajectory format from {} values on the line "
+                                 "(KITTI has 12, TUM 8, EuRoC CSV at least 8 with a ns "
+                                 "timestamp); fix the file or give the format explicitly",
+                                 tokens.count));
+  }
+  throw InputError(reader.file_name(), 0,
+                   "no poses: the file is empty or holds only comments; give one pose per line");
+}
+
+void warn_on_stderr(const std::string& message) {
+  std::cerr << "slamtune: warning: " << message << "\n";
+}
+
+Trajectory read_trajectory(const std::filesystem::path& file, TrajectoryFormat format,
+                           const std::optional<std::filesystem::path>& times,
+                           const WarningSink& warn) {
+  if (format == TrajectoryFormat::automatic) format = detect_format(file);
+  if (format == TrajectoryFormat::kitti) {
+    Trajectory trajectory = read_kitti(file);
+    if (times) attach_times(trajectory, *times, file, warn);
+    return trajectory;
+  }
+  if (times) {
+    throw InputError(times->string(), 0,
+                     fmt::format("{} is a {} file with its own timestamps; a times file only "
+                                 "goes with KITTI poses",
+                                 file.string(), format_name(format)));
+  }
+  return read_stamped(file, format, warn);
+}
+
+namespace {
+
+struct OutputFile {
+  explicit OutputFile(const std::filesystem::path& file) : name(file.string()) {
+    handle.reset(std::fopen(name.c_str(), "wb"));
+    if (!handle) {
+      throw InputError(name, 0,
+                       fmt::format("cannot write the file ({}); check the folder exists and is "
+                                   "writable",
+                                   std::strerror(errno)));
+    }
+  }
+  void write(const fmt::memory_buffer& buffer) {
+    if (std::fwrite(buffer.data(), 1, buffer.size(), handle.get()) != buffer.size()) {
+      throw InputError(name, 0, "write failed; check the disk space");
+    }
+  }
+  void close() {
+    if (std::fclose(handle.release()) != 0) throw InputError(name, 0, "write failed on close");
+  }
+  struct Closer {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::string name;
+  std::unique_ptr<std::FILE, Closer> handle;
+};
+
+// Writes in chunks of about 1 MiB; numbers in their shortest round-trip form.
+template <typename LineWriter>
+void write_lines(const std::filesystem::path& file, std::size_t count, LineWriter&& line) {
+  OutputFile out(file);
+  fmt::memory_buffer buffer;
+  for (std::size_t i = 0; i < count; ++i) {
+    line(buffer, i);
+    if (buffer.size() > (std::size_t{1} << 20)) {
+      out.write(buffer);
+      buffer.clear();
+    }
+  }
+  out.write(buffer);
+  out.close();
+}
+
+}  // namespace
+
+void write_kitti(const Trajectory& trajectory, const std::filesystem::path& file) {
+  write_lines(file, trajectory.size(), [&](fmt::memory_buffer& b, std::size_t i) {
+    const Eigen::Matrix3d r = trajectory.orientations[i].toRotationMatrix();
+    const Eigen::Vector3d& t = trajectory.positions[i];
+    fmt::format_to(std::back_inserter(b), "{} {} {} {} {} {} {} {} {} {} {} {}\n", r(0, 0), r(0, 1),
+                   r(0, 2), t.x(), r(1, 0), r(1, 1), r(1, 2), t.y(), r(2, 0), r(2, 1), r(2, 2),
+                   t.z());
+  });
+}
+
+void write_tum(const Trajectory& trajectory, const std::filesystem::path& file) {
+  write_lines(file, trajectory.size(), [&](fmt::memory_buffer& b, std::size_t i) {
+    const double stamp = trajectory.has_stamps() ? trajectory.stamps[i] : static_cast<double>(i);
+    const Eigen::Vector3d& t = trajectory.positions[i];
+    const Eigen::Quaterniond& q = trajectory.orientations[i];
+    fmt::format_to(std::back_inserter(b), "{} {} {} {} {} {} {} {}\n", stamp, t.x(), t.y(), t.z(),
+                   q.x(), q.y(), q.z(), q.w());
+  });
+}
+
+void write_times(const Trajectory& trajectory, const std::filesystem::path& file) {
+  write_lines(file, trajectory.size(), [&](fmt::memory_buffer& b, std::size_t i) {
+    const double stamp = trajectory.has_stamps() ? trajectory.stamps[i] : static_cast<double>(i);
+    fmt::format_to(std::back_inserter(b), "{}\n", stamp);
+  });
+}
+
+}  // namespace slamtune::traj

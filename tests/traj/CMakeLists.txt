@@ -1,0 +1,1 @@
+slamtune_add_test_folder(traj DEPENDS slamtune_traj)
