@@ -1,0 +1,57 @@
+#include "study/process_liveness.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <fstream>
+#include <sstream>
+
+namespace slamtune::study {
+
+std::string this_host_name() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return "unknown";
+  return name;
+}
+
+namespace {
+
+struct ProcStat {
+  char state = '?';
+  std::string start_token;
+};
+
+bool read_proc_stat(std::int64_t pid, ProcStat& stat) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  if (!std::getline(in, text)) return false;
+  // Field 2 (the command) is in parentheses and may hold spaces: count from the last ')'.
+  const auto close = text.rfind(')');
+  if (close == std::string::npos) return false;
+  std::istringstream fields(text.substr(close + 1));
+  std::string field;
+  for (int index = 3; index <= 22 && (fields >> field); ++index) {
+    if (index == 3 && !field.empty()) stat.state = field[0];
+    if (index == 22) stat.start_token = field;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string process_start_token(std::int64_t pid) {
+  ProcStat stat;
+  return read_proc_stat(pid, stat) ? stat.start_token : std::string();
+}
+
+bool process_alive(std::int64_t pid, const std::string& start_token) {
+  if (pid <= 0) return false;
+  if (kill(static_cast<pid_t>(pid), 0) != 0 && errno != EPERM) return false;
+  ProcStat stat;
+  if (!read_proc_stat(pid, stat)) return true;  // no /proc: trust kill(), the heartbeat decides
+  if (stat.state == 'Z' || stat.state == 'X') return false;  // dead, waiting to be reaped
+  return start_token.empty() || stat.start_token == start_token;
+}
+
+}  // namespace slamtune::study

@@ -1,0 +1,17 @@
+#pragma once
+// Is the worker that holds a run still alive? On the same host a pid plus its start time (so a
+// recycled pid is not mistaken for the old process) answers at once; across hosts only the
+// heartbeat can.
+
+#include <cstdint>
+#include <string>
+
+namespace slamtune::study {
+
+std::string this_host_name();
+// Start time of a process in clock ticks since boot (/proc/PID/stat field 22), "" if unknown.
+std::string process_start_token(std::int64_t pid);
+// True when a process with this pid exists and (if `start_token` is not empty) started then.
+bool process_alive(std::int64_t pid, const std::string& start_token);
+
+}  // namespace slamtune::study

@@ -1,0 +1,541 @@
+#include "study/sqlite_storage.hpp"
+
+#include <unistd.h>
+
+#include <bit>
+#include <chrono>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+
+#include "core/input_error.hpp"
+#include "study/process_liveness.hpp"
+
+namespace slamtune::study {
+namespace {
+
+using sqlite::Statement;
+using sqlite::WriteTransaction;
+
+double now_unix() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Version 1 of the schema. Later versions add migrations in create_or_check_schema(); a file
+// written by a newer slamtune is refused rather than misread.
+constexpr const char* kSchemaV1 = R"sql(
+CREATE TABLE studies(
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE,
+  attributes TEXT NOT NULL,
+  created_at REAL NOT NULL);
+CREATE TABLE study_values(
+  study_id INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  key TEXT NOT NULL,
+  value TEXT NOT NULL,
+  PRIMARY KEY(study_id, key));
+CREATE TABLE trials(
+  id INTEGER PRIMARY KEY,
+  study_id INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  number INTEGER NOT NULL,
+  step TEXT NOT NULL,
+  key TEXT NOT NULL,
+  config TEXT NOT NULL,
+  state TEXT NOT NULL,
+  objective REAL,
+  attributes TEXT NOT NULL,
+  created_at REAL NOT NULL,
+  UNIQUE(study_id, step, key),
+  UNIQUE(study_id, number));
+CREATE TABLE workers(
+  id INTEGER PRIMARY KEY,
+  study_id INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  host TEXT NOT NULL,
+  pid INTEGER NOT NULL,
+  process_start TEXT NOT NULL,
+  started_at REAL NOT NULL,
+  heartbeat_at REAL NOT NULL,
+  stopped_at REAL);
+CREATE TABLE runs(
+  id INTEGER PRIMARY KEY,
+  study_id INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  trial_id INTEGER NOT NULL REFERENCES trials(id) ON DELETE CASCADE,
+  sequence TEXT NOT NULL,
+  sequence_path TEXT NOT NULL,
+  first_frame INTEGER NOT NULL,
+  end_frame INTEGER NOT NULL,
+  seed INTEGER NOT NULL,
+  fidelity REAL NOT NULL,
+  repeat INTEGER NOT NULL,
+  state TEXT NOT NULL,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  worker_id INTEGER REFERENCES workers(id),
+  queued_at REAL NOT NULL,
+  started_at REAL NOT NULL DEFAULT 0,
+  finished_at REAL NOT NULL DEFAULT 0,
+  outcome TEXT,
+  cause TEXT,
+  exit_code INTEGER,
+  signal INTEGER,
+  metrics TEXT,
+  wall_seconds REAL,
+  cpu_seconds REAL,
+  peak_rss_kb INTEGER,
+  workdir TEXT,
+  stdout_log TEXT,
+  stderr_log TEXT,
+  trajectory TEXT,
+  stderr_tail TEXT,
+  UNIQUE(trial_id, sequence, first_frame, end_frame, fidelity, repeat));
+CREATE INDEX runs_by_state ON runs(study_id, state, id);
+CREATE INDEX runs_by_trial ON runs(trial_id);
+CREATE INDEX workers_by_study ON workers(study_id);
+)sql";
+
+constexpr const char* kRunColumns =
+    "r.id, r.trial_id, r.study_id, r.sequence, r.sequence_path, r.first_frame, r.end_frame, "
+    "r.seed, r.fidelity, r.repeat, r.state, r.attempts, r.worker_id, r.queued_at, r.started_at, "
+    "r.finished_at, r.outcome, r.cause, r.exit_code, r.signal, r.metrics, r.wall_seconds, "
+    "r.cpu_seconds, r.peak_rss_kb, r.workdir, r.stdout_log, r.stderr_log, r.trajectory, "
+    "r.stderr_tail";
+
+constexpr const char* kTrialColumns =
+    "id, study_id, number, step, key, config, state, objective, attributes";
+
+nlohmann::json parse_json_column(const std::string& text) {
+  if (text.empty()) return nlohmann::json::object();
+  return nlohmann::json::parse(text);
+}
+
+RunRecord read_run(const Statement& s) {
+  RunRecord r;
+  r.id = s.int64(0);
+  r.trial = s.int64(1);
+  r.study = s.int64(2);
+  r.spec.sequence = s.text(3);
+  r.spec.sequence_path = s.text(4);
+  r.spec.first_frame = s.int64(5);
+  r.spec.end_frame = s.int64(6);
+  r.spec.seed = std::bit_cast<std::uint64_t>(s.int64(7));
+  r.spec.fidelity = s.real(8);
+  r.spec.repeat = s.int64(9);
+  r.state = parse_run_state(s.text(10)).value_or(RunState::queued);
+  r.attempts = s.int64(11);
+  r.worker = s.optional_int64(12);
+  r.queued_at = s.real(13);
+  r.started_at = s.real(14);
+  r.finished_at = s.real(15);
+  if (!s.is_null(16)) {
+    RunResultRecord result;
+    result.outcome = target::parse_outcome(s.text(16)).value_or(target::Outcome::crashed);
+    result.cause = s.text(17);
+    if (const auto code = s.optional_int64(18)) result.exit_code = static_cast<int>(*code);
+    if (const auto sig = s.optional_int64(19)) result.signal = static_cast<int>(*sig);
+    result.metrics = parse_json_column(s.text(20));
+    result.wall_seconds = s.real(21);
+    result.cpu_seconds = s.real(22);
+    result.peak_rss_kb = s.int64(23);
+    result.workdir = s.text(24);
+    result.stdout_log = s.text(25);
+    result.stderr_log = s.text(26);
+    result.trajectory = s.text(27);
+    result.stderr_tail = s.text(28);
+    r.result = std::move(result);
+  }
+  return r;
+}
+
+TrialRecord read_trial(const Statement& s) {
+  TrialRecord t;
+  t.id = s.int64(0);
+  t.study = s.int64(1);
+  t.number = s.int64(2);
+  t.step = s.text(3);
+  t.key = s.text(4);
+  t.config = config_from_json(nlohmann::json::parse(s.text(5)));
+  t.state = parse_trial_state(s.text(6)).value_or(TrialState::pending);
+  t.objective = s.optional_real(7);
+  t.attributes = parse_json_column(s.text(8));
+  return t;
+}
+
+StudyInfo read_study(const Statement& s) {
+  return StudyInfo{s.int64(0), s.text(1), parse_json_column(s.text(2)), s.real(3)};
+}
+
+}  // namespace
+
+SqliteStorage::SqliteStorage(const std::string& path)
+    : path_(path), db_([&] {
+        if (path != ":memory:") {
+          const auto parent = std::filesystem::path(path).parent_path();
+          std::error_code ec;
+          if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+        }
+        return path;
+      }()) {
+  // WAL: readers do not block the writer and a commit is one append. synchronous=NORMAL keeps
+  // every commit safe against a killed process (only an OS crash could lose the last ones).
+  if (path != ":memory:") db_.exec("PRAGMA journal_mode=WAL");
+  db_.exec("PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
+  create_or_check_schema();
+}
+
+void SqliteStorage::create_or_check_schema() {
+  WriteTransaction tx(db_);
+  Statement version(db_, "PRAGMA user_version");
+  version.step();
+  const auto found = version.int64(0);
+  if (found == 0) {
+    Statement any_table(db_, "SELECT count(*) FROM sqlite_master WHERE type='table'");
+    any_table.step();
+    if (any_table.int64(0) != 0)
+      throw InputError(path_, 0,
+                       "is an SQLite database but not a slamtune study file; use another path");
+    db_.exec(kSchemaV1);
+    db_.exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
+  } else if (found > kSchemaVersion) {
+    throw InputError(path_, 0,
+                     "was written with schema version " + std::to_string(found) +
+                         ", newer than this slamtune reads (" + std::to_string(kSchemaVersion) +
+                         "); use a newer slamtune");
+  }
+  tx.commit();
+}
+
+StudyInfo SqliteStorage::open_study(const std::string& name, const nlohmann::json& attributes) {
+  std::lock_guard lock(mutex_);
+  WriteTransaction tx(db_);
+  Statement insert(db_,
+                   "INSERT INTO studies(name, attributes, created_at) VALUES(?,?,?) "
+                   "ON CONFLICT(name) DO NOTHING");
+  insert.bind(1, name).bind(2, attributes.dump()).bind(3, now_unix()).run();
+  Statement select(db_, "SELECT id, name, attributes, created_at FROM studies WHERE name=?");
+  select.bind(1, name);
+  select.step();
+  StudyInfo info = read_study(select);
+  tx.commit();
+  return info;
+}
+
+std::optional<StudyInfo> SqliteStorage::find_study(const std::string& name) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, "SELECT id, name, attributes, created_at FROM studies WHERE name=?");
+  select.bind(1, name);
+  if (!select.step()) return std::nullopt;
+  return read_study(select);
+}
+
+std::vector<StudyInfo> SqliteStorage::list_studies() {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, "SELECT id, name, attributes, created_at FROM studies ORDER BY id");
+  std::vector<StudyInfo> studies;
+  while (select.step()) studies.push_back(read_study(select));
+  return studies;
+}
+
+void SqliteStorage::set_study_value(StudyId study, const std::string& key,
+                                    const nlohmann::json& value) {
+  std::lock_guard lock(mutex_);
+  WriteTransaction tx(db_);
+  Statement upsert(db_,
+                   "INSERT INTO study_values(study_id, key, value) VALUES(?,?,?) "
+                   "ON CONFLICT(study_id, key) DO UPDATE SET value=excluded.value");
+  upsert.bind(1, study).bind(2, key).bind(3, value.dump()).run();
+  tx.commit();
+}
+
+std::optional<nlohmann::json> SqliteStorage::study_value(StudyId study, const std::string& key) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, "SELECT value FROM study_values WHERE study_id=? AND key=?");
+  select.bind(1, study).bind(2, key);
+  if (!select.step()) return std::nullopt;
+  return nlohmann::json::parse(select.text(0));
+}
+
+TrialRecord SqliteStorage::add_trial(StudyId study, const TrialSpec& spec) {
+  std::lock_guard lock(mutex_);
+  const std::string key = spec.key.empty() ? config_key(spec.config) : spec.key;
+  WriteTransaction tx(db_);
+  Statement insert(db_,
+                   "INSERT INTO trials(study_id, number, step, key, config, state, attributes, "
+                   "created_at) SELECT ?1, coalesce(max(number) + 1, 0), ?2, ?3, ?4, ?5, ?6, ?7 "
+                   "FROM trials WHERE study_id=?1 ON CONFLICT(study_id, step, key) DO NOTHING");
+  insert.bind(1, study)
+      .bind(2, spec.step)
+      .bind(3, key)
+      .bind(4, to_json(spec.config).dump())
+      .bind(5, to_string(TrialState::pending))
+      .bind(6, spec.attributes.dump())
+      .bind(7, now_unix())
+      .run();
+  Statement select(db_, std::string("SELECT ") + kTrialColumns +
+                            " FROM trials WHERE study_id=? AND step=? AND key=?");
+  select.bind(1, study).bind(2, spec.step).bind(3, key);
+  if (!select.step()) throw std::runtime_error("trial vanished after insert");
+  TrialRecord record = read_trial(select);
+  tx.commit();
+  return record;
+}
+
+TrialRecord SqliteStorage::trial(TrialId id) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, std::string("SELECT ") + kTrialColumns + " FROM trials WHERE id=?");
+  select.bind(1, id);
+  if (!select.step()) throw std::out_of_range("no trial " + std::to_string(id));
+  return read_trial(select);
+}
+
+std::vector<TrialRecord> SqliteStorage::list_trials(StudyId study,
+                                                    std::optional<std::string> step) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, std::string("SELECT ") + kTrialColumns +
+                            " FROM trials WHERE study_id=?1 AND (?2 IS NULL OR step=?2) "
+                            "ORDER BY number");
+  select.bind(1, study).bind(2, step);
+  std::vector<TrialRecord> trials;
+  while (select.step()) trials.push_back(read_trial(select));
+  return trials;
+}
+
+void SqliteStorage::set_trial_state(TrialId id, TrialState state, std::optional<double> objective) {
+  std::lock_guard lock(mutex_);
+  WriteTransaction tx(db_);
+  Statement update(db_, "UPDATE trials SET state=?, objective=? WHERE id=?");
+  update.bind(1, to_string(state)).bind(2, objective).bind(3, id).run();
+  tx.commit();
+}
+
+std::vector<RunId> SqliteStorage::enqueue_runs(TrialId trial, std::span<const RunSpec> runs) {
+  std::lock_guard lock(mutex_);
+  WriteTransaction tx(db_);
+  Statement study_of(db_, "SELECT study_id FROM trials WHERE id=?");
+  study_of.bind(1, trial);
+  if (!study_of.step()) throw std::out_of_range("no trial " + std::to_string(trial));
+  const StudyId study = study_of.int64(0);
+  Statement insert(db_,
+                   "INSERT INTO runs(study_id, trial_id, sequence, sequence_path, first_frame, "
+                   "end_frame, seed, fidelity, repeat, state, queued_at) "
+                   "VALUES(?,?,?,?,?,?,?,?,?,'queued',?) ON CONFLICT DO NOTHING");
+  Statement select(db_,
+                   "SELECT id FROM runs WHERE trial_id=? AND sequence=? AND first_frame=? AND "
+                   "end_frame=? AND fidelity=? AND repeat=?");
+  std::vector<RunId> ids;
+  ids.reserve(runs.size());
+  const double now = now_unix();
+  for (const RunSpec& spec : runs) {
+    insert.reset();
+    insert.bind(1, study)
+        .bind(2, trial)
+        .bind(3, spec.sequence)
+        .bind(4, spec.sequence_path)
+        .bind(5, spec.first_frame)
+        .bind(6, spec.end_frame)
+        .bind(7, std::bit_cast<std::int64_t>(spec.seed))
+        .bind(8, spec.fidelity)
+        .bind(9, spec.repeat)
+        .bind(10, now)
+        .run();
+    select.reset();
+    select.bind(1, trial)
+        .bind(2, spec.sequence)
+        .bind(3, spec.first_frame)
+        .bind(4, spec.end_frame)
+        .bind(5, spec.fidelity)
+        .bind(6, spec.repeat);
+    if (!select.step()) throw std::runtime_error("run vanished after insert");
+    ids.push_back(select.int64(0));
+  }
+  tx.commit();
+  return ids;
+}
+
+RunRecord SqliteStorage::run(RunId id) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, std::string("SELECT ") + kRunColumns + " FROM runs r WHERE r.id=?");
+  select.bind(1, id);
+  if (!select.step()) throw std::out_of_range("no run " + std::to_string(id));
+  return read_run(select);
+}
+
+std::vector<RunRecord> SqliteStorage::list_runs(StudyId study, const RunFilter& filter) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, std::string("SELECT ") + kRunColumns +
+                            " FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=?1 "
+                            "AND (?2 IS NULL OR r.trial_id=?2) AND (?3 IS NULL OR t.step=?3) "
+                            "AND (?4 IS NULL OR r.state=?4) ORDER BY r.id");
+  select.bind(1, study).bind(2, filter.trial).bind(3, filter.step);
+  if (filter.state)
+    select.bind(4, to_string(*filter.state));
+  else
+    select.bind_null(4);
+  std::vector<RunRecord> runs;
+  while (select.step()) runs.push_back(read_run(select));
+  return runs;
+}
+
+WorkerInfo SqliteStorage::register_worker(StudyId study) {
+  std::lock_guard lock(mutex_);
+  WorkerInfo info;
+  info.host = this_host_name();
+  info.pid = static_cast<std::int64_t>(getpid());
+  info.started_at = info.heartbeat_at = now_unix();
+  WriteTransaction tx(db_);
+  Statement insert(db_,
+                   "INSERT INTO workers(study_id, host, pid, process_start, started_at, "
+                   "heartbeat_at) VALUES(?,?,?,?,?,?)");
+  insert.bind(1, study)
+      .bind(2, info.host)
+      .bind(3, info.pid)
+      .bind(4, process_start_token(info.pid))
+      .bind(5, info.started_at)
+      .bind(6, info.heartbeat_at)
+      .run();
+  info.id = db_.last_insert_rowid();
+  tx.commit();
+  return info;
+}
+
+void SqliteStorage::heartbeat(WorkerId worker) {
+  std::lock_guard lock(mutex_);
+  WriteTransaction tx(db_);
+  Statement update(db_, "UPDATE workers SET heartbeat_at=? WHERE id=?");
+  update.bind(1, now_unix()).bind(2, worker).run();
+  tx.commit();
+}
+
+void SqliteStorage::unregister_worker(WorkerId worker) {
+  std::lock_guard lock(mutex_);
+  WriteTransaction tx(db_);
+  Statement update(db_, "UPDATE workers SET stopped_at=? WHERE id=?");
+  update.bind(1, now_unix()).bind(2, worker).run();
+  tx.commit();
+}
+
+std::optional<RunRecord> SqliteStorage::claim_run(StudyId study, WorkerId worker,
+                                                  std::optional<std::string> step) {
+  std::lock_guard lock(mutex_);
+  WriteTransaction tx(db_);
+  // Inside BEGIN IMMEDIATE no other connection can write, so select-then-update is atomic.
+  Statement pick(db_, step ? "SELECT r.id FROM runs r JOIN trials t ON t.id = r.trial_id "
+                             "WHERE r.study_id=? AND r.state='queued' AND t.step=? "
+                             "ORDER BY r.id LIMIT 1"
+                           : "SELECT id FROM runs WHERE study_id=? AND state='queued' "
+                             "ORDER BY id LIMIT 1");
+  pick.bind(1, study);
+  if (step) pick.bind(2, *step);
+  if (!pick.step()) return std::nullopt;
+  const RunId id = pick.int64(0);
+  Statement update(db_,
+                   "UPDATE runs SET state='running', worker_id=?, attempts=attempts+1, "
+                   "started_at=? WHERE id=? AND state='queued'");
+  update.bind(1, worker).bind(2, now_unix()).bind(3, id).run();
+  Statement select(db_, std::string("SELECT ") + kRunColumns + " FROM runs r WHERE r.id=?");
+  select.bind(1, id);
+  select.step();
+  RunRecord record = read_run(select);
+  tx.commit();
+  return record;
+}
+
+bool SqliteStorage::store_result(RunId id, WorkerId worker, const RunResultRecord& result,
+                                 RunState state) {
+  WriteTransaction tx(db_);
+  Statement update(db_,
+                   "UPDATE runs SET state=?1, finished_at=?2, outcome=?3, cause=?4, exit_code=?5, "
+                   "signal=?6, metrics=?7, wall_seconds=?8, cpu_seconds=?9, peak_rss_kb=?10, "
+                   "workdir=?11, stdout_log=?12, stderr_log=?13, trajectory=?14, stderr_tail=?15 "
+                   "WHERE id=?16 AND state='running' AND worker_id=?17");
+  update.bind(1, to_string(state))
+      .bind(2, state == RunState::finished ? now_unix() : 0.0)
+      .bind(3, target::to_string(result.outcome))
+      .bind(4, result.cause)
+      .bind(5, result.exit_code)
+      .bind(6, result.signal)
+      .bind(7, result.metrics.dump())
+      .bind(8, result.wall_seconds)
+      .bind(9, result.cpu_seconds)
+      .bind(10, result.peak_rss_kb)
+      .bind(11, result.workdir)
+      .bind(12, result.stdout_log)
+      .bind(13, result.stderr_log)
+      .bind(14, result.trajectory)
+      .bind(15, result.stderr_tail)
+      .bind(16, id)
+      .bind(17, worker)
+      .run();
+  const bool stored = db_.changes() == 1;
+  tx.commit();
+  return stored;
+}
+
+bool SqliteStorage::finish_run(RunId id, WorkerId worker, const RunResultRecord& result) {
+  std::lock_guard lock(mutex_);
+  return store_result(id, worker, result, RunState::finished);
+}
+
+bool SqliteStorage::interrupt_run(RunId id, WorkerId worker, const RunResultRecord& partial) {
+  std::lock_guard lock(mutex_);
+  RunResultRecord record = partial;
+  record.outcome = target::Outcome::interrupted;
+  return store_result(id, worker, record, RunState::interrupted);
+}
+
+std::int64_t SqliteStorage::requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) {
+  std::lock_guard lock(mutex_);
+  WriteTransaction tx(db_);
+  const std::string host = this_host_name();
+  const double silent_since = now_unix() - static_cast<double>(stale_after.count());
+  Statement holders(db_,
+                    "SELECT DISTINCT w.id, w.host, w.pid, w.process_start, w.heartbeat_at, "
+                    "w.stopped_at FROM runs r JOIN workers w ON w.id = r.worker_id "
+                    "WHERE r.study_id=? AND r.state='running'");
+  holders.bind(1, study);
+  std::set<WorkerId> dead;
+  while (holders.step()) {
+    const bool stopped = !holders.is_null(5);
+    const bool silent = holders.real(4) < silent_since;
+    const bool gone = holders.text(1) == host && !process_alive(holders.int64(2), holders.text(3));
+    if (stopped || silent || gone) dead.insert(holders.int64(0));
+  }
+  std::int64_t requeued = 0;
+  Statement requeue_running(db_,
+                            "UPDATE runs SET state='queued', worker_id=NULL, outcome=NULL "
+                            "WHERE study_id=? AND state='running' AND worker_id=?");
+  for (const WorkerId worker : dead) {
+    requeue_running.reset();
+    requeue_running.bind(1, study).bind(2, worker).run();
+    requeued += db_.changes();
+  }
+  Statement requeue_interrupted(db_,
+                                "UPDATE runs SET state='queued', worker_id=NULL, outcome=NULL "
+                                "WHERE study_id=? AND state='interrupted'");
+  requeue_interrupted.bind(1, study).run();
+  requeued += db_.changes();
+  tx.commit();
+  return requeued;
+}
+
+StudyCounts SqliteStorage::counts(StudyId study) {
+  std::lock_guard lock(mutex_);
+  StudyCounts counts;
+  Statement trials(db_, "SELECT count(*) FROM trials WHERE study_id=?");
+  trials.bind(1, study);
+  trials.step();
+  counts.trials = trials.int64(0);
+  Statement by_state(db_, "SELECT state, count(*) FROM runs WHERE study_id=? GROUP BY state");
+  by_state.bind(1, study);
+  while (by_state.step())
+    if (const auto state = parse_run_state(by_state.text(0)))
+      counts.runs_by_state[*state] = by_state.int64(1);
+  Statement by_outcome(db_,
+                       "SELECT outcome, count(*) FROM runs WHERE study_id=? AND "
+                       "state='finished' GROUP BY outcome");
+  by_outcome.bind(1, study);
+  while (by_outcome.step())
+    if (const auto outcome = target::parse_outcome(by_outcome.text(0)))
+      counts.finished_by_outcome[*outcome] = by_outcome.int64(1);
+  return counts;
+}
+
+}  // namespace slamtune::study

@@ -1,0 +1,60 @@
+#pragma once
+// The SQLite backend of Storage: one database file per set of studies, in WAL mode (readers
+// never block the writer), foreign keys on, a long busy timeout and only short BEGIN IMMEDIATE
+// transactions, so several processes can work on one study file at once.
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "study/sqlite_connection.hpp"
+#include "study/storage.hpp"
+
+namespace slamtune::study {
+
+class SqliteStorage final : public Storage {
+ public:
+  // `path` is a file (created with its schema if absent) or ":memory:".
+  explicit SqliteStorage(const std::string& path);
+
+  static constexpr int kSchemaVersion = 1;
+
+  std::string url() const override { return "sqlite:" + path_; }
+  int schema_version() const override { return kSchemaVersion; }
+
+  StudyInfo open_study(const std::string& name, const nlohmann::json& attributes) override;
+  std::optional<StudyInfo> find_study(const std::string& name) override;
+  std::vector<StudyInfo> list_studies() override;
+  void set_study_value(StudyId study, const std::string& key, const nlohmann::json& value) override;
+  std::optional<nlohmann::json> study_value(StudyId study, const std::string& key) override;
+
+  TrialRecord add_trial(StudyId study, const TrialSpec& spec) override;
+  TrialRecord trial(TrialId id) override;
+  std::vector<TrialRecord> list_trials(StudyId study, std::optional<std::string> step) override;
+  void set_trial_state(TrialId id, TrialState state, std::optional<double> objective) override;
+
+  std::vector<RunId> enqueue_runs(TrialId trial, std::span<const RunSpec> runs) override;
+  RunRecord run(RunId id) override;
+  std::vector<RunRecord> list_runs(StudyId study, const RunFilter& filter) override;
+
+  WorkerInfo register_worker(StudyId study) override;
+  void heartbeat(WorkerId worker) override;
+  void unregister_worker(WorkerId worker) override;
+  std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
+                                     std::optional<std::string> step) override;
+  bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) override;
+  bool interrupt_run(RunId id, WorkerId worker, const RunResultRecord& partial) override;
+  std::int64_t requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) override;
+
+  StudyCounts counts(StudyId study) override;
+
+ private:
+  void create_or_check_schema();
+  bool store_result(RunId id, WorkerId worker, const RunResultRecord& result, RunState state);
+
+  std::string path_;
+  std::mutex mutex_;  // one connection, shared by the threads of this process
+  sqlite::Connection db_;
+};
+
+}  // namespace slamtune::study

@@ -1,0 +1,84 @@
+#include "study/storage.hpp"
+
+#include "core/input_error.hpp"
+#include "study/sqlite_storage.hpp"
+
+namespace slamtune::study {
+namespace {
+
+constexpr std::pair<TrialState, std::string_view> kTrialStates[] = {
+    {TrialState::pending, "pending"},
+    {TrialState::running, "running"},
+    {TrialState::complete, "complete"},
+    {TrialState::failed, "failed"},
+    {TrialState::pruned, "pruned"}};
+constexpr std::pair<RunState, std::string_view> kRunStates[] = {
+    {RunState::queued, "queued"},
+    {RunState::running, "running"},
+    {RunState::finished, "finished"},
+    {RunState::interrupted, "interrupted"}};
+
+template <class Enum, std::size_t N>
+std::string_view name_of(const std::pair<Enum, std::string_view> (&table)[N], Enum value) {
+  for (const auto& [item, name] : table)
+    if (item == value) return name;
+  return "unknown";
+}
+
+template <class Enum, std::size_t N>
+std::optional<Enum> value_of(const std::pair<Enum, std::string_view> (&table)[N],
+                             std::string_view word) {
+  for (const auto& [item, name] : table)
+    if (name == word) return item;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string_view to_string(TrialState state) {
+  return name_of(kTrialStates, state);
+}
+std::string_view to_string(RunState state) {
+  return name_of(kRunStates, state);
+}
+std::optional<TrialState> parse_trial_state(std::string_view word) {
+  return value_of(kTrialStates, word);
+}
+std::optional<RunState> parse_run_state(std::string_view word) {
+  return value_of(kRunStates, word);
+}
+
+std::optional<double> RunResultRecord::ate_rmse() const {
+  if (outcome != target::Outcome::ok) return std::nullopt;
+  const auto it = metrics.find("ate_rmse");
+  if (it == metrics.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+std::int64_t StudyCounts::runs() const {
+  std::int64_t total = 0;
+  for (const auto& [state, count] : runs_by_state) total += count;
+  return total;
+}
+
+std::unique_ptr<Storage> open_storage(std::string_view url) {
+  constexpr std::string_view sqlite_scheme = "sqlite:";
+  if (url.starts_with(sqlite_scheme)) {
+    const std::string path(url.substr(sqlite_scheme.size()));
+    if (path.empty())
+      throw InputError("--storage", 0, "'sqlite:' needs a file path, e.g. sqlite:study.db");
+    try {
+      return std::make_unique<SqliteStorage>(path);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw InputError(path, 0, std::string("cannot use as a study database: ") + e.what());
+    }
+  }
+  if (url.starts_with("postgresql:") || url.starts_with("postgres:"))
+    throw InputError("--storage", 0,
+                     "PostgreSQL storage is not built into this slamtune yet; use sqlite:PATH");
+  throw InputError("--storage", 0, "unknown storage '" + std::string(url) + "'; use sqlite:PATH");
+}
+
+}  // namespace slamtune::study

@@ -1,0 +1,204 @@
+#pragma once
+// Where studies live: studies, trials (a config and its state) and runs (one execution of a
+// trial's config on a sequence with a seed), written so that a killed process loses nothing it
+// finished. Callers (executor, pipeline steps, exports) only see this interface; SQLite is the
+// first backend, and a PostgreSQL backend for many machines can follow without changing them.
+//
+// Guarantees every backend gives:
+// - every call is one short transaction: a run is durable the moment finish_run() returns;
+// - claim_run() hands a queued run to exactly one worker, even across processes;
+// - a run left `running` by a dead worker is re-queued by requeue_stale_runs(), and a late
+//   finish_run() from a worker that lost its claim is refused, so no run is stored twice;
+// - an object may be shared by the threads of one process (calls are serialised inside).
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/config.hpp"
+#include "target/outcome.hpp"
+
+namespace slamtune::study {
+
+using StudyId = std::int64_t;
+using TrialId = std::int64_t;
+using RunId = std::int64_t;
+using WorkerId = std::int64_t;
+
+enum class TrialState { pending, running, complete, failed, pruned };
+enum class RunState {
+  queued,       // waiting for a worker
+  running,      // claimed by a worker that sends heartbeats
+  finished,     // ended with an outcome (ok or a failure); final
+  interrupted,  // stopped by Ctrl-C; re-queued by the next resume
+};
+
+std::string_view to_string(TrialState state);
+std::string_view to_string(RunState state);
+std::optional<TrialState> parse_trial_state(std::string_view word);
+std::optional<RunState> parse_run_state(std::string_view word);
+
+struct StudyInfo {
+  StudyId id = 0;
+  std::string name;
+  nlohmann::json attributes = nlohmann::json::object();  // free-form (target, space, steps ...)
+  double created_at = 0.0;                               // unix seconds
+};
+
+// A trial to add. Trials are unique per (study, step, key): adding the same one twice returns
+// the existing trial, which makes pipeline steps idempotent on resume.
+struct TrialSpec {
+  std::string step;  // pipeline step that owns it ("baseline", "train", ...; "" for plain runs)
+  Config config;
+  std::string key;  // identity within the step; empty = config_key(config)
+  nlohmann::json attributes = nlohmann::json::object();  // e.g. {"generation": 3}
+};
+
+struct TrialRecord {
+  TrialId id = 0;
+  StudyId study = 0;
+  std::int64_t number = 0;  // 0-based order of creation within the study
+  std::string step;
+  std::string key;
+  Config config;
+  TrialState state = TrialState::pending;
+  std::optional<double> objective;  // set by the owner of the trial (e.g. mean ATE)
+  nlohmann::json attributes = nlohmann::json::object();
+};
+
+// One run to execute. Runs are unique per (trial, sequence, first_frame, end_frame, fidelity,
+// repeat): enqueueing again returns the existing run (finished or not), never a duplicate.
+struct RunSpec {
+  std::string sequence;       // name of the sequence (a label; the path says where it is)
+  std::string sequence_path;  // directory given to the target
+  std::int64_t first_frame = 0;
+  std::int64_t end_frame = 0;  // exclusive: frames [first_frame, end_frame)
+  std::uint64_t seed = 0;
+  double fidelity = 1.0;  // fraction of the budget (multi-fidelity optimisers); 1 = full
+  std::int64_t repeat = 0;
+};
+
+// What a finished (or interrupted) run produced. Only `ok` runs have "ate_rmse" in metrics.
+struct RunResultRecord {
+  target::Outcome outcome = target::Outcome::crashed;
+  std::string cause;  // human-readable why, for failures ("killed by SIGSEGV", "exit 3 ...")
+  std::optional<int> exit_code;
+  std::optional<int> signal;
+  nlohmann::json metrics = nlohmann::json::object();  // ate_rmse, ate_mean, frames_tracked ...
+  double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;
+  std::int64_t peak_rss_kb = 0;
+  std::string workdir;
+  std::string stdout_log;
+  std::string stderr_log;
+  std::string trajectory;
+  std::string stderr_tail;  // last lines of stderr, so a failure explains itself in reports
+
+  std::optional<double> ate_rmse() const;  // nullopt unless ok and scored
+};
+
+struct RunRecord {
+  RunId id = 0;
+  TrialId trial = 0;
+  StudyId study = 0;
+  RunSpec spec;
+  RunState state = RunState::queued;
+  std::int64_t attempts = 0;              // how many times it was claimed
+  std::optional<WorkerId> worker;         // current or last claimant
+  double queued_at = 0.0;                 // unix seconds
+  double started_at = 0.0;                // of the latest attempt, 0 if never
+  double finished_at = 0.0;               // 0 unless finished
+  std::optional<RunResultRecord> result;  // set when finished or interrupted
+};
+
+// A process (or thread pool) that claims runs. Liveness is its heartbeat plus, on the same host,
+// whether its pid still exists, so a run of a kill -9'd worker is re-queued at once on resume.
+struct WorkerInfo {
+  WorkerId id = 0;
+  std::string host;
+  std::int64_t pid = 0;
+  double started_at = 0.0;
+  double heartbeat_at = 0.0;
+};
+
+struct RunFilter {
+  std::optional<TrialId> trial;
+  std::optional<std::string> step;  // runs of the trials of this step
+  std::optional<RunState> state;
+};
+
+struct StudyCounts {
+  std::int64_t trials = 0;
+  std::map<RunState, std::int64_t> runs_by_state;
+  std::map<target::Outcome, std::int64_t> finished_by_outcome;
+  std::int64_t runs() const;
+};
+
+class Storage {
+ public:
+  virtual ~Storage() = default;
+  // The URL it was opened with ("sqlite:studies/a.db").
+  virtual std::string url() const = 0;
+  // Version of the on-disk schema this backend reads and writes.
+  virtual int schema_version() const = 0;
+
+  // --- studies
+  // The study of that name, created with `attributes` if absent (attributes of an existing
+  // study are left as they are).
+  virtual StudyInfo open_study(const std::string& name,
+                               const nlohmann::json& attributes = nlohmann::json::object()) = 0;
+  virtual std::optional<StudyInfo> find_study(const std::string& name) = 0;
+  virtual std::vector<StudyInfo> list_studies() = 0;
+  // Small key -> JSON store per study, for resumable step state (optimizer state, step done).
+  virtual void set_study_value(StudyId study, const std::string& key,
+                               const nlohmann::json& value) = 0;
+  virtual std::optional<nlohmann::json> study_value(StudyId study, const std::string& key) = 0;
+
+  // --- trials
+  virtual TrialRecord add_trial(StudyId study, const TrialSpec& spec) = 0;
+  virtual TrialRecord trial(TrialId id) = 0;
+  // All trials of a study in creation order; only those of `step` when given.
+  virtual std::vector<TrialRecord> list_trials(StudyId study,
+                                               std::optional<std::string> step = std::nullopt) = 0;
+  virtual void set_trial_state(TrialId id, TrialState state,
+                               std::optional<double> objective = std::nullopt) = 0;
+
+  // --- runs
+  // Queues runs of a trial; returns their ids in the order given (existing ids for runs that
+  // were already there, whatever their state).
+  virtual std::vector<RunId> enqueue_runs(TrialId trial, std::span<const RunSpec> runs) = 0;
+  virtual RunRecord run(RunId id) = 0;
+  virtual std::vector<RunRecord> list_runs(StudyId study, const RunFilter& filter = {}) = 0;
+
+  // --- work distribution
+  virtual WorkerInfo register_worker(StudyId study) = 0;
+  // Refreshes the worker's heartbeat (covers all runs it holds).
+  virtual void heartbeat(WorkerId worker) = 0;
+  virtual void unregister_worker(WorkerId worker) = 0;
+  // Atomically moves the oldest queued run (of `step` if given) to running for `worker`.
+  virtual std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
+                                             std::optional<std::string> step = std::nullopt) = 0;
+  // Stores the result and marks the run finished, in one transaction. Returns false (and
+  // stores nothing) when the run is no longer held by `worker` (it was re-queued as stale).
+  virtual bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) = 0;
+  // Marks a held run interrupted (Ctrl-C); the next requeue_stale_runs() queues it again.
+  virtual bool interrupt_run(RunId id, WorkerId worker, const RunResultRecord& partial) = 0;
+  // Re-queues interrupted runs and running runs whose worker is dead (same host, pid gone) or
+  // silent for longer than `stale_after`. Returns how many runs went back to the queue.
+  virtual std::int64_t requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) = 0;
+
+  virtual StudyCounts counts(StudyId study) = 0;
+};
+
+// Opens a storage by URL: "sqlite:PATH" (file created if absent) or "sqlite::memory:" (one
+// process only). Throws InputError for an unknown scheme or an unusable file.
+std::unique_ptr<Storage> open_storage(std::string_view url);
+
+}  // namespace slamtune::study

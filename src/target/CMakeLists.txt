@@ -1,0 +1,1 @@
+slamtune_add_layer(target DEPENDS slamtune_core)

@@ -1,0 +1,1 @@
+slamtune_add_test_folder(study DEPENDS slamtune_study slamtune_target slamtune_core)

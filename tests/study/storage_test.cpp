@@ -1,0 +1,205 @@
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <set>
+#include <thread>
+
+#include "core/input_error.hpp"
+#include "study/sqlite_connection.hpp"
+#include "study/storage.hpp"
+#include "temp_dir.hpp"
+
+namespace slamtune::study {
+namespace {
+
+using slamtune::testing::TempDir;
+
+std::vector<RunSpec> repeats(int n, const std::string& sequence = "seq") {
+  std::vector<RunSpec> runs;
+  for (int i = 0; i < n; ++i)
+    runs.push_back(
+        RunSpec{sequence, "/data/" + sequence, 0, 100, 1000u + static_cast<unsigned>(i), 1.0, i});
+  return runs;
+}
+
+RunResultRecord ok_result(double ate) {
+  RunResultRecord result;
+  result.outcome = target::Outcome::ok;
+  result.exit_code = 0;
+  result.metrics = {{"ate_rmse", ate}};
+  result.wall_seconds = 0.5;
+  return result;
+}
+
+TEST(SqliteStorage, StudiesTrialsAndRunsAreIdempotent) {
+  TempDir dir;
+  auto storage = open_storage("sqlite:" + (dir / "s.db").string());
+  EXPECT_EQ(storage->schema_version(), 1);
+  const StudyInfo study = storage->open_study("a", {{"target", "stvo"}});
+  EXPECT_EQ(storage->open_study("a", {{"target", "other"}}).id, study.id);
+  EXPECT_EQ(storage->find_study("a")->attributes["target"], "stvo");
+  EXPECT_FALSE(storage->find_study("b").has_value());
+
+  const Config config{{"x", std::int64_t{3}}, {"y", 0.5}};
+  const TrialRecord trial = storage->add_trial(study.id, TrialSpec{"baseline", config, "", {}});
+  EXPECT_EQ(trial.number, 0);
+  EXPECT_EQ(storage->add_trial(study.id, TrialSpec{"baseline", config, "", {}}).id, trial.id);
+  const TrialRecord other = storage->add_trial(study.id, TrialSpec{"train", config, "", {}});
+  EXPECT_EQ(other.number, 1);
+  EXPECT_EQ(storage->trial(trial.id).config, config);
+  EXPECT_EQ(storage->list_trials(study.id, "train").size(), 1u);
+
+  const auto specs = repeats(5);
+  const auto ids = storage->enqueue_runs(trial.id, specs);
+  ASSERT_EQ(ids.size(), 5u);
+  EXPECT_EQ(storage->enqueue_runs(trial.id, specs), ids);  // no duplicates
+  EXPECT_EQ(storage->counts(study.id).runs_by_state[RunState::queued], 5);
+  EXPECT_EQ(storage->run(ids[2]).spec.seed, 1002u);
+
+  storage->set_study_value(study.id, "ga", {{"generation", 4}});
+  EXPECT_EQ((*storage->study_value(study.id, "ga"))["generation"], 4);
+}
+
+TEST(SqliteStorage, ClaimFinishAndRefuseLateResults) {
+  TempDir dir;
+  auto storage = open_storage("sqlite:" + (dir / "s.db").string());
+  const auto study = storage->open_study("a");
+  const auto trial = storage->add_trial(study.id, TrialSpec{"", {}, "", {}});
+  storage->enqueue_runs(trial.id, repeats(2));
+  const WorkerInfo worker = storage->register_worker(study.id);
+  const auto first = storage->claim_run(study.id, worker.id);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->state, RunState::running);
+  EXPECT_EQ(first->attempts, 1);
+  EXPECT_TRUE(storage->finish_run(first->id, worker.id, ok_result(0.25)));
+  EXPECT_FALSE(storage->finish_run(first->id, worker.id, ok_result(0.3)));  // already final
+  const RunRecord stored = storage->run(first->id);
+  EXPECT_EQ(stored.state, RunState::finished);
+  ASSERT_TRUE(stored.result.has_value());
+  EXPECT_DOUBLE_EQ(*stored.result->ate_rmse(), 0.25);
+
+  const auto second = storage->claim_run(study.id, worker.id);
+  ASSERT_TRUE(second.has_value());
+  EXPECT_NE(second->id, first->id);
+  EXPECT_FALSE(storage->claim_run(study.id, worker.id).has_value());
+  RunResultRecord crash;
+  crash.outcome = target::Outcome::crashed;
+  crash.signal = 11;
+  EXPECT_TRUE(storage->finish_run(second->id, worker.id, crash));
+  EXPECT_FALSE(storage->run(second->id).result->ate_rmse().has_value());  // never a number
+  const auto counts = storage->counts(study.id);
+  EXPECT_EQ(counts.finished_by_outcome.at(target::Outcome::ok), 1);
+  EXPECT_EQ(counts.finished_by_outcome.at(target::Outcome::crashed), 1);
+}
+
+TEST(SqliteStorage, RunOfAKilledWorkerIsRequeuedAndItsLateResultRefused) {
+  TempDir dir;
+  const std::string url = "sqlite:" + (dir / "s.db").string();
+  auto storage = open_storage(url);
+  const auto study = storage->open_study("a");
+  const auto trial = storage->add_trial(study.id, TrialSpec{"", {}, "", {}});
+  storage->enqueue_runs(trial.id, repeats(3));
+
+  // A child process claims a run and dies without finishing it.
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    auto own = open_storage(url);
+    const auto worker = own->register_worker(study.id);
+    _exit(own->claim_run(study.id, worker.id) ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  ASSERT_EQ(storage->counts(study.id).runs_by_state[RunState::running], 1);
+  const RunRecord orphan =
+      storage->list_runs(study.id, RunFilter{std::nullopt, std::nullopt, RunState::running})
+          .front();
+
+  // The heartbeat is fresh, but the pid is gone: re-queued at once.
+  EXPECT_EQ(storage->requeue_stale_runs(study.id, std::chrono::seconds(3600)), 1);
+  EXPECT_EQ(storage->counts(study.id).runs_by_state[RunState::queued], 3);
+  EXPECT_FALSE(storage->finish_run(orphan.id, *orphan.worker, ok_result(1.0)));
+
+  // A live worker's run is left alone.
+  const auto me = storage->register_worker(study.id);
+  const auto mine = storage->claim_run(study.id, me.id);
+  ASSERT_TRUE(mine.has_value());
+  EXPECT_EQ(mine->attempts, mine->id == orphan.id ? 2 : 1);
+  EXPECT_EQ(storage->requeue_stale_runs(study.id, std::chrono::seconds(3600)), 0);
+  // Interrupted runs go back to the queue too.
+  EXPECT_TRUE(storage->interrupt_run(mine->id, me.id, {}));
+  EXPECT_EQ(storage->run(mine->id).state, RunState::interrupted);
+  EXPECT_EQ(storage->requeue_stale_runs(study.id, std::chrono::seconds(3600)), 1);
+}
+
+TEST(SqliteStorage, TwoProcessesWritingAtOnceNeverSeeDatabaseLocked) {
+  TempDir dir;
+  const std::string url = "sqlite:" + (dir / "s.db").string();
+  constexpr int kRuns = 300;
+  StudyId study_id = 0;
+  {
+    auto storage = open_storage(url);
+    study_id = storage->open_study("a").id;
+    const auto trial = storage->add_trial(study_id, TrialSpec{"", {}, "", {}});
+    storage->enqueue_runs(trial.id, repeats(kRuns));
+  }
+  std::vector<pid_t> children;
+  for (int p = 0; p < 2; ++p) {
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      int code = 0;
+      try {
+        auto own = open_storage(url);  // each process its own connection
+        const auto worker = own->register_worker(study_id);
+        while (const auto run = own->claim_run(study_id, worker.id)) {
+          own->heartbeat(worker.id);
+          if (!own->finish_run(run->id, worker.id, ok_result(0.1 * p))) code = 3;
+          // Extra writers on other tables at the same time.
+          const auto t = own->add_trial(
+              study_id, TrialSpec{"w" + std::to_string(p), {}, std::to_string(run->id), {}});
+          own->set_trial_state(t.id, TrialState::complete, 1.0);
+        }
+      } catch (const std::exception& e) {
+        fprintf(stderr, "child %d: %s\n", p, e.what());
+        code = 2;
+      }
+      _exit(code);
+    }
+    children.push_back(child);
+  }
+  for (const pid_t child : children) {
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+  }
+  auto storage = open_storage(url);
+  const auto runs = storage->list_runs(study_id);
+  ASSERT_EQ(runs.size(), static_cast<std::size_t>(kRuns));
+  for (const auto& run : runs) {
+    EXPECT_EQ(run.state, RunState::finished);
+    EXPECT_EQ(run.attempts, 1);
+  }
+  EXPECT_EQ(storage->counts(study_id).trials, 1 + kRuns);
+}
+
+TEST(SqliteStorage, RejectsUnknownSchemesAndForeignFiles) {
+  EXPECT_THROW(open_storage("mysql://x"), InputError);
+  EXPECT_THROW(open_storage("sqlite:"), InputError);
+  EXPECT_THROW(open_storage("postgresql://host/db"), InputError);
+  TempDir dir;
+  { auto other = open_storage("sqlite:" + (dir / "x.db").string()); }
+  // A database of somebody else's is refused, not silently extended.
+  const std::string foreign = (dir / "foreign.db").string();
+  {
+    sqlite::Connection connection(foreign);
+    connection.exec("CREATE TABLE photos(id INTEGER PRIMARY KEY)");
+  }
+  EXPECT_THROW(open_storage("sqlite:" + foreign), InputError);
+}
+
+}  // namespace
+}  // namespace slamtune::study
