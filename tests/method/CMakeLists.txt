@@ -1,0 +1,3 @@
+slamtune_add_test_folder(method DEPENDS slamtune_method)
+target_compile_definitions(test_method PRIVATE
+                           SLAMTUNE_METHOD_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
