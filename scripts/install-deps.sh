@@ -10,6 +10,7 @@ packages=(
   libsqlite3-dev sqlite3 libxlsxwriter-dev libpng-dev libcairo2-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   time
+  chromium chromium-driver
 )
 
 missing=()
