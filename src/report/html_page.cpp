@@ -1,0 +1,138 @@
+#include "report/html_page.hpp"
+
+#include <fmt/format.h>
+
+namespace slamtune::report {
+
+std::string html_escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string base64_encode(const std::vector<std::uint8_t>& bytes) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const std::uint32_t v = (std::uint32_t{bytes[i]} << 16) | (std::uint32_t{bytes[i + 1]} << 8) |
+                            std::uint32_t{bytes[i + 2]};
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  if (i + 1 == bytes.size()) {
+    const std::uint32_t v = std::uint32_t{bytes[i]} << 16;
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == bytes.size()) {
+    const std::uint32_t v = (std::uint32_t{bytes[i]} << 16) | (std::uint32_t{bytes[i + 1]} << 8);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+namespace {
+
+constexpr const char* kStyle = R"(
+body{font-family:-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;margin:2em auto;max-width:1100px;color:#222;padding:0 1em}
+h1{border-bottom:3px solid #2b6cb0;padding-bottom:.3em}
+h2{margin-top:2em;border-bottom:1px solid #ccc}
+table{border-collapse:collapse;margin:1em 0;font-size:13px}
+th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}
+th{background:#e8eef6}
+td:first-child,th:first-child{text-align:left}
+caption{caption-side:top;text-align:left;font-weight:bold;padding:4px 0}
+figure{margin:1em 0}
+figure svg,figure img{max-width:100%;height:auto;border:1px solid #ddd}
+figcaption{font-size:13px;color:#555}
+.subtitle{color:#555}
+)";
+
+std::string strip_xml_declaration(const std::string& svg) {
+  if (svg.rfind("<?xml", 0) == 0) {
+    const auto end = svg.find("?>");
+    if (end != std::string::npos) return svg.substr(end + 2);
+  }
+  return svg;
+}
+
+std::string render_table(const Table& table) {
+  std::string out = "<table>";
+  if (!table.title.empty()) out += "<caption>" + html_escape(table.title) + "</caption>";
+  out += "<thead><tr>";
+  for (const auto& c : table.columns) out += "<th>" + html_escape(c) + "</th>";
+  out += "</tr></thead><tbody>\n";
+  for (const auto& row : table.rows) {
+    out += "<tr>";
+    for (const auto& cell : row) out += "<td>" + html_escape(cell_text(cell, 6)) + "</td>";
+    out += "</tr>\n";
+  }
+  return out + "</tbody></table>\n";
+}
+
+}  // namespace
+
+std::string render_html(const HtmlPage& page) {
+  std::string out = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">";
+  out += "<title>" + html_escape(page.title) + "</title><style>" + kStyle + "</style></head>\n";
+  out += "<body>\n<h1>" + html_escape(page.title) + "</h1>\n";
+  if (!page.subtitle.empty())
+    out += "<p class=\"subtitle\">" + html_escape(page.subtitle) + "</p>\n";
+  if (page.sections.size() > 1) {
+    out += "<nav><ul>";
+    for (std::size_t i = 0; i < page.sections.size(); ++i) {
+      out +=
+          fmt::format("<li><a href=\"#s{}\">{}</a></li>", i, html_escape(page.sections[i].heading));
+    }
+    out += "</ul></nav>\n";
+  }
+  for (std::size_t i = 0; i < page.sections.size(); ++i) {
+    const auto& section = page.sections[i];
+    out += fmt::format("<section id=\"s{}\"><h2>{}</h2>\n", i, html_escape(section.heading));
+    for (const auto& p : section.paragraphs) out += "<p>" + html_escape(p) + "</p>\n";
+    for (const auto& figure : section.figures) {
+      out += "<figure>";
+      if (!figure.svg.empty()) {
+        out += strip_xml_declaration(figure.svg);
+      } else if (!figure.png.empty()) {
+        out += "<img alt=\"" + html_escape(figure.caption) + "\" src=\"data:image/png;base64," +
+               base64_encode(figure.png) + "\">";
+      }
+      if (!figure.caption.empty()) {
+        out += "<figcaption>" + html_escape(figure.caption) + "</figcaption>";
+      }
+      out += "</figure>\n";
+    }
+    for (const auto& table : section.tables) out += render_table(table);
+    out += "</section>\n";
+  }
+  return out + "</body></html>\n";
+}
+
+}  // namespace slamtune::report

@@ -1,0 +1,36 @@
+#pragma once
+// One self-contained HTML page: styles inline, SVG figures inline, PNG figures as base64 data
+// URIs, no scripts and no external files, so the page can be mailed or archived as it is.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "report/table.hpp"
+
+namespace slamtune::report {
+
+struct Figure {
+  std::string caption;
+  std::string svg;                // inline SVG document (an XML declaration is dropped), or
+  std::vector<std::uint8_t> png;  // PNG bytes, embedded as a data URI
+};
+
+struct Section {
+  std::string heading;
+  std::vector<std::string> paragraphs;  // plain text, escaped
+  std::vector<Table> tables;
+  std::vector<Figure> figures;
+};
+
+struct HtmlPage {
+  std::string title;
+  std::string subtitle;
+  std::vector<Section> sections;
+};
+
+std::string render_html(const HtmlPage& page);
+std::string html_escape(const std::string& text);
+std::string base64_encode(const std::vector<std::uint8_t>& bytes);
+
+}  // namespace slamtune::report

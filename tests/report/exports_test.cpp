@@ -1,0 +1,114 @@
+#include "report/exports.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "report/html_page.hpp"
+
+namespace slamtune::report {
+namespace {
+
+Table sample_table() {
+  Table t;
+  t.name = "baseline";
+  t.title = "Default config, 100 runs";
+  t.columns = {"sequence", "mean", "runs", "note"};
+  t.add_row({std::string("00m"), 0.96651234567891234, std::int64_t{100}, std::string("a,\"b\"")});
+  t.add_row({std::string("01m"), std::monostate{}, std::int64_t{0}, std::monostate{}});
+  return t;
+}
+
+std::filesystem::path temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("slamtune_report_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string read_all(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Table, RejectsRowsOfTheWrongLength) {
+  Table t = sample_table();
+  EXPECT_THROW(t.add_row({std::string("x")}), std::invalid_argument);
+}
+
+TEST(Csv, QuotesAndRoundTripsDoubles) {
+  const std::string text = csv_text(sample_table());
+  EXPECT_EQ(text,
+            "sequence,mean,runs,note\n"
+            "00m,0.9665123456789123,100,\"a,\"\"b\"\"\"\n"
+            "01m,,0,\n");
+  const auto dir = temp_dir("csv");
+  const auto paths = write_csv_tables({sample_table()}, (dir / "out").string());
+  ASSERT_EQ(paths.size(), 1u);
+  EXPECT_EQ(read_all(paths[0]), text);
+}
+
+TEST(Json, EmptyCellsAreNull) {
+  const auto j = tables_json({sample_table()});
+  ASSERT_EQ(j["tables"].size(), 1u);
+  EXPECT_EQ(j["tables"][0]["name"], "baseline");
+  EXPECT_TRUE(j["tables"][0]["rows"][1][1].is_null());
+  EXPECT_EQ(j["tables"][0]["rows"][0][2].get<std::int64_t>(), 100);
+}
+
+TEST(Xlsx, WritesAZipWorkbookWithOneSheetPerTable) {
+  const auto dir = temp_dir("xlsx");
+  Table second = sample_table();
+  second.name = "a-very-long-table-name-that-excel-would-refuse-as-is";
+  Table third = second;  // same name after cutting: must be made unique
+  const auto path = (dir / "study.xlsx").string();
+  write_xlsx({sample_table(), second, third}, path);
+  const std::string bytes = read_all(path);
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_EQ(bytes.substr(0, 2), "PK");  // an OOXML workbook is a zip archive
+  // Sheet names are stored uncompressed in the zip's central directory as file names.
+  EXPECT_NE(bytes.find("xl/worksheets/sheet3.xml"), std::string::npos);
+  EXPECT_EQ(bytes.find("xl/worksheets/sheet4.xml"), std::string::npos);
+}
+
+TEST(Html, IsSelfContainedWithInlineSvgAndBase64Png) {
+  HtmlPage page;
+  page.title = "Study <demo>";
+  Section s;
+  s.heading = "Baseline";
+  s.paragraphs = {"Runs & CIs"};
+  s.tables = {sample_table()};
+  s.figures.push_back(
+      {"an svg", "<?xml version=\"1.0\"?><svg xmlns=\"http://www.w3.org/2000/svg\"/>", {}});
+  s.figures.push_back({"a png", "", {0x89, 'P', 'N', 'G'}});
+  page.sections = {s, s};
+  const std::string html = render_html(page);
+  EXPECT_NE(html.find("<title>Study &lt;demo&gt;</title>"), std::string::npos);
+  EXPECT_NE(html.find("Runs &amp; CIs"), std::string::npos);
+  EXPECT_EQ(html.find("<?xml"), std::string::npos);
+  EXPECT_NE(html.find("<svg xmlns"), std::string::npos);
+  EXPECT_NE(html.find("data:image/png;base64,iVBORw=="), std::string::npos);
+  EXPECT_NE(html.find("<td>0.966512</td>"), std::string::npos);
+  // Nothing is fetched: no external references.
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+}
+
+TEST(Base64, MatchesRfc4648Vectors) {
+  const auto enc = [](const std::string& s) {
+    return base64_encode(std::vector<std::uint8_t>(s.begin(), s.end()));
+  };
+  EXPECT_EQ(enc(""), "");
+  EXPECT_EQ(enc("f"), "Zg==");
+  EXPECT_EQ(enc("fo"), "Zm8=");
+  EXPECT_EQ(enc("foo"), "Zm9v");
+  EXPECT_EQ(enc("foobar"), "Zm9vYmFy");
+}
+
+}  // namespace
+}  // namespace slamtune::report
