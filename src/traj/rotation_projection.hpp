@@ -13,4 +13,9 @@ namespace slamtune::traj {
 // reflection (determinant <= 0), which no re-orthonormalisation can turn into a pose.
 std::optional<Eigen::Quaterniond> nearest_rotation(const Eigen::Matrix3d& matrix);
 
+// Rotation angle (radians, [0, pi]) of a matrix that is a rotation up to small errors, computed
+// as scipy's Rotation.from_matrix(m).magnitude() does (Markley 2008: quaternion from the largest
+// of the diagonal and the trace, normalised), which is what evo reports for rotation errors.
+double rotation_angle_markley(const Eigen::Matrix3d& m);
+
 }  // namespace slamtune::traj

@@ -40,6 +40,8 @@ Trajectory Trajectory::slice(std::size_t first, std::size_t count) const {
   const auto begin = static_cast<std::ptrdiff_t>(first);
   const auto end = static_cast<std::ptrdiff_t>(first + count);
   if (has_stamps()) out.stamps.assign(stamps.begin() + begin, stamps.begin() + end);
+  if (has_file_rotations())
+    out.file_rotations.assign(file_rotations.begin() + begin, file_rotations.begin() + end);
   out.positions.assign(positions.begin() + begin, positions.begin() + end);
   out.orientations.assign(orientations.begin() + begin, orientations.begin() + end);
   return out;
@@ -50,6 +52,7 @@ Trajectory Trajectory::select(const std::vector<std::size_t>& indices) const {
   out.reserve(indices.size(), has_stamps());
   for (const std::size_t i : indices) {
     if (has_stamps()) out.stamps.push_back(stamps[i]);
+    if (has_file_rotations()) out.file_rotations.push_back(file_rotations[i]);
     out.positions.push_back(positions[i]);
     out.orientations.push_back(orientations[i]);
   }
@@ -78,6 +81,7 @@ void transform_in_place(Trajectory& trajectory, const Eigen::Isometry3d& transfo
     trajectory.positions[i] = rotation * trajectory.positions[i] + t;
     trajectory.orientations[i] = (q * trajectory.orientations[i]).normalized();
   }
+  for (auto& m : trajectory.file_rotations) m = rotation * m;
 }
 
 void scale_positions_in_place(Trajectory& trajectory, double scale) {

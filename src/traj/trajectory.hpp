@@ -15,12 +15,23 @@ struct Trajectory {
   std::vector<double> stamps;  // seconds, strictly increasing; empty when the poses have none
   std::vector<Eigen::Vector3d> positions;
   std::vector<Eigen::Quaterniond> orientations;  // unit quaternions
+  // KITTI rotation matrices exactly as the file wrote them (before re-orthonormalisation).
+  // Empty unless the reader was asked to keep them (ReadOptions::keep_file_rotations). evo
+  // computes RPE and rotation errors from these matrices, inverting by transpose; files written
+  // with 6-7 digits deviate from orthonormal by ~1e-6, which moves evo's RPE by ~1e-7
+  // relative. Keeping them lets slamtune reproduce evo to 1e-12 (see RotationArithmetic).
+  std::vector<Eigen::Matrix3d> file_rotations;
 
   std::size_t size() const { return positions.size(); }
   bool empty() const { return positions.empty(); }
   bool has_stamps() const { return !stamps.empty(); }
+  bool has_file_rotations() const { return !file_rotations.empty(); }
 
   Eigen::Isometry3d pose(std::size_t i) const;
+  // The rotation of pose i: the file's matrix when kept, else from the quaternion.
+  Eigen::Matrix3d rotation_matrix(std::size_t i) const {
+    return file_rotations.empty() ? orientations[i].toRotationMatrix() : file_rotations[i];
+  }
   // Appends a pose; `stamp` is ignored (and must not be given) for stamp-less trajectories.
   void push_back(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation);
   void push_back(double stamp, const Eigen::Vector3d& position,
@@ -39,7 +50,8 @@ struct Trajectory {
   std::vector<double> cumulative_distances() const;
 };
 
-// Applies `transform` on the left of every pose: T * P_i (moves the trajectory rigidly).
+// Applies `transform` on the left of every pose: T * P_i (moves the trajectory rigidly); file
+// rotations, when kept, become R_T * M_i.
 void transform_in_place(Trajectory& trajectory, const Eigen::Isometry3d& transform);
 // Multiplies every position by `scale` (about the origin); orientations are unchanged.
 void scale_positions_in_place(Trajectory& trajectory, double scale);

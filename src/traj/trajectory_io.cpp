@@ -250,7 +250,7 @@ void require_poses(const Trajectory& trajectory, const BlockLineReader& reader) 
   }
 }
 
-Trajectory read_kitti(const std::filesystem::path& file) {
+Trajectory read_kitti(const std::filesystem::path& file, bool keep_file_rotations) {
   BlockLineReader reader(file);
   Trajectory trajectory;
   std::string_view line;
@@ -270,6 +270,7 @@ Trajectory read_kitti(const std::filesystem::path& file) {
     }
     trajectory.positions.emplace_back(v[3], v[7], v[11]);
     trajectory.orientations.push_back(*rotation);
+    if (keep_file_rotations) trajectory.file_rotations.push_back(m);
   }
   require_poses(trajectory, reader);
   return trajectory;
@@ -320,6 +321,8 @@ void attach_times(Trajectory& trajectory, const std::filesystem::path& times_fil
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     if (checker.accept(times.stamps[i], times_file.string(), times.lines[i], "timestamp")) {
       kept.push_back(times.stamps[i], trajectory.positions[i], trajectory.orientations[i]);
+      if (trajectory.has_file_rotations())
+        kept.file_rotations.push_back(trajectory.file_rotations[i]);
     }
   }
   checker.report(times_file.string(), warn);
@@ -440,22 +443,31 @@ void warn_on_stderr(const std::string& message) {
   std::cerr << "slamtune: warning: " << message << "\n";
 }
 
-Trajectory read_trajectory(const std::filesystem::path& file, TrajectoryFormat format,
-                           const std::optional<std::filesystem::path>& times,
-                           const WarningSink& warn) {
+Trajectory read_trajectory(const std::filesystem::path& file, const ReadOptions& options) {
+  TrajectoryFormat format = options.format;
   if (format == TrajectoryFormat::automatic) format = detect_format(file);
   if (format == TrajectoryFormat::kitti) {
-    Trajectory trajectory = read_kitti(file);
-    if (times) attach_times(trajectory, *times, file, warn);
+    Trajectory trajectory = read_kitti(file, options.keep_file_rotations);
+    if (options.times) attach_times(trajectory, *options.times, file, options.warn);
     return trajectory;
   }
-  if (times) {
-    throw InputError(times->string(), 0,
+  if (options.times) {
+    throw InputError(options.times->string(), 0,
                      fmt::format("{} is a {} file with its own timestamps; a times file only "
                                  "goes with KITTI poses",
                                  file.string(), format_name(format)));
   }
-  return read_stamped(file, format, warn);
+  return read_stamped(file, format, options.warn);
+}
+
+Trajectory read_trajectory(const std::filesystem::path& file, TrajectoryFormat format,
+                           const std::optional<std::filesystem::path>& times,
+                           const WarningSink& warn) {
+  ReadOptions options;
+  options.format = format;
+  options.times = times;
+  options.warn = warn;
+  return read_trajectory(file, options);
 }
 
 namespace {

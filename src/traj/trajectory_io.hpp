@@ -36,8 +36,18 @@ TrajectoryFormat detect_format(const std::filesystem::path& file);
 using WarningSink = std::function<void(const std::string&)>;
 void warn_on_stderr(const std::string& message);
 
-// Reads a trajectory. `times` (KITTI only) is a file with one stamp in seconds per pose; other
-// formats carry their own stamps and reject a times file.
+struct ReadOptions {
+  TrajectoryFormat format = TrajectoryFormat::automatic;
+  // KITTI only: a file with one stamp in seconds per pose; other formats carry their own stamps
+  // and reject a times file.
+  std::optional<std::filesystem::path> times;
+  // KITTI only: keep the rotation matrices as written (Trajectory::file_rotations), for evo's
+  // arithmetic in RPE and rotation errors. Costs 72 bytes per pose.
+  bool keep_file_rotations = false;
+  WarningSink warn = warn_on_stderr;
+};
+
+Trajectory read_trajectory(const std::filesystem::path& file, const ReadOptions& options);
 Trajectory read_trajectory(const std::filesystem::path& file,
                            TrajectoryFormat format = TrajectoryFormat::automatic,
                            const std::optional<std::filesystem::path>& times = {},
