@@ -7,6 +7,7 @@
 
 #include "test_files.hpp"
 #include "traj/ape.hpp"
+#include "traj/kitti_drift.hpp"
 #include "traj/rpe.hpp"
 #include "traj/trajectory_io.hpp"
 
@@ -143,6 +144,35 @@ TEST_F(EvoKitti00, ReorthonormalisedRotationsStayClose) {
   const RpeResult orb = evaluate_rpe(gt_, orb_, options);
   expect_relative(orb.stats.rmse, 0.028120377017, 1e-6);
   EXPECT_GT(std::abs(orb.stats.rmse / 0.028120377017 - 1.0), 1e-9);
+}
+
+}  // namespace
+}  // namespace slamtune::traj
+
+namespace slamtune::traj {
+namespace {
+
+TEST_F(EvoKitti00, KittiDevkitDrift) {
+  const DriftResult orb = evaluate_kitti_drift(gt_, orb_);
+  EXPECT_EQ(orb.segments, 3283u);
+  // README: 0.6997 % and 0.0025336 deg/m (float32, as the devkit), 0.699729 % and 0.0025333
+  // deg/m in float64; both within 1e-3.
+  expect_relative(orb.t_err_percent, 0.6997, 1e-3);
+  expect_relative(orb.t_err_percent, 0.699729, 1e-3);
+  expect_relative(orb.r_err_deg_per_100m, 0.25336, 1e-3);
+  expect_relative(orb.r_err_deg_per_100m, 0.25333, 1e-3);
+  const std::vector<std::pair<std::size_t, double>> per_length{
+      {445, 1.0091}, {431, 0.8744}, {424, 0.7809}, {416, 0.7189},
+      {408, 0.6553}, {399, 0.5720}, {385, 0.4926}, {375, 0.4159}};
+  ASSERT_EQ(orb.per_length.size(), per_length.size());
+  for (std::size_t i = 0; i < per_length.size(); ++i) {
+    EXPECT_EQ(orb.per_length[i].length, 100.0 * static_cast<double>(i + 1));
+    EXPECT_EQ(orb.per_length[i].segments, per_length[i].first);
+    expect_relative(orb.per_length[i].t_err_percent, per_length[i].second, 1e-3);
+  }
+  const DriftResult sptam = evaluate_kitti_drift(gt_, sptam_);
+  expect_relative(sptam.t_err_percent, 1.4870, 1e-3);
+  expect_relative(sptam.r_err_deg_per_100m, 0.55773, 1e-3);
 }
 
 }  // namespace
