@@ -1,0 +1,76 @@
+// slamtune synth: renders a synthetic rectified stereo sequence of a street with exact ground
+// truth, in the KITTI odometry layout (see docs/usage/synth.md).
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+#include "cli/verb_registry.hpp"
+#include "core/input_error.hpp"
+#include "synth/sequence_generator.hpp"
+#include "synth/synth_options.hpp"
+
+namespace {
+
+struct SynthArguments {
+  std::string out;
+  std::string trajectory = "curves";
+  std::string textures;
+  bool quiet = false;
+  slamtune::synth::SynthOptions options;
+};
+
+const slamtune::cli::VerbRegistrar reg{
+    20, "synth", [](CLI::App& app, int& exit_code) {
+      auto args = std::make_shared<SynthArguments>();
+      auto& o = args->options;
+      auto* sub = app.add_subcommand(
+          "synth",
+          "Render a synthetic stereo sequence of a street with exact ground truth (KITTI layout: "
+          "image_0/, image_1/, times.txt, calib.txt, poses.txt, synth.yaml)");
+      sub->add_option("--out", args->out, "output folder (created if missing)")->required();
+      sub->add_option("--preset", o.preset, "camera: kitti (1241x376) or small (640x192)")
+          ->capture_default_str();
+      sub->add_option("--frames", o.frames, "number of stereo pairs (10 Hz, ~1 m apart)")
+          ->capture_default_str();
+      sub->add_option("--trajectory", args->trajectory, "straight, curves or loop (closes)")
+          ->capture_default_str();
+      sub->add_option("--seed", o.seed, "seed of the street, textures, motion and noise")
+          ->capture_default_str();
+      sub->add_option("--textures", args->textures,
+                      "folder of PNG/JPG photographs to map onto the surfaces");
+      sub->add_option("--noise", o.noise_sigma, "Gaussian sensor noise sigma, grey levels")
+          ->capture_default_str();
+      sub->add_option("--exposure-drift", o.exposure_drift,
+                      "amplitude of slow exposure changes (0.2 = +-20 %)")
+          ->capture_default_str();
+      sub->add_flag("--motion-blur", o.motion_blur, "average 4 sub-frames over a 20 ms shutter");
+      sub->add_option("--edge-samples", o.edge_samples,
+                      "anti-aliasing samples at geometric edges (1 = off)")
+          ->capture_default_str();
+      sub->add_option("--threads", o.threads, "rendering threads (output does not depend on it)")
+          ->capture_default_str();
+      sub->add_flag("--quiet", args->quiet, "no progress line");
+      sub->callback([args, &exit_code] {
+        auto options = args->options;
+        options.trajectory = slamtune::synth::trajectory_kind_from_string(args->trajectory);
+        options.textures_dir = args->textures;
+        const bool quiet = args->quiet;
+        const auto summary =
+            slamtune::synth::generate_sequence(options, args->out, [quiet](int frame, int frames) {
+              if (quiet) return;
+              if (frame + 1 == frames || (frame + 1) % 10 == 0)
+                std::cerr << fmt::format("\rslamtune synth: frame {}/{}", frame + 1, frames)
+                          << (frame + 1 == frames ? "\n" : "") << std::flush;
+            });
+        std::cout << fmt::format(
+            "wrote {} stereo pairs ({}x{}, {:.1f} m of street, {} objects) to {} in {:.2f} s "
+            "({:.2f} pairs/s; render {:.2f} s, write {:.2f} s)\n",
+            summary.frames, summary.rig.width, summary.rig.height, summary.path_length,
+            summary.primitives, args->out, summary.seconds_total,
+            summary.frames / summary.seconds_total, summary.seconds_render, summary.seconds_write);
+        exit_code = slamtune::kExitOk;
+      });
+    }};
+
+}  // namespace

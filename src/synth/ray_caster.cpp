@@ -1,0 +1,534 @@
+#include "synth/ray_caster.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <thread>
+
+namespace slamtune::synth {
+namespace {
+
+constexpr int kTile = 16;
+constexpr float kNear = 0.05f;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Surface parts of a primitive, distinguished so that anti-aliasing finds edges between them.
+enum Part : std::uint32_t {
+  kFaceBase = 0,  // box faces 0..5: axis * 2 + (normal positive)
+  kRecessBack = 6,
+  kRecessRevealU = 7,
+  kRecessRevealV = 8,
+  kRound = 9,  // cylinder mantle / sphere
+  kCap = 10,
+};
+
+struct Vec3 {
+  float x, y, z;
+};
+
+inline float dot(const Vec3& a, const Vec3& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+}  // namespace
+
+struct RayCaster::View {
+  // World direction of the ray through pixel (px, py): a + px * bx + py * by (camera z = 1).
+  Vec3 a, bx, by;
+  Vec3 ground_origin;  // camera centre minus ground_offset (keeps floats small)
+  double ground_offset_x = 0.0, ground_offset_z = 0.0;
+  struct Prim {
+    const Primitive* prim;
+    Vec3 o;           // camera centre in the primitive frame
+    Vec3 m0, m1, m2;  // rows of (primitive <- camera) rotation
+    Vec3 ddx, ddy;    // change of the local direction per pixel in x and y
+    float zmin;
+    float cos_yaw, sin_yaw;
+  };
+  std::vector<Prim> prims;      // sorted by zmin
+  std::vector<int> tile_start;  // tiles_x * tiles_y + 1 offsets into tile_items
+  std::vector<int> tile_items;
+  int tiles_x = 0;
+};
+
+struct RayCaster::Hit {
+  float t = kInf;  // camera depth of the hit
+  int prim = -1;   // index into view.prims; -1 = ground, -2 = sky
+  std::uint32_t part = 0;
+  Vec3 d{};       // ray direction (local frame of the primitive, world for the ground)
+  Vec3 normal{};  // local frame
+  int material = 0;
+  float ao = 1.0f;  // ambient occlusion of recesses
+};
+
+RayCaster::RayCaster(const StreetWorld& world, const StereoRig& rig, RenderSettings settings)
+    : world_(world), rig_(rig), settings_(settings) {}
+
+RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) const {
+  View view;
+  const Eigen::Matrix3d r = camera_to_world.linear();
+  const Eigen::Vector3d c = camera_to_world.translation();
+  const auto to_vec = [](const Eigen::Vector3d& v) {
+    return Vec3{static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+  };
+  const Eigen::Vector3d bx = r.col(0) / rig_.fx;
+  const Eigen::Vector3d by = r.col(1) / rig_.fy;
+  const Eigen::Vector3d a = r.col(2) - rig_.cx * bx - rig_.cy * by;
+  view.a = to_vec(a);
+  view.bx = to_vec(bx);
+  view.by = to_vec(by);
+  constexpr double kWrap = 256.0;  // metres; a multiple of every ground texture period
+  view.ground_offset_x = kWrap * std::floor(c.x() / kWrap);
+  view.ground_offset_z = kWrap * std::floor(c.z() / kWrap);
+  view.ground_origin = to_vec({c.x() - view.ground_offset_x, c.y(), c.z() - view.ground_offset_z});
+
+  const int tiles_x = (rig_.width + kTile - 1) / kTile;
+  const int tiles_y = (rig_.height + kTile - 1) / kTile;
+  view.tiles_x = tiles_x;
+  struct Binned {
+    View::Prim prim;
+    int x0, y0, x1, y1;
+  };
+  std::vector<Binned> binned;
+  const Eigen::Matrix3d r_t = r.transpose();
+  for (const Primitive& p : world_.primitives) {
+    const Eigen::Vector3d rel = p.centre - c;
+    const double reach = p.half.norm();
+    if (rel.norm() - reach > 400.0) continue;  // fully faded into the haze
+    const Eigen::Matrix3d yaw =
+        Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    // Bounding box corners in the camera frame, clipped to z >= near (convex hull argument:
+    // the visible part lies within the in-front corners and the edge/near-plane crossings).
+    Eigen::Vector3f half = p.half;
+    if (p.shape == Shape::cylinder) half.z() = half.x();
+    if (p.shape == Shape::sphere) half = Eigen::Vector3f::Constant(p.half.x());
+    Eigen::Vector3d corners[8];
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d local((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(),
+                                  (i & 4) ? half.z() : -half.z());
+      corners[i] = r_t * (yaw * local + rel);
+    }
+    double zmin = std::numeric_limits<double>::max();
+    double umin = std::numeric_limits<double>::max(), vmin = umin;
+    double umax = -umin, vmax = -umin;
+    bool any = false;
+    const auto add_point = [&](const Eigen::Vector3d& q) {
+      any = true;
+      zmin = std::min(zmin, q.z());
+      const double u = rig_.fx * q.x() / q.z() + rig_.cx;
+      const double v = rig_.fy * q.y() / q.z() + rig_.cy;
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
+    };
+    for (int i = 0; i < 8; ++i)
+      if (corners[i].z() >= kNear) add_point(corners[i]);
+    for (int i = 0; i < 8; ++i)
+      for (int bit : {1, 2, 4}) {
+        const int j = i | bit;
+        if (j == i) continue;
+        const double zi = corners[i].z() - kNear;
+        const double zj = corners[j].z() - kNear;
+        if ((zi < 0.0) != (zj < 0.0)) {
+          const double f = zi / (zi - zj);
+          add_point(corners[i] + f * (corners[j] - corners[i]));
+        }
+      }
+    if (!any) continue;
+    const int x0 = std::max(0, static_cast<int>(std::floor(umin - 1.0)));
+    const int x1 = std::min(rig_.width - 1, static_cast<int>(std::ceil(umax + 1.0)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(vmin - 1.0)));
+    const int y1 = std::min(rig_.height - 1, static_cast<int>(std::ceil(vmax + 1.0)));
+    if (x0 > x1 || y0 > y1) continue;
+    View::Prim vp;
+    vp.prim = &p;
+    vp.o = to_vec(yaw.transpose() * (c - p.centre));
+    const Eigen::Matrix3d m = yaw.transpose() * r;  // camera direction -> local direction
+    vp.m0 = to_vec(m.row(0).transpose());
+    vp.m1 = to_vec(m.row(1).transpose());
+    vp.m2 = to_vec(m.row(2).transpose());
+    vp.ddx = to_vec(m.col(0) / rig_.fx);
+    vp.ddy = to_vec(m.col(1) / rig_.fy);
+    vp.zmin = static_cast<float>(std::max(zmin, static_cast<double>(kNear)));
+    vp.cos_yaw = static_cast<float>(std::cos(p.yaw));
+    vp.sin_yaw = static_cast<float>(std::sin(p.yaw));
+    binned.push_back({vp, x0, y0, x1, y1});
+  }
+  std::stable_sort(binned.begin(), binned.end(),
+                   [](const Binned& l, const Binned& rr) { return l.prim.zmin < rr.prim.zmin; });
+  view.prims.reserve(binned.size());
+  std::vector<int> counts(static_cast<std::size_t>(tiles_x) * tiles_y + 1, 0);
+  for (const Binned& b : binned) {
+    view.prims.push_back(b.prim);
+    for (int ty = b.y0 / kTile; ty <= b.y1 / kTile; ++ty)
+      for (int tx = b.x0 / kTile; tx <= b.x1 / kTile; ++tx) ++counts[ty * tiles_x + tx];
+  }
+  view.tile_start.assign(counts.size(), 0);
+  for (std::size_t i = 1; i < counts.size(); ++i)
+    view.tile_start[i] = view.tile_start[i - 1] + counts[i - 1];
+  view.tile_items.resize(static_cast<std::size_t>(view.tile_start.back()));
+  std::vector<int> fill(view.tile_start.begin(), view.tile_start.end() - 1);
+  for (std::size_t i = 0; i < binned.size(); ++i) {
+    const Binned& b = binned[i];
+    for (int ty = b.y0 / kTile; ty <= b.y1 / kTile; ++ty)
+      for (int tx = b.x0 / kTile; tx <= b.x1 / kTile; ++tx)
+        view.tile_items[fill[ty * tiles_x + tx]++] = static_cast<int>(i);
+  }
+  return view;
+}
+
+RayCaster::Hit RayCaster::trace(const View& view, float px, float py) const {
+  Hit hit;
+  const Vec3 dw{view.a.x + px * view.bx.x + py * view.by.x,
+                view.a.y + px * view.bx.y + py * view.by.y,
+                view.a.z + px * view.bx.z + py * view.by.z};
+  if (world_.has_ground && dw.y > 1e-7f) {
+    hit.t = (static_cast<float>(world_.ground_y) - view.ground_origin.y) / dw.y;
+    hit.prim = -1;
+    hit.d = dw;
+    hit.normal = {0.0f, -1.0f, 0.0f};
+    hit.material = world_.ground_material;
+  }
+  const Vec3 dc{(px - static_cast<float>(rig_.cx)) / static_cast<float>(rig_.fx),
+                (py - static_cast<float>(rig_.cy)) / static_cast<float>(rig_.fy), 1.0f};
+  const int tx = std::min(static_cast<int>(px) / kTile, view.tiles_x - 1);
+  const int ty = static_cast<int>(py) / kTile;
+  const int tile = ty * view.tiles_x + tx;
+  for (int k = view.tile_start[tile]; k < view.tile_start[tile + 1]; ++k) {
+    const int index = view.tile_items[k];
+    const View::Prim& vp = view.prims[index];
+    if (vp.zmin >= hit.t) break;  // this and every later primitive start behind the hit
+    const Primitive& p = *vp.prim;
+    const Vec3 d{dot(vp.m0, dc), dot(vp.m1, dc), dot(vp.m2, dc)};
+    const Vec3& o = vp.o;
+    if (p.shape == Shape::box) {
+      const float ix = 1.0f / d.x, iy = 1.0f / d.y, iz = 1.0f / d.z;
+      const float ax = (-p.half.x() - o.x) * ix, bx = (p.half.x() - o.x) * ix;
+      const float ay = (-p.half.y() - o.y) * iy, by = (p.half.y() - o.y) * iy;
+      const float az = (-p.half.z() - o.z) * iz, bz = (p.half.z() - o.z) * iz;
+      const float nx = std::min(ax, bx), fx = std::max(ax, bx);
+      const float ny = std::min(ay, by), fy = std::max(ay, by);
+      const float nz = std::min(az, bz), fz = std::max(az, bz);
+      const float t_near = std::max(nx, std::max(ny, nz));
+      const float t_far = std::min(fx, std::min(fy, fz));
+      if (!(t_near <= t_far) || t_near <= kNear || t_near >= hit.t) continue;
+      int axis = 0;
+      if (t_near == ny) axis = 1;
+      if (t_near == nz) axis = 2;
+      const float dir[3] = {d.x, d.y, d.z};
+      const float sign = dir[axis] > 0.0f ? -1.0f : 1.0f;
+      Hit h;
+      h.t = t_near;
+      h.prim = index;
+      h.d = d;
+      h.normal = {axis == 0 ? sign : 0.0f, axis == 1 ? sign : 0.0f, axis == 2 ? sign : 0.0f};
+      h.part = kFaceBase + static_cast<std::uint32_t>(axis * 2 + (sign > 0.0f ? 1 : 0));
+      h.material = axis == 1 && sign < 0.0f ? p.top_material : p.side_material;
+      if (p.openings >= 0 && axis == 0) {
+        const OpeningGrid& g = world_.opening_grids[static_cast<std::size_t>(p.openings)];
+        if (sign == g.facade_sign) {
+          const float py_local = o.y + t_near * d.y;
+          const float pz_local = o.z + t_near * d.z;
+          const float u = pz_local + p.half.z();
+          const float v = p.half.y() - py_local;  // height above the bottom
+          const float column_f = std::floor((u - g.margin) / g.spacing);
+          const int column = static_cast<int>(column_f);
+          const int floor_index = static_cast<int>(std::floor(v / g.floor_height));
+          if (column >= 0 && column < g.columns && floor_index >= 0 && floor_index <= g.floors) {
+            const float centre_u = g.margin + column_f * g.spacing + 0.5f * g.window_width;
+            float half_w = 0.5f * g.window_width;
+            float v0 = static_cast<float>(floor_index) * g.floor_height + g.sill;
+            float v1 = v0 + g.window_height;
+            int back_material = g.glass_material;
+            if (floor_index == 0) {  // ground floor: doors and shop windows
+              if ((column % g.door_every) == g.door_phase) {
+                v0 = 0.02f;
+                v1 = std::min(2.3f, g.floor_height - 0.3f);
+                half_w = 0.55f;
+                back_material = g.door_material;
+              } else {
+                v0 = 0.6f;
+                v1 = std::min(2.5f, g.floor_height - 0.3f);
+                half_w = std::min(0.7f * g.window_width, 0.5f * g.spacing - 0.25f);
+              }
+            }
+            if (std::abs(u - centre_u) < half_w && v > v0 && v < v1) {
+              // Inside the opening: continue through the recess box to its exit face.
+              const float back = g.facade_sign * (p.half.x() - g.depth);
+              const float t_back = (back - o.x) * ix;
+              const float z_lo = centre_u - half_w - p.half.z(),
+                          z_hi = centre_u + half_w - p.half.z();
+              const float y_lo = p.half.y() - v1, y_hi = p.half.y() - v0;
+              const float t_u = ((d.z > 0.0f ? z_hi : z_lo) - o.z) * iz;
+              const float t_v = ((d.y > 0.0f ? y_hi : y_lo) - o.y) * iy;
+              if (t_back <= t_u && t_back <= t_v) {
+                h.t = t_back;
+                h.part = kRecessBack;
+                h.material = back_material;
+                h.ao = 0.8f;
+              } else if (t_u <= t_v) {
+                h.t = t_u;
+                h.part = kRecessRevealU;
+                h.normal = {0.0f, 0.0f, d.z > 0.0f ? -1.0f : 1.0f};
+                h.ao = 0.7f;
+              } else {
+                h.t = t_v;
+                h.part = kRecessRevealV;
+                h.normal = {0.0f, d.y > 0.0f ? -1.0f : 1.0f, 0.0f};
+                h.ao = 0.7f;
+              }
+            }
+          }
+        }
+      }
+      hit = h;
+    } else if (p.shape == Shape::cylinder) {
+      const float r = p.half.x();
+      const float qa = d.x * d.x + d.z * d.z;
+      const float qb = o.x * d.x + o.z * d.z;
+      const float qc = o.x * o.x + o.z * o.z - r * r;
+      const float disc = qb * qb - qa * qc;
+      if (disc < 0.0f || qa <= 0.0f) continue;
+      const float t_side = (-qb - std::sqrt(disc)) / qa;
+      const float y_side = o.y + t_side * d.y;
+      if (t_side > kNear && t_side < hit.t && std::abs(y_side) <= p.half.y()) {
+        hit.t = t_side;
+        hit.prim = index;
+        hit.part = kRound;
+        hit.d = d;
+        const float px_l = o.x + t_side * d.x, pz_l = o.z + t_side * d.z;
+        hit.normal = {px_l / r, 0.0f, pz_l / r};
+        hit.material = p.side_material;
+        hit.ao = 1.0f;
+        continue;
+      }
+      for (float cap : {-p.half.y(), p.half.y()}) {
+        const float t_cap = (cap - o.y) / d.y;
+        if (t_cap <= kNear || t_cap >= hit.t) continue;
+        const float cx = o.x + t_cap * d.x, cz = o.z + t_cap * d.z;
+        if (cx * cx + cz * cz > r * r) continue;
+        hit.t = t_cap;
+        hit.prim = index;
+        hit.part = kCap;
+        hit.d = d;
+        hit.normal = {0.0f, cap < 0.0f ? -1.0f : 1.0f, 0.0f};
+        hit.material = p.top_material;
+        hit.ao = 1.0f;
+      }
+    } else {
+      const float r = p.half.x();
+      const float qa = dot(d, d);
+      const float qb = dot(o, d);
+      const float qc = dot(o, o) - r * r;
+      const float disc = qb * qb - qa * qc;
+      if (disc < 0.0f) continue;
+      const float t = (-qb - std::sqrt(disc)) / qa;
+      if (t <= kNear || t >= hit.t) continue;
+      hit.t = t;
+      hit.prim = index;
+      hit.part = kRound;
+      hit.d = d;
+      hit.normal = {(o.x + t * d.x) / r, (o.y + t * d.y) / r, (o.z + t * d.z) / r};
+      hit.material = p.side_material;
+      hit.ao = 1.0f;
+    }
+  }
+  if (hit.t == kInf) {
+    hit.prim = -2;
+    hit.d = dw;
+  }
+  return hit;
+}
+
+float RayCaster::shade(const View& view, const Hit& hit) const {
+  if (hit.prim == -2) {
+    const float len = std::sqrt(dot(hit.d, hit.d));
+    const float up = std::clamp(-hit.d.y / len, 0.0f, 1.0f);
+    return world_.sky_horizon + (world_.sky_zenith - world_.sky_horizon) * std::sqrt(up);
+  }
+  // Hit point, and where the rays through the neighbouring pixels meet the hit's tangent plane
+  // (ray differentials): their difference is the pixel footprint on the surface.
+  Vec3 o, ddx, ddy;
+  float gain = 1.0f, u_offset = 0.0f, v_offset = 0.0f;
+  float cos_yaw = 1.0f, sin_yaw = 0.0f;
+  const Primitive* prim = nullptr;
+  if (hit.prim == -1) {
+    o = view.ground_origin;
+    ddx = view.bx;
+    ddy = view.by;
+  } else {
+    const View::Prim& vp = view.prims[static_cast<std::size_t>(hit.prim)];
+    prim = vp.prim;
+    o = vp.o;
+    ddx = vp.ddx;
+    ddy = vp.ddy;
+    gain = prim->gain;
+    u_offset = prim->u_offset;
+    v_offset = prim->v_offset;
+    cos_yaw = vp.cos_yaw;
+    sin_yaw = vp.sin_yaw;
+  }
+  const Vec3& d = hit.d;
+  const Vec3& n = hit.normal;
+  const Vec3 p{o.x + hit.t * d.x, o.y + hit.t * d.y, o.z + hit.t * d.z};
+  const float n_d = dot(n, d);
+  const auto footprint = [&](const Vec3& dd) {
+    const Vec3 d2{d.x + dd.x, d.y + dd.y, d.z + dd.z};
+    const float denom = dot(n, d2);
+    const float t2 = std::abs(denom) > 1e-9f ? hit.t * n_d / denom : hit.t;
+    return Vec3{o.x + t2 * d2.x - p.x, o.y + t2 * d2.y - p.y, o.z + t2 * d2.z - p.z};
+  };
+  const Vec3 dpx = footprint(ddx);
+  const Vec3 dpy = footprint(ddy);
+  // Texture coordinates (metres) and their derivatives, by surface part.
+  float u = 0.0f, v = 0.0f, dudx = 0.0f, dvdx = 0.0f, dudy = 0.0f, dvdy = 0.0f;
+  const auto planar = [&](int ua, int va) {
+    const float pc[3] = {p.x, p.y, p.z}, xc[3] = {dpx.x, dpx.y, dpx.z},
+                yc[3] = {dpy.x, dpy.y, dpy.z};
+    u = pc[ua];
+    v = pc[va];
+    dudx = xc[ua];
+    dvdx = xc[va];
+    dudy = yc[ua];
+    dvdy = yc[va];
+  };
+  if (hit.prim == -1) {
+    planar(0, 2);
+  } else if (hit.part == kRound) {
+    if (prim->shape == Shape::cylinder) {
+      const float r = prim->half.x();
+      u = r * std::atan2(p.x, p.z);
+      v = p.y;
+      dudx = (p.z * dpx.x - p.x * dpx.z) / r;
+      dudy = (p.z * dpy.x - p.x * dpy.z) / r;
+      dvdx = dpx.y;
+      dvdy = dpy.y;
+    } else {
+      u = p.x;
+      v = p.y + p.z;
+      dudx = dpx.x;
+      dudy = dpy.x;
+      dvdx = dpx.y + dpx.z;
+      dvdy = dpy.y + dpy.z;
+    }
+  } else if (std::abs(n.x) > 0.5f) {
+    planar(2, 1);
+  } else if (std::abs(n.z) > 0.5f) {
+    planar(0, 1);
+  } else {
+    planar(0, 2);
+  }
+  const Material& material = world_.materials[static_cast<std::size_t>(hit.material)];
+  const MipTexture& texture = world_.textures[static_cast<std::size_t>(material.texture)];
+  const float s = material.texels_per_metre;
+  float albedo = texture.sample((u + u_offset) * s, (v + v_offset) * s, dudx * s, dvdx * s,
+                                dudy * s, dvdy * s) *
+                 material.gain * gain;
+  if (hit.prim == -1 && world_.ground_stain_material >= 0) {
+    const Material& stain =
+        world_.materials[static_cast<std::size_t>(world_.ground_stain_material)];
+    const MipTexture& st = world_.textures[static_cast<std::size_t>(stain.texture)];
+    const float ss = stain.texels_per_metre;
+    albedo *= 0.6f +
+              0.4f / 128.0f * st.sample(u * ss, v * ss, dudx * ss, dvdx * ss, dudy * ss, dvdy * ss);
+  }
+  // Lambertian light from the sun plus sky light; the normal turned into the world by the yaw.
+  const Vec3 nw{cos_yaw * n.x + sin_yaw * n.z, n.y, -sin_yaw * n.x + cos_yaw * n.z};
+  const Vec3 sun{world_.sun_direction.x(), world_.sun_direction.y(), world_.sun_direction.z()};
+  const float light =
+      world_.ambient * hit.ao + world_.diffuse * std::max(0.0f, dot(nw, sun)) * hit.ao;
+  float value = albedo * light;
+  // Aerial perspective: far surfaces fade toward the horizon's brightness.
+  const float distance =
+      hit.t * std::sqrt(1.0f + (d.x * d.x + d.y * d.y) / std::max(d.z * d.z, 1e-12f));
+  const float visibility = std::exp(-distance / world_.haze_distance);
+  value = world_.sky_horizon + visibility * (value - world_.sky_horizon);
+  return value;
+}
+
+template <typename RowFn>
+void RayCaster::for_rows(RowFn&& fn) const {
+  // Rows in blocks handed out by a counter; each pixel depends on nothing but its coordinates,
+  // so the result is the same for any number of threads.
+  const int threads = std::max(1, settings_.threads);
+  if (threads == 1) {
+    for (int y = 0; y < rig_.height; ++y) fn(y);
+    return;
+  }
+  std::atomic<int> next{0};
+  constexpr int kBlock = 8;
+  const auto worker = [&] {
+    for (int start; (start = next.fetch_add(kBlock)) < rig_.height;)
+      for (int y = start; y < std::min(start + kBlock, rig_.height); ++y) fn(y);
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+void RayCaster::render(const Eigen::Isometry3d& camera_to_world,
+                       std::vector<float>& radiance) const {
+  const View view = make_view(camera_to_world);
+  const int w = rig_.width, h = rig_.height;
+  radiance.assign(static_cast<std::size_t>(w) * h, 0.0f);
+  std::vector<std::uint32_t> ids(static_cast<std::size_t>(w) * h, 0);
+  for_rows([&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const Hit hit = trace(view, static_cast<float>(x), static_cast<float>(y));
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      radiance[i] = shade(view, hit);
+      ids[i] = static_cast<std::uint32_t>(hit.prim + 2) << 4 | hit.part;
+    }
+  });
+  const int samples = settings_.edge_samples;
+  if (samples <= 1) return;
+  // Sample offsets: rotated grid for 4 (good on near-horizontal and near-vertical edges),
+  // a regular k x k grid otherwise.
+  std::vector<std::pair<float, float>> offsets;
+  if (samples == 4) {
+    offsets = {{-0.125f, -0.375f}, {0.375f, -0.125f}, {0.125f, 0.375f}, {-0.375f, 0.125f}};
+  } else {
+    const int k = std::max(2, static_cast<int>(std::lround(std::sqrt(samples))));
+    for (int j = 0; j < k; ++j)
+      for (int i = 0; i < k; ++i)
+        offsets.emplace_back((static_cast<float>(i) + 0.5f) / static_cast<float>(k) - 0.5f,
+                             (static_cast<float>(j) + 0.5f) / static_cast<float>(k) - 0.5f);
+  }
+  std::vector<float> refined(radiance);
+  for_rows([&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      const std::uint32_t id = ids[i];
+      const bool edge = (x > 0 && ids[i - 1] != id) || (x + 1 < w && ids[i + 1] != id) ||
+                        (y > 0 && ids[i - w] != id) || (y + 1 < h && ids[i + w] != id);
+      if (!edge) continue;
+      float total = 0.0f;
+      for (const auto& [ox, oy] : offsets)
+        total += shade(
+            view,
+            trace(view,
+                  std::clamp(static_cast<float>(x) + ox, 0.0f, static_cast<float>(w) - 0.001f),
+                  std::clamp(static_cast<float>(y) + oy, 0.0f, static_cast<float>(h) - 0.001f)));
+      refined[i] = total / static_cast<float>(offsets.size());
+    }
+  });
+  radiance.swap(refined);
+}
+
+void RayCaster::render_depth(const Eigen::Isometry3d& camera_to_world,
+                             std::vector<float>& depth) const {
+  const View view = make_view(camera_to_world);
+  depth.assign(static_cast<std::size_t>(rig_.width) * rig_.height, kInf);
+  for_rows([&](int y) {
+    for (int x = 0; x < rig_.width; ++x) {
+      const Hit hit = trace(view, static_cast<float>(x), static_cast<float>(y));
+      depth[static_cast<std::size_t>(y) * rig_.width + x] = hit.prim == -2 ? kInf : hit.t;
+    }
+  });
+}
+
+}  // namespace slamtune::synth

@@ -1,0 +1,36 @@
+#pragma once
+// Everything that decides a synthetic sequence. The same options (seed included) always give
+// byte-identical images and poses, whatever the number of threads.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace slamtune::synth {
+
+enum class TrajectoryKind { straight, curves, loop };
+
+// "straight" | "curves" | "loop"; anything else throws InputError naming --trajectory.
+TrajectoryKind trajectory_kind_from_string(const std::string& name);
+std::string to_string(TrajectoryKind kind);
+
+struct SynthOptions {
+  std::string preset = "kitti";  // camera geometry: "kitti" (1241x376) or "small" (640x192)
+  int frames = 200;              // stereo pairs, at 10 Hz (~1 m apart at ~10 m/s)
+  TrajectoryKind trajectory = TrajectoryKind::curves;
+  std::uint64_t seed = 1;
+  // Folder of PNG/JPG photographs mapped onto the surfaces instead of procedural textures;
+  // empty = procedural textures only.
+  std::filesystem::path textures_dir;
+  double noise_sigma = 1.0;     // Gaussian sensor noise, grey levels (0 = none)
+  double exposure_drift = 0.0;  // relative amplitude of slow exposure changes (0.2 = +-20 %)
+  bool motion_blur = false;     // average sub-frames over the exposure time
+  int threads = 1;              // rendering threads; the output does not depend on it
+  // Supersampling at geometric edges (samples per edge pixel: 1 disables anti-aliasing).
+  int edge_samples = 4;
+};
+
+// Throws InputError naming the option and what to change when a value cannot be used.
+void validate(const SynthOptions& options);
+
+}  // namespace slamtune::synth

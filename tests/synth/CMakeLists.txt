@@ -1,0 +1,2 @@
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d)
+slamtune_add_test_folder(synth DEPENDS slamtune_synth slamtune_traj opencv_features2d opencv_imgproc)
