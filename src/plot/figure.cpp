@@ -1,0 +1,763 @@
+#include "plot/figure.hpp"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/input_error.hpp"
+
+namespace slamtune::plot {
+
+// ---------------------------------------------------------------- colours
+
+Color Color::from_hex(std::string_view hex) {
+  auto nibble = [&](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    throw InputError("colour", 0, fmt::format("'{}' is not a colour; write #rrggbb", hex));
+  };
+  if (hex.size() != 7 && hex.size() != 9) nibble('x');
+  if (hex.front() != '#') nibble('x');
+  auto byte = [&](std::size_t at) {
+    return static_cast<double>(nibble(hex[at]) * 16 + nibble(hex[at + 1])) / 255.0;
+  };
+  return {byte(1), byte(3), byte(5), hex.size() == 9 ? byte(7) : 1.0};
+}
+
+Color palette(std::size_t index) {
+  static const std::array<Color, 10> colors{Color::from_hex("#1f77b4"), Color::from_hex("#ff7f0e"),
+                                            Color::from_hex("#2ca02c"), Color::from_hex("#d62728"),
+                                            Color::from_hex("#9467bd"), Color::from_hex("#8c564b"),
+                                            Color::from_hex("#e377c2"), Color::from_hex("#7f7f7f"),
+                                            Color::from_hex("#bcbd22"), Color::from_hex("#17becf")};
+  return colors[index % colors.size()];
+}
+
+namespace {
+
+struct Stop {
+  double t;
+  double r, g, b;  // 0..255
+};
+
+// Control points sampled from the published colour maps; linear in between.
+constexpr std::array kViridis{
+    Stop{0.0, 68, 1, 84},      Stop{0.125, 71, 44, 122},  Stop{0.25, 59, 81, 139},
+    Stop{0.375, 44, 113, 142}, Stop{0.5, 33, 144, 141},   Stop{0.625, 39, 173, 129},
+    Stop{0.75, 92, 200, 99},   Stop{0.875, 170, 220, 50}, Stop{1.0, 253, 231, 37}};
+constexpr std::array kPlasma{Stop{0.0, 13, 8, 135}, Stop{0.25, 126, 3, 168},
+                             Stop{0.5, 204, 71, 120}, Stop{0.75, 248, 149, 64},
+                             Stop{1.0, 240, 249, 33}};
+constexpr std::array kCoolwarm{Stop{0.0, 59, 76, 192}, Stop{0.25, 141, 176, 254},
+                               Stop{0.5, 221, 221, 221}, Stop{0.75, 244, 154, 123},
+                               Stop{1.0, 180, 4, 38}};
+constexpr std::array kGrayMap{Stop{0.0, 20, 20, 20}, Stop{1.0, 235, 235, 235}};
+
+template <std::size_t N>
+Color interpolate(const std::array<Stop, N>& stops, double t) {
+  for (std::size_t i = 1; i < N; ++i) {
+    if (t <= stops[i].t || i == N - 1) {
+      const Stop& a = stops[i - 1];
+      const Stop& b = stops[i];
+      const double u = std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0);
+      return {(a.r + u * (b.r - a.r)) / 255.0, (a.g + u * (b.g - a.g)) / 255.0,
+              (a.b + u * (b.b - a.b)) / 255.0, 1.0};
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+Color colormap_color(Colormap map, double t) {
+  t = std::isfinite(t) ? std::clamp(t, 0.0, 1.0) : 0.0;
+  switch (map) {
+    case Colormap::viridis:
+      return interpolate(kViridis, t);
+    case Colormap::plasma:
+      return interpolate(kPlasma, t);
+    case Colormap::coolwarm:
+      return interpolate(kCoolwarm, t);
+    case Colormap::gray:
+      return interpolate(kGrayMap, t);
+  }
+  return {};
+}
+
+// ---------------------------------------------------------------- ticks
+
+std::vector<double> nice_ticks(double lo, double hi, std::size_t target) {
+  std::vector<double> ticks;
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return ticks;
+  if (hi < lo) std::swap(lo, hi);
+  if (hi == lo) return {lo};
+  const double raw = (hi - lo) / static_cast<double>(std::max<std::size_t>(target, 2));
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = magnitude;
+  for (const double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    step = m * magnitude;
+    if (step >= raw) break;
+  }
+  const double first = std::ceil(lo / step - 1e-9) * step;
+  for (double t = first; t <= hi + step * 1e-9; t += step) {
+    ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+    if (ticks.size() > 100) break;
+  }
+  return ticks;
+}
+
+namespace {
+
+std::string tick_label(double value, double step) {
+  const double magnitude = std::max(std::abs(value), std::abs(step));
+  if (magnitude >= 1e6 || (step > 0 && step < 1e-4)) return fmt::format("{:.3g}", value);
+  int decimals = step > 0 ? std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9))) : 0;
+  // 2.5 x 10^k steps need one more digit.
+  if (step > 0 && std::abs(step / std::pow(10.0, -decimals) - 2.5) < 1e-6) ++decimals;
+  return fmt::format("{:.{}f}", value, decimals);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- series
+
+struct Axes::Impl {
+  enum class Kind {
+    line,
+    scatter,
+    colored_line,
+    colored_scatter,
+    bars,
+    error_bars,
+    fill,
+    hline,
+    vline,
+    text
+  };
+  struct Series {
+    Kind kind = Kind::line;
+    std::vector<double> x{}, y{}, y2{}, v{};
+    LineStyle line{};
+    MarkerStyle marker{};
+    ColorScale scale{};
+    Color color{};
+    double width = 0.8, base = 0.0, cap = 6.0, size = 11.0;
+    std::string label{}, text{};
+  };
+  std::vector<Series> series;
+};
+
+Axes::Axes() : impl_(std::make_unique<Impl>()) {}
+Axes::~Axes() = default;
+Axes::Axes(Axes&&) noexcept = default;
+Axes& Axes::operator=(Axes&&) noexcept = default;
+
+namespace {
+std::vector<double> copy(std::span<const double> s) {
+  return {s.begin(), s.end()};
+}
+
+void require_same_size(std::size_t a, std::size_t b, const char* what) {
+  if (a != b) {
+    throw InputError("plot", 0, fmt::format("{}: {} x values but {} y values", what, a, b));
+  }
+}
+}  // namespace
+
+void Axes::line(std::span<const double> xs, std::span<const double> ys, LineStyle style,
+                std::string label) {
+  require_same_size(xs.size(), ys.size(), "line");
+  Impl::Series s{.kind = Impl::Kind::line, .x = copy(xs), .y = copy(ys), .line = style};
+  s.label = std::move(label);
+  impl_->series.push_back(std::move(s));
+}
+
+void Axes::scatter(std::span<const double> xs, std::span<const double> ys, MarkerStyle style,
+                   std::string label) {
+  require_same_size(xs.size(), ys.size(), "scatter");
+  Impl::Series s{.kind = Impl::Kind::scatter, .x = copy(xs), .y = copy(ys), .marker = style};
+  s.label = std::move(label);
+  impl_->series.push_back(std::move(s));
+}
+
+void Axes::colored_line(std::span<const double> xs, std::span<const double> ys,
+                        std::span<const double> values, ColorScale scale) {
+  require_same_size(xs.size(), ys.size(), "colored_line");
+  Impl::Series s{.kind = Impl::Kind::colored_line, .x = copy(xs), .y = copy(ys), .v = copy(values)};
+  s.scale = std::move(scale);
+  impl_->series.push_back(std::move(s));
+}
+
+void Axes::colored_scatter(std::span<const double> xs, std::span<const double> ys,
+                           std::span<const double> values, ColorScale scale) {
+  require_same_size(xs.size(), ys.size(), "colored_scatter");
+  require_same_size(xs.size(), values.size(), "colored_scatter values");
+  Impl::Series s{
+      .kind = Impl::Kind::colored_scatter, .x = copy(xs), .y = copy(ys), .v = copy(values)};
+  s.scale = std::move(scale);
+  impl_->series.push_back(std::move(s));
+}
+
+void Axes::bars(std::span<const double> xs, std::span<const double> heights, double width,
+                Color color, std::string label, double base) {
+  require_same_size(xs.size(), heights.size(), "bars");
+  Impl::Series s{.kind = Impl::Kind::bars, .x = copy(xs), .y = copy(heights)};
+  s.color = color;
+  s.width = width;
+  s.base = base;
+  s.label = std::move(label);
+  impl_->series.push_back(std::move(s));
+}
+
+void Axes::error_bars(std::span<const double> xs, std::span<const double> lower,
+                      std::span<const double> upper, LineStyle style, double cap_width) {
+  require_same_size(xs.size(), lower.size(), "error_bars");
+  require_same_size(xs.size(), upper.size(), "error_bars");
+  Impl::Series s{.kind = Impl::Kind::error_bars,
+                 .x = copy(xs),
+                 .y = copy(lower),
+                 .y2 = copy(upper),
+                 .line = style};
+  s.cap = cap_width;
+  impl_->series.push_back(std::move(s));
+}
+
+void Axes::fill_between(std::span<const double> xs, std::span<const double> lower,
+                        std::span<const double> upper, Color color, std::string label) {
+  require_same_size(xs.size(), lower.size(), "fill_between");
+  require_same_size(xs.size(), upper.size(), "fill_between");
+  Impl::Series s{.kind = Impl::Kind::fill, .x = copy(xs), .y = copy(lower), .y2 = copy(upper)};
+  s.color = color;
+  s.label = std::move(label);
+  impl_->series.push_back(std::move(s));
+}
+
+void Axes::hline(double y, LineStyle style, std::string label) {
+  Impl::Series s{.kind = Impl::Kind::hline, .y = {y}, .line = style};
+  s.label = std::move(label);
+  impl_->series.push_back(std::move(s));
+}
+
+void Axes::vline(double x, LineStyle style, std::string label) {
+  Impl::Series s{.kind = Impl::Kind::vline, .x = {x}, .line = style};
+  s.label = std::move(label);
+  impl_->series.push_back(std::move(s));
+}
+
+void Axes::text(double x, double y, std::string text, Color color, double size) {
+  Impl::Series s{.kind = Impl::Kind::text, .x = {x}, .y = {y}};
+  s.text = std::move(text);
+  s.color = color;
+  s.size = size;
+  impl_->series.push_back(std::move(s));
+}
+
+// ---------------------------------------------------------------- figure
+
+Figure::Figure(double width, double height, std::size_t rows, std::size_t cols)
+    : width_(width),
+      height_(height),
+      rows_(std::max<std::size_t>(rows, 1)),
+      cols_(std::max<std::size_t>(cols, 1)) {
+  axes_.resize(rows_ * cols_);
+}
+
+Axes& Figure::axes(std::size_t row, std::size_t col) {
+  if (row >= rows_ || col >= cols_) {
+    throw InputError("plot", 0,
+                     fmt::format("axes ({}, {}) outside the {}x{} grid", row, col, rows_, cols_));
+  }
+  return axes_[row * cols_ + col];
+}
+
+namespace {
+
+struct Range {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  void add(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  bool valid() const { return lo <= hi; }
+};
+
+void set_color(cairo_t* cr, const Color& c) {
+  cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a);
+}
+
+void set_line(cairo_t* cr, const LineStyle& style) {
+  set_color(cr, style.color);
+  cairo_set_line_width(cr, style.width);
+  if (style.dashed) {
+    const double dashes[] = {5.0 * style.width, 3.0 * style.width};
+    cairo_set_dash(cr, dashes, 2, 0.0);
+  } else {
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+  }
+}
+
+enum class Align { left, center, right };
+
+void draw_text(cairo_t* cr, const std::string& text, double x, double y, double size, Align h,
+               double v_anchor /*0 top .. 1 bottom of text*/, double angle = 0.0) {
+  if (text.empty()) return;
+  cairo_save(cr);
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t ext;
+  cairo_text_extents(cr, text.c_str(), &ext);
+  cairo_translate(cr, x, y);
+  cairo_rotate(cr, angle);
+  const double dx = h == Align::left ? 0.0 : h == Align::center ? -ext.width / 2 : -ext.width;
+  // Vertical placement from the font's cap height (~0.72 em), independent of the glyphs.
+  const double cap = 0.72 * size;
+  cairo_move_to(cr, dx - ext.x_bearing, cap * (1.0 - v_anchor));
+  cairo_show_text(cr, text.c_str());
+  cairo_restore(cr);
+}
+
+double text_width(cairo_t* cr, const std::string& text, double size) {
+  cairo_save(cr);
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t ext;
+  cairo_text_extents(cr, text.c_str(), &ext);
+  cairo_restore(cr);
+  return ext.x_advance;
+}
+
+struct Box {
+  double x, y, w, h;
+};
+
+}  // namespace
+
+// Renders one axes into its cell. A free function with access through the friend Figure.
+struct AxesRenderer {
+  static void render(const Axes& axes, cairo_t* cr, Box cell) {
+    using Kind = Axes::Impl::Kind;
+    const auto& series = axes.impl_->series;
+
+    // Colour scale of the first colour-mapped series (one colour bar per axes).
+    const Axes::Impl::Series* mapped = nullptr;
+    Range value_range;
+    for (const auto& s : series) {
+      if (s.kind != Kind::colored_line && s.kind != Kind::colored_scatter) continue;
+      if (!mapped) mapped = &s;
+      for (const double v : s.v) value_range.add(v);
+    }
+    double vmin = 0.0, vmax = 1.0;
+    if (mapped) {
+      vmin = mapped->scale.min.value_or(value_range.valid() ? value_range.lo : 0.0);
+      vmax = mapped->scale.max.value_or(value_range.valid() ? value_range.hi : 1.0);
+      if (!(vmax > vmin)) vmax = vmin + 1.0;
+    }
+
+    // Data range.
+    Range xr, yr;
+    for (const auto& s : series) {
+      switch (s.kind) {
+        case Kind::hline:
+          yr.add(s.y[0]);
+          break;
+        case Kind::vline:
+          xr.add(s.x[0]);
+          break;
+        case Kind::bars:
+          for (std::size_t i = 0; i < s.x.size(); ++i) {
+            xr.add(s.x[i] - s.width / 2);
+            xr.add(s.x[i] + s.width / 2);
+            yr.add(s.y[i]);
+            yr.add(s.base);
+          }
+          break;
+        default:
+          for (const double x : s.x) xr.add(x);
+          for (const double y : s.y) yr.add(y);
+          for (const double y : s.y2) yr.add(y);
+      }
+    }
+    if (!axes.categories_.empty()) {
+      xr.add(-0.5);
+      xr.add(static_cast<double>(axes.categories_.size()) - 0.5);
+    }
+    auto finish = [](Range r, const std::optional<std::array<double, 2>>& fixed) {
+      if (fixed) return std::array{(*fixed)[0], (*fixed)[1]};
+      if (!r.valid()) return std::array{0.0, 1.0};
+      if (r.hi == r.lo) {
+        const double pad = r.lo == 0.0 ? 1.0 : 0.05 * std::abs(r.lo);
+        return std::array{r.lo - pad, r.hi + pad};
+      }
+      const double pad = 0.04 * (r.hi - r.lo);
+      return std::array{r.lo - pad, r.hi + pad};
+    };
+    auto [x0, x1] = finish(xr, axes.xlim_);
+    auto [y0, y1] = finish(yr, axes.ylim_);
+
+    // Layout: room for tick labels, axis labels, title and colour bar.
+    const double left = axes.ylabel_.empty() ? 58.0 : 74.0;
+    const double right = mapped ? 80.0 : 18.0;
+    const double top = axes.title_.empty() ? 14.0 : 34.0;
+    const double bottom = axes.xlabel_.empty() ? 34.0 : 52.0;
+    Box plot{cell.x + left, cell.y + top, std::max(10.0, cell.w - left - right),
+             std::max(10.0, cell.h - top - bottom)};
+    if (axes.equal_aspect_) {
+      const double scale = std::min(plot.w / (x1 - x0), plot.h / (y1 - y0));
+      const double xc = 0.5 * (x0 + x1), yc = 0.5 * (y0 + y1);
+      const double xhalf = 0.5 * plot.w / scale, yhalf = 0.5 * plot.h / scale;
+      x0 = xc - xhalf;
+      x1 = xc + xhalf;
+      y0 = yc - yhalf;
+      y1 = yc + yhalf;
+    }
+    auto px = [&](double x) { return plot.x + (x - x0) / (x1 - x0) * plot.w; };
+    auto py = [&](double y) { return plot.y + plot.h - (y - y0) / (y1 - y0) * plot.h; };
+
+    // Grid and ticks.
+    const std::vector<double> xticks =
+        nice_ticks(x0, x1, static_cast<std::size_t>(std::max(3.0, plot.w / 90.0)));
+    const std::vector<double> yticks =
+        nice_ticks(y0, y1, static_cast<std::size_t>(std::max(3.0, plot.h / 60.0)));
+    if (axes.grid_) {
+      cairo_set_source_rgb(cr, 0.92, 0.92, 0.92);
+      cairo_set_line_width(cr, 1.0);
+      if (axes.categories_.empty()) {
+        for (const double t : xticks) {
+          cairo_move_to(cr, px(t), plot.y);
+          cairo_line_to(cr, px(t), plot.y + plot.h);
+        }
+      }
+      for (const double t : yticks) {
+        cairo_move_to(cr, plot.x, py(t));
+        cairo_line_to(cr, plot.x + plot.w, py(t));
+      }
+      cairo_stroke(cr);
+    }
+
+    // Series, clipped to the plot box.
+    cairo_save(cr);
+    cairo_rectangle(cr, plot.x, plot.y, plot.w, plot.h);
+    cairo_clip(cr);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    for (const auto& s : series) {
+      switch (s.kind) {
+        case Kind::line: {
+          set_line(cr, s.line);
+          bool pen_down = false;
+          for (std::size_t i = 0; i < s.x.size(); ++i) {
+            if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
+              pen_down = false;
+              continue;
+            }
+            if (pen_down)
+              cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
+            else
+              cairo_move_to(cr, px(s.x[i]), py(s.y[i]));
+            pen_down = true;
+          }
+          cairo_stroke(cr);
+          break;
+        }
+        case Kind::scatter:
+          set_color(cr, s.marker.color);
+          for (std::size_t i = 0; i < s.x.size(); ++i) {
+            if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+            cairo_new_sub_path(cr);
+            cairo_arc(cr, px(s.x[i]), py(s.y[i]), s.marker.size, 0, 2 * std::numbers::pi);
+          }
+          cairo_fill(cr);
+          break;
+        case Kind::colored_line: {
+          cairo_set_dash(cr, nullptr, 0, 0.0);
+          cairo_set_line_width(cr, s.scale.width);
+          // Consecutive segments of the same quantised colour share one path (fast, small SVG).
+          constexpr int kLevels = 64;
+          int current = -1;
+          for (std::size_t i = 0; i + 1 < s.x.size(); ++i) {
+            const double v = i < s.v.size() ? s.v[i] : vmin;
+            const int level = static_cast<int>(
+                std::clamp((v - vmin) / (vmax - vmin), 0.0, 1.0) * (kLevels - 1) + 0.5);
+            if (level != current) {
+              if (current >= 0) cairo_stroke(cr);
+              set_color(cr, colormap_color(s.scale.colormap, level / double(kLevels - 1)));
+              cairo_move_to(cr, px(s.x[i]), py(s.y[i]));
+              current = level;
+            }
+            cairo_line_to(cr, px(s.x[i + 1]), py(s.y[i + 1]));
+          }
+          if (current >= 0) cairo_stroke(cr);
+          break;
+        }
+        case Kind::colored_scatter:
+          for (std::size_t i = 0; i < s.x.size(); ++i) {
+            set_color(cr, colormap_color(s.scale.colormap, (s.v[i] - vmin) / (vmax - vmin)));
+            cairo_arc(cr, px(s.x[i]), py(s.y[i]), s.scale.width, 0, 2 * std::numbers::pi);
+            cairo_fill(cr);
+          }
+          break;
+        case Kind::bars:
+          set_color(cr, s.color);
+          for (std::size_t i = 0; i < s.x.size(); ++i) {
+            const double xa = px(s.x[i] - s.width / 2), xb = px(s.x[i] + s.width / 2);
+            const double ya = py(s.base), yb = py(s.y[i]);
+            cairo_rectangle(cr, xa, std::min(ya, yb), xb - xa, std::abs(yb - ya));
+          }
+          cairo_fill(cr);
+          break;
+        case Kind::error_bars:
+          set_line(cr, s.line);
+          for (std::size_t i = 0; i < s.x.size(); ++i) {
+            const double x = px(s.x[i]);
+            cairo_move_to(cr, x, py(s.y[i]));
+            cairo_line_to(cr, x, py(s.y2[i]));
+            for (const double y : {s.y[i], s.y2[i]}) {
+              cairo_move_to(cr, x - s.cap / 2, py(y));
+              cairo_line_to(cr, x + s.cap / 2, py(y));
+            }
+          }
+          cairo_stroke(cr);
+          break;
+        case Kind::fill:
+          if (s.x.empty()) break;
+          set_color(cr, s.color);
+          cairo_move_to(cr, px(s.x[0]), py(s.y2[0]));
+          for (std::size_t i = 1; i < s.x.size(); ++i) cairo_line_to(cr, px(s.x[i]), py(s.y2[i]));
+          for (std::size_t i = s.x.size(); i-- > 0;) cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
+          cairo_close_path(cr);
+          cairo_fill(cr);
+          break;
+        case Kind::hline:
+          set_line(cr, s.line);
+          cairo_move_to(cr, plot.x, py(s.y[0]));
+          cairo_line_to(cr, plot.x + plot.w, py(s.y[0]));
+          cairo_stroke(cr);
+          break;
+        case Kind::vline:
+          set_line(cr, s.line);
+          cairo_move_to(cr, px(s.x[0]), plot.y);
+          cairo_line_to(cr, px(s.x[0]), plot.y + plot.h);
+          cairo_stroke(cr);
+          break;
+        case Kind::text:
+          set_color(cr, s.color);
+          draw_text(cr, s.text, px(s.x[0]), py(s.y[0]), s.size, Align::left, 0.5);
+          break;
+      }
+    }
+    cairo_restore(cr);
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+
+    // Frame, tick marks, tick labels.
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    cairo_set_line_width(cr, 1.0);
+    cairo_rectangle(cr, plot.x, plot.y, plot.w, plot.h);
+    cairo_stroke(cr);
+    const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : 0.0;
+    const double ystep = yticks.size() > 1 ? yticks[1] - yticks[0] : 0.0;
+    if (axes.categories_.empty()) {
+      for (const double t : xticks) {
+        cairo_move_to(cr, px(t), plot.y + plot.h);
+        cairo_line_to(cr, px(t), plot.y + plot.h + 4);
+        cairo_stroke(cr);
+        draw_text(cr, tick_label(t, xstep), px(t), plot.y + plot.h + 7, 10.0, Align::center, 0.0);
+      }
+    } else {
+      // Category names; rotated when they would collide.
+      double widest = 0.0;
+      for (const auto& name : axes.categories_)
+        widest = std::max(widest, text_width(cr, name, 10.0));
+      const double slot =
+          plot.w / std::max<double>(1.0, static_cast<double>(axes.categories_.size()));
+      const bool rotate = widest > slot * 0.95;
+      for (std::size_t i = 0; i < axes.categories_.size(); ++i) {
+        const double x = px(static_cast<double>(i));
+        cairo_move_to(cr, x, plot.y + plot.h);
+        cairo_line_to(cr, x, plot.y + plot.h + 4);
+        cairo_stroke(cr);
+        if (rotate)
+          draw_text(cr, axes.categories_[i], x, plot.y + plot.h + 8, 9.0, Align::right, 0.5,
+                    -std::numbers::pi / 4);
+        else
+          draw_text(cr, axes.categories_[i], x, plot.y + plot.h + 7, 10.0, Align::center, 0.0);
+      }
+    }
+    for (const double t : yticks) {
+      cairo_move_to(cr, plot.x - 4, py(t));
+      cairo_line_to(cr, plot.x, py(t));
+      cairo_stroke(cr);
+      draw_text(cr, tick_label(t, ystep), plot.x - 7, py(t), 10.0, Align::right, 0.5);
+    }
+    draw_text(cr, axes.xlabel_, plot.x + plot.w / 2, plot.y + plot.h + 28, 11.0, Align::center,
+              0.0);
+    draw_text(cr, axes.ylabel_, cell.x + 8, plot.y + plot.h / 2, 11.0, Align::center, 0.0,
+              -std::numbers::pi / 2);
+    draw_text(cr, axes.title_, plot.x + plot.w / 2, cell.y + 8, 13.0, Align::center, 0.0);
+
+    if (mapped) draw_colorbar(cr, *mapped, vmin, vmax, plot);
+    if (axes.legend_) draw_legend(cr, axes, plot);
+  }
+
+  static void draw_colorbar(cairo_t* cr, const Axes::Impl::Series& s, double vmin, double vmax,
+                            Box plot) {
+    const Box bar{plot.x + plot.w + 14, plot.y, 14, plot.h};
+    cairo_pattern_t* gradient = cairo_pattern_create_linear(0, bar.y + bar.h, 0, bar.y);
+    for (int i = 0; i <= 16; ++i) {
+      const double t = i / 16.0;
+      const Color c = colormap_color(s.scale.colormap, t);
+      cairo_pattern_add_color_stop_rgb(gradient, t, c.r, c.g, c.b);
+    }
+    cairo_rectangle(cr, bar.x, bar.y, bar.w, bar.h);
+    cairo_set_source(cr, gradient);
+    cairo_fill(cr);
+    cairo_pattern_destroy(gradient);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    cairo_rectangle(cr, bar.x, bar.y, bar.w, bar.h);
+    cairo_stroke(cr);
+    const std::vector<double> ticks = nice_ticks(vmin, vmax, 5);
+    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 0.0;
+    for (const double t : ticks) {
+      const double y = bar.y + bar.h - (t - vmin) / (vmax - vmin) * bar.h;
+      cairo_move_to(cr, bar.x + bar.w, y);
+      cairo_line_to(cr, bar.x + bar.w + 3, y);
+      cairo_stroke(cr);
+      draw_text(cr, tick_label(t, step), bar.x + bar.w + 5, y, 9.0, Align::left, 0.5);
+    }
+    draw_text(cr, s.scale.label, bar.x + bar.w + 46, bar.y + bar.h / 2, 11.0, Align::center, 0.0,
+              -std::numbers::pi / 2);
+  }
+
+  static void draw_legend(cairo_t* cr, const Axes& axes, Box plot) {
+    using Kind = Axes::Impl::Kind;
+    std::vector<const Axes::Impl::Series*> entries;
+    for (const auto& s : axes.impl_->series) {
+      const bool labelled =
+          !s.label.empty() || ((s.kind == Kind::colored_line || s.kind == Kind::colored_scatter) &&
+                               !s.scale.label.empty());
+      if (labelled) entries.push_back(&s);
+    }
+    if (entries.empty()) return;
+    auto label_of = [](const Axes::Impl::Series& s) {
+      return s.label.empty() ? s.scale.label : s.label;
+    };
+    double widest = 0.0;
+    for (const auto* s : entries) widest = std::max(widest, text_width(cr, label_of(*s), 10.0));
+    const double row = 16.0, w = widest + 42.0, h = row * static_cast<double>(entries.size()) + 8.0;
+    const LegendCorner corner = *axes.legend_;
+    const bool right = corner == LegendCorner::top_right || corner == LegendCorner::bottom_right;
+    const bool topside = corner == LegendCorner::top_right || corner == LegendCorner::top_left;
+    const double bx = right ? plot.x + plot.w - w - 8 : plot.x + 8;
+    const double by = topside ? plot.y + 8 : plot.y + plot.h - h - 8;
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+    cairo_rectangle(cr, bx, by, w, h);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.75, 0.75, 0.75);
+    cairo_set_line_width(cr, 1.0);
+    cairo_stroke(cr);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const auto& s = *entries[i];
+      const double y = by + 4 + row * (static_cast<double>(i) + 0.5);
+      const double x = bx + 6;
+      switch (s.kind) {
+        case Kind::scatter:
+          set_color(cr, s.marker.color);
+          cairo_arc(cr, x + 12, y, std::min(s.marker.size, 5.0), 0, 2 * std::numbers::pi);
+          cairo_fill(cr);
+          break;
+        case Kind::bars:
+        case Kind::fill:
+          set_color(cr, s.color);
+          cairo_rectangle(cr, x + 2, y - 5, 20, 10);
+          cairo_fill(cr);
+          break;
+        case Kind::colored_line:
+        case Kind::colored_scatter: {
+          cairo_pattern_t* g = cairo_pattern_create_linear(x, 0, x + 24, 0);
+          for (const double t : {0.0, 0.5, 1.0}) {
+            const Color c = colormap_color(s.scale.colormap, t);
+            cairo_pattern_add_color_stop_rgb(g, t, c.r, c.g, c.b);
+          }
+          cairo_set_source(cr, g);
+          cairo_set_line_width(cr, 3.0);
+          cairo_move_to(cr, x, y);
+          cairo_line_to(cr, x + 24, y);
+          cairo_stroke(cr);
+          cairo_pattern_destroy(g);
+          break;
+        }
+        default:
+          set_line(cr, s.line);
+          cairo_move_to(cr, x, y);
+          cairo_line_to(cr, x + 24, y);
+          cairo_stroke(cr);
+          cairo_set_dash(cr, nullptr, 0, 0.0);
+      }
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      draw_text(cr, label_of(s), x + 30, y, 10.0, Align::left, 0.5);
+    }
+  }
+};
+
+void Figure::save(const std::filesystem::path& file) const {
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool svg = ext == ".svg";
+  if (!svg && ext != ".png") {
+    throw InputError(file.string(), 0, "unknown plot format; name the file .svg or .png");
+  }
+  cairo_surface_t* surface =
+      svg ? cairo_svg_surface_create(file.string().c_str(), width_, height_)
+          : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(std::lround(width_)),
+                                       static_cast<int>(std::lround(height_)));
+  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+    const std::string why = cairo_status_to_string(cairo_surface_status(surface));
+    cairo_surface_destroy(surface);
+    throw InputError(file.string(), 0,
+                     fmt::format("cannot create the plot ({}); check the folder exists and is "
+                                 "writable",
+                                 why));
+  }
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  const double title_height = title_.empty() ? 0.0 : 30.0;
+  if (!title_.empty()) {
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    draw_text(cr, title_, width_ / 2, 8, 15.0, Align::center, 0.0);
+  }
+  const double cell_w = width_ / static_cast<double>(cols_);
+  const double cell_h = (height_ - title_height) / static_cast<double>(rows_);
+  for (std::size_t r = 0; r < rows_; ++r) {
+    for (std::size_t c = 0; c < cols_; ++c) {
+      const Box cell{static_cast<double>(c) * cell_w,
+                     title_height + static_cast<double>(r) * cell_h, cell_w, cell_h};
+      AxesRenderer::render(axes_[r * cols_ + c], cr, cell);
+    }
+  }
+  cairo_destroy(cr);
+  cairo_status_t status = CAIRO_STATUS_SUCCESS;
+  if (svg) {
+    cairo_surface_finish(surface);
+    status = cairo_surface_status(surface);
+  } else {
+    status = cairo_surface_write_to_png(surface, file.string().c_str());
+  }
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS) {
+    throw InputError(file.string(), 0,
+                     fmt::format("cannot write the plot ({}); check the folder exists and is "
+                                 "writable",
+                                 cairo_status_to_string(status)));
+  }
+}
+
+}  // namespace slamtune::plot
