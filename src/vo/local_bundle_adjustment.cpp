@@ -1,0 +1,164 @@
+#include "vo/local_bundle_adjustment.hpp"
+
+#include <ceres/ceres.h>
+#include <array>
+#include <cmath>
+#include <set>
+
+#include "vo/reprojection_error.hpp"
+
+namespace slamtune::vo {
+namespace {
+
+struct PoseBlock {
+  std::array<double, 4> q{};  // x y z w
+  std::array<double, 3> t{};
+  KeyFrame* kf = nullptr;
+  bool fixed = false;
+};
+
+Eigen::Isometry3d to_pose(const PoseBlock& b) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() =
+      Eigen::Quaterniond(b.q[3], b.q[0], b.q[1], b.q[2]).normalized().toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(b.t[0], b.t[1], b.t[2]);
+  return pose;
+}
+
+struct Edge {
+  PoseBlock* pose;
+  MapPoint* point;
+  std::array<double, 3>* position;
+  Observation obs;
+  bool outlier = false;
+};
+
+}  // namespace
+
+LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCamera& camera,
+                                      const LocalBAOptions& options) {
+  LocalBAReport report;
+  std::map<std::uint64_t, PoseBlock> poses;
+  const auto add_pose = [&](KeyFrame* kf, bool fixed) {
+    PoseBlock b;
+    const Eigen::Quaterniond q(kf->Tcw.rotation());
+    b.q = {q.x(), q.y(), q.z(), q.w()};
+    b.t = {kf->Tcw.translation().x(), kf->Tcw.translation().y(), kf->Tcw.translation().z()};
+    b.kf = kf;
+    b.fixed = fixed;
+    poses.emplace(kf->id, b);
+  };
+  add_pose(&newest, false);
+  for (const auto id :
+       newest.best_covisible(static_cast<std::size_t>(std::max(options.window - 1, 0))))
+    if (auto* kf = map.keyframe(id); kf && !kf->bad) add_pose(kf, false);
+
+  std::map<std::uint64_t, std::pair<MapPoint*, std::array<double, 3>>> points;
+  for (const auto& [id, block] : poses)
+    for (const auto& p : block.kf->points)
+      if (p && !p->bad && !points.contains(p->id))
+        points.emplace(
+            p->id, std::make_pair(p.get(), std::array<double, 3>{p->position.x(), p->position.y(),
+                                                                 p->position.z()}));
+  for (const auto& [id, entry] : points)
+    for (const auto& [kf_id, obs] : entry.first->observations)
+      if (!poses.contains(kf_id)) add_pose(obs.first, true);
+  bool any_fixed = false;
+  for (const auto& [id, block] : poses) any_fixed = any_fixed || block.fixed;
+  if (!any_fixed) poses.begin()->second.fixed = true;  // the oldest keyframe holds the gauge
+
+  std::vector<Edge> edges;
+  for (auto& [id, entry] : points)
+    for (const auto& [kf_id, obs] : entry.first->observations) {
+      auto& block = poses.at(kf_id);
+      const auto& kp = obs.first->keypoints[obs.second];
+      const float ur = obs.first->right_u[obs.second];
+      const double scale = (*obs.first->scales)[static_cast<std::size_t>(kp.octave)];
+      edges.push_back({&block, entry.first, &entry.second,
+                       Observation{kp.x, kp.y, ur > 0 ? ur : -1.0, 1.0 / scale}});
+    }
+  report.points = static_cast<int>(points.size());
+  report.observations = static_cast<int>(edges.size());
+  for (const auto& [id, b] : poses) (b.fixed ? report.fixed_keyframes : report.keyframes) += 1;
+  if (edges.empty()) return report;
+
+  const auto rms = [&]() {
+    double sum = 0;
+    for (const auto& e : edges) {
+      const Eigen::Vector3d x((*e.position)[0], (*e.position)[1], (*e.position)[2]);
+      sum += std::min(squared_error(camera, e.obs, to_pose(*e.pose), x), 1e6);
+    }
+    return std::sqrt(sum / static_cast<double>(edges.size()));
+  };
+  report.rms_before = rms();
+
+  const auto solve = [&](int iterations, bool robust) {
+    if (iterations <= 0) return;
+    ceres::Problem::Options problem_options;
+    problem_options.manifold_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    std::set<PoseBlock*> added;
+    for (auto& e : edges) {
+      if (e.outlier) continue;
+      ceres::CostFunction* cost = e.obs.stereo() ? BundleResidual<3>::create(camera, e.obs)
+                                                 : BundleResidual<2>::create(camera, e.obs);
+      ceres::LossFunction* loss =
+          robust ? make_robust_loss(options.robust_kernel,
+                                    e.obs.stereo() ? options.chi2_stereo : options.chi2_mono)
+                 : nullptr;
+      if (added.insert(e.pose).second) {
+        problem.AddParameterBlock(e.pose->q.data(), 4, new ceres::EigenQuaternionManifold);
+        problem.AddParameterBlock(e.pose->t.data(), 3);
+        if (e.pose->fixed) {
+          problem.SetParameterBlockConstant(e.pose->q.data());
+          problem.SetParameterBlockConstant(e.pose->t.data());
+        }
+      }
+      problem.AddResidualBlock(cost, loss, e.pose->q.data(), e.pose->t.data(), e.position->data());
+    }
+    ceres::Solver::Options solver;
+    solver.linear_solver_type = ceres::DENSE_SCHUR;
+    solver.max_num_iterations = iterations;
+    solver.num_threads = options.threads;
+    solver.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem, &summary);
+  };
+  const auto classify = [&]() {
+    for (auto& e : edges) {
+      const Eigen::Vector3d x((*e.position)[0], (*e.position)[1], (*e.position)[2]);
+      const Eigen::Isometry3d pose = to_pose(*e.pose);
+      const double chi2 = e.obs.stereo() ? options.chi2_stereo : options.chi2_mono;
+      e.outlier = (pose * x).z() <= 0.0 || squared_error(camera, e.obs, pose, x) > chi2;
+    }
+  };
+  solve(options.iterations, true);
+  classify();
+  solve(options.refine_iterations, false);
+  report.rms_after = rms();
+  classify();
+
+  for (auto& [id, b] : poses)
+    if (!b.fixed) b.kf->Tcw = to_pose(b);
+  for (auto& [id, entry] : points)
+    entry.first->position = Eigen::Vector3d(entry.second[0], entry.second[1], entry.second[2]);
+  // Remove outlier observations (a point may lose its last one and disappear).
+  std::vector<std::pair<std::shared_ptr<MapPoint>, KeyFrame*>> remove;
+  for (const auto& e : edges)
+    if (e.outlier)
+      remove.emplace_back(map.points().count(e.point->id) ? map.points().at(e.point->id) : nullptr,
+                          e.pose->kf);
+  for (auto& [point, kf] : remove)
+    if (point && !point->bad) {
+      map.erase_observation(*point, *kf);
+      ++report.removed_observations;
+    }
+  for (auto& [id, entry] : points)
+    if (map.points().count(id) && !entry.first->bad)
+      map.update_point(*entry.first, options.scale_factor, options.n_levels);
+  for (auto& [id, b] : poses)
+    if (!b.fixed && !b.kf->bad) map.update_connections(*b.kf);
+  return report;
+}
+
+}  // namespace slamtune::vo

@@ -1,0 +1,76 @@
+#include "vo/pose_optimizer.hpp"
+
+#include <ceres/ceres.h>
+
+#include "vo/map.hpp"
+#include "vo/reprojection_error.hpp"
+
+namespace slamtune::vo {
+
+int optimize_pose(Frame& frame, const StereoCamera& camera, const PoseOptimizerOptions& options) {
+  std::vector<std::size_t> used;
+  std::vector<Observation> observations;
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    if (!frame.points[i]) continue;
+    frame.outlier[i] = false;
+    used.push_back(i);
+    const auto& kp = frame.keypoints[i];
+    observations.push_back(
+        {kp.x, kp.y, frame.right_u[i] > 0 ? frame.right_u[i] : -1.0, 1.0 / frame.scale(i)});
+  }
+  if (used.size() < 3) return 0;
+
+  Eigen::Quaterniond q(frame.Tcw.rotation());
+  Eigen::Vector3d t = frame.Tcw.translation();
+  int inliers = 0;
+  for (int round = 0; round < options.rounds; ++round) {
+    ceres::Problem::Options problem_options;
+    problem_options.manifold_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    problem.AddParameterBlock(q.coeffs().data(), 4, new ceres::EigenQuaternionManifold);
+    problem.AddParameterBlock(t.data(), 3);
+    int active = 0;
+    for (std::size_t k = 0; k < used.size(); ++k) {
+      const std::size_t i = used[k];
+      if (frame.outlier[i]) continue;
+      const auto& obs = observations[k];
+      const auto& point = frame.points[i]->position;
+      ceres::CostFunction* cost = obs.stereo() ? PoseResidual<3>::create(camera, obs, point)
+                                               : PoseResidual<2>::create(camera, obs, point);
+      // The kernel only in the first rounds: the last round fits the inliers by least squares.
+      ceres::LossFunction* loss =
+          round < options.rounds - 1 || options.rounds == 1
+              ? make_robust_loss(options.robust_kernel,
+                                 obs.stereo() ? options.chi2_stereo : options.chi2_mono)
+              : nullptr;
+      problem.AddResidualBlock(cost, loss, q.coeffs().data(), t.data());
+      ++active;
+    }
+    if (active < 3) break;
+    ceres::Solver::Options solver;
+    solver.linear_solver_type = ceres::DENSE_QR;
+    solver.max_num_iterations = options.iterations;
+    solver.num_threads = options.threads;
+    solver.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem, &summary);
+
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = q.normalized().toRotationMatrix();
+    pose.translation() = t;
+    inliers = 0;
+    for (std::size_t k = 0; k < used.size(); ++k) {
+      const std::size_t i = used[k];
+      const auto& obs = observations[k];
+      const double e = squared_error(camera, obs, pose, frame.points[i]->position);
+      frame.outlier[i] = e > (obs.stereo() ? options.chi2_stereo : options.chi2_mono);
+      if (!frame.outlier[i]) ++inliers;
+    }
+    if (inliers < 10 && round > 0) break;
+  }
+  frame.Tcw.linear() = q.normalized().toRotationMatrix();
+  frame.Tcw.translation() = t;
+  return inliers;
+}
+
+}  // namespace slamtune::vo
