@@ -1,0 +1,68 @@
+#include "target/run_scoring.hpp"
+
+#include <cmath>
+
+#include "core/input_error.hpp"
+#include "traj/ape.hpp"
+#include "traj/trajectory_io.hpp"
+
+namespace slamtune::target {
+
+std::shared_ptr<const traj::Trajectory> GroundTruthCache::get(const std::filesystem::path& file) {
+  std::lock_guard lock(mutex_);
+  auto& entry = cache_[file];
+  if (!entry)
+    entry = std::make_shared<const traj::Trajectory>(
+        traj::read_trajectory(file, traj::TrajectoryFormat::kitti));
+  return entry;
+}
+
+void score_run(RunResult& result, const SequenceRef& sequence, GroundTruthCache& truths,
+               const ScoreOptions& options) {
+  result.metrics["frames_expected"] = result.frames_expected;
+  result.metrics["frames_tracked"] = result.frames_tracked;
+  if (result.frames_expected > 0)
+    result.metrics["tracked_fraction"] =
+        static_cast<double>(result.frames_tracked) / static_cast<double>(result.frames_expected);
+  if (result.outcome != Outcome::ok || !result.trajectory || !sequence.ground_truth) return;
+
+  const auto truth = truths.get(*sequence.ground_truth);
+  if (truth->size() < sequence.end_frame)
+    throw InputError(sequence.ground_truth->string(), 0,
+                     "has " + std::to_string(truth->size()) + " poses, fewer than the " +
+                         std::to_string(sequence.end_frame) + " frames the run covers");
+  std::vector<std::size_t> indices;
+  indices.reserve(result.frame_of.size());
+  for (const std::size_t frame : result.frame_of) indices.push_back(sequence.first_frame + frame);
+  traj::Trajectory reference = truth->select(indices);
+  traj::Trajectory estimate = *result.trajectory;
+  estimate.stamps.clear();  // pairs are by frame already
+  reference.stamps.clear();
+
+  traj::ApeOptions ape;
+  ape.alignment = options.alignment;
+  ape.keep_errors = false;
+  traj::ApeResult ate;
+  try {
+    ate = traj::evaluate_ape(reference, estimate, ape);
+  } catch (const std::exception& e) {  // e.g. too few or degenerate poses to align
+    result.outcome = Outcome::invalid_trajectory;
+    result.cause = std::string("cannot be scored: ") + e.what();
+    return;
+  }
+  if (!std::isfinite(ate.stats.rmse)) {
+    result.outcome = Outcome::invalid_trajectory;
+    result.cause = "the trajectory gives a non-finite ATE";
+    return;
+  }
+  result.metrics["ate_rmse"] = ate.stats.rmse;
+  result.metrics["ate_mean"] = ate.stats.mean;
+  result.metrics["ate_median"] = ate.stats.median;
+  result.metrics["ate_std"] = ate.stats.std;
+  result.metrics["ate_min"] = ate.stats.min;
+  result.metrics["ate_max"] = ate.stats.max;
+  result.metrics["ate_n"] = ate.n;
+  result.metrics["alignment"] = std::string(traj::to_string(options.alignment));
+}
+
+}  // namespace slamtune::target
