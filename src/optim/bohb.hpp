@@ -1,0 +1,52 @@
+#pragma once
+// BOHB (Falkner, Klein, Hutter, ICML 2018): Hyperband's brackets and successive halving, with
+// the random sampling of new configs replaced by a TPE-style model:
+// - a fraction random_fraction (rho, default 1/3) of new configs stays uniformly random;
+// - otherwise the model is fitted on the largest budget that has at least 2 * min_points told
+//   trials (min_points defaults to d + 1): the best n_good = max(min_points, top_fraction * N)
+//   successes form l(x), the next n_bad = max(min_points, (1 - top_fraction) * N) trials -
+//   failures rank last, so they are always "bad" - form g(x), both multivariate product-kernel
+//   KDEs (product_kde.hpp);
+// - n_samples draws from l with bandwidths times bandwidth_factor; the one maximising
+//   l(x) / g(x) is the new config.
+
+#include <map>
+
+#include "optim/hyperband.hpp"
+
+namespace slamtune::optim {
+
+struct BohbOptions {
+  HyperbandOptions hyperband;
+  double top_fraction = 0.15;
+  double random_fraction = 1.0 / 3.0;
+  std::size_t n_samples = 64;
+  double bandwidth_factor = 3.0;
+  // Falkner et al. use 1e-3. With it, once the good group fills with near-duplicates of one
+  // config (a deterministic or low-noise objective), the bandwidths collapse onto it and BOHB
+  // crawls: on Branin (noise sd 1, frames resource) its regret after 400 runs was 0.23 against
+  // 0.008 with 0.1 (bench/optim.md). In unit space, 0.1 is two steps of a 21-value grid.
+  double min_bandwidth = 0.1;
+  std::size_t min_points = 0;  // 0: d + 1
+};
+
+class Bohb final : public Hyperband {
+ public:
+  Bohb(SearchSpace space, BohbOptions options, std::uint64_t seed);
+
+  std::string_view kind() const override { return "bohb"; }
+  // New configs so far that came from the model (the rest were random), for reports and tests.
+  std::size_t model_based() const { return model_based_; }
+
+ private:
+  Config new_config(double resource) override;
+  void on_result(const TrialRecord& record) override;
+  std::optional<Config> from_model();
+
+  BohbOptions bohb_;
+  std::size_t min_points_ = 0;
+  std::map<double, std::vector<TrialId>> told_by_budget_;
+  std::size_t model_based_ = 0;
+};
+
+}  // namespace slamtune::optim

@@ -1,0 +1,150 @@
+#pragma once
+// The ask/tell interface every optimiser implements. An optimiser proposes configs (ask) and
+// learns their outcomes (tell); it knows nothing about processes, files or storage, so the
+// study layer decides how and where trials run and how many run at once.
+//
+// Contract
+// - Objective values are minimised (ATE: lower is better). A failure carries no number.
+// - ask(n) returns at most n new requests. It returns fewer, possibly none, when the optimiser
+//   must first learn outstanding outcomes (the GA's generation, a Hyperband rung) or when it is
+//   finished(); it never returns none while nothing is outstanding and it is not finished.
+// - Trial ids are 0, 1, 2, ... in the order of asking.
+// - Deterministic: the same space, options and seed, with the same sequence of ask(n) and
+//   tell(id, outcome) calls, give the same requests.
+// - Resuming: replay. events() is that sequence; a new optimiser built with the same space,
+//   options and seed reaches the same state through replay(events) (which checks every
+//   replayed request against the recorded one). Outstanding requests (asked, not told) are
+//   outstanding again after the replay, with the same ids: run them and tell.
+
+#include <cstddef>
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/config.hpp"
+#include "core/search_space.hpp"
+
+namespace slamtune::optim {
+
+using TrialId = std::uint64_t;
+
+// How much of the objective a trial is worth evaluating: the Hyperband resource.
+struct Fidelity {
+  // The resource in the optimiser's own units (Hyperband's r_i; 1 for single-fidelity).
+  double resource = 1.0;
+  // Runs of the same config to average into the one outcome told.
+  int repeats = 1;
+  // Fraction of the sequence to run, as a prefix: ceil(frames_fraction * frames) frames.
+  double frames_fraction = 1.0;
+
+  bool operator==(const Fidelity&) const = default;
+};
+
+struct TrialRequest {
+  TrialId id = 0;
+  Config config;
+  Fidelity fidelity;
+  // Where in the algorithm the trial belongs, for reports: GA generation or Hyperband bracket
+  // (0-based), and Hyperband rung; -1 when not applicable.
+  int group = -1;
+  int stage = -1;
+};
+
+// The outcome of a trial: a value, or a failure (with an optional cause) that is not a number.
+class Outcome {
+ public:
+  static Outcome success(double value);  // throws std::invalid_argument for NaN/inf
+  static Outcome failure(std::string cause = {});
+
+  bool ok() const { return value_.has_value(); }
+  double value() const;  // throws std::logic_error for a failure
+  const std::string& cause() const { return cause_; }
+  bool operator==(const Outcome&) const = default;
+
+ private:
+  std::optional<double> value_;
+  std::string cause_;
+};
+
+struct TrialRecord {
+  TrialRequest request;
+  std::optional<Outcome> outcome;  // empty while outstanding
+};
+
+// One ask or tell, in order: the replay log.
+struct Event {
+  enum class Kind { kAsk, kTell };
+  Kind kind = Kind::kAsk;
+  std::size_t count = 0;     // kAsk: n asked for
+  std::size_t returned = 0;  // kAsk: requests returned
+  std::uint64_t digest = 0;  // kAsk: fingerprint of the returned requests (configs, fidelities)
+  TrialId id = 0;            // kTell
+  std::optional<Outcome> outcome;  // kTell
+};
+
+nlohmann::json to_json(const Event& event);
+nlohmann::json to_json(const std::vector<Event>& events);
+std::vector<Event> events_from_json(const nlohmann::json& json);  // throws std::invalid_argument
+
+class Optimizer {
+ public:
+  explicit Optimizer(SearchSpace space);
+  virtual ~Optimizer() = default;
+  Optimizer(const Optimizer&) = delete;
+  Optimizer& operator=(const Optimizer&) = delete;
+
+  virtual std::string_view kind() const = 0;
+  // No request will come any more (grid exhausted, last generation or bracket done).
+  virtual bool finished() const = 0;
+
+  std::vector<TrialRequest> ask(std::size_t n);
+  // Throws std::invalid_argument for an unknown id or an id told before.
+  void tell(TrialId id, const Outcome& outcome);
+
+  // Replays a log recorded by events() into this fresh optimiser; throws std::runtime_error when
+  // a replayed ask returns other requests than recorded (other seed, space or options): the
+  // digest of every ask is compared.
+  void replay(const std::vector<Event>& events);
+
+  const SearchSpace& space() const { return space_; }
+  const std::vector<TrialRecord>& trials() const { return trials_; }
+  const std::vector<Event>& events() const { return events_; }
+  std::size_t outstanding() const { return outstanding_; }
+  // The successful trial with the lowest value among those at the highest resource that has a
+  // success (lower resources are not comparable); nullptr before any success.
+  const TrialRecord* best() const;
+
+  // Single-fidelity optimisers (grid, random, ga, tpe) run every trial at this fidelity, e.g.
+  // 3 repeats averaged; Hyperband and BOHB set their own per rung. Set before the first ask.
+  void set_fixed_fidelity(Fidelity fidelity);
+  const Fidelity& fixed_fidelity() const { return fixed_fidelity_; }
+
+ protected:
+  // A request without its id: the base class numbers requests in order.
+  struct Proposal {
+    Config config;
+    Fidelity fidelity;
+    int group = -1;
+    int stage = -1;
+  };
+  // Up to n proposals; the first gets id `first_id`, the next first_id + 1, ...
+  virtual std::vector<Proposal> propose(std::size_t n, TrialId first_id) = 0;
+  // The record of a trial just told (its outcome is set).
+  virtual void observe(const TrialRecord& record) = 0;
+
+ private:
+  SearchSpace space_;
+  std::vector<TrialRecord> trials_;
+  std::vector<Event> events_;
+  std::size_t outstanding_ = 0;
+  Fidelity fixed_fidelity_;
+};
+
+// Orders outcomes for ranking: successes by value, then failures; ties by trial id, so every
+// ranking is deterministic.
+bool ranks_before(const TrialRecord& a, const TrialRecord& b);
+
+}  // namespace slamtune::optim

@@ -1,0 +1,1 @@
+slamtune_add_test_folder(optim DEPENDS slamtune_optim)
