@@ -1,0 +1,439 @@
+#include "method/pipeline.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/input_error.hpp"
+#include "core/random.hpp"
+#include "method/objective.hpp"
+#include "method/score_output.hpp"
+#include "optim/factory.hpp"
+
+namespace slamtune::method {
+
+namespace {
+
+// A multi-fidelity run never gets fewer frames than this (or the whole range when shorter):
+// a handful of frames gives an ATE of noise.
+constexpr std::size_t kMinFidelityFrames = 20;
+
+std::string done_key(const std::string& step) {
+  return "done:" + step;
+}
+
+double value_as_number(const Parameter& parameter, const ParamValue& value) {
+  if (std::holds_alternative<std::string>(value)) {
+    // Categorical: its position in the list (Spearman needs an order; the list gives one).
+    return static_cast<double>(parameter.index_of(value).value_or(0));
+  }
+  return to_double(value);
+}
+
+}  // namespace
+
+std::vector<Parameter> sensitivity_parameters(const SensitivityStep& step,
+                                              const PipelineSetup& setup) {
+  std::vector<Parameter> out;
+  if (step.parameters.empty()) {
+    out = setup.space.parameters();
+  } else {
+    for (const auto& name : step.parameters) {
+      const auto* p = setup.space.find(name);
+      if (!p) {
+        throw InputError(
+            fmt::format("sensitivity parameter '{}' is not in the study's space:", name));
+      }
+      out.push_back(*p);
+    }
+  }
+  if (!step.placebo.empty()) {
+    const bool listed = std::any_of(out.begin(), out.end(),
+                                    [&](const auto& p) { return p.name() == step.placebo; });
+    if (!listed) {
+      if (const auto* p = setup.space.find(step.placebo)) {
+        out.push_back(*p);
+      } else if (setup.placebo) {
+        out.push_back(*setup.placebo);
+      }
+    }
+  }
+  return out;
+}
+
+Pipeline::Pipeline(const StudyFile& file, PipelineSetup setup, study::Storage& storage,
+                   RunExecutor& executor, std::ostream& log, bool resume)
+    : file_(file), setup_(std::move(setup)), storage_(storage), executor_(executor), log_(log) {
+  if (const auto existing = storage_.find_study(file_.name)) {
+    const auto runs = storage_.counts(existing->id).runs();
+    if (!resume && runs > 0) {
+      throw InputError(file_.path.string(), 1,
+                       fmt::format("study '{}' already holds {} runs in {}: pass --resume to "
+                                   "continue it, or change 'study:' to start a new one",
+                                   file_.name, runs, storage_.url()));
+    }
+    const auto seed = existing->attributes.find("seed");
+    if (seed != existing->attributes.end() && seed->get<std::uint64_t>() != file_.seed) {
+      throw InputError(
+          file_.path.string(), 1,
+          fmt::format("study '{}' in {} was started with seed {}, the file says {}: "
+                      "a resumed study keeps its seed",
+                      file_.name, storage_.url(), seed->get<std::uint64_t>(), file_.seed));
+    }
+  }
+  const nlohmann::json attributes = {
+      {"seed", file_.seed}, {"study_file", std::filesystem::absolute(file_.path).string()}};
+  study_ = storage_.open_study(file_.name, attributes).id;
+}
+
+bool Pipeline::done(const std::string& step) const {
+  return storage_.study_value(study_, done_key(step)).has_value();
+}
+
+void Pipeline::mark_done(const std::string& step, const nlohmann::json& summary) {
+  storage_.set_study_value(study_, done_key(step), summary);
+}
+
+void Pipeline::execute(const std::string& step) {
+  if (!executor_.execute(study_, step)) throw PipelineCancelled();
+}
+
+study::RunSpec Pipeline::run_spec(const std::string& sequence, std::int64_t repeat,
+                                  std::uint64_t seed, double frames_fraction) const {
+  const auto& info = setup_.sequences.at(sequence);
+  study::RunSpec spec;
+  spec.sequence = sequence;
+  spec.sequence_path = info.path.string();
+  spec.first_frame = static_cast<std::int64_t>(info.first_frame);
+  const std::size_t count = info.end_frame - info.first_frame;
+  std::size_t used = count;
+  if (frames_fraction < 1.0) {
+    used = static_cast<std::size_t>(std::ceil(frames_fraction * static_cast<double>(count)));
+    used = std::min(count, std::max(used, kMinFidelityFrames));
+  }
+  spec.end_frame = static_cast<std::int64_t>(info.first_frame + used);
+  spec.seed = seed;
+  spec.fidelity = frames_fraction;
+  spec.repeat = repeat;
+  return spec;
+}
+
+void Pipeline::run(const std::string& only) {
+  bool matched = only.empty();
+  for (const auto& step : file_.steps) {
+    const std::string name = step_name(step);
+    if (!only.empty() && name != only) continue;
+    matched = true;
+    if (done(name)) {
+      log_ << fmt::format("[{}] done (stored in {})\n", name, storage_.url());
+      continue;
+    }
+    log_ << fmt::format("[{}] starting\n", name);
+    std::visit(
+        [&](const auto& s) {
+          using T = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<T, BaselineStep>) run_baseline(s);
+          if constexpr (std::is_same_v<T, SensitivityStep>) run_sensitivity(s);
+          if constexpr (std::is_same_v<T, TrainStep>) run_train(s);
+          if constexpr (std::is_same_v<T, SelectStep>) run_select(s);
+          if constexpr (std::is_same_v<T, TestStep>) run_test(s);
+        },
+        step);
+  }
+  if (!matched) {
+    throw InputError(file_.path.string(), 0, fmt::format("no step named '{}' in the study", only));
+  }
+}
+
+void Pipeline::run_baseline(const BaselineStep& step) {
+  // The default config is the empty config: the target's own defaults for everything.
+  const auto trial =
+      storage_.add_trial(study_, {kBaselineStep, Config{}, kDefaultTrialKey, {{"default", true}}});
+  std::vector<study::RunSpec> runs;
+  for (const auto& sequence : step.sequences) {
+    for (std::size_t r = 0; r < step.repeats; ++r) {
+      const auto repeat = static_cast<std::int64_t>(r);
+      runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "baseline", repeat)));
+    }
+  }
+  storage_.enqueue_runs(trial.id, runs);
+  execute(kBaselineStep);
+  const auto result = collect_baseline(file_, storage_, study_);
+  nlohmann::json summary = nlohmann::json::object();
+  for (const auto& [name, seq] : result.sequences) {
+    const auto& s = seq.summary;
+    log_ << fmt::format(
+        "[baseline] {}: {} runs, {} failed, mean {:.5f}, std {:.5f}, CI [{:.5f}, {:.5f}]\n", name,
+        s.interval.runs, s.interval.failures, s.interval.mean, s.std_sample, s.interval.lower,
+        s.interval.upper);
+    if (s.interval.runs == 0) {
+      throw InputError(file_.path.string(), 0,
+                       fmt::format("every default run failed on '{}': no reference CI (see the "
+                                   "runs' causes with 'slamtune study status')",
+                                   name));
+    }
+    summary[name] = {{"mean", s.interval.mean},
+                     {"lower", s.interval.lower},
+                     {"upper", s.interval.upper},
+                     {"runs", s.interval.runs},
+                     {"failures", s.interval.failures}};
+  }
+  mark_done(kBaselineStep, summary);
+}
+
+void Pipeline::run_sensitivity(const SensitivityStep& step) {
+  const auto parameters = sensitivity_parameters(step, setup_);
+  std::size_t queued = 0;
+  for (const auto& parameter : parameters) {
+    for (const auto& value : parameter.grid_values()) {
+      const nlohmann::json attributes = {{"parameter", parameter.name()},
+                                         {"value", value_as_number(parameter, value)},
+                                         {"text", slamtune::to_string(value)}};
+      const auto trial =
+          storage_.add_trial(study_, {kSensitivityStep, Config{{parameter.name(), value}},
+                                      sensitivity_trial_key(parameter.name(), value), attributes});
+      std::vector<study::RunSpec> runs;
+      for (std::size_t r = 0; r < step.repeats; ++r) {
+        const auto repeat = static_cast<std::int64_t>(r);
+        runs.push_back(
+            run_spec(step.sequence, repeat, run_seed(file_.seed, "sensitivity", repeat)));
+      }
+      queued += storage_.enqueue_runs(trial.id, runs).size();
+    }
+  }
+  log_ << fmt::format("[sensitivity] {} parameters, {} runs on {}\n", parameters.size(), queued,
+                      step.sequence);
+  execute(kSensitivityStep);
+  const auto result = collect_sensitivity(file_, storage_, study_);
+  if (!result || result->influences.empty()) {
+    throw InputError(file_.path.string(), 0, "sensitivity: no run succeeded");
+  }
+  log_ << sensitivity_text(result->influences);
+  if (result->placebo_significant) {
+    log_ << fmt::format("[sensitivity] placebo {}: {}\n", step.placebo,
+                        *result->placebo_significant
+                            ? "SIGNIFICANT - the sweep is too noisy to trust (more repeats?)"
+                            : "not significant, as it must be");
+  }
+  log_ << fmt::format("[sensitivity] selected: {}\n", fmt::join(result->selected, ", "));
+  mark_done(kSensitivityStep,
+            {{"selected", result->selected},
+             {"placebo_significant", result->placebo_significant.value_or(false)}});
+}
+
+SearchSpace Pipeline::train_space(const TrainStep& step) const {
+  std::vector<std::string> names = step.parameters;
+  if (step.parameters_from_sensitivity && step.parameters.empty()) {
+    // The sensitivity step's top k; without one (or before it ran), the whole space.
+    const auto sensitivity = collect_sensitivity(file_, storage_, study_);
+    if (sensitivity && !sensitivity->selected.empty()) names = sensitivity->selected;
+  }
+  std::string placebo;
+  for (const auto& s : file_.steps) {
+    if (const auto* sensitivity = std::get_if<SensitivityStep>(&s)) placebo = sensitivity->placebo;
+  }
+  SearchSpace space;
+  if (names.empty()) {
+    // The whole space, less the placebo: a control is never tuned.
+    for (const auto& p : setup_.space.parameters()) {
+      if (p.name() != placebo) space.add(p);
+    }
+    return space;
+  }
+  for (const auto& name : names) {
+    const auto* p = setup_.space.find(name);
+    if (!p) {
+      throw InputError(
+          file_.path.string(), step.line,
+          fmt::format("train '{}': parameter '{}' is not in the study's space:", step.name, name));
+    }
+    space.add(*p);
+  }
+  return space;
+}
+
+void Pipeline::run_train(const TrainStep& step) {
+  const SearchSpace space = train_space(step);
+  log_ << fmt::format("[{}] tuning {} parameters: ", step.name, space.size());
+  for (std::size_t i = 0; i < space.size(); ++i) {
+    log_ << (i ? ", " : "") << space.parameters()[i].name();
+  }
+  log_ << "\n";
+  auto optimizer =
+      optim::make_optimizer(step.optimizer, file_.path.string(), space, derive_seed(file_.seed, 7));
+  // The batch (how many trials are asked at once) shapes some optimisers' order (Hyperband
+  // starts brackets as workers free up), so it is fixed when the step first starts; a resumed
+  // step replays the same asks even with another worker count.
+  const std::string batch_key = "batch:" + step.name;
+  std::size_t batch = file_.workers;
+  if (const auto stored = storage_.study_value(study_, batch_key)) {
+    batch = stored->get<std::size_t>();
+  } else {
+    storage_.set_study_value(study_, batch_key, batch);
+  }
+  std::vector<double> default_means;
+  if (step.sequences.size() > 1) {
+    const auto baseline = collect_baseline(file_, storage_, study_);
+    for (const auto& sequence : step.sequences) {
+      const auto it = baseline.sequences.find(sequence);
+      if (it == baseline.sequences.end() || it->second.summary.interval.runs == 0) {
+        throw InputError(file_.path.string(), step.line,
+                         fmt::format("train '{}' needs the default's mean on '{}': run the "
+                                     "baseline step first",
+                                     step.name, sequence));
+      }
+      default_means.push_back(it->second.summary.interval.mean);
+    }
+  }
+  std::size_t used_runs = 0;
+  double used_seconds = 0.0;
+  std::size_t trials = 0;
+  std::optional<double> best;
+  while (!optimizer->finished()) {
+    if (step.budget.runs && used_runs >= *step.budget.runs) break;
+    if (step.budget.seconds && used_seconds >= *step.budget.seconds) break;
+    const auto requests = optimizer->ask(batch);
+    if (requests.empty()) break;
+    std::vector<study::TrialRecord> records;
+    for (const auto& request : requests) {
+      const auto repeats =
+          static_cast<std::size_t>(std::max(request.fidelity.repeats, 1)) * step.repeats;
+      const nlohmann::json attributes = {
+          {"optimizer_id", request.id}, {"group", request.group},
+          {"stage", request.stage},     {"frames_fraction", request.fidelity.frames_fraction},
+          {"repeats", repeats},         {"resource", request.fidelity.resource}};
+      const auto trial = storage_.add_trial(
+          study_, {step.name, request.config,
+                   train_trial_key(static_cast<std::int64_t>(request.id)), attributes});
+      if (config_key(trial.config) != config_key(request.config)) {
+        throw InputError(file_.path.string(), step.line,
+                         fmt::format("storage holds another config for trial {} of '{}' (the "
+                                     "study file changed since it started): use a new 'study:' "
+                                     "name",
+                                     request.id, step.name));
+      }
+      std::vector<study::RunSpec> runs;
+      for (const auto& sequence : step.sequences) {
+        for (std::size_t r = 0; r < repeats; ++r) {
+          const auto repeat = static_cast<std::int64_t>(r);
+          runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "train", repeat),
+                                  request.fidelity.frames_fraction));
+        }
+      }
+      storage_.enqueue_runs(trial.id, runs);
+      records.push_back(trial);
+    }
+    execute(step.name);
+    for (std::size_t i = 0; i < requests.size(); ++i) {
+      study::RunFilter filter;
+      filter.trial = records[i].id;
+      const auto runs = storage_.list_runs(study_, filter);
+      std::vector<SequenceScore> scores;
+      std::string cause;
+      for (const auto& sequence : step.sequences) {
+        SequenceScore score{sequence, {}};
+        for (const auto& run : runs) {
+          if (run.spec.sequence != sequence || !run.result) continue;
+          score.ates.push_back(run.result->ate_rmse());
+          if (!run.result->ate_rmse() && cause.empty()) {
+            cause = fmt::format("{} on {}: {}", target::to_string(run.result->outcome), sequence,
+                                run.result->cause);
+          }
+        }
+        scores.push_back(std::move(score));
+      }
+      for (const auto& run : runs) {
+        ++used_runs;
+        if (run.result) {
+          used_seconds +=
+              run.result->wall_seconds / static_cast<double>(std::max<std::size_t>(batch, 1));
+        }
+      }
+      const auto objective = training_objective(scores, default_means);
+      ++trials;
+      if (objective.value) {
+        storage_.set_trial_state(records[i].id, study::TrialState::complete, objective.value);
+        optimizer->tell(requests[i].id, optim::Outcome::success(*objective.value));
+        if (requests[i].fidelity.frames_fraction >= 1.0 && (!best || *objective.value < *best)) {
+          best = objective.value;
+        }
+      } else {
+        storage_.set_trial_state(records[i].id, study::TrialState::failed);
+        optimizer->tell(requests[i].id,
+                        optim::Outcome::failure(cause.empty() ? objective.failure : cause));
+      }
+    }
+    if (trials % std::max<std::size_t>(batch * 5, 10) < requests.size()) {
+      log_ << fmt::format("[{}] {} trials, {} runs, {:.0f} s of run time, best {}\n", step.name,
+                          trials, used_runs, used_seconds,
+                          best ? fmt::format("{:.5f}", *best) : std::string("-"));
+    }
+  }
+  log_ << fmt::format("[{}] finished: {} trials, {} runs, {:.0f} s of run time, best {}{}\n",
+                      step.name, trials, used_runs, used_seconds,
+                      best ? fmt::format("{:.5f}", *best) : std::string("-"),
+                      optimizer->finished() ? " (optimiser done)" : " (budget spent)");
+  mark_done(step.name, {{"trials", trials}, {"runs", used_runs}, {"run_seconds", used_seconds}});
+}
+
+std::vector<SelectedConfig> Pipeline::current_selection() const {
+  const auto baseline = collect_baseline(file_, storage_, study_);
+  std::vector<TrainResult> trains;
+  const SelectStep* select = nullptr;
+  for (const auto& s : file_.steps) {
+    if (const auto* t = std::get_if<TrainStep>(&s))
+      trains.push_back(collect_train(*t, storage_, study_));
+    if (const auto* p = std::get_if<SelectStep>(&s)) select = p;
+  }
+  if (!select) return {};
+  return select_configs(file_, *select, baseline, trains);
+}
+
+void Pipeline::run_select(const SelectStep& step) {
+  (void)step;
+  const auto selection = current_selection();
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& s : selection) {
+    list.push_back({{"config", to_json(s.config)},
+                    {"objective", s.objective},
+                    {"from", s.from},
+                    {"trial", s.optimizer_id}});
+    log_ << fmt::format("[select] {}#{}  objective {:.5f}  {}\n", s.from, s.optimizer_id,
+                        s.objective, s.key);
+  }
+  if (selection.empty()) {
+    log_ << "[select] no trained config passed eq. 4.1 (training ATE <= l_d, no failure): "
+            "nothing to test; a longer training budget may find one\n";
+  }
+  mark_done("select", {{"selected", list}});
+}
+
+void Pipeline::run_test(const TestStep& step) {
+  const auto selection = current_selection();
+  for (const auto& selected : selection) {
+    const auto trial = storage_.add_trial(
+        study_, {step.name,
+                 selected.config,
+                 selected.key,
+                 {{"from", selected.from}, {"optimizer_id", selected.optimizer_id}}});
+    std::vector<study::RunSpec> runs;
+    for (const auto& sequence : step.sequences) {
+      for (std::size_t r = 0; r < step.repeats; ++r) {
+        const auto repeat = static_cast<std::int64_t>(r);
+        // The baseline's seeds: repeat r of a candidate meets the noise of the default's run r.
+        runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "baseline", repeat)));
+      }
+    }
+    storage_.enqueue_runs(trial.id, runs);
+  }
+  execute(step.name);
+  const auto baseline = collect_baseline(file_, storage_, study_);
+  const auto result = collect_test(file_, step, baseline, selection, storage_, study_);
+  std::vector<CandidateScore> scores;
+  for (const auto& c : result.candidates) scores.push_back(c.score);
+  if (!scores.empty()) log_ << rates_text(scores, result.references);
+  mark_done(step.name, rates_json(scores, result.references));
+}
+
+}  // namespace slamtune::method

@@ -1,0 +1,89 @@
+#pragma once
+// The thesis pipeline as resumable steps over a Storage: baseline, sensitivity, train, select,
+// test. Each step creates its trials and runs idempotently (storage returns what it already
+// holds), lets a RunExecutor drain what is still queued, and reads its answer back from
+// storage; so a killed study, run again with --resume, redoes nothing it had finished.
+//
+// The pipeline knows nothing about processes: a RunExecutor runs queued runs (the study
+// layer's Executor in production, a model of a SLAM system in tests).
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "core/search_space.hpp"
+#include "method/study_file.hpp"
+#include "method/study_results.hpp"
+#include "study/storage.hpp"
+
+namespace slamtune::method {
+
+// A sequence as the pipeline needs it: where it is and which frames a full run uses.
+struct SequenceInfo {
+  std::string name;
+  std::filesystem::path path;
+  std::size_t first_frame = 0;
+  std::size_t end_frame = 0;  // exclusive
+  std::size_t total_frames = 0;
+};
+
+class RunExecutor {
+ public:
+  virtual ~RunExecutor() = default;
+  // Runs every queued run of the trials of `step` and returns when none is left. Returns false
+  // when it was cancelled (Ctrl-C): the pipeline then stops where it is.
+  virtual bool execute(study::StudyId study, const std::string& step) = 0;
+};
+
+struct PipelineSetup {
+  SearchSpace space;                 // the study's space, checked against the target
+  std::optional<Parameter> placebo;  // the sensitivity step's placebo when not in the space
+  std::map<std::string, SequenceInfo> sequences;
+};
+
+// Thrown when the executor was cancelled: the study stopped cleanly and can be resumed.
+struct PipelineCancelled : std::runtime_error {
+  PipelineCancelled() : std::runtime_error("interrupted; run again with --resume to continue") {}
+};
+
+class Pipeline {
+ public:
+  // Opens (or creates) the study in storage. Without `resume`, a study that already holds runs
+  // is an InputError (so two studies never mix by accident).
+  Pipeline(const StudyFile& file, PipelineSetup setup, study::Storage& storage,
+           RunExecutor& executor, std::ostream& log, bool resume);
+
+  study::StudyId study_id() const { return study_; }
+  // Every step in file order, or only the step named `only` (its earlier steps must be done).
+  void run(const std::string& only = "");
+
+ private:
+  void run_baseline(const BaselineStep& step);
+  void run_sensitivity(const SensitivityStep& step);
+  void run_train(const TrainStep& step);
+  void run_select(const SelectStep& step);
+  void run_test(const TestStep& step);
+
+  void execute(const std::string& step);
+  study::RunSpec run_spec(const std::string& sequence, std::int64_t repeat, std::uint64_t seed,
+                          double frames_fraction = 1.0) const;
+  bool done(const std::string& step) const;
+  void mark_done(const std::string& step, const nlohmann::json& summary);
+  SearchSpace train_space(const TrainStep& step) const;
+  std::vector<SelectedConfig> current_selection() const;
+
+  const StudyFile& file_;
+  PipelineSetup setup_;
+  study::Storage& storage_;
+  RunExecutor& executor_;
+  std::ostream& log_;
+  study::StudyId study_ = 0;
+};
+
+// The parameters the sensitivity step sweeps: its list, or the whole space (plus the placebo).
+std::vector<Parameter> sensitivity_parameters(const SensitivityStep& step,
+                                              const PipelineSetup& setup);
+
+}  // namespace slamtune::method

@@ -1,0 +1,343 @@
+#include "method/study_results.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/random.hpp"
+#include "method/selection.hpp"
+
+namespace slamtune::method {
+
+std::string train_trial_key(std::int64_t optimizer_id) {
+  return fmt::format("trial/{}", optimizer_id);
+}
+
+std::string sensitivity_trial_key(const std::string& parameter, const ParamValue& value) {
+  return parameter + "=" + slamtune::to_string(value);
+}
+
+std::uint64_t run_seed(std::uint64_t study_seed, const std::string& family, std::int64_t repeat) {
+  std::uint64_t stream = 0;
+  if (family == "train") stream = 1;
+  if (family == "sensitivity") stream = 2;
+  return derive_seed(derive_seed(study_seed, stream), static_cast<std::uint64_t>(repeat));
+}
+
+RunView run_view(const study::RunRecord& run) {
+  RunView view;
+  view.sequence = run.spec.sequence;
+  view.repeat = run.spec.repeat;
+  view.first_frame = run.spec.first_frame;
+  view.end_frame = run.spec.end_frame;
+  view.finished_at = run.finished_at;
+  if (run.result) {
+    view.ate = run.result->ate_rmse();
+    view.outcome = std::string(target::to_string(run.result->outcome));
+    view.cause = run.result->cause;
+    view.wall_seconds = run.result->wall_seconds;
+    view.trajectory = run.result->trajectory;
+  }
+  return view;
+}
+
+namespace {
+
+bool finished(const study::RunRecord& run) {
+  // An interrupted run says nothing about the config: it is waiting to run again.
+  return run.state == study::RunState::finished && run.result &&
+         run.result->outcome != target::Outcome::interrupted;
+}
+
+const BaselineStep* baseline_step(const StudyFile& file) {
+  for (const auto& s : file.steps) {
+    if (const auto* b = std::get_if<BaselineStep>(&s)) return b;
+  }
+  return nullptr;
+}
+
+// Runs of a study grouped by trial id.
+std::map<study::TrialId, std::vector<study::RunRecord>> runs_by_trial(study::Storage& storage,
+                                                                      study::StudyId study,
+                                                                      const std::string& step) {
+  std::map<study::TrialId, std::vector<study::RunRecord>> out;
+  study::RunFilter filter;
+  filter.step = step;
+  for (auto& run : storage.list_runs(study, filter)) out[run.trial].push_back(std::move(run));
+  return out;
+}
+
+double number_or(const nlohmann::json& j, const char* key, double fallback) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : fallback;
+}
+
+}  // namespace
+
+BaselineResult collect_baseline(const StudyFile& file, study::Storage& storage,
+                                study::StudyId study) {
+  BaselineResult result;
+  const auto* step = baseline_step(file);
+  if (!step) return result;
+  const auto runs = runs_by_trial(storage, study, kBaselineStep);
+  std::map<std::string, std::vector<std::optional<double>>> ates;
+  std::map<std::string, std::vector<RunView>> views;
+  for (const auto& [trial, list] : runs) {
+    for (const auto& run : list) {
+      if (!finished(run)) {
+        ++result.queued;
+        continue;
+      }
+      ates[run.spec.sequence].push_back(run.result->ate_rmse());
+      views[run.spec.sequence].push_back(run_view(run));
+    }
+  }
+  for (const auto& sequence : step->sequences) {
+    BaselineSequence entry;
+    entry.summary = summarize_repeats(sequence, ates[sequence], step->level, step->interval);
+    for (const auto& a : ates[sequence]) {
+      if (a) entry.ates.push_back(*a);
+    }
+    entry.runs = views[sequence];
+    result.sequences.emplace(sequence, std::move(entry));
+  }
+  return result;
+}
+
+std::optional<SensitivityResult> collect_sensitivity(const StudyFile& file, study::Storage& storage,
+                                                     study::StudyId study) {
+  const SensitivityStep* step = nullptr;
+  for (const auto& s : file.steps) {
+    if (const auto* p = std::get_if<SensitivityStep>(&s)) step = p;
+  }
+  if (!step) return std::nullopt;
+  SensitivityResult result;
+  result.sequence = step->sequence;
+  result.placebo = step->placebo;
+  const auto runs = runs_by_trial(storage, study, kSensitivityStep);
+  std::vector<SweepObservation> observations;
+  for (const auto& trial : storage.list_trials(study, std::string(kSensitivityStep))) {
+    const auto parameter = trial.attributes.value("parameter", std::string());
+    const double value = number_or(trial.attributes, "value", 0.0);
+    const auto it = runs.find(trial.id);
+    if (it == runs.end()) continue;
+    for (const auto& run : it->second) {
+      if (!finished(run)) {
+        ++result.queued;
+        continue;
+      }
+      observations.push_back({parameter, value, run.result->ate_rmse()});
+    }
+  }
+  if (observations.empty()) return result;
+  SensitivityOptions options;
+  options.significance_level = step->alpha;
+  options.bootstrap_resamples = step->resamples;
+  options.seed = file.seed;
+  result.influences = analyse_sensitivity(observations, options);
+  // Top k among the real parameters: the placebo is a control, never tuned.
+  for (auto& influence : result.influences) {
+    influence.selected = false;
+    if (influence.parameter == step->placebo) {
+      result.placebo_significant = influence.significant;
+      continue;
+    }
+    if (step->top == 0 || result.selected.size() < step->top) {
+      influence.selected = true;
+      result.selected.push_back(influence.parameter);
+    }
+  }
+  return result;
+}
+
+TrainResult collect_train(const TrainStep& step, study::Storage& storage, study::StudyId study) {
+  TrainResult result;
+  result.name = step.name;
+  result.optimizer = step.optimizer["kind"] ? step.optimizer["kind"].as<std::string>() : "";
+  result.sequences = step.sequences;
+  result.started_at = std::numeric_limits<double>::infinity();
+  const auto runs = runs_by_trial(storage, study, step.name);
+  for (const auto& trial : storage.list_trials(study, step.name)) {
+    TrainTrialView view;
+    view.optimizer_id = trial.attributes.value("optimizer_id", std::int64_t{-1});
+    view.config = trial.config;
+    view.frames_fraction = number_or(trial.attributes, "frames_fraction", 1.0);
+    view.repeats = trial.attributes.value("repeats", std::int64_t{1});
+    view.group = trial.attributes.value("group", -1);
+    view.stage = trial.attributes.value("stage", -1);
+    view.finished =
+        trial.state == study::TrialState::complete || trial.state == study::TrialState::failed;
+    view.objective = trial.state == study::TrialState::complete ? trial.objective : std::nullopt;
+    std::map<std::string, std::vector<double>> sums;
+    std::map<std::string, bool> failed;
+    if (const auto it = runs.find(trial.id); it != runs.end()) {
+      for (const auto& run : it->second) {
+        if (run.started_at > 0) result.started_at = std::min(result.started_at, run.started_at);
+        if (!finished(run)) continue;
+        ++view.runs;
+        view.run_seconds += run.result->wall_seconds;
+        view.finished_at = std::max(view.finished_at, run.finished_at);
+        if (const auto ate = run.result->ate_rmse()) {
+          sums[run.spec.sequence].push_back(*ate);
+        } else {
+          failed[run.spec.sequence] = true;
+          if (view.failure.empty()) {
+            view.failure = fmt::format("{} on {}: {}", target::to_string(run.result->outcome),
+                                       run.spec.sequence, run.result->cause);
+          }
+        }
+      }
+    }
+    for (const auto& sequence : step.sequences) {
+      if (failed[sequence] || sums[sequence].empty()) {
+        view.sequence_means[sequence] = std::nullopt;
+      } else {
+        view.sequence_means[sequence] = mean(sums[sequence]);
+      }
+    }
+    result.runs += view.runs;
+    result.run_seconds += view.run_seconds;
+    result.trials.push_back(std::move(view));
+  }
+  std::stable_sort(result.trials.begin(), result.trials.end(),
+                   [](const auto& a, const auto& b) { return a.optimizer_id < b.optimizer_id; });
+  if (!std::isfinite(result.started_at)) result.started_at = 0.0;
+  return result;
+}
+
+std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectStep& step,
+                                           const BaselineResult& baseline,
+                                           const std::vector<TrainResult>& trains) {
+  (void)file;
+  std::vector<TrainedCandidate> candidates;
+  std::map<std::string, SelectedConfig> by_key;
+  for (const auto& train : trains) {
+    if (!step.from.empty() &&
+        std::find(step.from.begin(), step.from.end(), train.name) == step.from.end()) {
+      continue;
+    }
+    for (const auto& trial : train.trials) {
+      // A partial-fidelity ATE (a prefix of the frames) is not comparable with l_d.
+      if (!trial.full_fidelity() || !trial.objective) continue;
+      bool passes = true;
+      for (const auto& sequence : train.sequences) {
+        const auto mean_ate = trial.sequence_means.at(sequence);
+        const auto it = baseline.sequences.find(sequence);
+        if (!mean_ate || it == baseline.sequences.end() ||
+            *mean_ate > it->second.summary.interval.lower) {
+          passes = false;
+        }
+      }
+      const std::string key = config_key(trial.config);
+      candidates.push_back({key, passes ? trial.objective : std::nullopt});
+      const auto known = by_key.find(key);
+      if (passes && (known == by_key.end() || *trial.objective < known->second.objective)) {
+        by_key[key] = {key, trial.config, *trial.objective, train.name, trial.optimizer_id};
+      }
+    }
+  }
+  // Objectives of several training sequences are ratios; eq. 4.1 was checked per sequence.
+  const auto passed =
+      select_candidates(candidates, {std::numeric_limits<double>::infinity(), step.top});
+  std::vector<SelectedConfig> out;
+  for (const auto& p : passed) out.push_back(by_key.at(p.id));
+  return out;
+}
+
+TestResult collect_test(const StudyFile& file, const TestStep& step, const BaselineResult& baseline,
+                        const std::vector<SelectedConfig>& selection, study::Storage& storage,
+                        study::StudyId study) {
+  (void)file;
+  TestResult result;
+  result.name = step.name;
+  result.repeats = step.repeats;
+  for (const auto& sequence : step.sequences) {
+    const auto it = baseline.sequences.find(sequence);
+    result.references.push_back(it != baseline.sequences.end() ? it->second.summary.interval
+                                                               : DefaultInterval{sequence});
+  }
+  const auto runs = runs_by_trial(storage, study, step.name);
+  std::map<std::string, const study::TrialRecord*> trial_of;
+  const auto trials = storage.list_trials(study, step.name);
+  for (const auto& t : trials) trial_of[t.key] = &t;
+  for (const auto& selected : selection) {
+    TestCandidate candidate;
+    candidate.config = selected;
+    std::vector<Measurement> measurements;
+    const auto t = trial_of.find(selected.key);
+    for (std::size_t i = 0; i < step.sequences.size(); ++i) {
+      const auto& sequence = step.sequences[i];
+      std::vector<double> ok;
+      std::size_t failures = 0;
+      std::vector<RunView> views;
+      if (t != trial_of.end()) {
+        if (const auto r = runs.find(t->second->id); r != runs.end()) {
+          for (const auto& run : r->second) {
+            if (run.spec.sequence != sequence) continue;
+            if (!finished(run)) {
+              ++result.queued;
+              continue;
+            }
+            views.push_back(run_view(run));
+            if (const auto ate = run.result->ate_rmse()) {
+              ok.push_back(*ate);
+            } else {
+              ++failures;
+            }
+          }
+        }
+      }
+      if (ok.empty()) {
+        measurements.push_back(Measurement::failure());
+      } else if (step.repeats == 1) {
+        measurements.push_back(Measurement::single(ok.front()));
+      } else {
+        const auto ci = mean_confidence_interval(ok, step.level, step.interval);
+        measurements.push_back(Measurement::with_interval(ci.mean, ci.lower, ci.upper));
+      }
+      std::optional<double> p;
+      const auto b = baseline.sequences.find(sequence);
+      if (ok.size() >= 2 && b != baseline.sequences.end() && b->second.ates.size() >= 2) {
+        p = welch_t_test(ok, b->second.ates).p_value;
+      }
+      candidate.runs.push_back(ok.size());
+      candidate.failures.push_back(failures);
+      candidate.welch_p.push_back(p);
+      candidate.run_views.push_back(std::move(views));
+    }
+    candidate.score = score_candidate(fmt::format("{}#{}", selected.from, selected.optimizer_id),
+                                      std::move(measurements), result.references);
+    result.candidates.push_back(std::move(candidate));
+  }
+  return result;
+}
+
+StudyResults collect_results(const StudyFile& file, study::Storage& storage) {
+  StudyResults results;
+  results.name = file.name;
+  results.storage = storage.url();
+  const auto info = storage.find_study(file.name);
+  if (!info) return results;
+  BaselineResult baseline = collect_baseline(file, storage, info->id);
+  results.sensitivity = collect_sensitivity(file, storage, info->id);
+  for (const auto& step : file.steps) {
+    if (const auto* t = std::get_if<TrainStep>(&step)) {
+      results.trains.push_back(collect_train(*t, storage, info->id));
+      results.trains.back().done = storage.study_value(info->id, "done:" + t->name).has_value();
+    } else if (const auto* s = std::get_if<SelectStep>(&step)) {
+      results.selection = select_configs(file, *s, baseline, results.trains);
+    } else if (const auto* test = std::get_if<TestStep>(&step)) {
+      results.tests.push_back(collect_test(
+          file, *test, baseline, results.selection.value_or(std::vector<SelectedConfig>{}), storage,
+          info->id));
+    }
+  }
+  for (const auto& step : file.steps) {
+    if (std::holds_alternative<BaselineStep>(step)) results.baseline = std::move(baseline);
+  }
+  return results;
+}
+
+}  // namespace slamtune::method

@@ -1,0 +1,155 @@
+#pragma once
+// What a study has found so far, read back from storage alone (no target, no executor): the
+// default's CIs, the parameters' influence, every training trial, the selected configs and the
+// test scores. Pipeline steps read earlier steps through it, and exports and the report are
+// made from it, so a half-finished study reports what it holds.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "core/significance.hpp"
+#include "method/default_interval.hpp"
+#include "method/rates.hpp"
+#include "method/sensitivity_analysis.hpp"
+#include "method/study_file.hpp"
+#include "study/storage.hpp"
+
+namespace slamtune::method {
+
+// One finished run as the report needs it.
+struct RunView {
+  std::string sequence;
+  std::int64_t repeat = 0;
+  std::optional<double> ate;  // nullopt: failed
+  std::string outcome;        // "ok", "crashed", ...
+  std::string cause;
+  double wall_seconds = 0.0;
+  double finished_at = 0.0;  // unix seconds
+  std::string trajectory;    // estimate file of the run (may be gone)
+  std::int64_t first_frame = 0;
+  std::int64_t end_frame = 0;
+};
+
+struct BaselineSequence {
+  RepeatSummary summary;
+  std::vector<double> ates;  // successful runs, for Welch tests and plots
+  std::vector<RunView> runs;
+};
+
+struct BaselineResult {
+  std::map<std::string, BaselineSequence> sequences;
+  std::size_t queued = 0;  // runs not finished yet
+};
+
+struct SensitivityResult {
+  std::string sequence;
+  std::vector<ParameterInfluence> influences;  // ranked by |rho|
+  std::vector<std::string> selected;           // top k, placebo excluded
+  std::string placebo;
+  std::optional<bool> placebo_significant;  // nullopt when there is no placebo
+  std::size_t queued = 0;
+};
+
+struct TrainTrialView {
+  std::int64_t optimizer_id = 0;
+  Config config;
+  std::optional<double> objective;  // nullopt: failed or not finished
+  bool finished = false;
+  std::string failure;
+  double frames_fraction = 1.0;
+  std::int64_t repeats = 1;
+  int group = -1;
+  int stage = -1;
+  std::size_t runs = 0;
+  double run_seconds = 0.0;  // sum of the trial's run wall times
+  double finished_at = 0.0;  // latest run end, unix seconds
+  // Mean ATE per training sequence at this fidelity (nullopt when a run failed).
+  std::map<std::string, std::optional<double>> sequence_means;
+  bool full_fidelity() const { return frames_fraction >= 1.0; }
+};
+
+struct TrainResult {
+  std::string name;
+  std::string optimizer;
+  std::vector<std::string> sequences;
+  std::vector<TrainTrialView> trials;  // in the optimiser's order
+  std::size_t runs = 0;
+  double run_seconds = 0.0;
+  double started_at = 0.0;  // earliest run start, unix seconds
+  bool done = false;
+};
+
+struct SelectedConfig {
+  std::string key;  // config_key
+  Config config;
+  double objective = 0.0;
+  std::string from;  // train step
+  std::int64_t optimizer_id = 0;
+};
+
+struct TestCandidate {
+  SelectedConfig config;
+  CandidateScore score;
+  // Per test sequence: successful runs, failures, and Welch's p against the default's runs
+  // (nullopt when either side has fewer than 2 runs).
+  std::vector<std::size_t> runs;
+  std::vector<std::size_t> failures;
+  std::vector<std::optional<double>> welch_p;
+  std::vector<std::vector<RunView>> run_views;
+};
+
+struct TestResult {
+  std::string name;
+  std::size_t repeats = 1;
+  std::vector<DefaultInterval> references;
+  std::vector<TestCandidate> candidates;
+  std::size_t queued = 0;
+};
+
+struct StudyResults {
+  std::string name;
+  std::string storage;
+  std::optional<BaselineResult> baseline;
+  std::optional<SensitivityResult> sensitivity;
+  std::vector<TrainResult> trains;
+  std::optional<std::vector<SelectedConfig>> selection;
+  std::vector<TestResult> tests;
+};
+
+// Trial keys and step names in storage.
+inline constexpr const char* kBaselineStep = "baseline";
+inline constexpr const char* kSensitivityStep = "sensitivity";
+inline constexpr const char* kDefaultTrialKey = "default";
+std::string train_trial_key(std::int64_t optimizer_id);
+std::string sensitivity_trial_key(const std::string& parameter, const ParamValue& value);
+
+// Seeds: every run of repeat r in a step family draws the same seed (common random numbers:
+// configs are compared under the same noise). Baseline and test share a family, so a tested
+// config meets the default's seeds; training and sensitivity get their own.
+std::uint64_t run_seed(std::uint64_t study_seed, const std::string& family, std::int64_t repeat);
+
+// Reads everything the study holds. `file` tells which steps exist and their settings.
+StudyResults collect_results(const StudyFile& file, study::Storage& storage);
+
+// Pieces of the above, for steps that need one earlier step.
+BaselineResult collect_baseline(const StudyFile& file, study::Storage& storage,
+                                study::StudyId study);
+std::optional<SensitivityResult> collect_sensitivity(const StudyFile& file, study::Storage& storage,
+                                                     study::StudyId study);
+TrainResult collect_train(const TrainStep& step, study::Storage& storage, study::StudyId study);
+// Eq. 4.1 over the train steps `step.from` (all when empty): each of the trial's training
+// sequences has mean ATE <= l_d there and no run failed; best objective first, top k.
+std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectStep& step,
+                                           const BaselineResult& baseline,
+                                           const std::vector<TrainResult>& trains);
+TestResult collect_test(const StudyFile& file, const TestStep& step, const BaselineResult& baseline,
+                        const std::vector<SelectedConfig>& selection, study::Storage& storage,
+                        study::StudyId study);
+
+RunView run_view(const study::RunRecord& run);
+
+}  // namespace slamtune::method

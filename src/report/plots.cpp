@@ -1,0 +1,197 @@
+#include "report/plots.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "plot/figure.hpp"
+
+namespace slamtune::report {
+
+namespace {
+
+std::pair<std::size_t, std::size_t> grid_for(std::size_t panels) {
+  const std::size_t cols = panels <= 1 ? 1 : (panels <= 4 ? 2 : 3);
+  return {(panels + cols - 1) / cols, cols};
+}
+
+}  // namespace
+
+void plot_test_intervals(const method::TestResult& test, const std::filesystem::path& file) {
+  const std::size_t panels = std::max<std::size_t>(test.references.size(), 1);
+  const auto [rows, cols] = grid_for(panels);
+  plot::Figure figure(360.0 * static_cast<double>(cols), 300.0 * static_cast<double>(rows), rows,
+                      cols);
+  figure.set_title(fmt::format("{}: candidates against the default's CI", test.name));
+  std::vector<std::string> names = {"default"};
+  for (const auto& c : test.candidates) names.push_back(c.score.name);
+  for (std::size_t s = 0; s < test.references.size(); ++s) {
+    const auto& ref = test.references[s];
+    auto& ax = figure.axes(s / cols, s % cols);
+    ax.set_title(ref.sequence);
+    ax.set_ylabel("ATE RMSE [m]");
+    ax.set_categories(names);
+    const double n = static_cast<double>(names.size());
+    const std::vector<double> band_x = {-0.5, n - 0.5};
+    const std::vector<double> band_lo = {ref.lower, ref.lower};
+    const std::vector<double> band_hi = {ref.upper, ref.upper};
+    ax.fill_between(band_x, band_lo, band_hi, plot::kGray.with_alpha(0.2), "default CI");
+    const std::vector<double> x0 = {0.0}, m0 = {ref.mean}, lo0 = {ref.lower}, hi0 = {ref.upper};
+    ax.error_bars(x0, lo0, hi0, {.color = plot::kBlack, .width = 1.5});
+    ax.scatter(x0, m0, {.color = plot::kBlack, .size = 4.0});
+    double ymin = ref.lower, ymax = ref.upper;
+    for (std::size_t c = 0; c < test.candidates.size(); ++c) {
+      const auto& m = test.candidates[c].score.measurements[s];
+      const std::vector<double> x = {static_cast<double>(c + 1)};
+      const auto verdict = test.candidates[c].score.verdicts[s];
+      const plot::Color color =
+          verdict == method::Verdict::optimal
+              ? plot::palette(2)
+              : (verdict == method::Verdict::under_performing ? plot::palette(3)
+                                                              : plot::palette(0));
+      if (m.failed()) {
+        ax.text(x[0] - 0.2, ref.mean, "failed", plot::palette(3), 10.0);
+        continue;
+      }
+      const std::vector<double> v = {m.value}, lo = {m.lower}, hi = {m.upper};
+      if (m.kind == method::Measurement::Kind::interval) {
+        ax.error_bars(x, lo, hi, {.color = color, .width = 1.5});
+      }
+      ax.scatter(x, v, {.color = color, .size = 4.0});
+      ymin = std::min(ymin, m.lower);
+      ymax = std::max(ymax, m.upper);
+    }
+    const double pad = std::max(0.1 * (ymax - ymin), 1e-3 * std::max(std::fabs(ymax), 1e-6));
+    ax.set_ylim(std::max(0.0, ymin - pad), ymax + pad);
+    ax.set_xlim(-0.5, n - 0.5);
+  }
+  figure.save(file);
+}
+
+void plot_convergence(const std::vector<method::TrainResult>& trains, std::size_t workers,
+                      const std::filesystem::path& file) {
+  plot::Figure figure(1000, 420, 1, 2);
+  figure.set_title("Optimiser convergence (best full-fidelity objective so far)");
+  auto& by_runs = figure.axes(0, 0);
+  auto& by_time = figure.axes(0, 1);
+  by_runs.set_xlabel("target runs");
+  by_time.set_xlabel("run time [s] (sum of run wall times / workers)");
+  by_runs.set_ylabel("objective");
+  by_time.set_ylabel("objective");
+  bool any = false;
+  for (std::size_t t = 0; t < trains.size(); ++t) {
+    const auto& train = trains[t];
+    std::vector<double> runs, seconds, best;
+    double used_runs = 0.0, used_seconds = 0.0;
+    double best_so_far = std::numeric_limits<double>::infinity();
+    for (const auto& trial : train.trials) {
+      used_runs += static_cast<double>(trial.runs);
+      used_seconds += trial.run_seconds / static_cast<double>(std::max<std::size_t>(workers, 1));
+      if (trial.full_fidelity() && trial.objective) {
+        best_so_far = std::min(best_so_far, *trial.objective);
+      }
+      if (std::isfinite(best_so_far)) {
+        runs.push_back(used_runs);
+        seconds.push_back(used_seconds);
+        best.push_back(best_so_far);
+      }
+    }
+    if (best.empty()) continue;
+    any = true;
+    const std::string label = fmt::format("{} ({})", train.name, train.optimizer);
+    by_runs.line(runs, best, {.color = plot::palette(t), .width = 2.0}, label);
+    by_time.line(seconds, best, {.color = plot::palette(t), .width = 2.0}, label);
+  }
+  if (any) {
+    by_runs.legend();
+    by_time.legend();
+  } else {
+    by_runs.text(0.0, 0.0, "no finished full-fidelity trial yet");
+  }
+  figure.save(file);
+}
+
+void plot_sensitivity(const method::SensitivityResult& sensitivity,
+                      const std::filesystem::path& file) {
+  const auto& inf = sensitivity.influences;
+  plot::Figure figure(std::max(600.0, 90.0 * static_cast<double>(inf.size()) + 200.0), 420);
+  auto& ax = figure.axes();
+  ax.set_title(fmt::format("Spearman rho of value against mean ATE on {} (95% bootstrap CI)",
+                           sensitivity.sequence));
+  ax.set_ylabel("rho");
+  std::vector<std::string> names;
+  for (const auto& p : inf) {
+    names.push_back(p.parameter == sensitivity.placebo ? p.parameter + " (placebo)" : p.parameter);
+  }
+  ax.set_categories(names);
+  for (std::size_t i = 0; i < inf.size(); ++i) {
+    const auto& p = inf[i];
+    plot::Color color = plot::palette(0);
+    if (p.parameter == sensitivity.placebo) {
+      color = plot::kGray;
+    } else if (!p.significant) {
+      color = plot::palette(0).with_alpha(0.35);
+    }
+    const std::vector<double> x = {static_cast<double>(i)}, h = {p.test.rho};
+    ax.bars(x, h, 0.6, color, i == 0 ? "rho (pale: not significant)" : "");
+    const std::vector<double> lo = {p.interval.lower}, hi = {p.interval.upper};
+    ax.error_bars(x, lo, hi, {.color = plot::kBlack, .width = 1.2});
+  }
+  ax.set_ylim(-1.05, 1.05);
+  ax.set_xlim(-0.6, static_cast<double>(std::max<std::size_t>(inf.size(), 1)) - 0.4);
+  ax.hline(0.0, {.color = plot::kBlack, .width = 0.8});
+  figure.save(file);
+}
+
+void plot_sweeps(const method::SensitivityResult& sensitivity, const std::filesystem::path& file) {
+  const std::size_t panels = std::max<std::size_t>(sensitivity.influences.size(), 1);
+  const auto [rows, cols] = grid_for(panels);
+  plot::Figure figure(360.0 * static_cast<double>(cols), 280.0 * static_cast<double>(rows), rows,
+                      cols);
+  figure.set_title(fmt::format("One-at-a-time sweeps on {}", sensitivity.sequence));
+  for (std::size_t i = 0; i < sensitivity.influences.size(); ++i) {
+    const auto& p = sensitivity.influences[i];
+    auto& ax = figure.axes(i / cols, i % cols);
+    ax.set_title(fmt::format("{} (rho {:.2f}, p {:.2g})", p.parameter, p.test.rho, p.test.p_value));
+    ax.set_ylabel("mean ATE [m]");
+    std::vector<double> xs, ys;
+    for (const auto& v : p.points) {
+      xs.push_back(v.value);
+      ys.push_back(v.mean_ate);
+    }
+    ax.line(xs, ys, {.color = plot::palette(i), .width = 1.5});
+    ax.scatter(xs, ys, {.color = plot::palette(i), .size = 3.0});
+  }
+  figure.save(file);
+}
+
+void plot_top_view(const traj::Trajectory& ground_truth,
+                   const std::vector<TopViewSeries>& estimates, const std::string& title,
+                   const std::filesystem::path& file) {
+  plot::Figure figure(640, 560);
+  auto& ax = figure.axes();
+  ax.set_title(title);
+  ax.set_xlabel("x [m]");
+  ax.set_ylabel("z [m]");
+  ax.set_equal_aspect(true);
+  const auto xz = [](const traj::Trajectory& t, std::vector<double>& x, std::vector<double>& z) {
+    for (const auto& p : t.positions) {
+      x.push_back(p.x());
+      z.push_back(p.z());
+    }
+  };
+  std::vector<double> gx, gz;
+  xz(ground_truth, gx, gz);
+  ax.line(gx, gz, {.color = plot::kBlack, .width = 2.0, .dashed = true}, "ground truth");
+  for (std::size_t i = 0; i < estimates.size(); ++i) {
+    std::vector<double> ex, ez;
+    xz(estimates[i].trajectory, ex, ez);
+    ax.line(ex, ez, {.color = plot::palette(i), .width = 1.5}, estimates[i].label);
+  }
+  ax.legend(plot::LegendCorner::top_left);
+  figure.save(file);
+}
+
+}  // namespace slamtune::report

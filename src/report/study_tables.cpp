@@ -1,0 +1,174 @@
+#include "report/study_tables.hpp"
+
+#include <fmt/format.h>
+
+namespace slamtune::report {
+
+namespace {
+
+Cell optional_number(const std::optional<double>& v) {
+  return v ? Cell{*v} : Cell{std::monostate{}};
+}
+Cell count(std::size_t n) {
+  return Cell{static_cast<std::int64_t>(n)};
+}
+Cell text(std::string s) {
+  return Cell{std::move(s)};
+}
+
+}  // namespace
+
+Table baseline_table(const method::BaselineResult& baseline) {
+  Table t{"baseline",
+          "Default config: reference CI per sequence (failed runs excluded, counted)",
+          {"sequence", "runs", "failures", "mean", "std", "half_width", "lower", "upper"},
+          {}};
+  for (const auto& [name, seq] : baseline.sequences) {
+    const auto& s = seq.summary;
+    t.add_row({text(name), count(s.interval.runs), count(s.interval.failures), s.interval.mean,
+               s.std_sample, s.half_width, s.interval.lower, s.interval.upper});
+  }
+  return t;
+}
+
+Table baseline_runs_table(const method::BaselineResult& baseline) {
+  Table t{"baseline_runs",
+          "Every run of the default config",
+          {"sequence", "repeat", "outcome", "ate_rmse", "wall_seconds", "cause"},
+          {}};
+  for (const auto& [name, seq] : baseline.sequences) {
+    for (const auto& r : seq.runs) {
+      t.add_row({text(name), Cell{r.repeat}, text(r.outcome), optional_number(r.ate),
+                 r.wall_seconds, text(r.cause)});
+    }
+  }
+  return t;
+}
+
+Table sensitivity_table(const method::SensitivityResult& s) {
+  Table t{"sensitivity",
+          fmt::format("Spearman sensitivity on {} (ranked by |rho|; placebo: {})", s.sequence,
+                      s.placebo.empty() ? "none" : s.placebo),
+          {"rank", "parameter", "rho", "sign", "p_value", "p_method", "ci_lower", "ci_upper",
+           "significant", "selected", "values"},
+          {}};
+  for (const auto& p : s.influences) {
+    t.add_row({count(p.rank), text(p.parameter), p.test.rho, Cell{std::int64_t{p.sign()}},
+               p.test.p_value, text(to_string(p.test.method)), p.interval.lower, p.interval.upper,
+               text(p.significant ? "yes" : "no"),
+               text(p.parameter == s.placebo ? "placebo" : (p.selected ? "yes" : "no")),
+               count(p.points.size())});
+  }
+  return t;
+}
+
+Table sensitivity_points_table(const method::SensitivityResult& s) {
+  Table t{"sensitivity_points",
+          "Mean ATE per swept value",
+          {"parameter", "value", "mean_ate", "runs", "failures"},
+          {}};
+  for (const auto& p : s.influences) {
+    for (const auto& v : p.points) {
+      t.add_row({text(p.parameter), v.value, v.mean_ate, count(v.runs), count(v.failures)});
+    }
+  }
+  return t;
+}
+
+Table train_table(const method::TrainResult& train) {
+  Table t{"train_" + train.name,
+          fmt::format("Training '{}' ({}) on {}", train.name, train.optimizer,
+                      fmt::join(train.sequences, ", ")),
+          {"trial", "group", "stage", "frames_fraction", "repeats", "objective", "runs",
+           "run_seconds", "failure", "config"},
+          {}};
+  for (const auto& trial : train.trials) {
+    t.add_row({Cell{trial.optimizer_id}, Cell{std::int64_t{trial.group}},
+               Cell{std::int64_t{trial.stage}}, trial.frames_fraction, Cell{trial.repeats},
+               optional_number(trial.objective), count(trial.runs), trial.run_seconds,
+               text(trial.failure), text(config_key(trial.config))});
+  }
+  return t;
+}
+
+Table selection_table(const std::vector<method::SelectedConfig>& selection) {
+  Table t{"selection",
+          "Selected configs (thesis eq. 4.1: training ATE <= l_d, no failed run)",
+          {"rank", "from", "trial", "objective", "config"},
+          {}};
+  for (std::size_t i = 0; i < selection.size(); ++i) {
+    const auto& s = selection[i];
+    t.add_row({count(i + 1), text(s.from), Cell{s.optimizer_id}, s.objective, text(s.key)});
+  }
+  return t;
+}
+
+Table rates_table(const method::TestResult& test) {
+  Table t{
+      test.name + "_rates",
+      fmt::format("Rates on the test set of '{}' ({} run{} per sequence), % of sequences",
+                  test.name, test.repeats, test.repeats == 1 ? "" : "s"),
+      {"candidate", "optimal_Do", "proximal_Dp", "under_Du", "success_Ds", "failure_Df", "config"},
+      {}};
+  for (const auto& c : test.candidates) {
+    const auto& r = c.score.rates;
+    t.add_row({text(c.score.name), r.optimal, r.proximal, r.under_performing, r.success, r.failure,
+               text(c.config.key)});
+  }
+  return t;
+}
+
+Table error_reduction_table(const method::TestResult& test) {
+  Table t{test.name + "_error_reduction",
+          "Error reduction % = 100 (x_d - x_c) / x_d; 0.00 inside the default CI; empty: failed",
+          {"candidate"},
+          {}};
+  for (const auto& ref : test.references) t.columns.push_back(ref.sequence);
+  for (const auto& c : test.candidates) {
+    std::vector<Cell> row = {text(c.score.name)};
+    for (const auto& e : c.score.error_reductions) row.push_back(optional_number(e));
+    t.add_row(std::move(row));
+  }
+  return t;
+}
+
+Table test_runs_table(const method::TestResult& test) {
+  Table t{test.name + "_runs",
+          "Per candidate and sequence: ATE (or mean and CI), verdict, Welch p against the default",
+          {"candidate", "sequence", "runs", "failures", "ate_or_mean", "lower", "upper",
+           "default_lower", "default_upper", "verdict", "welch_p"},
+          {}};
+  for (const auto& c : test.candidates) {
+    for (std::size_t s = 0; s < test.references.size(); ++s) {
+      const auto& m = c.score.measurements[s];
+      const auto& ref = test.references[s];
+      t.add_row({text(c.score.name), text(ref.sequence), count(c.runs[s]), count(c.failures[s]),
+                 m.failed() ? Cell{} : Cell{m.value}, m.failed() ? Cell{} : Cell{m.lower},
+                 m.failed() ? Cell{} : Cell{m.upper}, ref.lower, ref.upper,
+                 text(method::to_string(c.score.verdicts[s])), optional_number(c.welch_p[s])});
+    }
+  }
+  return t;
+}
+
+std::vector<Table> study_tables(const method::StudyResults& results) {
+  std::vector<Table> tables;
+  if (results.baseline) {
+    tables.push_back(baseline_table(*results.baseline));
+    tables.push_back(baseline_runs_table(*results.baseline));
+  }
+  if (results.sensitivity) {
+    tables.push_back(sensitivity_table(*results.sensitivity));
+    tables.push_back(sensitivity_points_table(*results.sensitivity));
+  }
+  for (const auto& train : results.trains) tables.push_back(train_table(train));
+  if (results.selection) tables.push_back(selection_table(*results.selection));
+  for (const auto& test : results.tests) {
+    tables.push_back(rates_table(test));
+    tables.push_back(error_reduction_table(test));
+    tables.push_back(test_runs_table(test));
+  }
+  return tables;
+}
+
+}  // namespace slamtune::report

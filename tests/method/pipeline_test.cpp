@@ -1,0 +1,160 @@
+#include "method/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
+#include "core/input_error.hpp"
+#include "model_executor.hpp"
+
+namespace slamtune::method {
+namespace {
+
+const std::string kStudy = R"(study: model
+seed: 3
+workers: 2
+target: {kind: stvo}
+sequences:
+  train: {path: /data/train, frames: "0:100"}
+  test-a: /data/test-a
+  big: /data/big
+space:
+  a: {type: float, default: 1.0, min: 0.5, max: 2.0}
+steps:
+  - baseline: {sequences: [train, test-a, big], repeats: 12}
+  - sensitivity: {sequence: train, repeats: 3, top: 2, placebo: placebo}
+  - train: {name: rs, sequences: [train], optimizer: {kind: random}, budget: {runs: 30}}
+  - select: {top: 3}
+  - test: {sequences: [test-a, big], repeats: 1}
+  - test: {name: full, sequences: [test-a, big], repeats: 8}
+)";
+
+PipelineSetup model_setup() {
+  PipelineSetup setup;
+  setup.space.add(Parameter::thesis("a", ParamType::kFloat, ParamValue{1.0}));
+  setup.space.add(Parameter::thesis("b", ParamType::kFloat, ParamValue{1.0}));
+  setup.placebo = Parameter::thesis("placebo", ParamType::kFloat, ParamValue{1.0});
+  for (const auto* name : {"train", "test-a", "big"}) {
+    setup.sequences[name] = {name, std::string("/data/") + name, 0, 100, 100};
+  }
+  return setup;
+}
+
+class PipelineTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    file = parse_study_file(kStudy, "/tmp/model.yaml");
+    storage = study::open_storage("sqlite::memory:");
+    executor = std::make_unique<testing::ModelExecutor>(*storage);
+  }
+  StudyFile file;
+  std::unique_ptr<study::Storage> storage;
+  std::unique_ptr<testing::ModelExecutor> executor;
+  std::ostringstream log;
+};
+
+TEST_F(PipelineTest, RunsEveryStepAndFindsTheInfluentialParameter) {
+  Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
+  pipeline.run();
+  const auto results = collect_results(file, *storage);
+
+  ASSERT_TRUE(results.baseline);
+  const auto& train_ci = results.baseline->sequences.at("train").summary;
+  EXPECT_EQ(train_ci.interval.runs, 12u);
+  EXPECT_NEAR(train_ci.interval.mean, 0.1 + 0.2 * 0.09 + 0.001, 0.003);
+  EXPECT_LT(train_ci.interval.lower, train_ci.interval.mean);
+
+  ASSERT_TRUE(results.sensitivity);
+  const auto& influences = results.sensitivity->influences;
+  ASSERT_EQ(influences.size(), 3u);  // a, b and the placebo
+  const auto find = [&](const std::string& name) {
+    return *std::find_if(influences.begin(), influences.end(),
+                         [&](const auto& p) { return p.parameter == name; });
+  };
+  EXPECT_TRUE(find("a").significant);
+  // b's effect is tiny but exactly monotone, and repeat r of every value shares one seed
+  // (common random numbers), so it is found too.
+  EXPECT_TRUE(find("b").significant);
+  EXPECT_EQ(find("b").sign(), 1);
+  // a >= 1.9 crashes: 1.925 and 2.0 are absent from a's points (21 thesis values on [0.5, 2]).
+  EXPECT_EQ(find("a").points.size(), 19u);
+  ASSERT_TRUE(results.sensitivity->placebo_significant.has_value());
+  EXPECT_FALSE(*results.sensitivity->placebo_significant);
+  EXPECT_EQ(find("placebo").selected, false);
+  ASSERT_EQ(results.sensitivity->selected.size(), 2u);
+
+  ASSERT_EQ(results.trains.size(), 1u);
+  const auto& train = results.trains[0];
+  EXPECT_EQ(train.runs, 30u);  // budget: 30 runs (15 asks of 2)
+  for (const auto& trial : train.trials) {
+    EXPECT_EQ(trial.config.size(), 2u);  // the selected parameters, never the placebo
+    EXPECT_FALSE(trial.config.contains("placebo"));
+  }
+
+  ASSERT_TRUE(results.selection);
+  ASSERT_FALSE(results.selection->empty());
+  EXPECT_LE(results.selection->size(), 3u);
+  for (const auto& s : *results.selection) {
+    EXPECT_LE(s.objective, train_ci.interval.lower);  // eq. 4.1
+  }
+  for (std::size_t i = 1; i < results.selection->size(); ++i) {
+    EXPECT_LE((*results.selection)[i - 1].objective, (*results.selection)[i].objective);
+  }
+
+  ASSERT_EQ(results.tests.size(), 2u);
+  const auto& quick = results.tests[0];
+  ASSERT_EQ(quick.candidates.size(), results.selection->size());
+  // The model's optimum is everywhere: a selected config beats the default on both sequences.
+  EXPECT_DOUBLE_EQ(quick.candidates[0].score.rates.optimal, 100.0);
+  const auto& full = results.tests[1];
+  EXPECT_EQ(full.candidates[0].runs[0], 8u);
+  EXPECT_EQ(full.candidates[0].score.measurements[0].kind, Measurement::Kind::interval);
+  ASSERT_TRUE(full.candidates[0].welch_p[0]);
+  EXPECT_LT(*full.candidates[0].welch_p[0], 1e-6);
+  EXPECT_GT(*full.candidates[0].score.error_reductions[1], 0.0);
+}
+
+TEST_F(PipelineTest, ResumeRunsNothingTwiceAndAFreshStartIsRefused) {
+  {
+    Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
+    pipeline.run();
+  }
+  const std::size_t first = executor->executed;
+  EXPECT_GT(first, 100u);
+  EXPECT_THROW(Pipeline(file, model_setup(), *storage, *executor, log, false), InputError);
+  // Forget that the steps were done: every step replays against storage without a new run.
+  for (const auto* step : {"baseline", "sensitivity", "rs", "select", "test", "full"}) {
+    storage->set_study_value(1, std::string("done:") + step, nullptr);
+  }
+  const auto before = collect_results(file, *storage);
+  Pipeline again(file, model_setup(), *storage, *executor, log, true);
+  again.run();
+  EXPECT_EQ(executor->executed, first);
+  const auto after = collect_results(file, *storage);
+  ASSERT_EQ(before.trains[0].trials.size(), after.trains[0].trials.size());
+  EXPECT_EQ(before.selection->front().key, after.selection->front().key);
+}
+
+TEST_F(PipelineTest, SeveralTrainingSequencesAreNormalisedByTheDefault) {
+  const std::string text = std::string(kStudy).replace(kStudy.find("sequences: [train], optimizer"),
+                                                       std::string("sequences: [train]").size(),
+                                                       "sequences: [train, big]");
+  file = parse_study_file(text, "/tmp/model.yaml");
+  Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
+  pipeline.run();
+  const auto results = collect_results(file, *storage);
+  const auto& baseline = results.baseline->sequences;
+  for (const auto& trial : results.trains[0].trials) {
+    if (!trial.objective) continue;
+    const double expected =
+        (*trial.sequence_means.at("train") / baseline.at("train").summary.interval.mean +
+         *trial.sequence_means.at("big") / baseline.at("big").summary.interval.mean) /
+        2.0;
+    EXPECT_NEAR(*trial.objective, expected, 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace slamtune::method
