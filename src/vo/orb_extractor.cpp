@@ -210,11 +210,18 @@ ExtractedFeatures OrbExtractor::extract(const cv::Mat& image) const {
       const auto& pattern = rotated_[bin];
       const std::uint8_t* bcenter = blurred.ptr<std::uint8_t>(cy) + cx;
       const auto bstep = static_cast<int>(blurred.step);
+      // Branch-free: the comparison result is shifted into place (a branch per bit mispredicts
+      // half the time on texture).
       Descriptor d{};
-      for (std::size_t bit = 0; bit < 256; ++bit) {
-        const auto& p = pattern[bit];
-        if (bcenter[p[1] * bstep + p[0]] < bcenter[p[3] * bstep + p[2]])
-          d[bit / 64] |= std::uint64_t{1} << (bit % 64);
+      for (std::size_t word = 0; word < 4; ++word) {
+        std::uint64_t bits = 0;
+        for (std::size_t b = 0; b < 64; ++b) {
+          const auto& p = pattern[word * 64 + b];
+          bits |= static_cast<std::uint64_t>(bcenter[p[1] * bstep + p[0]] <
+                                             bcenter[p[3] * bstep + p[2]])
+                  << b;
+        }
+        d[word] = bits;
       }
       const auto scale = static_cast<float>(scales_[level]);
       kp.x *= scale;

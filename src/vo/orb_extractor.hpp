@@ -34,7 +34,7 @@ class OrbExtractor {
 
   ExtractedFeatures extract(const cv::Mat& image) const;
 
-  // Pyramid only (for the stereo SAD refinement of an image without features).
+  // Pyramid only.
   std::vector<cv::Mat> build_pyramid(const cv::Mat& image) const;
 
   const std::vector<double>& scales() const { return scales_; }

@@ -1,0 +1,1 @@
+slamtune_add_test_folder(vo DEPENDS slamtune_vo)
