@@ -93,6 +93,13 @@ class Keys {
   std::set<std::string> allowed_{"kind", "seed"};
 };
 
+// `repeats:` for the single-fidelity kinds: every trial averages that many runs.
+void read_fixed_fidelity(Keys& keys, Optimizer& optimizer) {
+  Fidelity f;
+  f.repeats = static_cast<int>(keys.count("repeats", 1, 1));
+  optimizer.set_fixed_fidelity(f);
+}
+
 HyperbandOptions read_hyperband(Keys& keys) {
   HyperbandOptions o;
   o.max_resource = keys.number("max_resource", o.max_resource);
@@ -135,22 +142,25 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
   try {
     std::unique_ptr<Optimizer> optimizer;
     if (kind == "grid") {
-      keys.check_unknown();
       optimizer = std::make_unique<GridSearch>(std::move(space));
-    } else if (kind == "random") {
+      read_fixed_fidelity(keys, *optimizer);
       keys.check_unknown();
+    } else if (kind == "random") {
       optimizer = std::make_unique<RandomSearch>(std::move(space), seed);
+      read_fixed_fidelity(keys, *optimizer);
+      keys.check_unknown();
     } else if (kind == "ga") {
       GeneticOptions o;
       o.population = keys.count("population", o.population, 4);
       o.generations = keys.count("generations", o.generations, 1);
       o.mutation_rate = keys.number("mutation_rate", o.mutation_rate);
       o.reevaluate_parents = keys.flag("reevaluate_parents", o.reevaluate_parents);
-      keys.check_unknown();
       if (o.population % 4 != 0) {
         keys.fail(keys.get("population"), "population must be a multiple of 4 (pairs of halves)");
       }
       optimizer = std::make_unique<GeneticAlgorithm>(std::move(space), o, seed);
+      read_fixed_fidelity(keys, *optimizer);
+      keys.check_unknown();
     } else if (kind == "hyperband") {
       const auto o = read_hyperband(keys);
       keys.check_unknown();
@@ -165,8 +175,9 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
       o.constant_liar = keys.flag("constant_liar", o.constant_liar);
       o.bins = keys.count("bins", o.bins, 8);
       o.exact_limit = keys.count("exact_limit", o.exact_limit);
-      keys.check_unknown();
       optimizer = std::make_unique<Tpe>(std::move(space), o, seed);
+      read_fixed_fidelity(keys, *optimizer);
+      keys.check_unknown();
     } else {
       BohbOptions o;
       o.hyperband = read_hyperband(keys);
