@@ -2,4 +2,4 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XLSXWRITER REQUIRED IMPORTED_TARGET xlsxwriter)
 slamtune_add_layer(report DEPENDS slamtune_core slamtune_method slamtune_plot slamtune_traj
-                   PkgConfig::XLSXWRITER fmt::fmt nlohmann_json::nlohmann_json)
+                   slamtune_dataset PkgConfig::XLSXWRITER fmt::fmt nlohmann_json::nlohmann_json)

@@ -82,6 +82,30 @@ std::string strip_xml_declaration(const std::string& svg) {
   return svg;
 }
 
+// Several SVG documents inlined in one page share one id space: cairo names its glyphs and
+// clips "glyph0-1", "clip1" in every file, so a later figure would draw with an earlier one's
+// glyphs. Each figure's ids (and the references to them) get a prefix of their own.
+std::string prefix_svg_ids(const std::string& svg, const std::string& prefix) {
+  std::string out;
+  out.reserve(svg.size() + svg.size() / 20);
+  const std::string patterns[] = {"id=\"", "href=\"#", "url(#"};
+  std::size_t i = 0;
+  while (i < svg.size()) {
+    bool matched = false;
+    for (const auto& pattern : patterns) {
+      if (svg.compare(i, pattern.size(), pattern) == 0) {
+        out += pattern;
+        out += prefix;
+        i += pattern.size();
+        matched = true;
+        break;
+      }
+    }
+    if (!matched) out += svg[i++];
+  }
+  return out;
+}
+
 std::string render_table(const Table& table) {
   std::string out = "<table>";
   if (!table.title.empty()) out += "<caption>" + html_escape(table.title) + "</caption>";
@@ -112,6 +136,7 @@ std::string render_html(const HtmlPage& page) {
     }
     out += "</ul></nav>\n";
   }
+  std::size_t figure_count = 0;
   for (std::size_t i = 0; i < page.sections.size(); ++i) {
     const auto& section = page.sections[i];
     out += fmt::format("<section id=\"s{}\"><h2>{}</h2>\n", i, html_escape(section.heading));
@@ -119,7 +144,8 @@ std::string render_html(const HtmlPage& page) {
     for (const auto& figure : section.figures) {
       out += "<figure>";
       if (!figure.svg.empty()) {
-        out += strip_xml_declaration(figure.svg);
+        out += prefix_svg_ids(strip_xml_declaration(figure.svg), fmt::format("f{}-", figure_count));
+        ++figure_count;
       } else if (!figure.png.empty()) {
         out += "<img alt=\"" + html_escape(figure.caption) + "\" src=\"data:image/png;base64," +
                base64_encode(figure.png) + "\">";

@@ -83,7 +83,10 @@ TEST(Html, IsSelfContainedWithInlineSvgAndBase64Png) {
   s.paragraphs = {"Runs & CIs"};
   s.tables = {sample_table()};
   s.figures.push_back(
-      {"an svg", "<?xml version=\"1.0\"?><svg xmlns=\"http://www.w3.org/2000/svg\"/>", {}});
+      {"an svg",
+       "<?xml version=\"1.0\"?><svg xmlns=\"http://www.w3.org/2000/svg\"><g id=\"glyph0-1\"/>"
+       "<use xlink:href=\"#glyph0-1\"/><path clip-path=\"url(#clip1)\"/></svg>",
+       {}});
   s.figures.push_back({"a png", "", {0x89, 'P', 'N', 'G'}});
   page.sections = {s, s};
   const std::string html = render_html(page);
@@ -91,7 +94,12 @@ TEST(Html, IsSelfContainedWithInlineSvgAndBase64Png) {
   EXPECT_NE(html.find("Runs &amp; CIs"), std::string::npos);
   EXPECT_EQ(html.find("<?xml"), std::string::npos);
   EXPECT_NE(html.find("<svg xmlns"), std::string::npos);
+  EXPECT_EQ(html.find("<?xml"), std::string::npos);
   EXPECT_NE(html.find("data:image/png;base64,iVBORw=="), std::string::npos);
+  // Each inlined SVG gets its own id prefix (sections repeat the same figure here).
+  EXPECT_NE(html.find("id=\"f0-glyph0-1\""), std::string::npos);
+  EXPECT_NE(html.find("href=\"#f1-glyph0-1\""), std::string::npos);
+  EXPECT_NE(html.find("url(#f1-clip1)"), std::string::npos);
   EXPECT_NE(html.find("<td>0.966512</td>"), std::string::npos);
   // Nothing is fetched: no external references.
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);

@@ -1,0 +1,258 @@
+#include "report/study_report.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/input_error.hpp"
+#include "dataset/stereo_sequence.hpp"
+#include "report/exports.hpp"
+#include "report/html_page.hpp"
+#include "report/plots.hpp"
+#include "report/study_tables.hpp"
+#include "traj/ape.hpp"
+#include "traj/trajectory_io.hpp"
+
+namespace slamtune::report {
+
+namespace {
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Saves the figure both ways and returns the SVG for inlining.
+template <class Draw>
+Figure figure(const std::filesystem::path& dir, const std::string& name, const std::string& caption,
+              Draw draw) {
+  draw(dir / (name + ".svg"));
+  draw(dir / (name + ".png"));
+  return {caption, read_text(dir / (name + ".svg")), {}};
+}
+
+Table cut(Table table, std::size_t max_rows, std::vector<std::string>& notes) {
+  if (table.rows.size() > max_rows) {
+    notes.push_back(fmt::format("Table {} shows its first {} of {} rows; the exports hold all.",
+                                table.name, max_rows, table.rows.size()));
+    table.rows.resize(max_rows);
+  }
+  return table;
+}
+
+// Ground truth of [first, end) re-anchored at its first pose, and the estimate aligned onto it
+// (SE(3), by index over the poses both have), as the ATE was computed.
+std::optional<Figure> top_view(
+    const method::StudyFile& file, const std::string& sequence,
+    const std::vector<std::pair<std::string, const method::RunView*>>& runs,
+    const std::filesystem::path& dir) {
+  const auto* entry = file.find_sequence(sequence);
+  if (!entry) return std::nullopt;
+  try {
+    const auto opened = dataset::open_stereo_sequence(entry->path);
+    if (!opened.ground_truth) return std::nullopt;
+    const auto gt_all = traj::read_trajectory(*opened.ground_truth, traj::TrajectoryFormat::kitti,
+                                              {}, [](const std::string&) {});
+    std::vector<TopViewSeries> series;
+    traj::Trajectory truth;
+    for (const auto& [label, run] : runs) {
+      if (!run || run->trajectory.empty() || !std::filesystem::exists(run->trajectory)) continue;
+      auto estimate = traj::read_trajectory(run->trajectory, traj::TrajectoryFormat::kitti, {},
+                                            [](const std::string&) {});
+      const auto first = static_cast<std::size_t>(run->first_frame);
+      const std::size_t count = std::min(estimate.size(), gt_all.size() - first);
+      auto slice = gt_all.slice(first, count);
+      transform_in_place(slice, slice.pose(0).inverse());
+      estimate = estimate.slice(0, count);
+      traj::ApeOptions ape;
+      ape.alignment = traj::AlignmentType::se3;
+      ape.association.force_index = true;
+      const auto result = traj::evaluate_ape(slice, estimate, ape);
+      traj::apply_alignment(estimate, result.alignment);
+      if (truth.empty() || slice.size() > truth.size()) truth = slice;
+      series.push_back(
+          {fmt::format("{} (ATE {:.3f} m)", label, result.stats.rmse), std::move(estimate)});
+    }
+    if (series.empty()) return std::nullopt;
+    const std::string name = "top_view_" + sequence;
+    return figure(
+        dir, name,
+        fmt::format("Top view of {}: ground truth against the estimates (SE(3)-aligned)", sequence),
+        [&](const std::filesystem::path& f) {
+          plot_top_view(truth, series, fmt::format("{}: top view", sequence), f);
+        });
+  } catch (const std::exception&) {
+    return std::nullopt;  // a run's files may have been cleaned up; the tables still stand
+  }
+}
+
+}  // namespace
+
+std::filesystem::path write_study_report(const method::StudyFile& file,
+                                         const method::StudyResults& results,
+                                         const std::filesystem::path& out,
+                                         const ReportOptions& options) {
+  const auto figures = out / "figures";
+  std::error_code ec;
+  std::filesystem::create_directories(figures, ec);
+  if (ec) throw InputError(out.string(), 0, "cannot create folder: " + ec.message());
+
+  HtmlPage page;
+  page.title = fmt::format("slamtune study '{}'", results.name);
+  page.subtitle = fmt::format("study file {} - storage {}", file.path.string(), results.storage);
+
+  Section summary{"Summary", {}, {}, {}};
+  if (results.sensitivity && results.sensitivity->placebo_significant) {
+    summary.paragraphs.push_back(
+        fmt::format("Placebo check: parameter {} (ignored by the target) came out {}.",
+                    results.sensitivity->placebo,
+                    *results.sensitivity->placebo_significant
+                        ? "SIGNIFICANT - the sensitivity sweep is too noisy to trust; add repeats"
+                        : "not significant, as it must"));
+  }
+  if (results.sensitivity && !results.sensitivity->selected.empty()) {
+    summary.paragraphs.push_back(fmt::format("Parameters tuned (top k by |rho|): {}.",
+                                             fmt::join(results.sensitivity->selected, ", ")));
+  }
+  if (results.selection) {
+    summary.paragraphs.push_back(
+        fmt::format("{} trained config(s) passed eq. 4.1 (training ATE <= l_d, no failure).",
+                    results.selection->size()));
+  }
+  for (const auto& test : results.tests) {
+    for (const auto& c : test.candidates) {
+      summary.paragraphs.push_back(fmt::format(
+          "{} on test '{}': optimal {:.0f}%, proximal {:.0f}%, under-performing {:.0f}%, "
+          "success {:.0f}%, failure {:.0f}%.",
+          c.score.name, test.name, c.score.rates.optimal, c.score.rates.proximal,
+          c.score.rates.under_performing, c.score.rates.success, c.score.rates.failure));
+    }
+  }
+  if (summary.paragraphs.empty()) summary.paragraphs.push_back("No step has results yet.");
+  page.sections.push_back(std::move(summary));
+
+  std::vector<std::string> notes;
+  if (results.baseline) {
+    Section s{"Baseline: the default config's reference intervals",
+              {"Failed runs are excluded from the statistics and counted apart."},
+              {baseline_table(*results.baseline)},
+              {}};
+    page.sections.push_back(std::move(s));
+  }
+  if (results.sensitivity && !results.sensitivity->influences.empty()) {
+    const auto& sens = *results.sensitivity;
+    Section s{"Sensitivity: Spearman's rho per parameter",
+              {"One-at-a-time sweep, all other parameters at default; rho between value and mean "
+               "ATE, ranked by |rho|, with a p-value (exact permutation for n <= 10, else t) and "
+               "a 95% percentile bootstrap interval."},
+              {sensitivity_table(sens)},
+              {}};
+    s.figures.push_back(figure(figures, "sensitivity", "Spearman's rho with bootstrap CIs",
+                               [&](const auto& f) { plot_sensitivity(sens, f); }));
+    s.figures.push_back(figure(figures, "sweeps", "Mean ATE against each swept value",
+                               [&](const auto& f) { plot_sweeps(sens, f); }));
+    page.sections.push_back(std::move(s));
+  }
+  if (!results.trains.empty()) {
+    Section s{"Training", {}, {}, {}};
+    s.figures.push_back(
+        figure(figures, "convergence", "Best objective so far against runs and against run time",
+               [&](const auto& f) { plot_convergence(results.trains, file.workers, f); }));
+    for (const auto& train : results.trains) {
+      s.paragraphs.push_back(fmt::format(
+          "{} ({}): {} trials, {} runs, {:.0f} s of run time{}.", train.name, train.optimizer,
+          train.trials.size(), train.runs, train.run_seconds, train.done ? "" : " (not finished)"));
+      auto table = train_table(train);
+      // The page shows the best trials first; the exports keep the optimiser's order.
+      std::stable_sort(table.rows.begin(), table.rows.end(), [](const auto& a, const auto& b) {
+        const auto* x = std::get_if<double>(&a[5]);
+        const auto* y = std::get_if<double>(&b[5]);
+        if (x && y) return *x < *y;
+        return x != nullptr && y == nullptr;
+      });
+      s.tables.push_back(cut(std::move(table), options.max_rows_in_page, notes));
+    }
+    page.sections.push_back(std::move(s));
+  }
+  if (results.selection) {
+    page.sections.push_back(
+        {"Selection (thesis eq. 4.1)", {}, {selection_table(*results.selection)}, {}});
+  }
+  for (const auto& test : results.tests) {
+    Section s{fmt::format("Test '{}' ({} run{} per sequence)", test.name, test.repeats,
+                          test.repeats == 1 ? "" : "s"),
+              {"optimal: candidate (CI) below the default's lower bound; under-performing: above "
+               "its upper bound; proximal otherwise; failure counted apart."},
+              {rates_table(test), error_reduction_table(test), test_runs_table(test)},
+              {}};
+    if (!test.candidates.empty()) {
+      s.figures.push_back(
+          figure(figures, "test_" + test.name,
+                 "Candidates against the default's CI per sequence (thesis Fig. 4.1)",
+                 [&](const auto& f) { plot_test_intervals(test, f); }));
+    }
+    page.sections.push_back(std::move(s));
+  }
+  if (options.trajectories && !results.tests.empty() && results.baseline) {
+    Section s{"Trajectories", {}, {}, {}};
+    const auto& test = results.tests.front();
+    for (std::size_t i = 0; i < test.references.size(); ++i) {
+      const auto& sequence = test.references[i].sequence;
+      std::vector<std::pair<std::string, const method::RunView*>> runs;
+      const auto b = results.baseline->sequences.find(sequence);
+      if (b != results.baseline->sequences.end() && !b->second.runs.empty()) {
+        runs.push_back({"default", &b->second.runs.front()});
+      }
+      if (!test.candidates.empty() && !test.candidates.front().run_views[i].empty()) {
+        runs.push_back(
+            {test.candidates.front().score.name, &test.candidates.front().run_views[i].front()});
+      }
+      if (auto f = top_view(file, sequence, runs, figures)) s.figures.push_back(std::move(*f));
+    }
+    if (!s.figures.empty()) page.sections.push_back(std::move(s));
+  }
+  if (!notes.empty()) page.sections.push_back({"Notes", notes, {}, {}});
+
+  const auto path = out / "index.html";
+  std::ofstream html(path, std::ios::binary);
+  if (!html) throw InputError(path.string(), 0, "cannot write the report");
+  html << render_html(page);
+  return path;
+}
+
+ExportFormat parse_export_format(const std::string& text) {
+  if (text == "csv") return ExportFormat::csv;
+  if (text == "xlsx") return ExportFormat::xlsx;
+  if (text == "json") return ExportFormat::json;
+  throw InputError("--format", 0, fmt::format("'{}': use csv, xlsx or json", text));
+}
+
+std::vector<std::string> export_study(const method::StudyResults& results, ExportFormat format,
+                                      const std::filesystem::path& out) {
+  const auto tables = study_tables(results);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw InputError(out.string(), 0, "cannot create folder: " + ec.message());
+  switch (format) {
+    case ExportFormat::csv:
+      return write_csv_tables(tables, out.string());
+    case ExportFormat::xlsx: {
+      const auto path = (out / (results.name + ".xlsx")).string();
+      write_xlsx(tables, path);
+      return {path};
+    }
+    case ExportFormat::json:
+      break;
+  }
+  auto document = tables_json(tables);
+  document["study"] = results.name;
+  document["storage"] = results.storage;
+  const auto path = (out / (results.name + ".json")).string();
+  write_json(document, path);
+  return {path};
+}
+
+}  // namespace slamtune::report
