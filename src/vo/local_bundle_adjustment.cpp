@@ -11,18 +11,13 @@ namespace slamtune::vo {
 namespace {
 
 struct PoseBlock {
-  std::array<double, 4> q{};  // x y z w
-  std::array<double, 3> t{};
+  PoseBlock7 x{};
   KeyFrame* kf = nullptr;
   bool fixed = false;
 };
 
 Eigen::Isometry3d to_pose(const PoseBlock& b) {
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() =
-      Eigen::Quaterniond(b.q[3], b.q[0], b.q[1], b.q[2]).normalized().toRotationMatrix();
-  pose.translation() = Eigen::Vector3d(b.t[0], b.t[1], b.t[2]);
-  return pose;
+  return from_block(b.x.data());
 }
 
 struct Edge {
@@ -41,9 +36,7 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
   std::map<std::uint64_t, PoseBlock> poses;
   const auto add_pose = [&](KeyFrame* kf, bool fixed) {
     PoseBlock b;
-    const Eigen::Quaterniond q(kf->Tcw.rotation());
-    b.q = {q.x(), q.y(), q.z(), q.w()};
-    b.t = {kf->Tcw.translation().x(), kf->Tcw.translation().y(), kf->Tcw.translation().z()};
+    b.x = to_block(kf->Tcw);
     b.kf = kf;
     b.fixed = fixed;
     poses.emplace(kf->id, b);
@@ -100,21 +93,16 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
     std::set<PoseBlock*> added;
     for (auto& e : edges) {
       if (e.outlier) continue;
-      ceres::CostFunction* cost = e.obs.stereo() ? BundleResidual<3>::create(camera, e.obs)
-                                                 : BundleResidual<2>::create(camera, e.obs);
+      ceres::CostFunction* cost = new BundleCost(camera, e.obs);
       ceres::LossFunction* loss =
           robust ? make_robust_loss(options.robust_kernel,
                                     e.obs.stereo() ? options.chi2_stereo : options.chi2_mono)
                  : nullptr;
       if (added.insert(e.pose).second) {
-        problem.AddParameterBlock(e.pose->q.data(), 4, new ceres::EigenQuaternionManifold);
-        problem.AddParameterBlock(e.pose->t.data(), 3);
-        if (e.pose->fixed) {
-          problem.SetParameterBlockConstant(e.pose->q.data());
-          problem.SetParameterBlockConstant(e.pose->t.data());
-        }
+        problem.AddParameterBlock(e.pose->x.data(), 7, new PoseManifold);
+        if (e.pose->fixed) problem.SetParameterBlockConstant(e.pose->x.data());
       }
-      problem.AddResidualBlock(cost, loss, e.pose->q.data(), e.pose->t.data(), e.position->data());
+      problem.AddResidualBlock(cost, loss, e.pose->x.data(), e.position->data());
     }
     ceres::Solver::Options solver;
     solver.linear_solver_type = ceres::DENSE_SCHUR;

@@ -20,30 +20,27 @@ int optimize_pose(Frame& frame, const StereoCamera& camera, const PoseOptimizerO
   }
   if (used.size() < 3) return 0;
 
-  Eigen::Quaterniond q(frame.Tcw.rotation());
-  Eigen::Vector3d t = frame.Tcw.translation();
+  PoseBlock7 pose_block = to_block(frame.Tcw);
   int inliers = 0;
   for (int round = 0; round < options.rounds; ++round) {
     ceres::Problem::Options problem_options;
     problem_options.manifold_ownership = ceres::TAKE_OWNERSHIP;
     ceres::Problem problem(problem_options);
-    problem.AddParameterBlock(q.coeffs().data(), 4, new ceres::EigenQuaternionManifold);
-    problem.AddParameterBlock(t.data(), 3);
+    problem.AddParameterBlock(pose_block.data(), 7, new PoseManifold);
     int active = 0;
     for (std::size_t k = 0; k < used.size(); ++k) {
       const std::size_t i = used[k];
       if (frame.outlier[i]) continue;
       const auto& obs = observations[k];
       const auto& point = frame.points[i]->position;
-      ceres::CostFunction* cost = obs.stereo() ? PoseResidual<3>::create(camera, obs, point)
-                                               : PoseResidual<2>::create(camera, obs, point);
+      ceres::CostFunction* cost = new PoseCost(camera, obs, point);
       // The kernel only in the first rounds: the last round fits the inliers by least squares.
       ceres::LossFunction* loss =
           round < options.rounds - 1 || options.rounds == 1
               ? make_robust_loss(options.robust_kernel,
                                  obs.stereo() ? options.chi2_stereo : options.chi2_mono)
               : nullptr;
-      problem.AddResidualBlock(cost, loss, q.coeffs().data(), t.data());
+      problem.AddResidualBlock(cost, loss, pose_block.data());
       ++active;
     }
     if (active < 3) break;
@@ -55,9 +52,7 @@ int optimize_pose(Frame& frame, const StereoCamera& camera, const PoseOptimizerO
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
 
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.linear() = q.normalized().toRotationMatrix();
-    pose.translation() = t;
+    const Eigen::Isometry3d pose = from_block(pose_block.data());
     inliers = 0;
     for (std::size_t k = 0; k < used.size(); ++k) {
       const std::size_t i = used[k];
@@ -68,8 +63,7 @@ int optimize_pose(Frame& frame, const StereoCamera& camera, const PoseOptimizerO
     }
     if (inliers < 10 && round > 0) break;
   }
-  frame.Tcw.linear() = q.normalized().toRotationMatrix();
-  frame.Tcw.translation() = t;
+  frame.Tcw = from_block(pose_block.data());
   return inliers;
 }
 

@@ -2,12 +2,19 @@
 // Residuals of one keypoint observation of a 3D point, for Ceres: (u, v) for a monocular
 // keypoint, (u, v, uR) for a stereo one, each whitened by the keypoint's level scale
 // (sigma = scale), so chi-square gates apply to the squared residual norm.
-// The pose is a unit quaternion (Eigen order x, y, z, w) and a translation, world -> camera.
+//
+// A pose (world -> camera) is one 7-number block [qx qy qz qw tx ty tz] on PoseManifold, whose
+// tangent step is a rotation vector applied on the left and a translation increment. The cost
+// functions give analytic Jacobians in that tangent space (stored in the first 6 of the 7
+// ambient columns; PoseManifold's PlusJacobian selects exactly those), which is several times
+// cheaper than automatic differentiation through the quaternion.
 
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
+#include <string>
 
 #include "vo/stereo_camera.hpp"
 
@@ -19,53 +26,43 @@ struct Observation {
   bool stereo() const { return ur >= 0; }
 };
 
-template <typename T>
-void project_residual(const StereoCamera& cam, const Observation& obs, const T* q, const T* t,
-                      const T* x, T* residual) {
-  const Eigen::Map<const Eigen::Quaternion<T>> rotation(q);
-  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> translation(t);
-  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> point(x);
-  const Eigen::Matrix<T, 3, 1> pc = rotation * point + translation;
-  const T inv_z = T(1.0) / pc.z();
-  const T u = T(cam.fx) * pc.x() * inv_z + T(cam.cx);
-  residual[0] = (u - T(obs.u)) * T(obs.inv_sigma);
-  residual[1] = (T(cam.fy) * pc.y() * inv_z + T(cam.cy) - T(obs.v)) * T(obs.inv_sigma);
-  if (obs.stereo()) residual[2] = (u - T(cam.bf()) * inv_z - T(obs.ur)) * T(obs.inv_sigma);
-}
+using PoseBlock7 = std::array<double, 7>;
+PoseBlock7 to_block(const Eigen::Isometry3d& Tcw);
+Eigen::Isometry3d from_block(const double* block);
 
-// Pose and point both free (bundle adjustment).
-template <int kResiduals>
-struct BundleResidual {
-  StereoCamera camera;
-  Observation obs;
-  template <typename T>
-  bool operator()(const T* q, const T* t, const T* x, T* residual) const {
-    project_residual(camera, obs, q, t, x, residual);
-    return true;
-  }
-  static ceres::CostFunction* create(const StereoCamera& camera, const Observation& obs) {
-    return new ceres::AutoDiffCostFunction<BundleResidual, kResiduals, 4, 3, 3>(
-        new BundleResidual{camera, obs});
-  }
+class PoseManifold final : public ceres::Manifold {
+ public:
+  int AmbientSize() const override { return 7; }
+  int TangentSize() const override { return 6; }
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override;
+  bool PlusJacobian(const double* x, double* jacobian) const override;
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override;
+  bool MinusJacobian(const double* x, double* jacobian) const override;
 };
 
-// The point held fixed (pose-only optimisation).
-template <int kResiduals>
-struct PoseResidual {
-  StereoCamera camera;
-  Observation obs;
-  Eigen::Vector3d point;
-  template <typename T>
-  bool operator()(const T* q, const T* t, T* residual) const {
-    const T x[3] = {T(point.x()), T(point.y()), T(point.z())};
-    project_residual(camera, obs, q, t, x, residual);
-    return true;
-  }
-  static ceres::CostFunction* create(const StereoCamera& camera, const Observation& obs,
-                                     const Eigen::Vector3d& point) {
-    return new ceres::AutoDiffCostFunction<PoseResidual, kResiduals, 4, 3>(
-        new PoseResidual{camera, obs, point});
-  }
+// Pose (7) and point (3) free: bundle adjustment.
+class BundleCost final : public ceres::CostFunction {
+ public:
+  BundleCost(const StereoCamera& camera, const Observation& obs);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  StereoCamera camera_;
+  Observation obs_;
+};
+
+// The point held fixed: pose-only optimisation.
+class PoseCost final : public ceres::CostFunction {
+ public:
+  PoseCost(const StereoCamera& camera, const Observation& obs, const Eigen::Vector3d& point);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  StereoCamera camera_;
+  Observation obs_;
+  Eigen::Vector3d point_;
 };
 
 // Squared whitened error of an observation at the given pose and point (for outlier gates).
