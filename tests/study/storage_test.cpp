@@ -5,10 +5,10 @@
 #include <set>
 #include <thread>
 
+#include "../target/fixture.hpp"
 #include "core/input_error.hpp"
 #include "study/sqlite_connection.hpp"
 #include "study/storage.hpp"
-#include "temp_dir.hpp"
 
 namespace slamtune::study {
 namespace {

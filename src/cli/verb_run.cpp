@@ -1,0 +1,80 @@
+// slamtune run: one config of a target, N times on one sequence, with the ATE statistics over
+// the successful runs and the count of every outcome. Runs go to a study storage, so a killed
+// `run` continues with --resume.
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "cli/verb_registry.hpp"
+#include "core/input_error.hpp"
+#include "study/run_job.hpp"
+
+namespace {
+
+struct RunVerbOptions {
+  slamtune::study::RunJobOptions job;
+  bool json = false;
+  std::string progress = "auto";
+};
+
+const slamtune::cli::VerbRegistrar reg{
+    30, "run", [](CLI::App& app, int& exit_code) {
+      auto options = std::make_shared<RunVerbOptions>();
+      auto& job = options->job;
+      auto* sub = app.add_subcommand(
+          "run",
+          "Run one config of a SLAM target N times on a sequence; print ATE mean, std and 95% CI "
+          "over the successful runs and the count of each outcome (failures are never scored)");
+      sub->add_option("--target", job.target_file, "target description (YAML)")->required();
+      sub->add_option("--sequence", job.sequence, "sequence folder (KITTI odometry or raw layout)")
+          ->required();
+      sub->add_option("--frames", job.frames, "frame range A:B (half-open, e.g. 0:120)");
+      sub->add_option("--set", job.assignments, "parameter value name=value (repeatable)");
+      sub->add_option("--repeats", job.repeats, "runs of the config, each with its own seed")
+          ->default_val(1);
+      sub->add_option("--seed", job.seed, "base seed; repeat i uses derive_seed(seed, i)")
+          ->default_val(1);
+      sub->add_option("--storage", job.storage, "sqlite:PATH keeps the runs (resumable)")
+          ->default_val("sqlite::memory:");
+      sub->add_option("--study", job.study, "study name inside the storage")->default_val("run");
+      sub->add_option("--jobs", job.jobs, "runs in parallel (0 = number of cores)")->default_val(0);
+      sub->add_flag("--resume", job.resume, "continue the runs of this config already stored");
+      sub->add_option("--workdir", job.work_root,
+                      "folder of the run workdirs (default: PATH.runs/STUDY beside the "
+                      "database, or a temporary folder)");
+      sub->add_option("--align", job.alignment, "ATE alignment: se3, sim3, scale, origin, none")
+          ->default_val("se3");
+      sub->add_option("--progress", options->progress, "auto, bar, lines or none")
+          ->default_val("auto");
+      sub->add_flag("--json", options->json, "print the result as JSON");
+      sub->callback([options, &exit_code] {
+        using slamtune::study::ProgressMode;
+        auto& job_options = options->job;
+        const std::string& p = options->progress;
+        if (p == "auto")
+          job_options.progress = ProgressMode::automatic;
+        else if (p == "bar")
+          job_options.progress = ProgressMode::bar;
+        else if (p == "lines")
+          job_options.progress = ProgressMode::lines;
+        else if (p == "none")
+          job_options.progress = ProgressMode::none;
+        else
+          throw slamtune::InputError("--progress", 0, "use auto, bar, lines or none");
+        if (options->json && p == "auto") job_options.progress = ProgressMode::none;
+        slamtune::study::InterruptGuard interrupts;
+        const auto result = slamtune::study::run_job(job_options);
+        if (options->json)
+          std::cout << slamtune::study::to_json(result).dump(2) << "\n";
+        else
+          std::cout << slamtune::study::format_summary(result);
+        if (result.report.cancelled)
+          exit_code = 130;  // interrupted, as a shell reports Ctrl-C
+        else
+          exit_code = result.statistics.ok > 0 || result.statistics.unscored > 0
+                          ? slamtune::kExitOk
+                          : slamtune::kExitFailure;
+      });
+    }};
+
+}  // namespace
