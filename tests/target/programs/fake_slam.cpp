@@ -4,7 +4,8 @@
 //   segv     die with SIGSEGV          hang     sleep forever (--ignore-term: ignore SIGTERM)
 //   garbage  write text as trajectory  nan      write a pose with NaN
 //   memory   allocate until it fails   silent   exit 0 without output
-//   exit     exit with --code          spin     burn --cpu-ms of CPU, then as good
+//   exit     exit with --code          spin     burn --cpu-ms of wall time (or --iterations
+//                                               of fixed CPU work), then as good
 //   noisy    print --bytes of output on stdout, then as good
 // --args-out FILE writes every argv element NUL-terminated (shell-injection check).
 #include <signal.h>
@@ -67,7 +68,13 @@ int main(int argc, char** argv) {
       blocks.push_back(block);
     }
   }
-  if (mode == "spin") {
+  if (mode == "spin" && !get("--iterations").empty()) {
+    // A fixed amount of CPU work (not wall time), for throughput measurements.
+    const long iterations = std::atol(get("--iterations").c_str());
+    volatile double sink = 0;
+    for (long k = 0; k < iterations; ++k)
+      for (int i = 0; i < 10000; ++i) sink = sink + std::sqrt(static_cast<double>(i));
+  } else if (mode == "spin") {
     const auto until = std::chrono::steady_clock::now() +
                        std::chrono::milliseconds(std::atoi(get("--cpu-ms", "100").c_str()));
     volatile double sink = 0;
