@@ -4,3 +4,5 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 slamtune_add_layer(synth DEPENDS slamtune_core slamtune_traj opencv_core opencv_imgproc opencv_imgcodecs
                    Threads::Threads)
+# No errno from sqrt/exp: lets the compiler inline them in the per-pixel loops (same results).
+target_compile_options(slamtune_synth PRIVATE -fno-math-errno)

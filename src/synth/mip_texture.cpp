@@ -1,31 +1,61 @@
 #include "synth/mip_texture.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace slamtune::synth {
+namespace {
+
+// log2 to within ~0.005 for positive normal floats: exponent bits plus a quadratic in the
+// mantissa. Plenty for choosing a mip level, and much cheaper than std::log2.
+float fast_log2(float x) {
+  const auto bits = std::bit_cast<std::uint32_t>(x);
+  const auto exponent = static_cast<float>(static_cast<int>((bits >> 23) & 255u) - 127);
+  const float f = std::bit_cast<float>((bits & 0x7FFFFFu) | 0x3F800000u) - 1.0f;
+  return exponent + f * (1.3465f - 0.3465f * f);
+}
+
+}  // namespace
 
 bool is_power_of_two(int n) {
   return n > 0 && (n & (n - 1)) == 0;
+}
+
+template <typename Quantise>
+void MipTexture::store(Level& level, const std::vector<float>& values, Quantise quantise) {
+  level.blocked = level.width >= kBlock && level.height >= kBlock;
+  level.blocks_per_row = level.width / kBlock;
+  level.texels.resize(values.size());
+  for (int y = 0; y < level.height; ++y)
+    for (int x = 0; x < level.width; ++x)
+      level.texels[level.index(x, y)] =
+          quantise(values[static_cast<std::size_t>(y) * level.width + x]);
 }
 
 MipTexture::MipTexture(int width, int height, std::vector<float> texels) {
   if (!is_power_of_two(width) || !is_power_of_two(height) ||
       texels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
     throw std::invalid_argument("MipTexture: dimensions must be powers of two matching the data");
+  const auto quantise = [](float v) {
+    return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+  };
   Level base;
   base.width = width;
   base.height = height;
-  base.texels = std::move(texels);
+  store(base, texels, quantise);
   levels_.push_back(std::move(base));
-  // Each level averages 2x2 texels of the one above (box filter), down to 1 texel.
+  // Each level averages 2x2 texels of the one above (box filter), down to 1 texel; the averages
+  // are taken from the float levels so rounding does not accumulate.
+  std::vector<float> fine_values = std::move(texels);
   while (levels_.back().width > 1 || levels_.back().height > 1) {
     const Level& fine = levels_.back();
     Level coarse;
     coarse.width = std::max(fine.width / 2, 1);
     coarse.height = std::max(fine.height / 2, 1);
-    coarse.texels.resize(static_cast<std::size_t>(coarse.width) * coarse.height);
+    std::vector<float> coarse_values(static_cast<std::size_t>(coarse.width) * coarse.height);
     const int dx = fine.width > 1 ? 1 : 0;
     const int dy = fine.height > 1 ? 1 : 0;
     for (int y = 0; y < coarse.height; ++y) {
@@ -33,12 +63,14 @@ MipTexture::MipTexture(int width, int height, std::vector<float> texels) {
         const int fx = x * (dx + 1);
         const int fy = y * (dy + 1);
         const auto at = [&](int xx, int yy) {
-          return fine.texels[static_cast<std::size_t>(yy) * fine.width + xx];
+          return fine_values[static_cast<std::size_t>(yy) * fine.width + xx];
         };
-        coarse.texels[static_cast<std::size_t>(y) * coarse.width + x] =
+        coarse_values[static_cast<std::size_t>(y) * coarse.width + x] =
             0.25f * (at(fx, fy) + at(fx + dx, fy) + at(fx, fy + dy) + at(fx + dx, fy + dy));
       }
     }
+    store(coarse, coarse_values, quantise);
+    fine_values = std::move(coarse_values);
     levels_.push_back(std::move(coarse));
   }
   for (std::size_t i = 0; i < levels_.size(); ++i) {
@@ -50,57 +82,65 @@ MipTexture::MipTexture(int width, int height, std::vector<float> texels) {
 
 float MipTexture::texel(int level, int x, int y) const {
   const Level& l = levels_[static_cast<std::size_t>(level)];
-  return l.texels[static_cast<std::size_t>(y & l.y_mask) * l.width + (x & l.x_mask)];
+  return static_cast<float>(l.texels[l.index(x & l.x_mask, y & l.y_mask)]);
 }
 
-float MipTexture::bilinear(const Level& level, float u, float v) const {
-  // Texel centres at half-integers: shift so that floor() finds the lower-left centre.
+// Inlined into the samplers: this is the innermost loop of the renderer.
+[[gnu::always_inline]] inline float MipTexture::bilinear(const Level& level, float u,
+                                                         float v) const {
+  // Texel centres at half-integers: shift so that the floor finds the lower-left centre.
   const float x = u * level.scale - 0.5f;
   const float y = v * level.scale - 0.5f;
-  const float fx = std::floor(x);
-  const float fy = std::floor(y);
-  const float ax = x - fx;
-  const float ay = y - fy;
-  const int x0 = static_cast<int>(fx) & level.x_mask;
-  const int y0 = static_cast<int>(fy) & level.y_mask;
+  int xi = static_cast<int>(x);
+  int yi = static_cast<int>(y);
+  xi -= x < static_cast<float>(xi) ? 1 : 0;  // floor for negative coordinates
+  yi -= y < static_cast<float>(yi) ? 1 : 0;
+  const float ax = x - static_cast<float>(xi);
+  const float ay = y - static_cast<float>(yi);
+  const int x0 = xi & level.x_mask;
+  const int y0 = yi & level.y_mask;
   const int x1 = (x0 + 1) & level.x_mask;
   const int y1 = (y0 + 1) & level.y_mask;
-  const float* row0 = level.texels.data() + static_cast<std::size_t>(y0) * level.width;
-  const float* row1 = level.texels.data() + static_cast<std::size_t>(y1) * level.width;
-  const float top = row0[x0] + ax * (row0[x1] - row0[x0]);
-  const float bottom = row1[x0] + ax * (row1[x1] - row1[x0]);
+  const std::uint8_t* t = level.texels.data();
+  const float a = t[level.index(x0, y0)], b = t[level.index(x1, y0)];
+  const float c = t[level.index(x0, y1)], d = t[level.index(x1, y1)];
+  const float top = a + ax * (b - a);
+  const float bottom = c + ax * (d - c);
   return top + ay * (bottom - top);
 }
 
-float MipTexture::sample_lod(float u, float v, float lod) const {
+[[gnu::always_inline]] inline float MipTexture::sample_lod(float u, float v, float lod) const {
   const float max_level = static_cast<float>(levels_.size() - 1);
   lod = std::clamp(lod, 0.0f, max_level);
   const auto lower = static_cast<std::size_t>(lod);
-  const float blend = lod - static_cast<float>(lower);
+  // Blend two levels only in the middle of the transition (a narrower trilinear band): within
+  // 0.3 of a level its own texels are close enough, and one bilinear fetch is half the cost.
+  const float blend = std::clamp((lod - static_cast<float>(lower) - 0.3f) * 2.5f, 0.0f, 1.0f);
+  if (blend <= 0.0f || lower + 1 >= levels_.size()) return bilinear(levels_[lower], u, v);
+  if (blend >= 1.0f) return bilinear(levels_[lower + 1], u, v);
   const float a = bilinear(levels_[lower], u, v);
-  if (blend <= 1e-3f || lower + 1 >= levels_.size()) return a;
   const float b = bilinear(levels_[lower + 1], u, v);
   return a + blend * (b - a);
 }
 
 float MipTexture::sample(float u, float v, float dudx, float dvdx, float dudy, float dvdy) const {
-  const float len_x = std::sqrt(dudx * dudx + dvdx * dvdx);
-  const float len_y = std::sqrt(dudy * dudy + dvdy * dvdy);
-  const float major = std::max(len_x, len_y);
-  const float minor = std::max(std::min(len_x, len_y), 1e-6f);
-  // Up to 4 taps along the long axis of the footprint; the level follows the remaining width.
-  const int taps = std::clamp(static_cast<int>(std::ceil(major / minor - 0.01f)), 1, 4);
-  const float width = std::max(major / static_cast<float>(taps), minor);
-  const float lod = width > 1.0f ? std::log2(width) : 0.0f;
-  if (taps == 1) return sample_lod(u, v, lod);
-  const float step_u = (len_x >= len_y ? dudx : dudy) / static_cast<float>(taps);
-  const float step_v = (len_x >= len_y ? dvdx : dvdy) / static_cast<float>(taps);
-  float total = 0.0f;
-  for (int i = 0; i < taps; ++i) {
-    const float offset = static_cast<float>(i) - 0.5f * static_cast<float>(taps - 1);
-    total += sample_lod(u + offset * step_u, v + offset * step_v, lod);
+  // Squared lengths of the footprint's axes in texels (no square roots needed).
+  const float len2_x = dudx * dudx + dvdx * dvdx;
+  const float len2_y = dudy * dudy + dvdy * dvdy;
+  const bool x_major = len2_x >= len2_y;
+  const float major2 = x_major ? len2_x : len2_y;
+  const float minor2 = std::max(x_major ? len2_y : len2_x, 1e-12f);
+  if (major2 <= 4.0f * minor2) {
+    // Nearly round footprint: one trilinear sample at its size.
+    return sample_lod(u, v, major2 > 1.0f ? 0.5f * fast_log2(major2) : 0.0f);
   }
-  return total / static_cast<float>(taps);
+  // Elongated footprint (the road, walls at grazing angles): two taps along the long axis, each
+  // filtering half of it (or the short axis, if wider).
+  const float width2 = std::max(0.25f * major2, minor2);
+  const float lod = width2 > 1.0f ? 0.5f * fast_log2(width2) : 0.0f;
+  const float step_u = 0.25f * (x_major ? dudx : dudy);
+  const float step_v = 0.25f * (x_major ? dvdx : dvdy);
+  return 0.5f * (sample_lod(u - step_u, v - step_v, lod) + sample_lod(u + step_u, v + step_v, lod));
 }
 
 }  // namespace slamtune::synth

@@ -3,6 +3,8 @@
 // anisotropic taps, so a surface 80 m away or seen at a grazing angle (the road) is averaged
 // over its pixel footprint instead of aliasing into noise.
 
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace slamtune::synth {
@@ -10,7 +12,8 @@ namespace slamtune::synth {
 class MipTexture {
  public:
   MipTexture() = default;
-  // `texels` row-major, width and height powers of two (the texture repeats in both directions).
+  // `texels` row-major grey levels (rounded and clamped to 0..255), width and height powers of
+  // two (the texture repeats in both directions).
   MipTexture(int width, int height, std::vector<float> texels);
 
   int width() const { return levels_.empty() ? 0 : levels_[0].width; }
@@ -32,8 +35,22 @@ class MipTexture {
     int x_mask = 0;
     int y_mask = 0;
     float scale = 1.0f;  // 1 / 2^level: level-0 texel units to this level's
-    std::vector<float> texels;
+    // Grey levels in 8 bits: a quarter of the memory of floats, so more of the textures a
+    // frame touches stay in cache (texture fetches dominate the rendering time).
+    // Stored in 8x8 blocks of 64 bytes (one cache line) when both sides allow it: the four
+    // texels of a bilinear fetch, and those of neighbouring pixels, then mostly share a line.
+    std::vector<std::uint8_t> texels;
+    bool blocked = false;
+    int blocks_per_row = 0;
+    std::size_t index(int x, int y) const {
+      if (!blocked) return static_cast<std::size_t>(y) * width + x;
+      return (static_cast<std::size_t>(y >> 3) * blocks_per_row + (x >> 3)) * 64 +
+             static_cast<std::size_t>((y & 7) * 8 + (x & 7));
+    }
   };
+  static constexpr int kBlock = 8;
+  template <typename Quantise>
+  static void store(Level& level, const std::vector<float>& values, Quantise quantise);
   float bilinear(const Level& level, float u, float v) const;
 
   std::vector<Level> levels_;

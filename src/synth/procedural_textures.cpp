@@ -34,18 +34,12 @@ class Canvas {
   }
   // Adds fBm noise of amplitude `amplitude` with octaves from `coarsest` down to `finest` texels.
   void add_noise(const TilingNoise& noise, float amplitude, int coarsest, int finest) {
-    for (int y = 0; y < size_; ++y)
-      for (int x = 0; x < size_; ++x) {
-        float total = 0.0f;
-        float a = 1.0f;
-        float norm = 0.0f;
-        for (int cell = coarsest; cell >= finest; cell /= 2) {
-          total += a * noise.value(static_cast<float>(x), static_cast<float>(y), cell);
-          norm += a;
-          a *= 0.62f;
-        }
-        at(x, y) += amplitude * total / norm;
-      }
+    float norm = 0.0f;
+    float a = 1.0f;
+    for (int cell = coarsest; cell >= finest; cell /= 2, a *= 0.62f) norm += a;
+    a = 1.0f;
+    for (int cell = coarsest; cell >= finest; cell /= 2, a *= 0.62f)
+      noise.add_octave(texels_, size_, cell, amplitude * a / norm);
   }
   void fill_rect(int x0, int y0, int w, int h, float value, float blend = 1.0f) {
     for (int y = y0; y < y0 + h; ++y)
@@ -121,6 +115,8 @@ void blocks(Canvas& canvas, Rng& rng, int block_w, int block_h, int joint, float
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   std::normal_distribution<float> shade(mean, spread);
   const int size = canvas.size();
+  block_w = std::max(block_w, 2);  // tiny textures: keep the loops finite
+  block_h = std::max(block_h, 1);
   for (int row = 0; row * block_h < size; ++row) {
     int x = staggered && (row % 2 == 1) ? block_w / 2 : 0;
     const int start = x;
@@ -139,31 +135,71 @@ void blocks(Canvas& canvas, Rng& rng, int block_w, int block_h, int joint, float
 
 }  // namespace
 
-float TilingNoise::lattice(int x, int y, int cells) const {
-  const auto wx = static_cast<std::uint64_t>(((x % cells) + cells) % cells);
-  const auto wy = static_cast<std::uint64_t>(((y % cells) + cells) % cells);
-  const std::uint64_t h =
-      mix(seed_ ^ mix(wx * 0x9E3779B97F4A7C15ULL + wy + (std::uint64_t(cells) << 40)));
-  return static_cast<float>(h >> 40) / static_cast<float>(1ULL << 23) - 1.0f;
+const std::vector<float>& TilingNoise::lattice(int cells) const {
+  int log2 = 0;
+  while ((1 << log2) < cells) ++log2;
+  if (lattices_.size() <= static_cast<std::size_t>(log2)) lattices_.resize(log2 + 1);
+  std::vector<float>& table = lattices_[static_cast<std::size_t>(log2)];
+  if (table.empty()) {
+    const int n = 1 << log2;
+    table.resize(static_cast<std::size_t>(n) * n);
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const std::uint64_t h =
+            mix(seed_ ^ mix(static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ULL +
+                            static_cast<std::uint64_t>(y) + (static_cast<std::uint64_t>(n) << 40)));
+        table[static_cast<std::size_t>(y) * n + x] =
+            static_cast<float>(h >> 40) / static_cast<float>(1ULL << 23) - 1.0f;
+      }
+  }
+  return table;
 }
 
 float TilingNoise::value(float x, float y, int cell) const {
   const int cells = std::max(period_ / cell, 1);
+  const std::vector<float>& table = lattice(cells);
+  const int mask = cells - 1;
   const float gx = x / static_cast<float>(cell);
   const float gy = y / static_cast<float>(cell);
   const float fx = std::floor(gx);
   const float fy = std::floor(gy);
-  const int ix = static_cast<int>(fx);
-  const int iy = static_cast<int>(fy);
+  const int ix = static_cast<int>(fx) & mask;
+  const int iy = static_cast<int>(fy) & mask;
+  const int ix1 = (ix + 1) & mask;
+  const int iy1 = (iy + 1) & mask;
   const float sx = smooth(gx - fx);
   const float sy = smooth(gy - fy);
-  const float a = lattice(ix, iy, cells);
-  const float b = lattice(ix + 1, iy, cells);
-  const float c = lattice(ix, iy + 1, cells);
-  const float d = lattice(ix + 1, iy + 1, cells);
-  const float top = a + sx * (b - a);
-  const float bottom = c + sx * (d - c);
+  const float* row0 = table.data() + static_cast<std::size_t>(iy) * cells;
+  const float* row1 = table.data() + static_cast<std::size_t>(iy1) * cells;
+  const float top = row0[ix] + sx * (row0[ix1] - row0[ix]);
+  const float bottom = row1[ix] + sx * (row1[ix1] - row1[ix]);
   return top + sy * (bottom - top);
+}
+
+void TilingNoise::add_octave(std::vector<float>& texels, int size, int cell,
+                             float amplitude) const {
+  const int cells = std::max(period_ / cell, 1);
+  const std::vector<float>& table = lattice(cells);
+  const int mask = cells - 1;
+  std::vector<float> weight(static_cast<std::size_t>(cell));
+  for (int i = 0; i < cell; ++i)
+    weight[static_cast<std::size_t>(i)] = smooth(static_cast<float>(i) / static_cast<float>(cell));
+  std::vector<float> row(static_cast<std::size_t>(cells));
+  for (int y = 0; y < size; ++y) {
+    const int iy = (y / cell) & mask;
+    const int iy1 = (iy + 1) & mask;
+    const float sy = weight[static_cast<std::size_t>(y % cell)];
+    const float* row0 = table.data() + static_cast<std::size_t>(iy) * cells;
+    const float* row1 = table.data() + static_cast<std::size_t>(iy1) * cells;
+    for (int i = 0; i < cells; ++i) row[i] = row0[i] + sy * (row1[i] - row0[i]);
+    float* out = texels.data() + static_cast<std::size_t>(y) * size;
+    for (int x = 0; x < size; ++x) {
+      const int ix = (x / cell) & mask;
+      const int ix1 = (ix + 1) & mask;
+      const float sx = weight[static_cast<std::size_t>(x % cell)];
+      out[x] += amplitude * (row[ix] + sx * (row[ix1] - row[ix]));
+    }
+  }
 }
 
 MipTexture make_procedural_texture(Surface surface, int size, std::uint64_t seed) {

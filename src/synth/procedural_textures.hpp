@@ -38,13 +38,20 @@ MipTexture make_procedural_texture(Surface surface, int size, std::uint64_t seed
 class TilingNoise {
  public:
   TilingNoise(int period, std::uint64_t seed) : period_(period), seed_(seed) {}
+  TilingNoise(const TilingNoise&) = delete;
+  TilingNoise& operator=(const TilingNoise&) = delete;
   // Smooth noise with lattice spacing `cell` texels over a texture of `period` texels.
   float value(float x, float y, int cell) const;
+  // Adds amplitude * value(x, y, cell) to every texel of a size x size row-major image (size a
+  // multiple of cell): the same numbers as value(), with the interpolation weights tabulated.
+  void add_octave(std::vector<float>& texels, int size, int cell, float amplitude) const;
 
  private:
-  float lattice(int x, int y, int cells) const;
+  // Random lattice values for `cells` x `cells` cells, computed once per lattice size.
+  const std::vector<float>& lattice(int cells) const;
   int period_;
   std::uint64_t seed_;
+  mutable std::vector<std::vector<float>> lattices_;  // by log2(cells)
 };
 
 }  // namespace slamtune::synth

@@ -12,6 +12,7 @@ namespace {
 
 constexpr int kTile = 16;
 constexpr float kNear = 0.05f;
+constexpr float kEdgeContrast = 6.0f;  // grey levels
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // Surface parts of a primitive, distinguished so that anti-aliasing finds edges between them.
@@ -90,6 +91,7 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
   struct Binned {
     View::Prim prim;
     int x0, y0, x1, y1;
+    Eigen::Vector3f corners[8];  // bounding box in the camera frame
   };
   std::vector<Binned> binned;
   const Eigen::Matrix3d r_t = r.transpose();
@@ -155,28 +157,49 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
     vp.zmin = static_cast<float>(std::max(zmin, static_cast<double>(kNear)));
     vp.cos_yaw = static_cast<float>(std::cos(p.yaw));
     vp.sin_yaw = static_cast<float>(std::sin(p.yaw));
-    binned.push_back({vp, x0, y0, x1, y1});
+    Binned b{vp, x0, y0, x1, y1, {}};
+    for (int i = 0; i < 8; ++i) b.corners[i] = corners[i].cast<float>();
+    binned.push_back(b);
   }
   std::stable_sort(binned.begin(), binned.end(),
                    [](const Binned& l, const Binned& rr) { return l.prim.zmin < rr.prim.zmin; });
+  // A primitive joins a tile when its screen rectangle covers the tile and its bounding box is
+  // not entirely outside one of the four planes through the camera bounding the tile's pixels
+  // (this drops long objects seen diagonally, like sidewalks, from tiles they do not touch).
+  const auto fx = static_cast<float>(rig_.fx), fy = static_cast<float>(rig_.fy);
+  const auto cx = static_cast<float>(rig_.cx), cy = static_cast<float>(rig_.cy);
+  const auto touches_tile = [&](const Binned& b, int tx, int ty) {
+    const float u_lo = static_cast<float>(tx * kTile) - 1.0f - cx;
+    const float u_hi = static_cast<float>(tx * kTile + kTile) - cx;
+    const float v_lo = static_cast<float>(ty * kTile) - 1.0f - cy;
+    const float v_hi = static_cast<float>(ty * kTile + kTile) - cy;
+    bool left = true, right = true, top = true, bottom = true;
+    for (const Eigen::Vector3f& q : b.corners) {
+      left = left && fx * q.x() - u_lo * q.z() < 0.0f;
+      right = right && fx * q.x() - u_hi * q.z() > 0.0f;
+      top = top && fy * q.y() - v_lo * q.z() < 0.0f;
+      bottom = bottom && fy * q.y() - v_hi * q.z() > 0.0f;
+    }
+    return !(left || right || top || bottom);
+  };
   view.prims.reserve(binned.size());
-  std::vector<int> counts(static_cast<std::size_t>(tiles_x) * tiles_y + 1, 0);
-  for (const Binned& b : binned) {
+  std::vector<std::pair<int, int>> entries;  // (tile, primitive), primitives in zmin order
+  for (std::size_t i = 0; i < binned.size(); ++i) {
+    const Binned& b = binned[i];
     view.prims.push_back(b.prim);
     for (int ty = b.y0 / kTile; ty <= b.y1 / kTile; ++ty)
-      for (int tx = b.x0 / kTile; tx <= b.x1 / kTile; ++tx) ++counts[ty * tiles_x + tx];
+      for (int tx = b.x0 / kTile; tx <= b.x1 / kTile; ++tx)
+        if (touches_tile(b, tx, ty)) entries.emplace_back(ty * tiles_x + tx, static_cast<int>(i));
   }
+  std::vector<int> counts(static_cast<std::size_t>(tiles_x) * tiles_y + 1, 0);
+  for (const auto& e : entries) ++counts[static_cast<std::size_t>(e.first)];
   view.tile_start.assign(counts.size(), 0);
   for (std::size_t i = 1; i < counts.size(); ++i)
     view.tile_start[i] = view.tile_start[i - 1] + counts[i - 1];
-  view.tile_items.resize(static_cast<std::size_t>(view.tile_start.back()));
+  view.tile_items.resize(entries.size());
   std::vector<int> fill(view.tile_start.begin(), view.tile_start.end() - 1);
-  for (std::size_t i = 0; i < binned.size(); ++i) {
-    const Binned& b = binned[i];
-    for (int ty = b.y0 / kTile; ty <= b.y1 / kTile; ++ty)
-      for (int tx = b.x0 / kTile; tx <= b.x1 / kTile; ++tx)
-        view.tile_items[fill[ty * tiles_x + tx]++] = static_cast<int>(i);
-  }
+  for (const auto& e : entries)
+    view.tile_items[fill[static_cast<std::size_t>(e.first)]++] = e.second;
   return view;
 }
 
@@ -444,7 +467,10 @@ float RayCaster::shade(const View& view, const Hit& hit) const {
   // Aerial perspective: far surfaces fade toward the horizon's brightness.
   const float distance =
       hit.t * std::sqrt(1.0f + (d.x * d.x + d.y * d.y) / std::max(d.z * d.z, 1e-12f));
-  const float visibility = std::exp(-distance / world_.haze_distance);
+  // exp(-x) by its Taylor series where the haze is thin (most pixels), exactly beyond.
+  const float x = distance / world_.haze_distance;
+  const float visibility =
+      x < 0.25f ? 1.0f - x * (1.0f - x * (0.5f - x * (1.0f / 6.0f - x / 24.0f))) : std::exp(-x);
   value = world_.sky_horizon + visibility * (value - world_.sky_horizon);
   return value;
 }
@@ -503,8 +529,14 @@ void RayCaster::render(const Eigen::Isometry3d& camera_to_world,
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
       const std::uint32_t id = ids[i];
-      const bool edge = (x > 0 && ids[i - 1] != id) || (x + 1 < w && ids[i + 1] != id) ||
-                        (y > 0 && ids[i - w] != id) || (y + 1 < h && ids[i + w] != id);
+      // A geometric edge worth refining: another surface next door with a visible step in
+      // brightness (edges between surfaces of nearly equal shade cannot alias visibly).
+      const float value = radiance[i];
+      const auto differs = [&](std::size_t j) {
+        return ids[j] != id && std::abs(radiance[j] - value) > kEdgeContrast;
+      };
+      const bool edge = (x > 0 && differs(i - 1)) || (x + 1 < w && differs(i + 1)) ||
+                        (y > 0 && differs(i - w)) || (y + 1 < h && differs(i + w));
       if (!edge) continue;
       float total = 0.0f;
       for (const auto& [ox, oy] : offsets)

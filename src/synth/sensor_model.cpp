@@ -63,7 +63,7 @@ void SensorModel::expose(const std::vector<float>& radiance, double time, int fr
   for (std::size_t i = 0; i < radiance.size(); ++i) {
     float value = radiance[i] * gain * vignetting_[i];
     if (sigma > 0.0f) value += sigma * gaussian_[mix(base + i) >> 48];
-    image[i] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+    image[i] = static_cast<std::uint8_t>(std::clamp(value, 0.0f, 255.0f) + 0.5f);  // round
   }
 }
 

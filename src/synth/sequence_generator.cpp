@@ -40,10 +40,13 @@ void make_folder(const std::filesystem::path& dir) {
 void write_png(const std::filesystem::path& file, const StereoRig& rig,
                std::vector<std::uint8_t>& pixels) {
   const cv::Mat image(rig.height, rig.width, CV_8UC1, pixels.data());
-  // Fast zlib level: the images are noisy, so higher levels gain little and cost a lot.
+  // Huffman coding only, no LZ77 matching: the images are noisy, so string matching gains
+  // little (files ~10 % larger than zlib level 6) and costs most of the encoding time.
   bool ok = false;
   try {
-    ok = cv::imwrite(file.string(), image, {cv::IMWRITE_PNG_COMPRESSION, 1});
+    ok = cv::imwrite(file.string(), image,
+                     {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
+                      cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY});
   } catch (const cv::Exception&) {
     ok = false;
   }
