@@ -153,6 +153,7 @@ class ProcessTarget final : public Target {
         result.target_stats = nullptr;  // a broken stats file does not change the outcome
       }
     }
+    apply_reported_tracking(result);
     return result;
   }
 
@@ -205,6 +206,28 @@ class ProcessTarget final : public Target {
           "the target reported lost tracking (exit status " + std::to_string(p.exit_code) + ")";
     }
     if (result.outcome != Outcome::ok) keep_stderr();
+  }
+
+  // stvo writes a (predicted) pose for every frame, also for frames it failed to track, and
+  // says in its stats how many it really tracked: that count decides `incomplete`.
+  void apply_reported_tracking(RunResult& result) const {
+    if (result.outcome != Outcome::ok || !result.target_stats.is_object()) return;
+    const auto it = result.target_stats.find("tracked_frames");
+    if (it == result.target_stats.end() || !it->is_number_unsigned()) return;
+    const auto tracked = std::min(result.frames_tracked, it->get<std::size_t>());
+    result.frames_tracked = tracked;
+    const double fraction =
+        result.frames_expected == 0
+            ? 0.0
+            : static_cast<double>(tracked) / static_cast<double>(result.frames_expected);
+    if (fraction + 1e-12 < spec_.min_tracked_fraction) {
+      result.outcome = Outcome::incomplete;
+      result.cause = "the target reports " + std::to_string(tracked) + " of " +
+                     std::to_string(result.frames_expected) +
+                     " frames tracked (the others predicted); minimum fraction " +
+                     std::to_string(spec_.min_tracked_fraction);
+      result.stderr_tail = tail_lines(result.stderr_log, spec_.stderr_tail_lines);
+    }
   }
 
   void add_memory_hint(RunResult& result) const {

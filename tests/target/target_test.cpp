@@ -154,7 +154,7 @@ TEST_F(TargetRuns, StvoAdapterWritesParamsAndReadsStats) {
                                           "\nparameters_from: [--print-params, --json]\n",
                                       "stvo.yaml", dir.path());
   ASSERT_TRUE(spec.parameters.has_value());
-  EXPECT_EQ(spec.parameters->parameters.size(), 4u);
+  EXPECT_EQ(spec.parameters->parameters.size(), 5u);
   EXPECT_NE(spec.parameters->find("noise"), nullptr);
   const auto target = make_target(spec);
   sequence = make_sequence(dir.path(), 30, 5, 25, "seq30");
@@ -168,6 +168,10 @@ TEST_F(TargetRuns, StvoAdapterWritesParamsAndReadsStats) {
   EXPECT_EQ(lost.frames_tracked, 5u);
   const RunResult lost_late = run(*target, {{"lose_after", std::int64_t{19}}}, "stvo-lost-late");
   EXPECT_EQ(lost_late.outcome, Outcome::incomplete);  // exit 3 is lost even above the fraction
+  // A pose for every frame, but the stats say half were only predicted.
+  const RunResult predicted = run(*target, {{"fail_frames", std::int64_t{10}}}, "stvo-predicted");
+  EXPECT_EQ(predicted.outcome, Outcome::incomplete) << predicted.cause;
+  EXPECT_EQ(predicted.frames_tracked, 10u);
   const RunResult bad = run(*target, {{"no_such_param", std::int64_t{1}}}, "stvo-bad");
   EXPECT_EQ(bad.outcome, Outcome::crashed);
   EXPECT_EQ(bad.exit_code, 2);

@@ -24,13 +24,18 @@ const char* kListing = R"json({"parameters": [
   "description": "lose tracking after this many frames (0: never)"},
  {"name": "work_ms", "type": "int", "default": 0, "min": 0, "max": 100000,
   "description": "CPU time to burn per run (ms)"},
- {"name": "crash", "type": "bool", "default": false, "description": "die with SIGSEGV"}]})json";
+ {"name": "crash", "type": "bool", "default": false, "description": "die with SIGSEGV"},
+ {"name": "fail_frames", "type": "int", "default": 0, "min": 0, "max": 100000,
+  "description": "frames reported as failed (pose predicted) in the stats"}]})json";
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::map<std::string, std::string> params{
-      {"noise", "0.05"}, {"lose_after", "0"}, {"work_ms", "0"}, {"crash", "false"}};
+  std::map<std::string, std::string> params{{"noise", "0.05"},
+                                            {"lose_after", "0"},
+                                            {"work_ms", "0"},
+                                            {"crash", "false"},
+                                            {"fail_frames", "0"}};
   std::string sequence, frames, output, format = "kitti", stats, params_file;
   unsigned long seed = 0;
   for (int i = 1; i < argc; ++i) {
@@ -109,6 +114,8 @@ int main(int argc, char** argv) {
   if (!fake::write_noisy(output, truth, first, count, std::atof(params["noise"].c_str()), seed))
     return 1;
   if (!stats.empty())
-    std::ofstream(stats) << "{\"frames\": " << count << ", \"seed\": " << seed << "}\n";
+    std::ofstream(stats) << "{\"frames\": " << count << ", \"seed\": " << seed
+                         << ", \"tracked_frames\": " << count - std::stoul(params["fail_frames"])
+                         << "}\n";
   return count < end - first ? 3 : 0;
 }
