@@ -84,15 +84,19 @@ std::optional<Config> Bohb::from_model() {
     }
     return c;
   };
-  std::vector<std::vector<double>> good_points;
-  std::vector<std::vector<double>> bad_points;
-  for (std::size_t i = 0; i < ranked.size(); ++i) {
-    if (i < n_good) {
-      good_points.push_back(encode(ranked[i]->request.config));
-    } else if (i < n_good + n_bad) {
-      bad_points.push_back(encode(ranked[i]->request.config));
+  // Ranks [begin, end) of the group, thinned evenly by rank to at most max_kde_points.
+  const auto group = [&](std::size_t begin, std::size_t end) {
+    std::vector<std::vector<double>> points;
+    const std::size_t size = end - begin;
+    const std::size_t keep = std::min(size, std::max<std::size_t>(bohb_.max_kde_points, 2));
+    for (std::size_t k = 0; k < keep; ++k) {
+      const std::size_t i = begin + (keep == size ? k : k * (size - 1) / (keep - 1));
+      points.push_back(encode(ranked[i]->request.config));
     }
-  }
+    return points;
+  };
+  auto good_points = group(0, n_good);
+  auto bad_points = group(n_good, std::min(ranked.size(), n_good + n_bad));
   const ProductKde l(dims, std::move(good_points), bohb_.min_bandwidth);
   const ProductKde g(dims, std::move(bad_points), bohb_.min_bandwidth);
 

@@ -28,6 +28,9 @@ struct BohbOptions {
   // 0.008 with 0.1 (bench/optim.md). In unit space, 0.1 is two steps of a 21-value grid.
   double min_bandwidth = 0.1;
   std::size_t min_points = 0;  // 0: d + 1
+  // Each KDE keeps at most this many points, taken evenly by rank from its group, so a model
+  // costs O(max_kde_points) however long the study (the paper's BOHB keeps all).
+  std::size_t max_kde_points = 256;
 };
 
 class Bohb final : public Hyperband {

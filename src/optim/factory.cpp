@@ -187,6 +187,7 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
       o.bandwidth_factor = keys.number("bandwidth_factor", o.bandwidth_factor);
       o.min_bandwidth = keys.number("min_bandwidth", o.min_bandwidth);
       o.min_points = keys.count("min_points", o.min_points);
+      o.max_kde_points = keys.count("max_kde_points", o.max_kde_points, 2);
       keys.check_unknown();
       optimizer = std::make_unique<Bohb>(std::move(space), o, seed);
     }
