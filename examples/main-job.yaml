@@ -1,0 +1,39 @@
+# The main job: the whole thesis pipeline on the embedded stereo SLAM (stvo), on synthetic
+# street sequences made by `slamtune synth` (scripts/run-main-job-study.sh makes them in
+# data/ beside a copy of this file). Budget: <= 15 minutes on 2 cores.
+#
+#   baseline    the default config 10 times per sequence -> reference 95% CIs
+#   sensitivity 4 stvo parameters + the placebo (Debug.placebo, ignored by stvo), 9 values
+#               each, 2 repeats -> Spearman rho, p-value, bootstrap CI; the placebo must come
+#               out not significant; the top 3 are tuned
+#   train       the thesis GA (population 8, 4 generations) on the shortened training sequence
+#   select      eq. 4.1: training ATE <= l_d of the training sequence, no failure; best 3
+#   test        one run per test sequence (shortened test), then 5 runs each (full test, CIs)
+study: main-job
+seed: 1
+workers: 2
+target:
+  kind: stvo
+  timeout: 120s
+  min_tracked_fraction: 0.9
+sequences:
+  train-m: {path: data/train, frames: "0:40"}    # the shortened training sequence ("04m")
+  test-a: {path: data/test-a}
+  test-b: {path: data/test-b}
+space:
+  ORBextractor.nFeatures: {rule: thesis, points: 9}     # [default/2, 2 default]
+  ORBextractor.iniThFAST: {rule: thesis, points: 9}
+  Stereo.TH_ORB: {rule: thesis, points: 9}
+  Tracking.minInliers: {rule: thesis, points: 9}
+objective: {metric: ate_rmse, align: se3}
+steps:
+  - baseline: {sequences: [train-m, test-a, test-b], repeats: 10}
+  - sensitivity: {sequence: train-m, repeats: 2, top: 3, placebo: Debug.placebo}
+  - train:
+      name: ga
+      sequences: [train-m]
+      optimizer: {kind: ga, population: 8, generations: 4}
+      budget: {runs: 40, time: 6m}
+  - select: {top: 3}
+  - test: {name: test-short, sequences: [test-a, test-b], repeats: 1}
+  - test: {name: test-full, sequences: [test-a, test-b], repeats: 5}

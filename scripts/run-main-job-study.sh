@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The main job after the build: synthesises a training sequence and two test sequences, runs
+# the whole thesis pipeline on stvo (examples/main-job.yaml), writes the HTML report and the
+# spreadsheet, and prints where they are. Re-running continues the stored study (--resume);
+# delete the output folder to start afresh.
+#
+#   scripts/run-main-job-study.sh [BUILD_DIR]      (default: build)
+#   MAIN_JOB_DIR=/tmp/mj scripts/run-main-job-study.sh
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="$(cd "${1:-$root/build}" && pwd)"
+slamtune="$build/bin/slamtune"
+out="${MAIN_JOB_DIR:-$build/main-job}"
+[ -x "$slamtune" ] || { echo "run-main-job-study: $slamtune not found (build first)" >&2; exit 2; }
+[ -x "$build/bin/stvo" ] || { echo "run-main-job-study: $build/bin/stvo not found" >&2; exit 2; }
+
+mkdir -p "$out/data"
+cp "$root/examples/main-job.yaml" "$out/main-job.yaml"
+start=$(date +%s)
+
+# name frames trajectory seed: small (640x192) streets, exact poses in poses.txt.
+synth() {
+  if [ ! -f "$out/data/$1/poses.txt" ]; then
+    echo "== synth $1 ($2 frames, $3)"
+    "$slamtune" synth --out "$out/data/$1" --preset small --frames "$2" --trajectory "$3" \
+      --seed "$4" --quiet
+  fi
+}
+synth train 60 curves 11
+synth test-a 50 curves 12
+synth test-b 50 straight 13
+
+echo "== study run"
+"$slamtune" study run "$out/main-job.yaml" --resume --work "$out/runs"
+echo "== report"
+"$slamtune" report "$out/main-job.yaml" --out "$out/report"
+"$slamtune" export "$out/main-job.yaml" --format xlsx --out "$out/report" > /dev/null
+"$slamtune" export "$out/main-job.yaml" --format csv --out "$out/report/csv" > /dev/null
+end=$(date +%s)
+echo
+echo "main job done in $((end - start)) s"
+echo "report:      $out/report/index.html"
+echo "spreadsheet: $out/report/main-job.xlsx"
+echo "study state: $slamtune study status $out/main-job.yaml"
