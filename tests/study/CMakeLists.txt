@@ -4,4 +4,4 @@ add_executable(study_driver ${CMAKE_CURRENT_SOURCE_DIR}/programs/study_driver.cp
 target_link_libraries(study_driver PRIVATE slamtune_study)
 slamtune_set_warnings(study_driver)
 slamtune_add_test_folder(study DEPENDS slamtune_study slamtune_target slamtune_core)
-add_dependencies(test_study study_driver fake_slam)
+add_dependencies(test_study study_driver fake_slam fake_stvo)
