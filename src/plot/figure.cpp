@@ -632,7 +632,7 @@ struct AxesRenderer {
       cairo_stroke(cr);
       draw_text(cr, tick_label(t, step), bar.x + bar.w + 5, y, 9.0, Align::left, 0.5);
     }
-    draw_text(cr, s.scale.label, bar.x + bar.w + 46, bar.y + bar.h / 2, 11.0, Align::center, 0.0,
+    draw_text(cr, s.scale.label, bar.x + bar.w + 36, bar.y + bar.h / 2, 11.0, Align::center, 0.0,
               -std::numbers::pi / 2);
   }
 

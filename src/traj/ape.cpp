@@ -66,16 +66,16 @@ ApeResult evaluate_ape(const Trajectory& ref, const Trajectory& est, const ApeOp
   return result;
 }
 
-nlohmann::json to_json(const Alignment& alignment) {
+nlohmann::ordered_json to_json(const Alignment& alignment) {
   const Eigen::Matrix4d m = alignment.matrix();
-  nlohmann::json rows = nlohmann::json::array();
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-  return nlohmann::json{
+  return nlohmann::ordered_json{
       {"type", std::string(to_string(alignment.type))}, {"scale", alignment.scale}, {"T", rows}};
 }
 
-nlohmann::json to_json(const ApeResult& result) {
-  return nlohmann::json{
+nlohmann::ordered_json to_json(const ApeResult& result) {
+  return nlohmann::ordered_json{
       {"n", result.n}, {"stats", to_json(result.stats)}, {"alignment", to_json(result.alignment)}};
 }
 

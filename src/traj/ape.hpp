@@ -50,8 +50,8 @@ ApeResult evaluate_ape(const Trajectory& ref, const Trajectory& est,
                        const ApeOptions& options = {});
 
 // {"n": ..., "stats": {...}, "alignment": {"type": ..., "scale": ..., "T": [[4x4 rows]]}}
-nlohmann::json to_json(const ApeResult& result);
-nlohmann::json to_json(const Alignment& alignment);
+nlohmann::ordered_json to_json(const ApeResult& result);
+nlohmann::ordered_json to_json(const Alignment& alignment);
 
 // Rotation angle (radians, in [0, pi]) of a^-1 * b.
 double relative_angle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);

@@ -32,10 +32,10 @@ ErrorStatistics compute_error_statistics(std::span<const double> errors) {
   return s;
 }
 
-nlohmann::json to_json(const ErrorStatistics& stats) {
-  return nlohmann::json{{"rmse", stats.rmse}, {"mean", stats.mean}, {"median", stats.median},
-                        {"std", stats.std},   {"min", stats.min},   {"max", stats.max},
-                        {"sse", stats.sse}};
+nlohmann::ordered_json to_json(const ErrorStatistics& stats) {
+  return nlohmann::ordered_json{
+      {"rmse", stats.rmse}, {"mean", stats.mean}, {"median", stats.median}, {"std", stats.std},
+      {"min", stats.min},   {"max", stats.max},   {"sse", stats.sse}};
 }
 
 }  // namespace slamtune::traj

@@ -21,6 +21,6 @@ struct ErrorStatistics {
 ErrorStatistics compute_error_statistics(std::span<const double> errors);
 
 // {"rmse": ..., "mean": ..., "median": ..., "std": ..., "min": ..., "max": ..., "sse": ...}
-nlohmann::json to_json(const ErrorStatistics& stats);
+nlohmann::ordered_json to_json(const ErrorStatistics& stats);
 
 }  // namespace slamtune::traj

@@ -91,18 +91,18 @@ DriftResult evaluate_kitti_drift(const Trajectory& ref, const Trajectory& est,
   return result;
 }
 
-nlohmann::json to_json(const DriftResult& result) {
-  nlohmann::json per_length = nlohmann::json::array();
+nlohmann::ordered_json to_json(const DriftResult& result) {
+  nlohmann::ordered_json per_length = nlohmann::ordered_json::array();
   for (const DriftPerLength& p : result.per_length) {
     per_length.push_back({{"length", p.length},
                           {"segments", p.segments},
                           {"t_err_percent", p.t_err_percent},
                           {"r_err_deg_per_100m", p.r_err_deg_per_100m}});
   }
-  return nlohmann::json{{"t_err_percent", result.t_err_percent},
-                        {"r_err_deg_per_100m", result.r_err_deg_per_100m},
-                        {"segments", result.segments},
-                        {"per_length", per_length}};
+  return nlohmann::ordered_json{{"t_err_percent", result.t_err_percent},
+                                {"r_err_deg_per_100m", result.r_err_deg_per_100m},
+                                {"segments", result.segments},
+                                {"per_length", per_length}};
 }
 
 }  // namespace slamtune::traj

@@ -48,6 +48,6 @@ DriftResult evaluate_kitti_drift(const Trajectory& ref, const Trajectory& est,
 
 // {"t_err_percent", "r_err_deg_per_100m", "segments",
 //  "per_length": [{"length", "segments", "t_err_percent", "r_err_deg_per_100m"}]}
-nlohmann::json to_json(const DriftResult& result);
+nlohmann::ordered_json to_json(const DriftResult& result);
 
 }  // namespace slamtune::traj

@@ -7,15 +7,27 @@ namespace slamtune::traj {
 std::optional<Eigen::Quaterniond> nearest_rotation(const Eigen::Matrix3d& matrix) {
   const double det = matrix.determinant();
   if (!(det > 1e-12)) return std::nullopt;
-  // Newton's iteration for the polar factor, R <- (R + R^-T) / 2, converges quadratically; a
-  // matrix that is orthonormal to 1e-6 needs two or three steps. SVD would give the same
-  // rotation but costs several times more, which shows on a million poses.
+  // Newton-Schulz iteration for the polar factor, R <- R (3I - R^T R) / 2 = R (I - E / 2) with
+  // E = R^T R - I. It converges quadratically from a nearly orthonormal start (1e-6 -> 1e-12
+  // -> 1e-24), needs no inverse or SVD, and leaves an orthonormal matrix untouched; a million
+  // KITTI poses take milliseconds. Far from orthonormal (|E| >= 0.5) it would not converge, so
+  // such matrices start from the scaled Newton iteration's first step instead.
   Eigen::Matrix3d r = matrix;
-  for (int iteration = 0; iteration < 20; ++iteration) {
-    const double deviation =
-        (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-    if (deviation < 1e-15) break;
+  Eigen::Matrix3d e = r.transpose() * r - Eigen::Matrix3d::Identity();
+  if (e.cwiseAbs().maxCoeff() >= 0.5) {
     r = 0.5 * (r + r.inverse().transpose());
+    e = r.transpose() * r - Eigen::Matrix3d::Identity();
+  }
+  for (int iteration = 0; iteration < 30 && e.cwiseAbs().maxCoeff() > 4e-16; ++iteration) {
+    if (e.cwiseAbs().maxCoeff() >= 0.5) {
+      r = 0.5 * (r + r.inverse().transpose());
+    } else {
+      r = r * (Eigen::Matrix3d::Identity() - 0.5 * e);
+    }
+    const Eigen::Matrix3d next = r.transpose() * r - Eigen::Matrix3d::Identity();
+    // Stop when rounding, not the error, dominates.
+    if (next.cwiseAbs().maxCoeff() >= e.cwiseAbs().maxCoeff()) break;
+    e = next;
   }
   Eigen::Quaterniond q(r);
   q.normalize();

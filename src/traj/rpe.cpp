@@ -187,13 +187,13 @@ RpeResult evaluate_rpe(const Trajectory& ref, const Trajectory& est, const RpeOp
   return result;
 }
 
-nlohmann::json to_json(const RpeResult& result, const RpeOptions& options) {
-  return nlohmann::json{{"n", result.n},
-                        {"stats", to_json(result.stats)},
-                        {"alignment", to_json(result.alignment)},
-                        {"delta", options.delta},
-                        {"unit", std::string(to_string(options.unit))},
-                        {"all_pairs", options.all_pairs}};
+nlohmann::ordered_json to_json(const RpeResult& result, const RpeOptions& options) {
+  return nlohmann::ordered_json{{"n", result.n},
+                                {"stats", to_json(result.stats)},
+                                {"alignment", to_json(result.alignment)},
+                                {"delta", options.delta},
+                                {"unit", std::string(to_string(options.unit))},
+                                {"all_pairs", options.all_pairs}};
 }
 
 }  // namespace slamtune::traj

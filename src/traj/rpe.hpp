@@ -62,6 +62,6 @@ RpeResult evaluate_rpe(const Trajectory& ref, const Trajectory& est,
                        const RpeOptions& options = {});
 
 // Same shape as the APE object: {"n", "stats", "alignment"} plus {"delta", "unit", "all_pairs"}.
-nlohmann::json to_json(const RpeResult& result, const RpeOptions& options);
+nlohmann::ordered_json to_json(const RpeResult& result, const RpeOptions& options);
 
 }  // namespace slamtune::traj

@@ -22,25 +22,32 @@ namespace {
 // stays at one block however large the file is (a 1,000,000-pose KITTI file is 160 MB).
 class BlockLineReader {
  public:
-  explicit BlockLineReader(const std::filesystem::path& file) : file_name_(file.string()) {
+  // `block` bounds the memory; a smaller file gets a buffer of its own size.
+  explicit BlockLineReader(const std::filesystem::path& file, std::size_t block = kBlockSize)
+      : file_name_(file.string()) {
     handle_.reset(std::fopen(file_name_.c_str(), "rb"));
     if (!handle_) {
       throw InputError(
           file_name_, 0,
           fmt::format("cannot open the file ({}); check the path", std::strerror(errno)));
     }
-    buffer_.resize(kBlockSize);
+    std::error_code ec;
+    const auto file_size = std::filesystem::file_size(file, ec);
+    file_size_ = ec ? 0 : static_cast<std::size_t>(file_size);
+    capacity_ = ec ? block : std::clamp<std::size_t>(file_size_ + 1, 64, block);
+    // Uninitialised on purpose: zero-filling megabytes costs more than parsing a small file.
+    buffer_.reset(new char[capacity_]);
   }
 
   // The next line without its end-of-line characters; false at the end of the file.
   bool next(std::string_view& line) {
     while (true) {
-      const char* begin = buffer_.data() + begin_;
-      const char* end = buffer_.data() + end_;
+      const char* begin = buffer_.get() + begin_;
+      const char* end = buffer_.get() + end_;
       if (const void* newline = std::memchr(begin, '\n', static_cast<std::size_t>(end - begin))) {
         const auto* nl = static_cast<const char*>(newline);
         line = std::string_view(begin, static_cast<std::size_t>(nl - begin));
-        begin_ = static_cast<std::size_t>(nl - buffer_.data()) + 1;
+        begin_ = static_cast<std::size_t>(nl - buffer_.get()) + 1;
         return finish(line);
       }
       if (eof_) {
@@ -54,6 +61,13 @@ class BlockLineReader {
   }
 
   std::size_t line_number() const { return line_number_; }
+  // Lines the file will have if they are all about as long as `line`: a reservation hint that
+  // saves the vectors' regrowth (and its page faults) on large files.
+  std::size_t expected_lines(std::string_view line) const {
+    return static_cast<std::size_t>(static_cast<double>(file_size_) /
+                                    static_cast<double>(line.size() + 1) * 1.05) +
+           16;
+  }
   const std::string& file_name() const { return file_name_; }
 
  private:
@@ -73,13 +87,16 @@ class BlockLineReader {
     // Keep the unfinished line, move it to the front and read behind it; grow when one line
     // is longer than the whole buffer.
     const std::size_t remaining = end_ - begin_;
-    if (begin_ > 0 && remaining > 0)
-      std::memmove(buffer_.data(), buffer_.data() + begin_, remaining);
+    if (begin_ > 0 && remaining > 0) std::memmove(buffer_.get(), buffer_.get() + begin_, remaining);
     begin_ = 0;
     end_ = remaining;
-    if (end_ == buffer_.size()) buffer_.resize(buffer_.size() * 2);
-    const std::size_t got =
-        std::fread(buffer_.data() + end_, 1, buffer_.size() - end_, handle_.get());
+    if (end_ == capacity_) {
+      std::unique_ptr<char[]> larger(new char[2 * capacity_]);
+      std::memcpy(larger.get(), buffer_.get(), end_);
+      buffer_ = std::move(larger);
+      capacity_ *= 2;
+    }
+    const std::size_t got = std::fread(buffer_.get() + end_, 1, capacity_ - end_, handle_.get());
     end_ += got;
     if (got == 0) {
       if (std::ferror(handle_.get())) {
@@ -91,7 +108,9 @@ class BlockLineReader {
 
   std::string file_name_;
   std::unique_ptr<std::FILE, FileCloser> handle_;
-  std::vector<char> buffer_;
+  std::unique_ptr<char[]> buffer_;
+  std::size_t capacity_ = 0;
+  std::size_t file_size_ = 0;
   std::size_t begin_ = 0;
   std::size_t end_ = 0;
   std::size_t line_number_ = 0;
@@ -258,6 +277,11 @@ Trajectory read_kitti(const std::filesystem::path& file, bool keep_file_rotation
     if (is_skippable(line)) continue;
     const Tokens tokens = tokenize(line);
     if (tokens.count != 12) throw_column_count(reader, tokens.count, TrajectoryFormat::kitti);
+    if (trajectory.empty()) {
+      const std::size_t n = reader.expected_lines(line);
+      trajectory.reserve(n, false);
+      if (keep_file_rotations) trajectory.file_rotations.reserve(n);
+    }
     std::array<double, 12> v{};
     for (std::size_t i = 0; i < 12; ++i) v[i] = parse_value(tokens, i, reader);
     Eigen::Matrix3d m;
@@ -348,6 +372,7 @@ Trajectory read_stamped(const std::filesystem::path& file, TrajectoryFormat form
     first_line = false;
     if (euroc ? tokens.count < 8 : tokens.count != 8)
       throw_column_count(reader, tokens.count, format);
+    if (trajectory.empty()) trajectory.reserve(reader.expected_lines(line), true);
     std::array<double, 8> v{};
     for (std::size_t i = 0; i < 8; ++i) v[i] = parse_value(tokens, i, reader);
     const double stamp = euroc ? v[0] / 1e9 : v[0];
@@ -401,7 +426,7 @@ std::string_view to_string(TrajectoryFormat format) {
 }
 
 TrajectoryFormat detect_format(const std::filesystem::path& file) {
-  BlockLineReader reader(file);
+  BlockLineReader reader(file, std::size_t{1} << 16);  // the first lines decide
   std::string_view line;
   bool euroc_header = false;
   bool first_line = true;
