@@ -224,8 +224,11 @@ ExtractedFeatures OrbExtractor::extract(const cv::Mat& image) const {
         d[word] = bits;
       }
       const auto scale = static_cast<float>(scales_[level]);
-      kp.x *= scale;
-      kp.y *= scale;
+      // cv::resize aligns pixel centres, not corners: level pixel x covers level-0 pixels around
+      // (x + 0.5) * scale - 0.5. Plain x * scale would bias coarse-level keypoints by up to a
+      // pixel towards the origin, which acts like a wrong principal point for them.
+      kp.x = (kp.x + 0.5f) * scale - 0.5f;
+      kp.y = (kp.y + 0.5f) * scale - 0.5f;
       out.keypoints.push_back(kp);
       out.descriptors.push_back(d);
     }

@@ -57,10 +57,13 @@ StereoMeasurements match_stereo(
     const cv::Mat& il = left_pyramid[level];
     const cv::Mat& ir = right_pyramid[level];
     const double inv_scale = 1.0 / scales[level];
-    const int ul = static_cast<int>(std::lround(kl.x * inv_scale));
-    const int vl = static_cast<int>(std::lround(kl.y * inv_scale));
-    const int ur0 =
-        static_cast<int>(std::lround(right[static_cast<std::size_t>(best_j)].x * inv_scale));
+    // Level-0 <-> level coordinates with pixel centres aligned (as cv::resize builds the pyramid).
+    const auto to_level = [&](double x) {
+      return static_cast<int>(std::lround((x + 0.5) * inv_scale - 0.5));
+    };
+    const int ul = to_level(kl.x);
+    const int vl = to_level(kl.y);
+    const int ur0 = static_cast<int>(to_level(right[static_cast<std::size_t>(best_j)].x));
     if (vl - w < 0 || vl + w >= il.rows || ul - w < 0 || ul + w >= il.cols) continue;
     if (ur0 - search - w < 0 || ur0 + search + w >= ir.cols) continue;
     const int center_l = il.at<std::uint8_t>(vl, ul);
@@ -89,7 +92,7 @@ StereoMeasurements match_stereo(
     if (curvature <= 0.0f) continue;
     const float delta = (d1 - d3) / curvature;
     if (delta < -1.0f || delta > 1.0f) continue;
-    const double ur = scales[level] * (ur0 + best_inc + static_cast<double>(delta));
+    const double ur = scales[level] * (ur0 + best_inc + static_cast<double>(delta) + 0.5) - 0.5;
     const double disparity = kl.x - ur;
     if (disparity < options.min_disparity || disparity > max_disparity) continue;
     out.right_u[i] = static_cast<float>(ur);
