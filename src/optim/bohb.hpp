@@ -24,7 +24,7 @@ struct BohbOptions {
   double bandwidth_factor = 3.0;
   // Falkner et al. use 1e-3. With it, once the good group fills with near-duplicates of one
   // config (a deterministic or low-noise objective), the bandwidths collapse onto it and BOHB
-  // crawls: on Branin (noise sd 1, frames resource) its regret after 400 runs was 0.23 against
+  // crawls: on Branin (noise sd 1, frames resource) its regret after 300 runs was 0.23 against
   // 0.008 with 0.1 (bench/optim.md). In unit space, 0.1 is two steps of a 21-value grid.
   double min_bandwidth = 0.1;
   std::size_t min_points = 0;  // 0: d + 1
