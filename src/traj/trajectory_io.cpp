@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -147,6 +148,26 @@ Tokens tokenize(std::string_view line) {
   return tokens;
 }
 
+// The common case in one pass: exactly `expected` finite plain numbers separated by whitespace
+// or commas. Anything else (text, NaN, a '+' sign, too few or too many values) returns false and
+// the caller takes the slow path, which finds and names the problem.
+bool parse_numbers_fast(std::string_view line, double* out, std::size_t expected) {
+  const char* p = line.data();
+  const char* const end = p + line.size();
+  std::size_t count = 0;
+  while (true) {
+    while (p < end && is_separator(*p)) ++p;
+    if (p == end) break;
+    if (count == expected) return false;
+    const auto [next, ec] = std::from_chars(p, end, out[count]);
+    if (ec != std::errc{} || (next < end && !is_separator(*next)) || !std::isfinite(out[count]))
+      return false;
+    ++count;
+    p = next;
+  }
+  return count == expected;
+}
+
 // A line that carries no data: blank or a '#' comment.
 bool is_skippable(std::string_view line) {
   for (const char c : line) {
@@ -274,16 +295,18 @@ Trajectory read_kitti(const std::filesystem::path& file, bool keep_file_rotation
   Trajectory trajectory;
   std::string_view line;
   while (reader.next(line)) {
-    if (is_skippable(line)) continue;
-    const Tokens tokens = tokenize(line);
-    if (tokens.count != 12) throw_column_count(reader, tokens.count, TrajectoryFormat::kitti);
+    std::array<double, 12> v{};
+    if (!parse_numbers_fast(line, v.data(), 12)) {
+      if (is_skippable(line)) continue;
+      const Tokens tokens = tokenize(line);
+      if (tokens.count != 12) throw_column_count(reader, tokens.count, TrajectoryFormat::kitti);
+      for (std::size_t i = 0; i < 12; ++i) v[i] = parse_value(tokens, i, reader);
+    }
     if (trajectory.empty()) {
       const std::size_t n = reader.expected_lines(line);
       trajectory.reserve(n, false);
       if (keep_file_rotations) trajectory.file_rotations.reserve(n);
     }
-    std::array<double, 12> v{};
-    for (std::size_t i = 0; i < 12; ++i) v[i] = parse_value(tokens, i, reader);
     Eigen::Matrix3d m;
     m << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
     const auto rotation = nearest_rotation(m);
@@ -362,19 +385,21 @@ Trajectory read_stamped(const std::filesystem::path& file, TrajectoryFormat form
   std::string_view line;
   bool first_line = true;
   while (reader.next(line)) {
-    if (is_skippable(line)) continue;
-    const Tokens tokens = tokenize(line);
-    // EuRoC files start with a header; some writers drop its leading '#'.
-    if (euroc && first_line && looks_like_header(tokens)) {
-      first_line = false;
-      continue;
+    std::array<double, 8> v{};
+    if (euroc || !parse_numbers_fast(line, v.data(), 8)) {
+      if (is_skippable(line)) continue;
+      const Tokens tokens = tokenize(line);
+      // EuRoC files start with a header; some writers drop its leading '#'.
+      if (euroc && first_line && looks_like_header(tokens)) {
+        first_line = false;
+        continue;
+      }
+      if (euroc ? tokens.count < 8 : tokens.count != 8)
+        throw_column_count(reader, tokens.count, format);
+      for (std::size_t i = 0; i < 8; ++i) v[i] = parse_value(tokens, i, reader);
     }
     first_line = false;
-    if (euroc ? tokens.count < 8 : tokens.count != 8)
-      throw_column_count(reader, tokens.count, format);
     if (trajectory.empty()) trajectory.reserve(reader.expected_lines(line), true);
-    std::array<double, 8> v{};
-    for (std::size_t i = 0; i < 8; ++i) v[i] = parse_value(tokens, i, reader);
     const double stamp = euroc ? v[0] / 1e9 : v[0];
     const Eigen::Quaterniond q = euroc ? unit_quaternion(v[4], v[5], v[6], v[7], reader)
                                        : unit_quaternion(v[7], v[4], v[5], v[6], reader);
