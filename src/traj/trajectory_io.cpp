@@ -2,11 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <sys/mman.h>
 #include <algorithm>
 #include <array>
+
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -117,6 +120,27 @@ class BlockLineReader {
   std::size_t line_number_ = 0;
   bool eof_ = false;
 };
+
+// Asks for transparent huge pages on a large reserved vector before it is filled: one fault per
+// 2 MiB instead of per 4 KiB. On a million-pose file first-touch page faults otherwise cost
+// about as much as the parsing. Advisory only; nothing changes where THP is off.
+template <typename T>
+void advise_huge_pages(std::vector<T>& v) {
+  constexpr std::uintptr_t kPage = 4096;
+  const std::size_t bytes = v.capacity() * sizeof(T);
+  if (bytes < (std::size_t{8} << 20)) return;
+  const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
+  const std::uintptr_t first = (begin + kPage - 1) & ~(kPage - 1);
+  const std::uintptr_t last = (begin + bytes) & ~(kPage - 1);
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+}
+
+void reserve_large(Trajectory& t, std::size_t n, bool with_stamps) {
+  t.reserve(n, with_stamps);
+  advise_huge_pages(t.positions);
+  advise_huge_pages(t.orientations);
+  if (with_stamps) advise_huge_pages(t.stamps);
+}
 
 bool is_separator(char c) {
   return c == ' ' || c == '\t' || c == ',' || c == '\v' || c == '\f';
@@ -304,7 +328,7 @@ Trajectory read_kitti(const std::filesystem::path& file, bool keep_file_rotation
     }
     if (trajectory.empty()) {
       const std::size_t n = reader.expected_lines(line);
-      trajectory.reserve(n, false);
+      reserve_large(trajectory, n, false);
       if (keep_file_rotations) trajectory.file_rotations.reserve(n);
     }
     Eigen::Matrix3d m;
@@ -399,7 +423,7 @@ Trajectory read_stamped(const std::filesystem::path& file, TrajectoryFormat form
       for (std::size_t i = 0; i < 8; ++i) v[i] = parse_value(tokens, i, reader);
     }
     first_line = false;
-    if (trajectory.empty()) trajectory.reserve(reader.expected_lines(line), true);
+    if (trajectory.empty()) reserve_large(trajectory, reader.expected_lines(line), true);
     const double stamp = euroc ? v[0] / 1e9 : v[0];
     const Eigen::Quaterniond q = euroc ? unit_quaternion(v[4], v[5], v[6], v[7], reader)
                                        : unit_quaternion(v[7], v[4], v[5], v[6], reader);
