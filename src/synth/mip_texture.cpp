@@ -114,8 +114,9 @@ float MipTexture::texel(int level, int x, int y) const {
   lod = std::clamp(lod, 0.0f, max_level);
   const auto lower = static_cast<std::size_t>(lod);
   // Blend two levels only in the middle of the transition (a narrower trilinear band): within
-  // 0.3 of a level its own texels are close enough, and one bilinear fetch is half the cost.
-  const float blend = std::clamp((lod - static_cast<float>(lower) - 0.3f) * 2.5f, 0.0f, 1.0f);
+  // 0.35 of a level its own texels are close enough, and one bilinear fetch is half the cost.
+  const float blend =
+      std::clamp((lod - static_cast<float>(lower) - 0.35f) * (1.0f / 0.3f), 0.0f, 1.0f);
   if (blend <= 0.0f || lower + 1 >= levels_.size()) return bilinear(levels_[lower], u, v);
   if (blend >= 1.0f) return bilinear(levels_[lower + 1], u, v);
   const float a = bilinear(levels_[lower], u, v);
