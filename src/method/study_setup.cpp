@@ -75,13 +75,6 @@ ParameterListing stvo_listing(const std::string& executable) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source, 0, std::string("not a JSON parameter listing: ") + e.what());
   }
-  if (json.contains("parameters") && json["parameters"].is_array()) {
-    for (auto& entry : json["parameters"]) {
-      for (const char* bound : {"min", "max"}) {
-        if (entry.contains(bound) && !entry[bound].is_number()) entry.erase(bound);
-      }
-    }
-  }
   return parse_parameter_listing(json, source);
 }
 

@@ -250,12 +250,8 @@ nlohmann::json parameters_json() {
         p["max"] = spec.max;
         break;
       case ParamType::boolean:
-        p["min"] = false;
-        p["max"] = true;
-        break;
+        break;  // no numeric bounds: a bool's range is its two values
       case ParamType::categorical:
-        p["min"] = nullptr;
-        p["max"] = nullptr;
         p["choices"] = spec.choices;
         break;
     }

@@ -46,9 +46,13 @@ TEST(Parameters, JsonListingHasTheAgreedShape) {
   EXPECT_EQ(list.size(), parameter_specs().size());
   bool saw_categorical = false;
   for (const auto& p : list) {
-    for (const char* key : {"name", "type", "default", "min", "max", "description"})
+    for (const char* key : {"name", "type", "default", "description"})
       EXPECT_TRUE(p.contains(key)) << p.dump();
     const auto type = p["type"].get<std::string>();
+    // Numeric bounds exist exactly for numeric types; a bool or categorical has none to list.
+    const bool numeric = type == "int" || type == "float";
+    EXPECT_EQ(p.contains("min"), numeric) << p.dump();
+    EXPECT_EQ(p.contains("max"), numeric) << p.dump();
     EXPECT_TRUE(type == "int" || type == "float" || type == "bool" || type == "categorical");
     if (type == "categorical") {
       saw_categorical = true;
