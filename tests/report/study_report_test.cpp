@@ -5,6 +5,7 @@
 
 #include <cairo.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -48,7 +49,11 @@ std::string read_all(const std::filesystem::path& path) {
 class StudyReport : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir = std::filesystem::temp_directory_path() / "slamtune_study_report_test";
+    // One folder per test and process: ctest runs the tests of this fixture in parallel.
+    dir = std::filesystem::temp_directory_path() /
+          ("slamtune_study_report_test_" +
+           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+           std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     file = method::parse_study_file(kStudy, dir / "study.yaml");
     storage = study::open_storage("sqlite::memory:");
@@ -64,6 +69,8 @@ class StudyReport : public ::testing::Test {
     method::Pipeline(file, setup, *storage, executor, log, false).run();
     results = method::collect_results(file, *storage);
   }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+
   std::filesystem::path dir;
   method::StudyFile file;
   std::unique_ptr<study::Storage> storage;
