@@ -8,6 +8,7 @@
 #               out not significant; the top 3 are tuned
 #   train       the thesis GA (population 8, 4 generations) on the shortened training sequence
 #   select      eq. 4.1: training ATE <= l_d of the training sequence, no failure; best 3
+#               (if this short budget finds none, the best 3 trained are tested, marked so)
 #   test        one run per test sequence (shortened test), then 5 runs each (full test, CIs)
 study: main-job
 seed: 1
@@ -34,6 +35,6 @@ steps:
       sequences: [train-m]
       optimizer: {kind: ga, population: 8, generations: 4}
       budget: {runs: 40, time: 6m}
-  - select: {top: 3}
+  - select: {top: 3, fallback: best}
   - test: {name: test-short, sequences: [test-a, test-b], repeats: 1}
   - test: {name: test-full, sequences: [test-a, test-b], repeats: 5}

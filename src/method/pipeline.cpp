@@ -391,20 +391,28 @@ std::vector<SelectedConfig> Pipeline::current_selection() const {
 }
 
 void Pipeline::run_select(const SelectStep& step) {
-  (void)step;
   const auto selection = current_selection();
   nlohmann::json list = nlohmann::json::array();
+  const bool fell_back = !selection.empty() && !selection.front().passed;
+  if (fell_back) {
+    log_ << "[select] no trained config passed eq. 4.1 (training ATE <= l_d, no failure); "
+            "fallback: best -> testing the best trained configs, marked as not passed\n";
+  }
   for (const auto& s : selection) {
     list.push_back({{"config", to_json(s.config)},
                     {"objective", s.objective},
                     {"from", s.from},
-                    {"trial", s.optimizer_id}});
-    log_ << fmt::format("[select] {}#{}  objective {:.5f}  {}\n", s.from, s.optimizer_id,
-                        s.objective, s.key);
+                    {"trial", s.optimizer_id},
+                    {"passed_eq_4_1", s.passed}});
+    log_ << fmt::format("[select] {}#{}  objective {:.5f}  {}{}\n", s.from, s.optimizer_id,
+                        s.objective, s.key, s.passed ? "" : "  (did not pass eq. 4.1)");
   }
   if (selection.empty()) {
-    log_ << "[select] no trained config passed eq. 4.1 (training ATE <= l_d, no failure): "
-            "nothing to test; a longer training budget may find one\n";
+    log_ << fmt::format(
+        "[select] no trained config passed eq. 4.1 (training ATE <= l_d, no failure): nothing "
+        "to test; a longer training budget may find one, or `fallback: best` tests the best {} "
+        "anyway\n",
+        step.top > 0 ? step.top : step.fallback_count);
   }
   mark_done("select", {{"selected", list}});
 }

@@ -313,13 +313,23 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
       }
       spec = s;
     } else if (kind == "select") {
-      r.only_keys(body, what, {"top", "from", "rule"});
+      r.only_keys(body, what, {"top", "from", "rule", "fallback"});
       SelectStep s;
       if (body["rule"] && r.text(body["rule"], "rule") != "below_default_ci") {
         r.fail(body["rule"], "rule: only below_default_ci (thesis eq. 4.1)");
       }
       if (body["top"]) s.top = r.count(body["top"], "top", true);
       if (body["from"]) s.from = r.names(body["from"], "from");
+      if (body["fallback"]) {
+        const auto fallback = r.text(body["fallback"], "fallback");
+        if (fallback == "best") {
+          s.fallback = SelectFallback::best;
+        } else if (fallback != "none") {
+          r.fail(body["fallback"],
+                 "fallback: none (test nothing when no config passes eq. 4.1) or best (test the "
+                 "best trained configs anyway, marked as not passed)");
+        }
+      }
       spec = s;
     } else if (kind == "test") {
       r.only_keys(body, what, {"name", "sequences", "repeats", "interval", "level"});

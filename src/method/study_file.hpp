@@ -79,9 +79,16 @@ struct TrainStep {
   std::size_t line = 0;
 };
 
+// What select does when no trained config passes eq. 4.1 (a short training budget often finds
+// none): `none` tests nothing and says so; `best` tests the best trained configs anyway, marked
+// as not having passed, so the test step still shows how far they are from the default.
+enum class SelectFallback { none, best };
+
 struct SelectStep {
   std::size_t top = 0;            // 0: all that pass eq. 4.1
   std::vector<std::string> from;  // train step names; empty: all
+  SelectFallback fallback = SelectFallback::none;
+  std::size_t fallback_count = 3;  // with `best` and top 0: how many to test
 };
 
 struct TestStep {

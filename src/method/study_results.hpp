@@ -89,6 +89,7 @@ struct SelectedConfig {
   double objective = 0.0;
   std::string from;  // train step
   std::int64_t optimizer_id = 0;
+  bool passed = true;  // false: chosen by `fallback: best`, it did not pass eq. 4.1
 };
 
 struct TestCandidate {

@@ -11,6 +11,7 @@
 #include "report/html_page.hpp"
 #include "report/plots.hpp"
 #include "report/study_tables.hpp"
+#include "target/pose_frames.hpp"
 #include "traj/ape.hpp"
 #include "traj/trajectory_io.hpp"
 
@@ -43,8 +44,9 @@ Table cut(Table table, std::size_t max_rows, std::vector<std::string>& notes) {
   return table;
 }
 
-// Ground truth of [first, end) re-anchored at its first pose, and the estimate aligned onto it
-// (SE(3), by index over the poses both have), as the ATE was computed.
+// Each run's estimate against the ground truth of the frames it tracked, paired the way the
+// run's ATE was (target::frames_of_poses: by stamp, or the first frames for KITTI output), then
+// SE(3)-aligned; everything re-anchored at the range's first ground-truth pose.
 std::optional<Figure> top_view(
     const method::StudyFile& file, const std::string& sequence,
     const std::vector<std::pair<std::string, const method::RunView*>>& runs,
@@ -52,27 +54,36 @@ std::optional<Figure> top_view(
   const auto* entry = file.find_sequence(sequence);
   if (!entry) return std::nullopt;
   try {
-    const auto opened = dataset::open_stereo_sequence(entry->path);
-    if (!opened.ground_truth) return std::nullopt;
-    const auto gt_all = traj::read_trajectory(*opened.ground_truth, traj::TrajectoryFormat::kitti,
+    const auto whole = dataset::open_stereo_sequence(entry->path);
+    if (!whole.ground_truth) return std::nullopt;
+    const auto gt_all = traj::read_trajectory(*whole.ground_truth, traj::TrajectoryFormat::kitti,
                                               {}, [](const std::string&) {});
     std::vector<TopViewSeries> series;
     traj::Trajectory truth;
     for (const auto& [label, run] : runs) {
       if (!run || run->trajectory.empty() || !std::filesystem::exists(run->trajectory)) continue;
-      auto estimate = traj::read_trajectory(run->trajectory, traj::TrajectoryFormat::kitti, {},
-                                            [](const std::string&) {});
       const auto first = static_cast<std::size_t>(run->first_frame);
-      const std::size_t count = std::min(estimate.size(), gt_all.size() - first);
-      auto slice = gt_all.slice(first, count);
-      transform_in_place(slice, slice.pose(0).inverse());
-      estimate = estimate.slice(0, count);
+      const auto end = static_cast<std::size_t>(run->end_frame);
+      if (end <= first || end > gt_all.size()) continue;
+      const auto range =
+          target::sequence_ref(dataset::open_stereo_sequence(entry->path, {first, end}), sequence);
+      auto estimate = traj::read_trajectory(run->trajectory, traj::TrajectoryFormat::automatic, {},
+                                            [](const std::string&) {});
+      const auto paired = target::frames_of_poses(estimate, range);
+      const auto* frame_of = std::get_if<std::vector<std::size_t>>(&paired);
+      if (!frame_of || frame_of->size() < 3) continue;
+      auto reference = target::ground_truth_of_frames(gt_all, range, *frame_of);
+      estimate.stamps.clear();
+      const Eigen::Isometry3d anchor = gt_all.pose(first).inverse();
+      transform_in_place(reference, anchor);
       traj::ApeOptions ape;
       ape.alignment = traj::AlignmentType::se3;
       ape.association.force_index = true;
-      const auto result = traj::evaluate_ape(slice, estimate, ape);
+      const auto result = traj::evaluate_ape(reference, estimate, ape);
       traj::apply_alignment(estimate, result.alignment);
-      if (truth.empty() || slice.size() > truth.size()) truth = slice;
+      auto slice = gt_all.slice(first, end - first);
+      transform_in_place(slice, anchor);
+      if (truth.empty() || slice.size() > truth.size()) truth = std::move(slice);
       series.push_back(
           {fmt::format("{} (ATE {:.3f} m)", label, result.stats.rmse), std::move(estimate)});
     }
@@ -118,9 +129,17 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
                                              fmt::join(results.sensitivity->selected, ", ")));
   }
   if (results.selection) {
-    summary.paragraphs.push_back(
-        fmt::format("{} trained config(s) passed eq. 4.1 (training ATE <= l_d, no failure).",
-                    results.selection->size()));
+    const auto& selection = *results.selection;
+    if (!selection.empty() && !selection.front().passed) {
+      summary.paragraphs.push_back(fmt::format(
+          "No trained config passed eq. 4.1 (training ATE <= l_d, no failure); the {} best were "
+          "tested anyway (select: fallback: best).",
+          selection.size()));
+    } else {
+      summary.paragraphs.push_back(
+          fmt::format("{} trained config(s) passed eq. 4.1 (training ATE <= l_d, no failure).",
+                      selection.size()));
+    }
   }
   for (const auto& test : results.tests) {
     for (const auto& c : test.candidates) {

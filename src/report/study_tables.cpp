@@ -94,11 +94,12 @@ Table train_table(const method::TrainResult& train) {
 Table selection_table(const std::vector<method::SelectedConfig>& selection) {
   Table t{"selection",
           "Selected configs (thesis eq. 4.1: training ATE <= l_d, no failed run)",
-          {"rank", "from", "trial", "objective", "config"},
+          {"rank", "from", "trial", "objective", "passed_eq_4_1", "config"},
           {}};
   for (std::size_t i = 0; i < selection.size(); ++i) {
     const auto& s = selection[i];
-    t.add_row({count(i + 1), text(s.from), Cell{s.optimizer_id}, s.objective, text(s.key)});
+    t.add_row({count(i + 1), text(s.from), Cell{s.optimizer_id}, s.objective,
+               text(s.passed ? "yes" : "no (fallback: best)"), text(s.key)});
   }
   return t;
 }

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/input_error.hpp"
+#include "target/pose_frames.hpp"
 #include "target/target.hpp"
 #include "traj/trajectory_io.hpp"
 
@@ -267,41 +268,13 @@ class ProcessTarget final : public Target {
       return;
     }
     const std::size_t expected = sequence.frame_count();
-    std::vector<std::size_t> frame_of;
-    if (estimate.has_stamps() && !sequence.times.empty()) {
-      // TUM-style output: each pose belongs to the frame with the nearest time stamp.
-      for (std::size_t k = 0; k < estimate.size(); ++k) {
-        const double t = estimate.stamps[k];
-        const auto it = std::lower_bound(sequence.times.begin(), sequence.times.end(), t);
-        std::size_t best = static_cast<std::size_t>(it - sequence.times.begin());
-        if (best == sequence.times.size() ||
-            (best > 0 && t - sequence.times[best - 1] < sequence.times[best] - t))
-          best = best == 0 ? 0 : best - 1;
-        if (std::abs(sequence.times[best] - t) > 0.01) {
-          result.outcome = Outcome::invalid_trajectory;
-          result.cause = "pose " + std::to_string(k + 1) + " has stamp " + std::to_string(t) +
-                         ", which matches no frame of the sequence";
-          return;
-        }
-        if (!frame_of.empty() && best <= frame_of.back()) {
-          result.outcome = Outcome::invalid_trajectory;
-          result.cause = "two poses belong to the same frame (stamp " + std::to_string(t) + ")";
-          return;
-        }
-        frame_of.push_back(best);
-      }
-    } else {
-      // KITTI output has no stamps; tracked frames are taken as the first ones (ORB-SLAM2 and
-      // stvo write one line per tracked frame and stop tracking rather than skip ahead).
-      if (estimate.size() > expected) {
-        result.outcome = Outcome::invalid_trajectory;
-        result.cause = "the trajectory has " + std::to_string(estimate.size()) +
-                       " poses but the run had only " + std::to_string(expected) + " frames";
-        return;
-      }
-      frame_of.resize(estimate.size());
-      for (std::size_t k = 0; k < frame_of.size(); ++k) frame_of[k] = k;
+    auto paired = frames_of_poses(estimate, sequence);
+    if (const auto* why = std::get_if<std::string>(&paired)) {
+      result.outcome = Outcome::invalid_trajectory;
+      result.cause = *why;
+      return;
     }
+    auto frame_of = std::get<std::vector<std::size_t>>(std::move(paired));
     result.frames_tracked = frame_of.size();
     result.trajectory = std::move(estimate);
     result.frame_of = std::move(frame_of);

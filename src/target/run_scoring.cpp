@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/input_error.hpp"
+#include "target/pose_frames.hpp"
 #include "traj/ape.hpp"
 #include "traj/trajectory_io.hpp"
 
@@ -27,17 +28,9 @@ void score_run(RunResult& result, const SequenceRef& sequence, GroundTruthCache&
   if (result.outcome != Outcome::ok || !result.trajectory || !sequence.ground_truth) return;
 
   const auto truth = truths.get(*sequence.ground_truth);
-  if (truth->size() < sequence.end_frame)
-    throw InputError(sequence.ground_truth->string(), 0,
-                     "has " + std::to_string(truth->size()) + " poses, fewer than the " +
-                         std::to_string(sequence.end_frame) + " frames the run covers");
-  std::vector<std::size_t> indices;
-  indices.reserve(result.frame_of.size());
-  for (const std::size_t frame : result.frame_of) indices.push_back(sequence.first_frame + frame);
-  traj::Trajectory reference = truth->select(indices);
+  const traj::Trajectory reference = ground_truth_of_frames(*truth, sequence, result.frame_of);
   traj::Trajectory estimate = *result.trajectory;
   estimate.stamps.clear();  // pairs are by frame already
-  reference.stamps.clear();
 
   traj::ApeOptions ape;
   ape.alignment = options.alignment;

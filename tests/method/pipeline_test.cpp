@@ -156,5 +156,66 @@ TEST_F(PipelineTest, SeveralTrainingSequencesAreNormalisedByTheDefault) {
   }
 }
 
+// A space where every config that runs is worse than the default (a = 1.0 in the model):
+// a in [1.3, 2.0], of which a >= 1.9 crashes and the rest have ATE >= 0.172 > 0.118.
+PipelineSetup hopeless_setup() {
+  auto setup = model_setup();
+  setup.space = SearchSpace{};
+  setup.space.add(Parameter::range("a", ParamType::kFloat, 1.3, 2.0, false, ParamValue{1.6}));
+  setup.space.add(Parameter::thesis("b", ParamType::kFloat, ParamValue{1.0}));
+  return setup;
+}
+
+TEST_F(PipelineTest, WhenNothingPassesEquation41TheTestStepHasNothingToTestAndSaysWhy) {
+  Pipeline pipeline(file, hopeless_setup(), *storage, *executor, log, false);
+  pipeline.run();
+  const auto results = collect_results(file, *storage);
+  ASSERT_TRUE(results.selection);
+  EXPECT_TRUE(results.selection->empty());
+  ASSERT_EQ(results.tests.size(), 2u);
+  EXPECT_TRUE(results.tests[0].candidates.empty());
+  EXPECT_NE(log.str().find("no trained config passed eq. 4.1"), std::string::npos);
+  EXPECT_NE(log.str().find("fallback: best"), std::string::npos);
+}
+
+TEST_F(PipelineTest, FallbackBestTestsTheBestTrainedConfigsMarkedAsNotPassed) {
+  const std::string text = std::string(kStudy).replace(
+      kStudy.find("{top: 3}"), std::string("{top: 3}").size(), "{top: 3, fallback: best}");
+  file = parse_study_file(text, "/tmp/model.yaml");
+  Pipeline pipeline(file, hopeless_setup(), *storage, *executor, log, false);
+  pipeline.run();
+  const auto results = collect_results(file, *storage);
+  ASSERT_TRUE(results.selection);
+  ASSERT_EQ(results.selection->size(), 3u);
+  const double default_lower = results.baseline->sequences.at("train").summary.interval.lower;
+  for (std::size_t i = 0; i < results.selection->size(); ++i) {
+    const auto& s = (*results.selection)[i];
+    EXPECT_FALSE(s.passed);
+    EXPECT_GT(s.objective, default_lower);                               // it really did not pass
+    EXPECT_LT(testing::ModelExecutor::number(s.config, "a", 0.0), 1.9);  // a crashing config never
+    if (i > 0) {
+      EXPECT_LE((*results.selection)[i - 1].objective, s.objective);
+    }
+  }
+  // The test steps ran them: worse than the default everywhere, so no success.
+  ASSERT_EQ(results.tests[0].candidates.size(), 3u);
+  for (const auto& c : results.tests[0].candidates) {
+    EXPECT_DOUBLE_EQ(c.score.rates.success, 0.0);
+  }
+  EXPECT_NE(log.str().find("did not pass eq. 4.1"), std::string::npos);
+}
+
+TEST(StudyFileSelect, AnUnknownFallbackIsAnErrorNamingTheChoices) {
+  const std::string text = std::string(kStudy).replace(
+      kStudy.find("{top: 3}"), std::string("{top: 3}").size(), "{top: 3, fallback: maybe}");
+  try {
+    parse_study_file(text, "/tmp/model.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fallback: none"), std::string::npos) << e.what();
+    EXPECT_EQ(e.line(), 15u);
+  }
+}
+
 }  // namespace
 }  // namespace slamtune::method

@@ -1,0 +1,30 @@
+#pragma once
+// Which frame of the run's range each pose of an estimate belongs to, and the ground truth of
+// exactly those frames. A SLAM system may skip frames it lost (ORB-SLAM2 leaves them out of
+// CameraTrajectory.txt), so pairing by index is only right for one pose per frame; the run's
+// ATE and every plot of the run pair poses through this one function.
+
+#include <cstddef>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "target/run_types.hpp"
+#include "traj/trajectory.hpp"
+
+namespace slamtune::target {
+
+// Frame index within [0, sequence.frame_count()) per pose, strictly increasing. With stamps
+// (TUM output) and sequence times, the frame with the nearest time (within 0.01 s); otherwise
+// the first frames in order (KITTI output has no stamps; trackers write one line per tracked
+// frame). A string is the reason the trajectory cannot be paired (the run is invalid).
+std::variant<std::vector<std::size_t>, std::string> frames_of_poses(
+    const traj::Trajectory& estimate, const SequenceRef& sequence);
+
+// The ground-truth poses of those frames (file indices offset by the range's first frame),
+// without stamps: the pairs are by frame already. Throws InputError when the ground truth is
+// shorter than the range (a problem of the sequence, not of the run).
+traj::Trajectory ground_truth_of_frames(const traj::Trajectory& truth, const SequenceRef& sequence,
+                                        const std::vector<std::size_t>& frame_of);
+
+}  // namespace slamtune::target
