@@ -19,6 +19,8 @@ gens=${GENS:-15}
 frames=${FRAMES:-120}
 workers=${WORKERS:-2}
 share=${BOHB_SHARE:-0.5}
+bohb_r=${BOHB_R:-9}           # max_resource: the smallest prefix is 1/BOHB_R of the frames
+tpe_share=${TPE_SHARE:-0}     # > 0: also TPE (model-based, full fidelity) on that share
 slamtune=$build/bin/slamtune
 [ -x "$slamtune" ] && [ -x "$build/bin/stvo" ] || { echo "build slamtune and stvo first" >&2; exit 2; }
 mkdir -p "$out/data"
@@ -27,6 +29,7 @@ mkdir -p "$out/data"
 
 ga_runs=$((pop * gens))
 bohb_runs=$(python3 -c "print(max(1, int($ga_runs * $share)))")
+tpe_runs=$(python3 -c "print(int($ga_runs * $tpe_share))")
 cat > "$out/study.yaml" <<EOF
 study: optim-stvo-anytime
 seed: 5
@@ -52,9 +55,19 @@ steps:
       name: bohb
       sequences: [train]
       parameters: space
-      optimizer: {kind: bohb, max_resource: 9, eta: 3, resource: frames, iterations: 0}
+      optimizer: {kind: bohb, max_resource: $bohb_r, eta: 3, resource: frames, iterations: 0}
       budget: {runs: $bohb_runs}
 EOF
+if [ "$tpe_runs" -gt 0 ]; then
+  cat >> "$out/study.yaml" <<EOF
+  - train:
+      name: tpe
+      sequences: [train]
+      parameters: space
+      optimizer: {kind: tpe}
+      budget: {runs: $tpe_runs}
+EOF
+fi
 "$slamtune" study run "$out/study.yaml" --resume --work "$out/runs"
 "$slamtune" export "$out/study.yaml" --format csv --out "$out/csv" > /dev/null
 
@@ -73,10 +86,13 @@ def curve(name):
                 best = min(best, float(row["objective"]))
             points.append((runs, weighted, best))
     return points
+import os
 ga, bohb = curve("ga"), curve("bohb")
+tpe = curve("tpe") if os.path.exists(f"{folder}/train_tpe.csv") else None
 target = ga[-1][2]
 print(f"GA: {ga[-1][0]} runs, final best ATE {target:.5f} m")
-print("| % of GA runs | runs | GA best | BOHB best |\n|---:|---:|---:|---:|")
+print("| % of GA runs | runs | GA best | BOHB best |" + (" TPE best |" if tpe else "") +
+      "\n|---:|---:|---:|---:|" + ("---:|" if tpe else ""))
 def at(points, r):
     best = math.inf
     for p in points:
@@ -85,7 +101,8 @@ def at(points, r):
     return best
 for pct in range(5, 105, 5):
     r = ga_total * pct / 100
-    print(f"| {pct} | {int(r)} | {at(ga, r):.5f} | {at(bohb, r):.5f} |")
+    print(f"| {pct} | {int(r)} | {at(ga, r):.5f} | {at(bohb, r):.5f} |" +
+          (f" {at(tpe, r):.5f} |" if tpe else ""))
 hit = next((p for p in bohb if p[2] <= target), None)
 if hit:
     print(f"BOHB reached the GA's final best after {hit[0]} runs = {100 * hit[0] / ga_total:.1f} % "
@@ -93,4 +110,8 @@ if hit:
 else:
     print(f"BOHB did not reach the GA's final best within {bohb[-1][0]} runs "
           f"({100 * bohb[-1][0] / ga_total:.1f} % of the GA's); best {bohb[-1][2]:.5f}")
+if tpe:
+    hit = next((p for p in tpe if p[2] <= target), None)
+    print(f"TPE reached the GA's final best after {hit[0]} runs = {100 * hit[0] / ga_total:.1f} %"
+          if hit else f"TPE did not reach the GA's final best within {tpe[-1][0]} runs")
 PY
