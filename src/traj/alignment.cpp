@@ -49,12 +49,13 @@ Eigen::Quaterniond Alignment::apply(const Eigen::Quaterniond& q) const {
   return (Eigen::Quaterniond(rotation) * q).normalized();
 }
 
-UmeyamaResult umeyama(std::span<const Eigen::Vector3d> source,
-                      std::span<const Eigen::Vector3d> target, bool with_scale) {
-  const std::size_t n = source.size();
-  if (n != target.size()) {
-    throw InputError("alignment", 0, "source and target point counts differ");
-  }
+namespace {
+
+// Umeyama (1991) over n point pairs read through `source(i)` / `target(i)`, so associated
+// poses are used in place: gathering 1,000,000 pairs into copies cost 48 MB of allocation and
+// first-touch page faults.
+template <typename Source, typename Target>
+UmeyamaResult umeyama_pairs(std::size_t n, Source source, Target target, bool with_scale) {
   if (n < 3) {
     throw InputError("alignment", 0,
                      fmt::format("{} associated pose{}: Umeyama alignment needs at least 3 "
@@ -65,22 +66,21 @@ UmeyamaResult umeyama(std::span<const Eigen::Vector3d> source,
   const double inv_n = 1.0 / static_cast<double>(n);
   Eigen::Vector3d mean_x = Eigen::Vector3d::Zero(), mean_y = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
-    mean_x += source[i];
-    mean_y += target[i];
+    mean_x += source(i);
+    mean_y += target(i);
   }
   mean_x *= inv_n;
   mean_y *= inv_n;
   double sigma_x = 0.0;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d dx = source[i] - mean_x;
-    const Eigen::Vector3d dy = target[i] - mean_y;
+    const Eigen::Vector3d dx = source(i) - mean_x;
+    const Eigen::Vector3d dy = target(i) - mean_y;
     sigma_x += dx.squaredNorm();
     cov.noalias() += dy * dx.transpose();
   }
   sigma_x *= inv_n;
   cov *= inv_n;
-
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Vector3d d = svd.singularValues();  // descending
   // Rank below 2 leaves a rotation about the line (or everything) undetermined. Relative to the
@@ -100,6 +100,18 @@ UmeyamaResult umeyama(std::span<const Eigen::Vector3d> source,
   result.scale = with_scale ? (d.asDiagonal() * s).trace() / sigma_x : 1.0;
   result.translation = mean_y - result.scale * (result.rotation * mean_x);
   return result;
+}
+
+}  // namespace
+
+UmeyamaResult umeyama(std::span<const Eigen::Vector3d> source,
+                      std::span<const Eigen::Vector3d> target, bool with_scale) {
+  if (source.size() != target.size()) {
+    throw InputError("alignment", 0, "source and target point counts differ");
+  }
+  return umeyama_pairs(
+      source.size(), [&](std::size_t i) -> const Eigen::Vector3d& { return source[i]; },
+      [&](std::size_t i) -> const Eigen::Vector3d& { return target[i]; }, with_scale);
 }
 
 Alignment compute_alignment(const Trajectory& ref, const Trajectory& est,
@@ -127,12 +139,11 @@ Alignment compute_alignment(const Trajectory& ref, const Trajectory& est,
     result = umeyama(std::span(est.positions.data(), n), std::span(ref.positions.data(), n),
                      type != AlignmentType::se3);
   } else {
-    std::vector<Eigen::Vector3d> source(n), target(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      source[k] = est.positions[association.est[k]];
-      target[k] = ref.positions[association.ref[k]];
-    }
-    result = umeyama(source, target, type != AlignmentType::se3);
+    result = umeyama_pairs(
+        n,
+        [&](std::size_t k) -> const Eigen::Vector3d& { return est.positions[association.est[k]]; },
+        [&](std::size_t k) -> const Eigen::Vector3d& { return ref.positions[association.ref[k]]; },
+        type != AlignmentType::se3);
   }
   if (type == AlignmentType::scale) {
     alignment.scale = result.scale;  // evo -s alone: scale about the origin, nothing else
