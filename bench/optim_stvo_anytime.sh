@@ -46,12 +46,6 @@ space:
 objective: {metric: ate_rmse, align: se3}
 steps:
   - train:
-      name: ga
-      sequences: [train]
-      parameters: space
-      optimizer: {kind: ga, population: $pop, generations: $gens}
-      budget: {runs: $ga_runs}
-  - train:
       name: bohb
       sequences: [train]
       parameters: space
@@ -68,6 +62,15 @@ if [ "$tpe_runs" -gt 0 ]; then
       budget: {runs: $tpe_runs}
 EOF
 fi
+# The GA last: the short BOHB and TPE curves exist early in a long run.
+cat >> "$out/study.yaml" <<EOF
+  - train:
+      name: ga
+      sequences: [train]
+      parameters: space
+      optimizer: {kind: ga, population: $pop, generations: $gens}
+      budget: {runs: $ga_runs}
+EOF
 "$slamtune" study run "$out/study.yaml" --resume --work "$out/runs"
 "$slamtune" export "$out/study.yaml" --format csv --out "$out/csv" > /dev/null
 
