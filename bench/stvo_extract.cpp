@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "dataset/stereo_images.hpp"
 #include "vo/orb_extractor.hpp"
 #include "vo/run_stats.hpp"
 #include "vo/settings.hpp"
@@ -26,11 +26,12 @@ int main(int argc, char** argv) {
   const std::string right_file =
       argc > 2 ? argv[2] : (drive / "image_01/data/0000000000.png").string();
   const int repeats = argc > 3 ? std::stoi(argv[3]) : 20;
-  const cv::Mat left = cv::imread(left_file, cv::IMREAD_GRAYSCALE);
-  const cv::Mat right = cv::imread(right_file, cv::IMREAD_GRAYSCALE);
-  if (left.empty() || right.empty()) {
-    std::fprintf(stderr, "stvo_extract: cannot read %s / %s\n", left_file.c_str(),
-                 right_file.c_str());
+  cv::Mat left, right;
+  try {  // stvo's own image reader (libpng/libjpeg)
+    left = slamtune::dataset::load_gray_image(left_file);
+    right = slamtune::dataset::load_gray_image(right_file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stvo_extract: %s\n", e.what());
     return 2;
   }
   const Settings s;

@@ -1,9 +1,16 @@
-# Stereo sequences on disk: KITTI odometry and KITTI raw layouts, calibration, frame ranges.
-# OpenCV is used only to decode images; its headers come in as SYSTEM (they warn under C++20).
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+# Stereo sequences on disk: KITTI odometry and KITTI raw layouts, calibration, frame ranges, and
+# the image files themselves (image_file.hpp). Images are decoded and written with libpng and
+# libjpeg directly, not OpenCV's imgcodecs: that one links ~140 shared libraries (GDAL, GDCM,
+# OpenEXR...) whose loading dominated the start-up of every program linking this layer.
+# OpenCV's core remains for the cv::Mat of load_stereo_images; its headers come in as SYSTEM
+# (they warn under C++20).
+find_package(OpenCV 4 REQUIRED COMPONENTS core)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 if(NOT TARGET slamtune_opencv)
   add_library(slamtune_opencv INTERFACE)
   target_include_directories(slamtune_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(slamtune_opencv INTERFACE opencv_core opencv_imgcodecs)
+  target_link_libraries(slamtune_opencv INTERFACE opencv_core)
 endif()
 slamtune_add_layer(dataset DEPENDS slamtune_core slamtune_opencv)
+target_link_libraries(slamtune_dataset PRIVATE PNG::PNG JPEG::JPEG)

@@ -1,17 +1,19 @@
 #include "dataset/stereo_images.hpp"
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "core/input_error.hpp"
+#include "dataset/image_file.hpp"
 
 namespace slamtune::dataset {
 
 cv::Mat load_gray_image(const std::filesystem::path& file) {
-  if (!std::filesystem::is_regular_file(file)) throw InputError(file.string(), 0, "missing image");
-  cv::Mat image = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
-  if (image.empty() || image.type() != CV_8UC1)
-    throw InputError(file.string(), 0, "unreadable image (not a decodable 8-bit image)");
+  cv::Mat image;
+  // Decodes straight into the cv::Mat (libpng/libjpeg, see image_file.hpp): no copy.
+  read_gray_image(file, [&image](int width, int height) {
+    image.create(height, width, CV_8UC1);
+    return PixelDestination{image.data, image.step[0]};
+  });
   return image;
 }
 

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "core/input_error.hpp"
+#include "dataset/image_file.hpp"
+#include "synth/area_resample.hpp"
 
 namespace slamtune::synth {
 namespace {
@@ -43,18 +43,12 @@ std::vector<MipTexture> load_photo_textures(const std::filesystem::path& dir, in
   std::vector<MipTexture> textures;
   for (std::size_t i = 0; i < count; ++i) {
     const std::filesystem::path& file = files[i * files.size() / count];
-    const cv::Mat image = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
-    if (image.empty() || image.cols < 8 || image.rows < 8)
-      throw InputError(file.string(), 0, "cannot decode this image (or it is smaller than 8x8)");
-    const int w = std::min(power_of_two_at_most(image.cols), max_side);
-    const int h = std::min(power_of_two_at_most(image.rows), max_side);
-    cv::Mat resized;
-    cv::resize(image, resized, cv::Size(w, h), 0, 0, cv::INTER_AREA);
-    std::vector<float> texels(static_cast<std::size_t>(w) * h);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        texels[static_cast<std::size_t>(y) * w + x] =
-            static_cast<float>(resized.at<std::uint8_t>(y, x));
+    const dataset::GrayImage image = dataset::read_gray_image(file);  // InputError names it
+    if (image.width < 8 || image.height < 8)
+      throw InputError(file.string(), 0, "this image is smaller than 8x8: too small for a texture");
+    const int w = std::min(power_of_two_at_most(image.width), max_side);
+    const int h = std::min(power_of_two_at_most(image.height), max_side);
+    std::vector<float> texels = area_downsample(image.pixels, image.width, image.height, w, h);
     textures.emplace_back(w, h, std::move(texels));
   }
   return textures;

@@ -3,11 +3,10 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "core/input_error.hpp"
+#include "dataset/image_file.hpp"
 #include "synth/kitti_files.hpp"
 #include "synth/photo_textures.hpp"
 #include "synth/ray_caster.hpp"
@@ -38,19 +37,10 @@ void make_folder(const std::filesystem::path& dir) {
 }
 
 void write_png(const std::filesystem::path& file, const StereoRig& rig,
-               std::vector<std::uint8_t>& pixels) {
-  const cv::Mat image(rig.height, rig.width, CV_8UC1, pixels.data());
-  // Huffman coding only, no LZ77 matching: the images are noisy, so string matching gains
-  // little (files ~10 % larger than zlib level 6) and costs most of the encoding time.
-  bool ok = false;
-  try {
-    ok = cv::imwrite(file.string(), image,
-                     {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
-                      cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY});
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw InputError(file.string(), 0, "cannot write this image: is --out writable?");
+               const std::vector<std::uint8_t>& pixels) {
+  // 8-bit grey like KITTI's images; fast, deterministic encoding (see dataset/image_file.hpp).
+  dataset::write_gray_png(file, pixels.data(), rig.width, rig.height,
+                          static_cast<std::size_t>(rig.width));
 }
 
 std::string yaml_quote(const std::string& s) {

@@ -1,0 +1,284 @@
+#include "dataset/image_file.hpp"
+
+#include <cstdio>  // before jpeglib.h, which uses FILE and size_t without including them
+#include <cstring>
+
+#include <jpeglib.h>
+// jerror.h after jpeglib.h: the message codes (JWRN_JPEG_EOF, ...).
+#include <jerror.h>
+#include <png.h>
+#include <zlib.h>
+
+#include <array>
+#include <cerrno>
+#include <csetjmp>
+#include <string>
+
+#include "core/input_error.hpp"
+
+// Error handling with C libraries: libpng and libjpeg report errors by longjmp to a setjmp
+// point. A longjmp is well-defined in C++ only when it would skip no non-trivial destructor,
+// so each decoding function below keeps its C++ objects (the file guard) outside the part a
+// longjmp can leave, creates nothing with a destructor between setjmp and the library calls,
+// and turns the jump into an InputError only after it landed.
+
+namespace slamtune::dataset {
+namespace {
+
+constexpr std::array<unsigned char, 8> kPngSignature{0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
+constexpr std::array<unsigned char, 3> kJpegSignature{0xFF, 0xD8, 0xFF};
+
+class OpenFile {
+ public:
+  OpenFile(const std::filesystem::path& file, const char* mode)
+      : handle_(std::fopen(file.c_str(), mode)) {}
+  ~OpenFile() {
+    if (handle_ != nullptr) std::fclose(handle_);
+  }
+  OpenFile(const OpenFile&) = delete;
+  OpenFile& operator=(const OpenFile&) = delete;
+  std::FILE* get() const { return handle_; }
+  // Closes now and says whether everything buffered reached the file.
+  bool close() {
+    const bool ok = std::fclose(handle_) == 0;
+    handle_ = nullptr;
+    return ok;
+  }
+
+ private:
+  std::FILE* handle_;
+};
+
+enum class Format { png, jpeg, other };
+
+Format sniff(std::FILE* in) {
+  std::array<unsigned char, 8> head{};
+  const std::size_t got = std::fread(head.data(), 1, head.size(), in);
+  std::rewind(in);
+  if (got == head.size() && std::memcmp(head.data(), kPngSignature.data(), 8) == 0)
+    return Format::png;
+  if (got >= 3 && std::memcmp(head.data(), kJpegSignature.data(), 3) == 0) return Format::jpeg;
+  return Format::other;
+}
+
+[[noreturn]] void unreadable(const std::filesystem::path& file, const std::string& why) {
+  throw InputError(file.string(), 0, "unreadable image: " + why);
+}
+
+void check_destination(const std::filesystem::path& file, const PixelDestination& d, int width) {
+  if (d.first_row == nullptr || d.row_stride < static_cast<std::size_t>(width))
+    throw InputError(file.string(), 0, "internal: no room to decode this image into");
+}
+
+// ---- PNG -------------------------------------------------------------------------------
+
+struct PngMessages {
+  std::jmp_buf jump;
+  char error[200];
+};
+
+void png_error_to_jump(png_structp png, png_const_charp message) {
+  auto* messages = static_cast<PngMessages*>(png_get_error_ptr(png));
+  std::snprintf(messages->error, sizeof messages->error, "%s", message);
+  std::longjmp(messages->jump, 1);  // to the setjmp of the function using this decoder
+}
+
+void png_ignore_warning(png_structp, png_const_charp) {}
+
+void read_png(std::FILE* in, const std::filesystem::path& file, const AllocatePixels& allocate) {
+  PngMessages messages{};
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &messages, png_error_to_jump,
+                                           png_ignore_warning);
+  if (png == nullptr) unreadable(file, "out of memory for the PNG decoder");
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_read_struct(&png, nullptr, nullptr);
+    unreadable(file, "out of memory for the PNG decoder");
+  }
+  PixelDestination destination;
+  if (setjmp(messages.jump)) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    unreadable(file, std::string("PNG decoding failed (") + messages.error + ")");
+  }
+  png_init_io(png, in);
+  png_read_info(png, info);
+  const png_uint_32 width = png_get_image_width(png, info);
+  const png_uint_32 height = png_get_image_height(png, info);
+  const int colour = png_get_color_type(png, info);
+  // Transforms to 8-bit grey, values as stored (no gamma correction, like KITTI's readers).
+  if (colour == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if (colour == PNG_COLOR_TYPE_GRAY && png_get_bit_depth(png, info) < 8)
+    png_set_expand_gray_1_2_4_to_8(png);
+  if (png_get_bit_depth(png, info) == 16) png_set_scale_16(png);
+  if ((colour & PNG_COLOR_MASK_ALPHA) != 0) png_set_strip_alpha(png);
+  if ((colour & PNG_COLOR_MASK_COLOR) != 0)
+    png_set_rgb_to_gray_fixed(png, PNG_ERROR_ACTION_NONE, 29900, 58700);  // Rec. 601 luma
+  const int passes = png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  if (png_get_channels(png, info) != 1 || png_get_bit_depth(png, info) != 8)
+    png_error(png, "cannot convert this PNG to 8-bit grey");
+  try {
+    destination = allocate(static_cast<int>(width), static_cast<int>(height));
+    check_destination(file, destination, static_cast<int>(width));
+  } catch (...) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw;
+  }
+  for (int pass = 0; pass < passes; ++pass)
+    for (png_uint_32 y = 0; y < height; ++y)
+      png_read_row(png, destination.first_row + y * destination.row_stride, nullptr);
+  png_read_end(png, nullptr);
+  png_destroy_read_struct(&png, &info, nullptr);
+}
+
+// ---- JPEG ------------------------------------------------------------------------------
+
+struct JpegErrors {
+  jpeg_error_mgr manager;  // first member: libjpeg hands back a pointer to it
+  std::jmp_buf jump;
+  char error[JMSG_LENGTH_MAX];
+};
+
+void jpeg_error_to_jump(j_common_ptr info) {
+  auto* errors = reinterpret_cast<JpegErrors*>(info->err);
+  info->err->format_message(info, errors->error);
+  std::longjmp(errors->jump, 1);
+}
+
+// Warnings are mostly harmless (extraneous bytes, unknown markers) and pass silently; a file
+// that ends early is an error, because libjpeg would fill the missing rows with grey.
+void jpeg_warning_filter(j_common_ptr info, int level) {
+  if (level < 0 && info->err->msg_code == JWRN_JPEG_EOF) jpeg_error_to_jump(info);
+}
+
+void read_jpeg(std::FILE* in, const std::filesystem::path& file, const AllocatePixels& allocate) {
+  JpegErrors errors{};
+  jpeg_decompress_struct info{};
+  info.err = jpeg_std_error(&errors.manager);
+  errors.manager.error_exit = jpeg_error_to_jump;
+  errors.manager.emit_message = jpeg_warning_filter;
+  PixelDestination destination;
+  if (setjmp(errors.jump)) {
+    jpeg_destroy_decompress(&info);
+    unreadable(file, std::string("JPEG decoding failed (") + errors.error + ")");
+  }
+  jpeg_create_decompress(&info);
+  jpeg_stdio_src(&info, in);
+  jpeg_read_header(&info, TRUE);
+  info.out_color_space = JCS_GRAYSCALE;  // libjpeg keeps the luma plane of YCbCr files
+  jpeg_start_decompress(&info);
+  if (info.output_components != 1) ERREXIT(&info, JERR_CONVERSION_NOTIMPL);
+  try {
+    destination =
+        allocate(static_cast<int>(info.output_width), static_cast<int>(info.output_height));
+    check_destination(file, destination, static_cast<int>(info.output_width));
+  } catch (...) {
+    jpeg_destroy_decompress(&info);
+    throw;
+  }
+  while (info.output_scanline < info.output_height) {
+    JSAMPROW row = destination.first_row + info.output_scanline * destination.row_stride;
+    jpeg_read_scanlines(&info, &row, 1);
+  }
+  jpeg_finish_decompress(&info);
+  jpeg_destroy_decompress(&info);
+}
+
+// ---- PNG writing -----------------------------------------------------------------------
+
+// Returns an empty string on success, else libpng's message. Only trivially destructible
+// objects live in this frame, so libpng's longjmp on error skips nothing.
+std::string encode_png(std::FILE* out, const std::uint8_t* pixels, int width, int height,
+                       std::size_t row_stride) {
+  PngMessages messages{};
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &messages, png_error_to_jump,
+                                            png_ignore_warning);
+  if (png == nullptr) return "out of memory for the PNG encoder";
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_write_struct(&png, nullptr);
+    return "out of memory for the PNG encoder";
+  }
+  if (setjmp(messages.jump)) {
+    png_destroy_write_struct(&png, &info);
+    return messages.error;
+  }
+  png_init_io(png, out);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+               PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  // SUB (left-neighbour difference) turns smooth shading into small residuals; one fixed filter
+  // also spares libpng's per-row filter search. Huffman-only coding skips LZ77 string matching,
+  // which on noisy images finds little and costs most of the time. Level 1 keeps zlib's fast
+  // paths; the 32 KB window is what Huffman-only coding ignores anyway. A large buffer means
+  // few IDAT chunks.
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_compression_level(png, 1);
+  png_set_compression_strategy(png, Z_HUFFMAN_ONLY);
+  png_set_compression_buffer_size(png, 1 << 18);
+  png_write_info(png, info);
+  for (int y = 0; y < height; ++y)
+    png_write_row(png, pixels + static_cast<std::size_t>(y) * row_stride);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return {};
+}
+
+}  // namespace
+
+bool is_png_or_jpeg(const std::filesystem::path& file) {
+  OpenFile in(file, "rb");
+  return in.get() != nullptr && sniff(in.get()) != Format::other;
+}
+
+void read_gray_image(const std::filesystem::path& file, const AllocatePixels& allocate) {
+  OpenFile in(file, "rb");
+  if (in.get() == nullptr) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec))
+      throw InputError(file.string(), 0, "missing image");
+    unreadable(file, std::string("cannot open it (") + std::strerror(errno) + ")");
+  }
+  switch (sniff(in.get())) {
+    case Format::png:
+      read_png(in.get(), file, allocate);
+      return;
+    case Format::jpeg:
+      read_jpeg(in.get(), file, allocate);
+      return;
+    case Format::other:
+      unreadable(file, "neither a PNG nor a JPEG file");
+  }
+}
+
+GrayImage read_gray_image(const std::filesystem::path& file) {
+  GrayImage image;
+  read_gray_image(file, [&image](int width, int height) {
+    image.width = width;
+    image.height = height;
+    image.pixels.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+    return PixelDestination{image.pixels.data(), static_cast<std::size_t>(width)};
+  });
+  return image;
+}
+
+void write_gray_png(const std::filesystem::path& file, const std::uint8_t* pixels, int width,
+                    int height, std::size_t row_stride) {
+  if (width <= 0 || height <= 0 || row_stride < static_cast<std::size_t>(width))
+    throw InputError(file.string(), 0, "internal: cannot write an empty image");
+  OpenFile out(file, "wb");
+  if (out.get() == nullptr)
+    throw InputError(file.string(), 0,
+                     std::string("cannot create this image file (") + std::strerror(errno) +
+                         "): is the folder writable?");
+  const std::string error = encode_png(out.get(), pixels, width, height, row_stride);
+  const bool flushed = out.close();
+  if (!error.empty() || !flushed) {
+    std::error_code ignored;
+    std::filesystem::remove(file, ignored);  // no half-written image left behind
+    throw InputError(file.string(), 0,
+                     "writing this image failed (" + (error.empty() ? "disk full?" : error) + ")");
+  }
+}
+
+}  // namespace slamtune::dataset
