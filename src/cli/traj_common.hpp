@@ -63,16 +63,20 @@ struct TrajPair {
   traj::Trajectory ref, est;
 };
 
-// `rotations`: keep KITTI rotation matrices as written, for evo's arithmetic on rotations.
+// `rotations`: keep KITTI rotation matrices as written, for evo's arithmetic on rotations;
+// without them only positions are kept (rotations are still validated), which is all a
+// translation error needs and a third less memory on million-pose files.
 inline TrajPair read_pair(const TrajPairOptions& o, bool rotations) {
   traj::ReadOptions ref_options;
   ref_options.format = traj::parse_format(o.ref_format, "--ref-format");
   if (!o.ref_times.empty()) ref_options.times = o.ref_times;
   ref_options.keep_file_rotations = rotations;
+  ref_options.positions_only = !rotations;
   traj::ReadOptions est_options;
   est_options.format = traj::parse_format(o.est_format, "--est-format");
   if (!o.est_times.empty()) est_options.times = o.est_times;
   est_options.keep_file_rotations = rotations;
+  est_options.positions_only = !rotations;
   // The two files parse in parallel: on large files reading is most of the run time.
   auto est = std::async(std::launch::async,
                         [&] { return traj::read_trajectory(o.est_file, est_options); });

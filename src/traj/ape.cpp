@@ -33,6 +33,13 @@ double relative_angle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) 
 }
 
 ApeResult evaluate_ape(const Trajectory& ref, const Trajectory& est, const ApeOptions& options) {
+  const bool needs_rotations =
+      options.relation == PoseRelation::angle_deg || options.alignment == AlignmentType::origin;
+  if (needs_rotations && (!ref.has_orientations() || !est.has_orientations())) {
+    throw std::invalid_argument(
+        "rotation errors and origin alignment need orientations; the trajectories were read "
+        "positions-only");
+  }
   ApeResult result;
   result.association = associate(ref, est, options.association);
   const Association& assoc = result.association;

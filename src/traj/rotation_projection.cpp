@@ -5,8 +5,7 @@
 namespace slamtune::traj {
 
 std::optional<Eigen::Quaterniond> nearest_rotation(const Eigen::Matrix3d& matrix) {
-  const double det = matrix.determinant();
-  if (!(det > 1e-12)) return std::nullopt;
+  if (!is_proper_rotation_candidate(matrix)) return std::nullopt;
   // Newton-Schulz iteration for the polar factor, R <- R (3I - R^T R) / 2 = R (I - E / 2) with
   // E = R^T R - I. It converges quadratically from a nearly orthonormal start (1e-6 -> 1e-12
   // -> 1e-24), needs no inverse or SVD, and leaves an orthonormal matrix untouched; a million

@@ -9,6 +9,11 @@
 
 namespace slamtune::traj {
 
+// A matrix nearest_rotation accepts: determinant > 1e-12 (not singular, not a reflection).
+inline bool is_proper_rotation_candidate(const Eigen::Matrix3d& matrix) {
+  return matrix.determinant() > 1e-12;
+}
+
 // The nearest rotation as a unit quaternion; nullopt when the matrix is singular or a
 // reflection (determinant <= 0), which no re-orthonormalisation can turn into a pose.
 std::optional<Eigen::Quaterniond> nearest_rotation(const Eigen::Matrix3d& matrix);

@@ -43,7 +43,8 @@ Trajectory Trajectory::slice(std::size_t first, std::size_t count) const {
   if (has_file_rotations())
     out.file_rotations.assign(file_rotations.begin() + begin, file_rotations.begin() + end);
   out.positions.assign(positions.begin() + begin, positions.begin() + end);
-  out.orientations.assign(orientations.begin() + begin, orientations.begin() + end);
+  if (has_orientations())
+    out.orientations.assign(orientations.begin() + begin, orientations.begin() + end);
   return out;
 }
 
@@ -54,7 +55,7 @@ Trajectory Trajectory::select(const std::vector<std::size_t>& indices) const {
     if (has_stamps()) out.stamps.push_back(stamps[i]);
     if (has_file_rotations()) out.file_rotations.push_back(file_rotations[i]);
     out.positions.push_back(positions[i]);
-    out.orientations.push_back(orientations[i]);
+    if (has_orientations()) out.orientations.push_back(orientations[i]);
   }
   return out;
 }
@@ -77,9 +78,10 @@ void transform_in_place(Trajectory& trajectory, const Eigen::Isometry3d& transfo
   const Eigen::Matrix3d rotation = transform.rotation();
   const Eigen::Quaterniond q(rotation);
   const Eigen::Vector3d t = transform.translation();
+  const bool orientations = trajectory.has_orientations();
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     trajectory.positions[i] = rotation * trajectory.positions[i] + t;
-    trajectory.orientations[i] = (q * trajectory.orientations[i]).normalized();
+    if (orientations) trajectory.orientations[i] = (q * trajectory.orientations[i]).normalized();
   }
   for (auto& m : trajectory.file_rotations) m = rotation * m;
 }

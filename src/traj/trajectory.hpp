@@ -14,7 +14,8 @@ namespace slamtune::traj {
 struct Trajectory {
   std::vector<double> stamps;  // seconds, strictly increasing; empty when the poses have none
   std::vector<Eigen::Vector3d> positions;
-  std::vector<Eigen::Quaterniond> orientations;  // unit quaternions
+  // Unit quaternions; empty when the file was read positions-only (ReadOptions::positions_only).
+  std::vector<Eigen::Quaterniond> orientations;
   // KITTI rotation matrices exactly as the file wrote them (before re-orthonormalisation).
   // Empty unless the reader was asked to keep them (ReadOptions::keep_file_rotations). evo
   // computes RPE and rotation errors from these matrices, inverting by transpose; files written
@@ -26,6 +27,7 @@ struct Trajectory {
   bool empty() const { return positions.empty(); }
   bool has_stamps() const { return !stamps.empty(); }
   bool has_file_rotations() const { return !file_rotations.empty(); }
+  bool has_orientations() const { return orientations.size() == positions.size(); }
 
   Eigen::Isometry3d pose(std::size_t i) const;
   // The rotation of pose i: the file's matrix when kept, else from the quaternion.

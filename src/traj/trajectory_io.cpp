@@ -135,8 +135,10 @@ void advise_huge_pages(std::vector<T>& v) {
   if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
 }
 
-void reserve_large(Trajectory& t, std::size_t n, bool with_stamps) {
-  t.reserve(n, with_stamps);
+void reserve_large(Trajectory& t, std::size_t n, bool with_stamps, bool with_orientations) {
+  if (with_stamps) t.stamps.reserve(n);
+  t.positions.reserve(n);
+  if (with_orientations) t.orientations.reserve(n);
   advise_huge_pages(t.positions);
   advise_huge_pages(t.orientations);
   if (with_stamps) advise_huge_pages(t.stamps);
@@ -314,7 +316,8 @@ void require_poses(const Trajectory& trajectory, const BlockLineReader& reader) 
   }
 }
 
-Trajectory read_kitti(const std::filesystem::path& file, bool keep_file_rotations) {
+Trajectory read_kitti(const std::filesystem::path& file, bool keep_file_rotations,
+                      bool positions_only) {
   BlockLineReader reader(file);
   Trajectory trajectory;
   std::string_view line;
@@ -328,19 +331,21 @@ Trajectory read_kitti(const std::filesystem::path& file, bool keep_file_rotation
     }
     if (trajectory.empty()) {
       const std::size_t n = reader.expected_lines(line);
-      reserve_large(trajectory, n, false);
+      reserve_large(trajectory, n, false, !positions_only);
       if (keep_file_rotations) trajectory.file_rotations.reserve(n);
     }
     Eigen::Matrix3d m;
     m << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
-    const auto rotation = nearest_rotation(m);
-    if (!rotation) {
+    // Positions only: the same validity test as nearest_rotation's, without the projection.
+    const auto rotation =
+        positions_only ? std::optional<Eigen::Quaterniond>{} : nearest_rotation(m);
+    if (positions_only ? !is_proper_rotation_candidate(m) : !rotation) {
       throw InputError(reader.file_name(), reader.line_number(),
                        "the 3x3 rotation part is singular or a reflection (determinant <= 0); "
                        "write a rotation matrix");
     }
     trajectory.positions.emplace_back(v[3], v[7], v[11]);
-    trajectory.orientations.push_back(*rotation);
+    if (!positions_only) trajectory.orientations.push_back(*rotation);
     if (keep_file_rotations) trajectory.file_rotations.push_back(m);
   }
   require_poses(trajectory, reader);
@@ -388,10 +393,14 @@ void attach_times(Trajectory& trajectory, const std::filesystem::path& times_fil
   }
   StampChecker checker;
   Trajectory kept;
-  kept.reserve(trajectory.size(), true);
+  kept.stamps.reserve(trajectory.size());
+  kept.positions.reserve(trajectory.size());
+  if (trajectory.has_orientations()) kept.orientations.reserve(trajectory.size());
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     if (checker.accept(times.stamps[i], times_file.string(), times.lines[i], "timestamp")) {
-      kept.push_back(times.stamps[i], trajectory.positions[i], trajectory.orientations[i]);
+      kept.stamps.push_back(times.stamps[i]);
+      kept.positions.push_back(trajectory.positions[i]);
+      if (trajectory.has_orientations()) kept.orientations.push_back(trajectory.orientations[i]);
       if (trajectory.has_file_rotations())
         kept.file_rotations.push_back(trajectory.file_rotations[i]);
     }
@@ -401,7 +410,7 @@ void attach_times(Trajectory& trajectory, const std::filesystem::path& times_fil
 }
 
 Trajectory read_stamped(const std::filesystem::path& file, TrajectoryFormat format,
-                        const WarningSink& warn) {
+                        const WarningSink& warn, bool positions_only) {
   const bool euroc = format == TrajectoryFormat::euroc;
   BlockLineReader reader(file);
   Trajectory trajectory;
@@ -423,12 +432,16 @@ Trajectory read_stamped(const std::filesystem::path& file, TrajectoryFormat form
       for (std::size_t i = 0; i < 8; ++i) v[i] = parse_value(tokens, i, reader);
     }
     first_line = false;
-    if (trajectory.empty()) reserve_large(trajectory, reader.expected_lines(line), true);
+    if (trajectory.empty()) {
+      reserve_large(trajectory, reader.expected_lines(line), true, !positions_only);
+    }
     const double stamp = euroc ? v[0] / 1e9 : v[0];
     const Eigen::Quaterniond q = euroc ? unit_quaternion(v[4], v[5], v[6], v[7], reader)
                                        : unit_quaternion(v[7], v[4], v[5], v[6], reader);
     if (!checker.accept(stamp, reader.file_name(), reader.line_number(), "timestamp")) continue;
-    trajectory.push_back(stamp, Eigen::Vector3d(v[1], v[2], v[3]), q);
+    trajectory.stamps.push_back(stamp);
+    trajectory.positions.emplace_back(v[1], v[2], v[3]);
+    if (!positions_only) trajectory.orientations.push_back(q);
   }
   require_poses(trajectory, reader);
   checker.report(reader.file_name(), warn);
@@ -521,7 +534,7 @@ Trajectory read_trajectory(const std::filesystem::path& file, const ReadOptions&
   TrajectoryFormat format = options.format;
   if (format == TrajectoryFormat::automatic) format = detect_format(file);
   if (format == TrajectoryFormat::kitti) {
-    Trajectory trajectory = read_kitti(file, options.keep_file_rotations);
+    Trajectory trajectory = read_kitti(file, options.keep_file_rotations, options.positions_only);
     if (options.times) attach_times(trajectory, *options.times, file, options.warn);
     return trajectory;
   }
@@ -531,7 +544,7 @@ Trajectory read_trajectory(const std::filesystem::path& file, const ReadOptions&
                                  "goes with KITTI poses",
                                  file.string(), format_name(format)));
   }
-  return read_stamped(file, format, options.warn);
+  return read_stamped(file, format, options.warn, options.positions_only);
 }
 
 Trajectory read_trajectory(const std::filesystem::path& file, TrajectoryFormat format,

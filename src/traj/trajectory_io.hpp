@@ -44,6 +44,10 @@ struct ReadOptions {
   // KITTI only: keep the rotation matrices as written (Trajectory::file_rotations), for evo's
   // arithmetic in RPE and rotation errors. Costs 72 bytes per pose.
   bool keep_file_rotations = false;
+  // Store positions (and stamps) only: rotations are still checked (a zero quaternion or a
+  // singular KITTI rotation is still an error) but not kept, so Trajectory::orientations stays
+  // empty. For translation APE on large files: 32 bytes less per pose to allocate and touch.
+  bool positions_only = false;
   WarningSink warn = warn_on_stderr;
 };
 

@@ -56,6 +56,20 @@ TEST_F(EvoKitti00, ApeOrbUnaligned) {
   expect_relative(r.stats.sse, 275586.9365744946, 1e-9);
 }
 
+// `slamtune ape` reads translation-only evaluations positions-only: the same evo figures.
+TEST_F(EvoKitti00, ApeOrbSim3FromPositionsOnlyReads) {
+  ReadOptions positions;
+  positions.format = TrajectoryFormat::kitti;
+  positions.positions_only = true;
+  const auto dir = testing::kitti00_dir();
+  const Trajectory gt = read_trajectory(dir / "KITTI_00_gt.txt", positions);
+  const Trajectory orb = read_trajectory(dir / "KITTI_00_ORB.txt", positions);
+  const ApeResult r = evaluate_ape(gt, orb, {.alignment = AlignmentType::sim3});
+  expect_relative(r.alignment.scale, 1.004698076452663, 1e-9);
+  expect_relative(r.stats.rmse, 0.9377090736114021, 1e-9);
+  EXPECT_THROW(evaluate_ape(gt, orb, {.relation = PoseRelation::angle_deg}), std::invalid_argument);
+}
+
 TEST_F(EvoKitti00, ApeOrbSe3) {
   const ApeResult r = evaluate_ape(gt_, orb_, {.alignment = AlignmentType::se3});
   EXPECT_EQ(r.n, 4541u);

@@ -209,6 +209,50 @@ TEST(TrajectoryIoBadInput, SingularKittiRotation) {
   EXPECT_THAT(read_error(file), HasSubstr("a.txt:1: the 3x3 rotation part is singular"));
 }
 
+// Positions-only reading keeps stamps and positions exactly as a full read, stores no
+// orientation, and still rejects the rotations a full read rejects, on the same line.
+std::string positions_only_error(const std::filesystem::path& file) {
+  ReadOptions options;
+  options.positions_only = true;
+  options.warn = [](const std::string&) {};
+  try {
+    read_trajectory(file, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TrajectoryIo, PositionsOnlyKeepsStampsAndPositionsAndValidatesRotations) {
+  const auto dir = scratch_dir();
+  const auto tum = write_file(dir / "a.tum", "1.0 1 2 3 0 0 0 1\n2.5 4 5 6 0 0 1 1\n");
+  const auto kitti = write_file(dir / "a.txt",
+                                "1 0 0 0 0 1 0 0 0 0 1 0\n"
+                                "0.9553365 -0.2955202 0 1.5 0.2955202 0.9553365 0 -2 0 0 1 3\n");
+  for (const auto& file : {tum, kitti}) {
+    ReadOptions options;
+    options.positions_only = true;
+    const Trajectory only = read_trajectory(file, options);
+    const Trajectory full = read_trajectory(file);
+    EXPECT_EQ(only.stamps, full.stamps);
+    EXPECT_EQ(only.positions, full.positions);
+    EXPECT_TRUE(only.orientations.empty());
+    EXPECT_FALSE(only.has_orientations());
+    EXPECT_TRUE(full.has_orientations());
+    // Slicing keeps the trajectory consistent.
+    const Trajectory first = only.slice(0, 1);
+    EXPECT_EQ(first.size(), 1u);
+    EXPECT_TRUE(first.orientations.empty());
+  }
+  const auto zero = write_file(dir / "z.tum", "1 0 0 0 0 0 0 1\n2 1 1 1 0 0 0 0\n");
+  EXPECT_THAT(positions_only_error(zero), HasSubstr("z.tum:2: the quaternion is zero"));
+  const auto singular = write_file(dir / "s.txt",
+                                   "1 0 0 0 0 1 0 0 0 0 1 0\n"
+                                   "-1 0 0 0 0 1 0 0 0 0 1 0\n");
+  EXPECT_THAT(positions_only_error(singular),
+              HasSubstr("s.txt:2: the 3x3 rotation part is singular or a reflection"));
+}
+
 TEST(TrajectoryIoBadInput, UndetectableFormat) {
   const auto dir = scratch_dir();
   const auto file = write_file(dir / "a.txt", "1 2 3 4 5\n");
