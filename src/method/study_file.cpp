@@ -237,6 +237,17 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
     }
   };
 
+  // Baseline and test steps both run configs M times on a set of sequences with a CI.
+  const auto read_repeated_runs = [&](const YAML::Node& body, const YAML::Node& at,
+                                      const std::string& missing, auto& s) {
+    if (!body["sequences"]) r.fail(at, missing);
+    s.sequences = r.names(body["sequences"], "sequences");
+    check_sequences(body["sequences"], s.sequences, "sequences");
+    if (body["repeats"]) s.repeats = r.count(body["repeats"], "repeats", false);
+    if (body["interval"]) s.interval = r.interval(body["interval"]);
+    if (body["level"]) s.level = r.probability(body["level"], "level");
+  };
+
   const auto steps = root["steps"];
   if (!steps.IsSequence() || steps.size() == 0) {
     r.fail(steps, "'steps' must be a non-empty list (- baseline: ..., - train: ...)");
@@ -256,12 +267,7 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
     if (kind == "baseline") {
       r.only_keys(body, what, {"sequences", "repeats", "interval", "level"});
       BaselineStep s;
-      if (!body["sequences"]) r.fail(at, "baseline needs 'sequences'");
-      s.sequences = r.names(body["sequences"], "sequences");
-      check_sequences(body["sequences"], s.sequences, "sequences");
-      if (body["repeats"]) s.repeats = r.count(body["repeats"], "repeats", false);
-      if (body["interval"]) s.interval = r.interval(body["interval"]);
-      if (body["level"]) s.level = r.probability(body["level"], "level");
+      read_repeated_runs(body, at, "baseline needs 'sequences'", s);
       spec = s;
     } else if (kind == "sensitivity") {
       r.only_keys(body, what,
@@ -335,12 +341,7 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
       r.only_keys(body, what, {"name", "sequences", "repeats", "interval", "level"});
       TestStep s;
       if (body["name"]) s.name = r.text(body["name"], "name");
-      if (!body["sequences"]) r.fail(at, "test needs 'sequences' (the test set)");
-      s.sequences = r.names(body["sequences"], "sequences");
-      check_sequences(body["sequences"], s.sequences, "sequences");
-      if (body["repeats"]) s.repeats = r.count(body["repeats"], "repeats", false);
-      if (body["interval"]) s.interval = r.interval(body["interval"]);
-      if (body["level"]) s.level = r.probability(body["level"], "level");
+      read_repeated_runs(body, at, "test needs 'sequences' (the test set)", s);
       spec = s;
     } else {
       r.fail(

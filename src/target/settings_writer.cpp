@@ -253,13 +253,7 @@ class JsonScanner {
       ++pos_;
       skip_space();
       value(path.empty() ? key : path + "." + key);
-      skip_space();
-      if (pos_ < text_.size() && text_[pos_] == ',') {
-        ++pos_;
-        skip_space();
-      } else if (pos_ < text_.size() && text_[pos_] != '}') {
-        fail("expected ',' or '}'");
-      }
+      after_member('}');
     }
     if (pos_ >= text_.size()) fail("unterminated object");
     if (root) {
@@ -268,6 +262,16 @@ class JsonScanner {
     }
     ++pos_;
     --depth_;
+  }
+  // After a member of an object or array: a comma and the next member, or the closing bracket.
+  void after_member(char close) {
+    skip_space();
+    if (pos_ < text_.size() && text_[pos_] == ',') {
+      ++pos_;
+      skip_space();
+    } else if (pos_ < text_.size() && text_[pos_] != close) {
+      fail(std::string("expected ',' or '") + close + "'");
+    }
   }
   void array() {
     ++depth_;
@@ -278,13 +282,7 @@ class JsonScanner {
       const auto saved = spans_.size();
       value("#");
       spans_.resize(saved);
-      skip_space();
-      if (pos_ < text_.size() && text_[pos_] == ',') {
-        ++pos_;
-        skip_space();
-      } else if (pos_ < text_.size() && text_[pos_] != ']') {
-        fail("expected ',' or ']'");
-      }
+      after_member(']');
     }
     if (pos_ >= text_.size()) fail("unterminated array");
     ++pos_;
