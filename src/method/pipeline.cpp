@@ -99,6 +99,18 @@ void Pipeline::execute(const std::string& step) {
   if (!executor_.execute(study_, step)) throw PipelineCancelled();
 }
 
+std::vector<study::RunSpec> Pipeline::baseline_family_runs(
+    const std::vector<std::string>& sequences, std::size_t repeats) const {
+  std::vector<study::RunSpec> runs;
+  for (const auto& sequence : sequences) {
+    for (std::size_t r = 0; r < repeats; ++r) {
+      const auto repeat = static_cast<std::int64_t>(r);
+      runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "baseline", repeat)));
+    }
+  }
+  return runs;
+}
+
 study::RunSpec Pipeline::run_spec(const std::string& sequence, std::int64_t repeat,
                                   std::uint64_t seed, double frames_fraction) const {
   const auto& info = setup_.sequences.at(sequence);
@@ -150,14 +162,7 @@ void Pipeline::run_baseline(const BaselineStep& step) {
   // The default config is the empty config: the target's own defaults for everything.
   const auto trial =
       storage_.add_trial(study_, {kBaselineStep, Config{}, kDefaultTrialKey, {{"default", true}}});
-  std::vector<study::RunSpec> runs;
-  for (const auto& sequence : step.sequences) {
-    for (std::size_t r = 0; r < step.repeats; ++r) {
-      const auto repeat = static_cast<std::int64_t>(r);
-      runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "baseline", repeat)));
-    }
-  }
-  storage_.enqueue_runs(trial.id, runs);
+  storage_.enqueue_runs(trial.id, baseline_family_runs(step.sequences, step.repeats));
   execute(kBaselineStep);
   const auto result = collect_baseline(file_, storage_, study_);
   nlohmann::json summary = nlohmann::json::object();
@@ -425,15 +430,8 @@ void Pipeline::run_test(const TestStep& step) {
                  selected.config,
                  selected.key,
                  {{"from", selected.from}, {"optimizer_id", selected.optimizer_id}}});
-    std::vector<study::RunSpec> runs;
-    for (const auto& sequence : step.sequences) {
-      for (std::size_t r = 0; r < step.repeats; ++r) {
-        const auto repeat = static_cast<std::int64_t>(r);
-        // The baseline's seeds: repeat r of a candidate meets the noise of the default's run r.
-        runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "baseline", repeat)));
-      }
-    }
-    storage_.enqueue_runs(trial.id, runs);
+    // The baseline's seeds: repeat r of a candidate meets the noise of the default's run r.
+    storage_.enqueue_runs(trial.id, baseline_family_runs(step.sequences, step.repeats));
   }
   execute(step.name);
   const auto baseline = collect_baseline(file_, storage_, study_);

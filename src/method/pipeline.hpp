@@ -67,6 +67,10 @@ class Pipeline {
   void run_test(const TestStep& step);
 
   void execute(const std::string& step);
+  // Repeats 0..repeats-1 of every sequence with the baseline family's seeds (shared by the
+  // baseline and the test steps, so a candidate's run r meets the noise of the default's).
+  std::vector<study::RunSpec> baseline_family_runs(const std::vector<std::string>& sequences,
+                                                   std::size_t repeats) const;
   study::RunSpec run_spec(const std::string& sequence, std::int64_t repeat, std::uint64_t seed,
                           double frames_fraction = 1.0) const;
   bool done(const std::string& step) const;
