@@ -118,3 +118,67 @@ if tpe:
     print(f"TPE reached the GA's final best after {hit[0]} runs = {100 * hit[0] / ga_total:.1f} %"
           if hit else f"TPE did not reach the GA's final best within {tpe[-1][0]} runs")
 PY
+
+# The training objective is one run per config with the study's seed, and stvo's ATE on a short
+# sequence depends on the seed about as much as on the parameters (RANSAC). So "best so far"
+# partly measures luck. Each optimiser's incumbents (the configs it would hand out, every time
+# its best improved) are re-run REEVAL times on held-out seeds: the mean is the config's real
+# quality, and the goal is checked on it too.
+reeval=${REEVAL:-5}
+[ "$reeval" -gt 0 ] || exit 0
+echo "kind: stvo" > "$out/target.yaml"
+python3 - "$out" "$ga_runs" "$reeval" "$frames" "$slamtune" <<'PY'
+import csv, json, math, os, subprocess, sys
+out, ga_total, reeval, frames, slamtune = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4], sys.argv[5]
+cache_file = f"{out}/reeval.json"
+cache = json.load(open(cache_file)) if os.path.exists(cache_file) else {}
+def incumbents(name):
+    runs, best, points = 0, math.inf, []
+    with open(f"{out}/csv/train_{name}.csv") as f:
+        for row in csv.DictReader(f):
+            runs += int(row["runs"] or 0)
+            full = float(row["frames_fraction"] or 1) >= 1
+            if row["objective"] and not row["failure"] and full and float(row["objective"]) < best:
+                best = float(row["objective"])
+                points.append((runs, best, row["config"]))
+    return points
+def reevaluate(config):
+    if config not in cache:
+        sets = [a for kv in config.split(",") if kv for a in ("--set", kv)]
+        result = subprocess.run([slamtune, "run", "--target", f"{out}/target.yaml", "--sequence",
+                                 f"{out}/data/train", "--frames", f"0:{frames}", "--repeats",
+                                 str(reeval), "--seed", "1000", "--json", "--progress", "none"]
+                                + sets, capture_output=True, text=True, check=True)
+        s = json.loads(result.stdout)["statistics"]
+        cache[config] = {"mean": s["ate_rmse"]["mean"] if s["ok"] else None, "failed": s["failed"]}
+        json.dump(cache, open(cache_file, "w"), indent=1)
+    return cache[config]
+names = [n for n in ("ga", "bohb", "tpe") if os.path.exists(f"{out}/csv/train_{n}.csv")]
+curves = {}
+for n in names:
+    curves[n] = [(r, b, reevaluate(c)) for r, b, c in incumbents(n)]
+def at(points, r):
+    best = None
+    for p in points:
+        if p[0] > r: break
+        best = p
+    return best
+def cell(p):
+    if not p: return "-"
+    m = p[2]["mean"]
+    return f"{p[1]:.4f} / {m:.4f}" + (f" ({p[2]['failed']} failed)" if p[2]["failed"] else "") if m is not None else f"{p[1]:.4f} / failed"
+print(f"\nIncumbents re-run {reeval} times on held-out seeds: study-seed ATE / held-out mean ATE")
+print("| % of GA runs | runs | " + " | ".join(n.upper() for n in names) + " |")
+print("|---:|---:|" + "---:|" * len(names))
+for pct in (5, 10, 15, 20, 30, 40, 60, 80, 100):
+    r = ga_total * pct / 100
+    print(f"| {pct} | {int(r)} | " + " | ".join(cell(at(curves[n], r)) for n in names) + " |")
+ga_final = curves["ga"][-1][2]["mean"]
+print(f"GA's final incumbent: held-out mean ATE {ga_final:.5f} m")
+for n in names[1:]:
+    hit = next((p for p in curves[n] if p[2]["mean"] is not None and p[2]["mean"] <= ga_final), None)
+    print(f"{n.upper()}: " + (f"an incumbent as good on held-out seeds after {hit[0]} runs = "
+                              f"{100 * hit[0] / ga_total:.1f} % of the GA's runs (goal <= 20 %)"
+                              if hit else f"no incumbent as good on held-out seeds within "
+                              f"{curves[n][-1][0] if curves[n] else 0} runs"))
+PY
