@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 #include <array>
 #include <cmath>
+#include <deque>
 #include <set>
 
 #include "vo/reprojection_error.hpp"
@@ -11,13 +12,14 @@ namespace slamtune::vo {
 namespace {
 
 struct PoseBlock {
-  PoseBlock7 x{};
+  PoseReference reference;    // the keyframe's pose before the adjustment
+  std::array<double, 6> x{};  // increment on it (see reprojection_error.hpp)
   KeyFrame* kf = nullptr;
   bool fixed = false;
 };
 
 Eigen::Isometry3d to_pose(const PoseBlock& b) {
-  return from_block(b.x.data());
+  return compose_increment(b.reference, b.x.data());
 }
 
 struct Edge {
@@ -36,7 +38,8 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
   std::map<std::uint64_t, PoseBlock> poses;
   const auto add_pose = [&](KeyFrame* kf, bool fixed) {
     PoseBlock b;
-    b.x = to_block(kf->Tcw);
+    b.reference.R0 = kf->Tcw.linear();
+    b.reference.t0 = kf->Tcw.translation();
     b.kf = kf;
     b.fixed = fixed;
     poses.emplace(kf->id, b);
@@ -85,32 +88,51 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
   };
   report.rms_before = rms();
 
-  const auto solve = [&](int iterations, bool robust) {
-    if (iterations <= 0) return;
-    ceres::Problem::Options problem_options;
-    problem_options.manifold_ownership = ceres::TAKE_OWNERSHIP;
-    ceres::Problem problem(problem_options);
-    std::set<PoseBlock*> added;
-    for (auto& e : edges) {
-      if (e.outlier) continue;
-      ceres::CostFunction* cost = new BundleCost(camera, e.obs);
-      ceres::LossFunction* loss =
-          robust ? make_robust_loss(options.robust_kernel,
-                                    e.obs.stereo() ? options.chi2_stereo : options.chi2_mono)
-                 : nullptr;
-      if (added.insert(e.pose).second) {
-        problem.AddParameterBlock(e.pose->x.data(), 7, new PoseManifold);
-        if (e.pose->fixed) problem.SetParameterBlockConstant(e.pose->x.data());
-      }
-      problem.AddResidualBlock(cost, loss, e.pose->x.data(), e.position->data());
+  // One Ceres problem serves both passes: building it (and Ceres' preprocessing of it) costs as
+  // much as an iteration, and between the passes only the outlier residuals leave and the kernel
+  // is switched off. Cost functions live in a deque and the two kernels are shared, so building
+  // it allocates little.
+  std::deque<BundleCost> costs;
+  ceres::LossFunctionWrapper mono_loss(make_robust_loss(options.robust_kernel, options.chi2_mono),
+                                       ceres::TAKE_OWNERSHIP);
+  ceres::LossFunctionWrapper stereo_loss(
+      make_robust_loss(options.robust_kernel, options.chi2_stereo), ceres::TAKE_OWNERSHIP);
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.enable_fast_removal = true;
+  ceres::Problem problem(problem_options);
+  // Residual blocks of each edge: (u, v) and, for a stereo observation, (uR, 0).
+  std::vector<std::array<ceres::ResidualBlockId, 2>> residual_ids(edges.size(), {nullptr, nullptr});
+  std::set<PoseBlock*> added;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    auto& e = edges[k];
+    if (added.insert(e.pose).second) {
+      problem.AddParameterBlock(e.pose->x.data(), 6);
+      if (e.pose->fixed) problem.SetParameterBlockConstant(e.pose->x.data());
     }
+    ceres::LossFunction* loss = e.obs.stereo() ? &stereo_loss : &mono_loss;
+    costs.emplace_back(camera, e.obs, e.pose->reference, BundleCost::Rows::left);
+    residual_ids[k][0] =
+        problem.AddResidualBlock(&costs.back(), loss, e.pose->x.data(), e.position->data());
+    if (!e.obs.stereo()) continue;
+    costs.emplace_back(camera, e.obs, e.pose->reference, BundleCost::Rows::right);
+    residual_ids[k][1] =
+        problem.AddResidualBlock(&costs.back(), loss, e.pose->x.data(), e.position->data());
+  }
+  const auto solve = [&](int iterations) {
+    if (iterations <= 0 || problem.NumResidualBlocks() == 0) return;
     ceres::Solver::Options solver;
     solver.linear_solver_type = ceres::DENSE_SCHUR;
+    // No explicit linear_solver_ordering: Ceres keeps a group's blocks sorted by address, which
+    // would make the elimination order (and the rounding) differ between runs.
     solver.max_num_iterations = iterations;
+    solver.function_tolerance = options.function_tolerance;
     solver.num_threads = options.threads;
     solver.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
+    report.iterations += static_cast<int>(summary.iterations.size()) - 1;
   };
   const auto classify = [&]() {
     for (auto& e : edges) {
@@ -120,9 +142,17 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
       e.outlier = (pose * x).z() <= 0.0 || squared_error(camera, e.obs, pose, x) > chi2;
     }
   };
-  solve(options.iterations, true);
+  solve(options.iterations);
   classify();
-  solve(options.refine_iterations, false);
+  if (options.refine_iterations > 0) {
+    for (std::size_t k = 0; k < edges.size(); ++k)
+      if (edges[k].outlier)
+        for (auto* id : residual_ids[k])
+          if (id) problem.RemoveResidualBlock(id);
+    mono_loss.Reset(nullptr, ceres::TAKE_OWNERSHIP);  // plain least squares on the inliers
+    stereo_loss.Reset(nullptr, ceres::TAKE_OWNERSHIP);
+    solve(options.refine_iterations);
+  }
   report.rms_after = rms();
   classify();
 

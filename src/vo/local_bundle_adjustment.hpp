@@ -15,6 +15,7 @@ struct LocalBAOptions {
   int window = 6;
   int iterations = 5;
   int refine_iterations = 5;
+  double function_tolerance = 1e-6;  // relative cost decrease at which Ceres stops early
   double chi2_mono = 5.991;
   double chi2_stereo = 7.815;
   std::string robust_kernel = "huber";
@@ -26,6 +27,7 @@ struct LocalBAOptions {
 struct LocalBAReport {
   int keyframes = 0, fixed_keyframes = 0, points = 0, observations = 0;
   int removed_observations = 0;
+  int iterations = 0;                        // Levenberg-Marquardt iterations of both passes
   double rms_before = 0.0, rms_after = 0.0;  // whitened reprojection error over all observations
 };
 

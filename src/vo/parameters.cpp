@@ -149,6 +149,8 @@ std::vector<ParamSpec> make_specs() {
               "solver iterations of local BA before outlier removal"),
       integer("LocalBA.refineIterations", &S::ba_refine_iterations, 0, 100,
               "solver iterations of local BA after outlier removal"),
+      real("LocalBA.functionTolerance", &S::ba_function_tolerance, 0.0, 0.1,
+           "local BA stops when an iteration lowers the cost by less than this fraction"),
       categorical("LocalBA.robustKernel", &S::ba_kernel, {"huber", "cauchy"},
                   "robust loss of local bundle adjustment"),
 

@@ -1,5 +1,6 @@
 #include "vo/reprojection_error.hpp"
 
+#include <array>
 #include <cmath>
 
 namespace slamtune::vo {
@@ -105,17 +106,83 @@ bool PoseManifold::MinusJacobian(const double* /*x*/, double* jacobian) const {
   return true;
 }
 
-BundleCost::BundleCost(const StereoCamera& camera, const Observation& obs)
-    : camera_(camera), obs_(obs) {
-  set_num_residuals(obs.stereo() ? 3 : 2);
-  mutable_parameter_block_sizes()->assign({7, 3});
+namespace {
+
+Eigen::Matrix3d exp_so3(const Eigen::Vector3d& w) {
+  const double angle = w.norm();
+  if (angle < 1e-12) return Eigen::Matrix3d::Identity() + skew(w);
+  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
+
+// Left Jacobian of SO(3): Exp(w + d) = Exp(J(w) d) Exp(w) to first order in d.
+Eigen::Matrix3d left_jacobian_so3(const Eigen::Vector3d& w) {
+  const double angle2 = w.squaredNorm();
+  const Eigen::Matrix3d W = skew(w);
+  if (angle2 < 1e-10) return Eigen::Matrix3d::Identity() + 0.5 * W;
+  const double angle = std::sqrt(angle2);
+  return Eigen::Matrix3d::Identity() + (1.0 - std::cos(angle)) / angle2 * W +
+         (angle - std::sin(angle)) / (angle2 * angle) * W * W;
+}
+
+}  // namespace
+
+Eigen::Isometry3d compose_increment(const PoseReference& reference, const double* delta) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = exp_so3(Eigen::Vector3d(delta[0], delta[1], delta[2])) * reference.R0;
+  pose.translation() = reference.t0 + Eigen::Vector3d(delta[3], delta[4], delta[5]);
+  return pose;
+}
+
+BundleCost::BundleCost(const StereoCamera& camera, const Observation& obs,
+                       const PoseReference& reference, Rows rows)
+    : camera_(camera), reference_(reference), obs_(obs), rows_(rows) {}
 
 bool BundleCost::Evaluate(double const* const* parameters, double* residuals,
                           double** jacobians) const {
+  const double* delta = parameters[0];
+  const Eigen::Vector3d w(delta[0], delta[1], delta[2]);
+  const bool moved = w.squaredNorm() > 0.0;  // at the reference (every first evaluation) R = R0
+  const Eigen::Matrix3d R = moved ? Eigen::Matrix3d(exp_so3(w) * reference_.R0) : reference_.R0;
   const Eigen::Vector3d point(parameters[1][0], parameters[1][1], parameters[1][2]);
-  return evaluate(camera_, obs_, parameters[0], point, residuals,
-                  jacobians ? jacobians[0] : nullptr, jacobians ? jacobians[1] : nullptr);
+  const Eigen::Vector3d rotated = R * point;
+  const Eigen::Vector3d pc =
+      rotated + reference_.t0 + Eigen::Vector3d(delta[3], delta[4], delta[5]);
+  if (pc.z() <= 1e-6) return false;  // behind the camera: Ceres shortens the step
+  const double inv_z = 1.0 / pc.z();
+  const double u = camera_.fx * pc.x() * inv_z + camera_.cx;
+  const double s = obs_.inv_sigma;
+  if (rows_ == Rows::left) {
+    residuals[0] = (u - obs_.u) * s;
+    residuals[1] = (camera_.fy * pc.y() * inv_z + camera_.cy - obs_.v) * s;
+  } else {
+    residuals[0] = (u - camera_.bf() * inv_z - obs_.ur) * s;
+    residuals[1] = 0.0;
+  }
+  if (!jacobians || (!jacobians[0] && !jacobians[1])) return true;
+
+  // Whitened derivative of the two rows with respect to pc.
+  Eigen::Matrix<double, 2, 3> d_proj;
+  const double inv_z2 = inv_z * inv_z;
+  if (rows_ == Rows::left)
+    d_proj << camera_.fx * inv_z, 0, -camera_.fx * pc.x() * inv_z2,  //
+        0, camera_.fy * inv_z, -camera_.fy * pc.y() * inv_z2;
+  else
+    d_proj << camera_.fx * inv_z, 0, (camera_.bf() - camera_.fx * pc.x()) * inv_z2,  //
+        0, 0, 0;
+  d_proj *= s;
+  if (jacobians[0]) {
+    // d pc / d w = -[R p]x J_l(w); d pc / d tau = I.
+    Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> j(jacobians[0]);
+    const Eigen::Matrix3d d_rot = moved ? Eigen::Matrix3d(-skew(rotated) * left_jacobian_so3(w))
+                                        : Eigen::Matrix3d(-skew(rotated));
+    j.leftCols<3>() = d_proj * d_rot;
+    j.rightCols<3>() = d_proj;
+  }
+  if (jacobians[1]) {
+    Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> j(jacobians[1]);
+    j = d_proj * R;
+  }
+  return true;
 }
 
 PoseCost::PoseCost(const StereoCamera& camera, const Observation& obs, const Eigen::Vector3d& point)

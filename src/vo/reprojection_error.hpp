@@ -40,16 +40,33 @@ class PoseManifold final : public ceres::Manifold {
   bool MinusJacobian(const double* x, double* jacobian) const override;
 };
 
-// Pose (7) and point (3) free: bundle adjustment.
-class BundleCost final : public ceres::CostFunction {
+// Bundle adjustment parametrises a pose by a 6-vector increment on the pose it starts from,
+// delta = [w tau]: R = Exp(w) R0, t = t0 + tau. The block is plain Euclidean and the Jacobian
+// exact (it carries SO(3)'s left Jacobian of w), so Ceres needs no manifold and no per-residual
+// product with a Plus-Jacobian.
+struct PoseReference {
+  Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t0 = Eigen::Vector3d::Zero();
+};
+Eigen::Isometry3d compose_increment(const PoseReference& reference, const double* delta);
+
+// Pose increment (6) and point (3) free: bundle adjustment. Every residual block has two rows,
+// so that Ceres' Schur eliminator specialised for (2 rows, 3-point, 6-pose) blocks applies
+// instead of the dynamic-size one (which allocates in every iteration): a stereo observation is
+// split into its (u, v) rows and its uR row padded with a zero.
+class BundleCost final : public ceres::SizedCostFunction<2, 6, 3> {
  public:
-  BundleCost(const StereoCamera& camera, const Observation& obs);
+  enum class Rows { left, right };  // (u, v) or (uR, 0); `right` needs a stereo observation
+  BundleCost(const StereoCamera& camera, const Observation& obs, const PoseReference& reference,
+             Rows rows);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
  private:
-  StereoCamera camera_;
+  const StereoCamera& camera_;
+  const PoseReference& reference_;
   Observation obs_;
+  Rows rows_;
 };
 
 // The point held fixed: pose-only optimisation.

@@ -74,12 +74,13 @@ struct Settings {
   int kf_redundant_observers = 3;   // KeyFrame.redundantObservers
 
   // --- Local map and bundle adjustment ---
-  int local_map_keyframes = 20;     // LocalMap.maxKeyFrames
-  bool local_ba = true;             // LocalBA.enabled
-  int ba_window = 6;                // LocalBA.windowSize
-  int ba_iterations = 5;            // LocalBA.iterations
-  int ba_refine_iterations = 5;     // LocalBA.refineIterations
-  std::string ba_kernel = "huber";  // LocalBA.robustKernel
+  int local_map_keyframes = 20;         // LocalMap.maxKeyFrames
+  bool local_ba = true;                 // LocalBA.enabled
+  int ba_window = 6;                    // LocalBA.windowSize
+  int ba_iterations = 5;                // LocalBA.iterations
+  int ba_refine_iterations = 5;         // LocalBA.refineIterations
+  double ba_function_tolerance = 1e-6;  // LocalBA.functionTolerance
+  std::string ba_kernel = "huber";      // LocalBA.robustKernel
 
   // --- Map points and the map ---
   int mp_min_observations = 3;       // MapPoint.minObservations

@@ -363,6 +363,7 @@ void StereoSlam::create_keyframe(Frame& frame) {
     o.window = s_.ba_window;
     o.iterations = s_.ba_iterations;
     o.refine_iterations = s_.ba_refine_iterations;
+    o.function_tolerance = s_.ba_function_tolerance;
     o.chi2_mono = s_.chi2_mono;
     o.chi2_stereo = s_.chi2_stereo;
     o.robust_kernel = s_.ba_kernel;
