@@ -104,6 +104,7 @@ std::vector<cv::Mat> OrbExtractor::build_pyramid(const cv::Mat& image) const {
 std::vector<KeyPoint> OrbExtractor::detect_level(const cv::Mat& image, int level,
                                                  int wanted) const {
   std::vector<KeyPoint> result;
+  result.reserve(static_cast<std::size_t>(std::max(wanted, 0)));
   const int border = options_.edge_threshold - 3;  // FAST needs a 3-pixel ring inside the edge
   const cv::Rect roi(border, border, image.cols - 2 * border, image.rows - 2 * border);
   if (roi.width <= 6 || roi.height <= 6 || wanted <= 0) return result;
@@ -112,7 +113,14 @@ std::vector<KeyPoint> OrbExtractor::detect_level(const cv::Mat& image, int level
   const int inner_h = image.rows - 2 * options_.edge_threshold;
   const int cols = std::max(1, (inner_w + cell - 1) / cell);
   const int rows = std::max(1, (inner_h + cell - 1) / cell);
-  std::vector<std::vector<KeyPoint>> cells(static_cast<std::size_t>(cols * rows));
+  // Corners of all cells in one flat list (cell index beside each), sorted by cell and then by
+  // strength: one allocation per level instead of one growing vector per cell.
+  struct Candidate {
+    int cell;
+    KeyPoint kp;
+  };
+  std::vector<Candidate> found;
+  std::vector<int> per_cell(static_cast<std::size_t>(cols * rows), 0);
   const auto bucket = [&](const std::vector<cv::KeyPoint>& corners, int ox, int oy, int only_cell) {
     for (const auto& c : corners) {
       const float x = c.pt.x + static_cast<float>(ox);
@@ -124,18 +132,20 @@ std::vector<KeyPoint> OrbExtractor::detect_level(const cv::Mat& image, int level
         continue;
       const int index = static_cast<int>(iy) / cell * cols + static_cast<int>(ix) / cell;
       if (only_cell >= 0 && index != only_cell) continue;
-      cells[static_cast<std::size_t>(index)].push_back({x, y, 0.0f, c.response, level});
+      found.push_back({index, {x, y, 0.0f, c.response, level}});
+      ++per_cell[static_cast<std::size_t>(index)];
     }
   };
   // iniThFAST over the whole level first; then minThFAST only in the cells left empty.
   std::vector<cv::KeyPoint> corners;
   cv::FAST(image(roi), corners, options_.ini_th_fast, true);
+  found.reserve(corners.size() + corners.size() / 4);
   bucket(corners, border, border, -1);
   if (options_.min_th_fast < options_.ini_th_fast) {
     for (int cy = 0; cy < rows; ++cy)
       for (int cx = 0; cx < cols; ++cx) {
         const int index = cy * cols + cx;
-        if (!cells[static_cast<std::size_t>(index)].empty()) continue;
+        if (per_cell[static_cast<std::size_t>(index)] > 0) continue;
         // The cell plus the 3-pixel ring FAST needs, clipped to the level.
         const int x0 = options_.edge_threshold + cx * cell - 3;
         const int y0 = options_.edge_threshold + cy * cell - 3;
@@ -147,19 +157,21 @@ std::vector<KeyPoint> OrbExtractor::detect_level(const cv::Mat& image, int level
         bucket(corners, x0, y0, index);
       }
   }
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    auto& list = cells[i];
-    std::sort(list.begin(), list.end(), [](const KeyPoint& a, const KeyPoint& b) {
-      return a.response > b.response ||
-             (a.response == b.response && (a.y < b.y || (a.y == b.y && a.x < b.x)));
-    });
-  }
+  std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
+    if (a.cell != b.cell) return a.cell < b.cell;
+    const KeyPoint &p = a.kp, &q = b.kp;
+    return p.response > q.response ||
+           (p.response == q.response && (p.y < q.y || (p.y == q.y && p.x < q.x)));
+  });
+  std::vector<std::size_t> first(per_cell.size() + 1, 0);  // start of each cell's run
+  for (std::size_t c = 0; c < per_cell.size(); ++c)
+    first[c + 1] = first[c] + static_cast<std::size_t>(per_cell[c]);
   // Round-robin over cells by rank: every cell gives its best corner before any gives its second.
   std::vector<KeyPoint> round;
   for (std::size_t rank = 0; static_cast<int>(result.size()) < wanted; ++rank) {
     round.clear();
-    for (const auto& list : cells)
-      if (rank < list.size()) round.push_back(list[rank]);
+    for (std::size_t c = 0; c < per_cell.size(); ++c)
+      if (rank < static_cast<std::size_t>(per_cell[c])) round.push_back(found[first[c] + rank].kp);
     if (round.empty()) break;
     const auto room = static_cast<std::size_t>(wanted) - result.size();
     if (round.size() > room) {
@@ -176,6 +188,8 @@ std::vector<KeyPoint> OrbExtractor::detect_level(const cv::Mat& image, int level
 ExtractedFeatures OrbExtractor::extract(const cv::Mat& image) const {
   ExtractedFeatures out;
   out.pyramid = build_pyramid(image);
+  out.keypoints.reserve(static_cast<std::size_t>(options_.n_features));
+  out.descriptors.reserve(static_cast<std::size_t>(options_.n_features));
   cv::Mat blurred;
   for (std::size_t level = 0; level < out.pyramid.size(); ++level) {
     const cv::Mat& img = out.pyramid[level];

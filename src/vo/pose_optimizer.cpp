@@ -2,6 +2,9 @@
 
 #include <ceres/ceres.h>
 
+#include <deque>
+#include <memory>
+
 #include "vo/map.hpp"
 #include "vo/reprojection_error.hpp"
 
@@ -21,26 +24,32 @@ int optimize_pose(Frame& frame, const StereoCamera& camera, const PoseOptimizerO
   if (used.size() < 3) return 0;
 
   PoseBlock7 pose_block = to_block(frame.Tcw);
+  // Cost functions, kernels and the manifold are made once and shared by the rounds' problems
+  // (each round has its own inlier set), so a round allocates little.
+  std::deque<PoseCost> costs;
+  for (std::size_t k = 0; k < used.size(); ++k)
+    costs.emplace_back(camera, observations[k], frame.points[used[k]]->position);
+  const std::unique_ptr<ceres::LossFunction> mono_loss(
+      make_robust_loss(options.robust_kernel, options.chi2_mono));
+  const std::unique_ptr<ceres::LossFunction> stereo_loss(
+      make_robust_loss(options.robust_kernel, options.chi2_stereo));
+  PoseManifold manifold;
   int inliers = 0;
   for (int round = 0; round < options.rounds; ++round) {
     ceres::Problem::Options problem_options;
-    problem_options.manifold_ownership = ceres::TAKE_OWNERSHIP;
+    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(problem_options);
-    problem.AddParameterBlock(pose_block.data(), 7, new PoseManifold);
+    problem.AddParameterBlock(pose_block.data(), 7, &manifold);
+    // The kernel only in the first rounds: the last round fits the inliers by least squares.
+    const bool robust = round < options.rounds - 1 || options.rounds == 1;
     int active = 0;
     for (std::size_t k = 0; k < used.size(); ++k) {
-      const std::size_t i = used[k];
-      if (frame.outlier[i]) continue;
-      const auto& obs = observations[k];
-      const auto& point = frame.points[i]->position;
-      ceres::CostFunction* cost = new PoseCost(camera, obs, point);
-      // The kernel only in the first rounds: the last round fits the inliers by least squares.
+      if (frame.outlier[used[k]]) continue;
       ceres::LossFunction* loss =
-          round < options.rounds - 1 || options.rounds == 1
-              ? make_robust_loss(options.robust_kernel,
-                                 obs.stereo() ? options.chi2_stereo : options.chi2_mono)
-              : nullptr;
-      problem.AddResidualBlock(cost, loss, pose_block.data());
+          robust ? (observations[k].stereo() ? stereo_loss.get() : mono_loss.get()) : nullptr;
+      problem.AddResidualBlock(&costs[k], loss, pose_block.data());
       ++active;
     }
     if (active < 3) break;
