@@ -2,8 +2,13 @@
 // seeds), and the real KITTI raw drive in ../shared when it is present.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <nlohmann/json.hpp>
 
 #include "dataset/stereo_sequence.hpp"
 #include "traj/ape.hpp"
@@ -97,6 +102,36 @@ TEST(EndToEnd, FrameRangeGivesOnePosePerFrameFromIdentity) {
   EXPECT_DOUBLE_EQ(run.trajectory.stamps[0], seq.times[0]);
   // It moved: about 1 m per frame.
   EXPECT_GT(run.trajectory.path_length(), 10.0);
+}
+
+// The stvo program's exit code 3: no frame can be tracked (here: a map needs more keypoints than
+// the extractor ever gives), so after Tracking.maxLostFrames + 1 failed frames in a row the run
+// stops; the poses up to there are still written, and the stats say why.
+TEST(EndToEnd, StvoExitsWithThreeWhenLostAndWritesThePartialTrajectory) {
+  const fs::path dir = fs::path(SLAMTUNE_BINARY_DIR) / "test-data" / "stvo-lost";
+  fs::create_directories(dir);
+  const fs::path output = dir / "poses.txt", stats = dir / "stats.json";
+  fs::remove(output);
+  fs::remove(stats);
+  const std::string command = std::string(SLAMTUNE_BINARY_DIR) + "/bin/stvo --sequence " +
+                              small_sequence().string() + " --frames 0:30 --output " +
+                              output.string() + " --stats " + stats.string() +
+                              " --set Initialization.minKeyPoints=5000" +
+                              " --set Tracking.maxLostFrames=4 --quiet 2>/dev/null";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << command;
+  EXPECT_EQ(WEXITSTATUS(status), 3) << command;
+  std::ifstream in(output);
+  ASSERT_TRUE(in) << output;
+  std::size_t lines = 0;
+  for (std::string line; std::getline(in, line);) lines += line.empty() ? 0 : 1;
+  EXPECT_EQ(lines, 5u);  // frames 0..4: the fifth failure in a row exceeds maxLostFrames = 4
+  std::ifstream stats_in(stats);
+  ASSERT_TRUE(stats_in) << stats;
+  const auto j = nlohmann::json::parse(stats_in);
+  EXPECT_TRUE(j.at("lost_beyond_recovery").get<bool>());
+  EXPECT_EQ(j.at("poses_written").get<std::size_t>(), 5u);
+  EXPECT_EQ(j.at("tracked_frames").get<std::size_t>(), 0u);
 }
 #endif
 
