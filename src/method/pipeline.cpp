@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/input_error.hpp"
 #include "core/random.hpp"
@@ -295,6 +296,13 @@ void Pipeline::run_train(const TrainStep& step) {
   double used_seconds = 0.0;
   std::size_t trials = 0;
   std::optional<double> best;
+  // Seeds in training: run k of a config (counted over this step's trials of that config) uses
+  // seed k of the "train" family, so configs are compared on common random numbers, and a
+  // config asked again (the GA re-running a parent, Hyperband promoting one) gets fresh runs
+  // instead of repeating the seed it had: with one seed per repeat index, a re-run parent
+  // reproduced its lucky value exactly and the GA spent half its runs on copies. The asks
+  // replay in the same order on resume, so the counts, and the seeds, are the same.
+  std::map<std::string, std::int64_t> earlier_runs_of_config;
   while (!optimizer->finished()) {
     if (step.budget.runs && used_runs >= *step.budget.runs) break;
     if (step.budget.seconds && used_seconds >= *step.budget.seconds) break;
@@ -318,14 +326,16 @@ void Pipeline::run_train(const TrainStep& step) {
                                      "name",
                                      request.id, step.name));
       }
+      std::int64_t& earlier = earlier_runs_of_config[config_key(request.config)];
       std::vector<study::RunSpec> runs;
       for (const auto& sequence : step.sequences) {
         for (std::size_t r = 0; r < repeats; ++r) {
           const auto repeat = static_cast<std::int64_t>(r);
-          runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "train", repeat),
+          runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "train", earlier + repeat),
                                   request.fidelity.frames_fraction));
         }
       }
+      earlier += static_cast<std::int64_t>(repeats);
       storage_.enqueue_runs(trial.id, runs);
       records.push_back(trial);
     }

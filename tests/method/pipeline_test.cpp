@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "core/input_error.hpp"
@@ -154,6 +156,39 @@ TEST_F(PipelineTest, SeveralTrainingSequencesAreNormalisedByTheDefault) {
         2.0;
     EXPECT_NEAR(*trial.objective, expected, 1e-12);
   }
+}
+
+// Training compares configs on common seeds (run k of every config shares seed k), and a
+// config asked again - the GA re-running its parents - gets fresh seeds, not a copy of its run.
+TEST_F(PipelineTest, ReRunConfigsInTrainingGetFreshSeedsAndConfigsShareTheirFirstSeed) {
+  const std::string text = std::string(kStudy).replace(
+      kStudy.find("optimizer: {kind: random}, budget: {runs: 30}"),
+      std::string("optimizer: {kind: random}, budget: {runs: 30}").size(),
+      "optimizer: {kind: ga, population: 8, generations: 4}, budget: {runs: 32}");
+  file = parse_study_file(text, "/tmp/model.yaml");
+  Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
+  pipeline.run();
+  std::map<study::TrialId, std::string> config_of_trial;
+  for (const auto& trial : storage->list_trials(1, "rs")) {
+    config_of_trial[trial.id] = config_key(trial.config);
+  }
+  study::RunFilter filter;
+  filter.step = "rs";
+  std::map<std::string, std::vector<std::uint64_t>> seeds_of_config;
+  for (const auto& run : storage->list_runs(1, filter)) {
+    seeds_of_config[config_of_trial.at(run.trial)].push_back(run.spec.seed);
+  }
+  ASSERT_GT(seeds_of_config.size(), 1u);
+  std::size_t re_run = 0;
+  std::set<std::uint64_t> first_seeds;
+  for (const auto& [config, seeds] : seeds_of_config) {
+    first_seeds.insert(seeds.front());
+    const std::set<std::uint64_t> distinct(seeds.begin(), seeds.end());
+    EXPECT_EQ(distinct.size(), seeds.size()) << config << " ran twice on one seed";
+    if (seeds.size() > 1) ++re_run;
+  }
+  EXPECT_GT(re_run, 0u);              // the GA did re-run parents
+  EXPECT_EQ(first_seeds.size(), 1u);  // every config's first run used the same seed
 }
 
 // A space where every config that runs is worse than the default (a = 1.0 in the model):
