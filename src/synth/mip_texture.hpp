@@ -3,6 +3,8 @@
 // anisotropic taps, so a surface 80 m away or seen at a grazing angle (the road) is averaged
 // over its pixel footprint instead of aliasing into noise.
 
+#include <algorithm>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -57,5 +59,95 @@ class MipTexture {
 };
 
 bool is_power_of_two(int n);
+
+// The samplers are defined here, inline, so that the ray caster's per-pixel shading compiles
+// them into its loop (texture filtering is the largest part of the rendering time).
+
+namespace detail {
+
+// log2 to within ~0.005 for positive normal floats: exponent bits plus a quadratic in the
+// mantissa. Plenty for choosing a mip level, and much cheaper than std::log2.
+inline float fast_log2(float x) {
+  const auto bits = std::bit_cast<std::uint32_t>(x);
+  const auto exponent = static_cast<float>(static_cast<int>((bits >> 23) & 255u) - 127);
+  const float f = std::bit_cast<float>((bits & 0x7FFFFFu) | 0x3F800000u) - 1.0f;
+  return exponent + f * (1.3465f - 0.3465f * f);
+}
+
+}  // namespace detail
+
+[[gnu::always_inline]] inline float MipTexture::bilinear(const Level& level, float u,
+                                                         float v) const {
+  // Texel centres at half-integers: shift so that the floor finds the lower-left centre.
+  const float x = u * level.scale - 0.5f;
+  const float y = v * level.scale - 0.5f;
+  int xi = static_cast<int>(x);
+  int yi = static_cast<int>(y);
+  xi -= x < static_cast<float>(xi) ? 1 : 0;  // floor for negative coordinates
+  yi -= y < static_cast<float>(yi) ? 1 : 0;
+  const float ax = x - static_cast<float>(xi);
+  const float ay = y - static_cast<float>(yi);
+  const int x0 = xi & level.x_mask;
+  const int y0 = yi & level.y_mask;
+  const int x1 = (x0 + 1) & level.x_mask;
+  const int y1 = (y0 + 1) & level.y_mask;
+  const std::uint8_t* t = level.texels.data();
+  float a, b, c, d;
+  if (level.blocked && (x0 & (kBlock - 1)) != kBlock - 1 && (y0 & (kBlock - 1)) != kBlock - 1) {
+    // All four texels in one 8x8 block (49 of 64 positions): one index, fixed offsets.
+    const std::uint8_t* q = t + level.index(x0, y0);
+    a = q[0];
+    b = q[1];
+    c = q[kBlock];
+    d = q[kBlock + 1];
+  } else {
+    a = t[level.index(x0, y0)];
+    b = t[level.index(x1, y0)];
+    c = t[level.index(x0, y1)];
+    d = t[level.index(x1, y1)];
+  }
+  const float top = a + ax * (b - a);
+  const float bottom = c + ax * (d - c);
+  return top + ay * (bottom - top);
+}
+
+[[gnu::always_inline]] inline float MipTexture::sample_lod(float u, float v, float lod) const {
+  const float max_level = static_cast<float>(levels_.size() - 1);
+  lod = std::clamp(lod, 0.0f, max_level);
+  const auto lower = static_cast<std::size_t>(lod);
+  // Blend two levels only in the middle of the transition (a narrower trilinear band): within
+  // 0.35 of a level its own texels are close enough, and one bilinear fetch is half the cost.
+  const float blend =
+      std::clamp((lod - static_cast<float>(lower) - 0.35f) * (1.0f / 0.3f), 0.0f, 1.0f);
+  if (blend <= 0.0f || lower + 1 >= levels_.size()) return bilinear(levels_[lower], u, v);
+  if (blend >= 1.0f) return bilinear(levels_[lower + 1], u, v);
+  const float a = bilinear(levels_[lower], u, v);
+  const float b = bilinear(levels_[lower + 1], u, v);
+  return a + blend * (b - a);
+}
+
+[[gnu::always_inline]] inline float MipTexture::sample(float u, float v, float dudx, float dvdx,
+                                                       float dudy, float dvdy) const {
+  // Squared lengths of the footprint's axes in texels (no square roots needed).
+  const float len2_x = dudx * dudx + dvdx * dvdx;
+  const float len2_y = dudy * dudy + dvdy * dvdy;
+  // Magnification (the footprint is within one texel, near surfaces): no filtering needed
+  // beyond the bilinear one of the finest level.
+  if (len2_x <= 1.0f && len2_y <= 1.0f) return bilinear(levels_[0], u, v);
+  const bool x_major = len2_x >= len2_y;
+  const float major2 = x_major ? len2_x : len2_y;
+  const float minor2 = std::max(x_major ? len2_y : len2_x, 1e-12f);
+  if (major2 <= 4.0f * minor2) {
+    // Nearly round footprint: one trilinear sample at its size.
+    return sample_lod(u, v, major2 > 1.0f ? 0.5f * detail::fast_log2(major2) : 0.0f);
+  }
+  // Elongated footprint (the road, walls at grazing angles): two taps along the long axis, each
+  // filtering half of it (or the short axis, if wider).
+  const float width2 = std::max(0.25f * major2, minor2);
+  const float lod = width2 > 1.0f ? 0.5f * detail::fast_log2(width2) : 0.0f;
+  const float step_u = 0.25f * (x_major ? dudx : dudy);
+  const float step_v = 0.25f * (x_major ? dvdx : dvdy);
+  return 0.5f * (sample_lod(u - step_u, v - step_v, lod) + sample_lod(u + step_u, v + step_v, lod));
+}
 
 }  // namespace slamtune::synth

@@ -42,9 +42,11 @@ struct RayCaster::View {
   double ground_offset_x = 0.0, ground_offset_z = 0.0;
   struct Prim {
     const Primitive* prim;
-    Vec3 o;           // camera centre in the primitive frame
-    Vec3 m0, m1, m2;  // rows of (primitive <- camera) rotation
-    Vec3 ddx, ddy;    // change of the local direction per pixel in x and y
+    Vec3 o;         // camera centre in the primitive frame
+    Vec3 ddx, ddy;  // change of the local direction per pixel in x and y
+    Vec3 d0;        // local direction of the ray through pixel (0, 0): d = d0 + px ddx + py ddy
+    Vec3 box_lo, box_hi;   // box faces relative to o (-half - o, half - o): the slab test's planes
+    float x0, x1, y0, y1;  // screen rectangle (pixel coordinates) outside which rays miss it
     float zmin;
     float cos_yaw, sin_yaw;
   };
@@ -149,11 +151,16 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
     vp.prim = &p;
     vp.o = to_vec(yaw.transpose() * (c - p.centre));
     const Eigen::Matrix3d m = yaw.transpose() * r;  // camera direction -> local direction
-    vp.m0 = to_vec(m.row(0).transpose());
-    vp.m1 = to_vec(m.row(1).transpose());
-    vp.m2 = to_vec(m.row(2).transpose());
     vp.ddx = to_vec(m.col(0) / rig_.fx);
     vp.ddy = to_vec(m.col(1) / rig_.fy);
+    vp.d0 = to_vec(m.col(2) - rig_.cx / rig_.fx * m.col(0) - rig_.cy / rig_.fy * m.col(1));
+    vp.box_lo = Vec3{-p.half.x() - vp.o.x, -p.half.y() - vp.o.y, -p.half.z() - vp.o.z};
+    vp.box_hi = Vec3{p.half.x() - vp.o.x, p.half.y() - vp.o.y, p.half.z() - vp.o.z};
+    // The projection lies within [umin, umax] x [vmin, vmax]; x0..y1 enclose it with a margin.
+    vp.x0 = static_cast<float>(x0);
+    vp.x1 = static_cast<float>(x1);
+    vp.y0 = static_cast<float>(y0);
+    vp.y1 = static_cast<float>(y1);
     vp.zmin = static_cast<float>(std::max(zmin, static_cast<double>(kNear)));
     vp.cos_yaw = static_cast<float>(std::cos(p.yaw));
     vp.sin_yaw = static_cast<float>(std::sin(p.yaw));
@@ -215,8 +222,6 @@ RayCaster::Hit RayCaster::trace(const View& view, float px, float py) const {
     hit.normal = {0.0f, -1.0f, 0.0f};
     hit.material = world_.ground_material;
   }
-  const Vec3 dc{(px - static_cast<float>(rig_.cx)) / static_cast<float>(rig_.fx),
-                (py - static_cast<float>(rig_.cy)) / static_cast<float>(rig_.fy), 1.0f};
   const int tx = std::min(static_cast<int>(px) / kTile, view.tiles_x - 1);
   const int ty = static_cast<int>(py) / kTile;
   const int tile = ty * view.tiles_x + tx;
@@ -224,14 +229,17 @@ RayCaster::Hit RayCaster::trace(const View& view, float px, float py) const {
     const int index = view.tile_items[k];
     const View::Prim& vp = view.prims[index];
     if (vp.zmin >= hit.t) break;  // this and every later primitive start behind the hit
+    // The tile's list holds every primitive touching the tile; most cover only part of it.
+    if (px < vp.x0 || px > vp.x1 || py < vp.y0 || py > vp.y1) continue;
     const Primitive& p = *vp.prim;
-    const Vec3 d{dot(vp.m0, dc), dot(vp.m1, dc), dot(vp.m2, dc)};
+    const Vec3 d{vp.d0.x + px * vp.ddx.x + py * vp.ddy.x, vp.d0.y + px * vp.ddx.y + py * vp.ddy.y,
+                 vp.d0.z + px * vp.ddx.z + py * vp.ddy.z};
     const Vec3& o = vp.o;
     if (p.shape == Shape::box) {
       const float ix = 1.0f / d.x, iy = 1.0f / d.y, iz = 1.0f / d.z;
-      const float ax = (-p.half.x() - o.x) * ix, bx = (p.half.x() - o.x) * ix;
-      const float ay = (-p.half.y() - o.y) * iy, by = (p.half.y() - o.y) * iy;
-      const float az = (-p.half.z() - o.z) * iz, bz = (p.half.z() - o.z) * iz;
+      const float ax = vp.box_lo.x * ix, bx = vp.box_hi.x * ix;
+      const float ay = vp.box_lo.y * iy, by = vp.box_hi.y * iy;
+      const float az = vp.box_lo.z * iz, bz = vp.box_hi.z * iz;
       const float nx = std::min(ax, bx), fx = std::max(ax, bx);
       const float ny = std::min(ay, by), fy = std::max(ay, by);
       const float nz = std::min(az, bz), fz = std::max(az, bz);
@@ -465,8 +473,10 @@ float RayCaster::shade(const View& view, const Hit& hit) const {
       world_.ambient * hit.ao + world_.diffuse * std::max(0.0f, dot(nw, sun)) * hit.ao;
   float value = albedo * light;
   // Aerial perspective: far surfaces fade toward the horizon's brightness.
-  const float distance =
-      hit.t * std::sqrt(1.0f + (d.x * d.x + d.y * d.y) / std::max(d.z * d.z, 1e-12f));
+  // d is the ray direction of camera depth 1 turned into the hit's frame (rotations keep its
+  // length), so hit.t * |d| is the distance. (Not t * sqrt(1 + (dx^2 + dy^2) / dz^2): that holds
+  // only in the camera frame and overstated the haze on surfaces turned away from local z.)
+  const float distance = hit.t * std::sqrt(dot(d, d));
   // exp(-x) by its Taylor series where the haze is thin (most pixels), exactly beyond.
   const float x = distance / world_.haze_distance;
   const float visibility =
@@ -512,18 +522,35 @@ void RayCaster::render(const Eigen::Isometry3d& camera_to_world,
   });
   const int samples = settings_.edge_samples;
   if (samples <= 1) return;
-  // Sample offsets: rotated grid for 4 (good on near-horizontal and near-vertical edges),
-  // a regular k x k grid otherwise.
+  // Sample offsets. The centre sample is already traced and shaded: it is one of the samples
+  // whenever the pattern has one. For 4: the centre plus three on a circle of radius 0.36 px at
+  // 120 degrees, turned 20 degrees off the axes so that near-horizontal and near-vertical edges
+  // see four distinct sample rows and columns; the mean of the four is the pixel centre (no
+  // bias in edge positions, which stereo depends on). Otherwise a regular k x k grid (with the
+  // centre when k is odd).
   std::vector<std::pair<float, float>> offsets;
+  bool with_centre = false;
   if (samples == 4) {
-    offsets = {{-0.125f, -0.375f}, {0.375f, -0.125f}, {0.125f, 0.375f}, {-0.375f, 0.125f}};
+    with_centre = true;
+    constexpr float kRadius = 0.36f;
+    for (int j = 0; j < 3; ++j) {
+      const double angle = (20.0 + 120.0 * j) * 3.14159265358979323846 / 180.0;
+      offsets.emplace_back(static_cast<float>(kRadius * std::cos(angle)),
+                           static_cast<float>(kRadius * std::sin(angle)));
+    }
   } else {
     const int k = std::max(2, static_cast<int>(std::lround(std::sqrt(samples))));
     for (int j = 0; j < k; ++j)
-      for (int i = 0; i < k; ++i)
+      for (int i = 0; i < k; ++i) {
+        if (k % 2 == 1 && 2 * i + 1 == k && 2 * j + 1 == k) {
+          with_centre = true;
+          continue;
+        }
         offsets.emplace_back((static_cast<float>(i) + 0.5f) / static_cast<float>(k) - 0.5f,
                              (static_cast<float>(j) + 0.5f) / static_cast<float>(k) - 0.5f);
+      }
   }
+  const float sample_count = static_cast<float>(offsets.size() + (with_centre ? 1 : 0));
   std::vector<float> refined(radiance);
   for_rows([&](int y) {
     for (int x = 0; x < w; ++x) {
@@ -538,14 +565,14 @@ void RayCaster::render(const Eigen::Isometry3d& camera_to_world,
       const bool edge = (x > 0 && differs(i - 1)) || (x + 1 < w && differs(i + 1)) ||
                         (y > 0 && differs(i - w)) || (y + 1 < h && differs(i + w));
       if (!edge) continue;
-      float total = 0.0f;
+      float total = with_centre ? value : 0.0f;
       for (const auto& [ox, oy] : offsets)
         total += shade(
             view,
             trace(view,
                   std::clamp(static_cast<float>(x) + ox, 0.0f, static_cast<float>(w) - 0.001f),
                   std::clamp(static_cast<float>(y) + oy, 0.0f, static_cast<float>(h) - 0.001f)));
-      refined[i] = total / static_cast<float>(offsets.size());
+      refined[i] = total / sample_count;
     }
   });
   radiance.swap(refined);

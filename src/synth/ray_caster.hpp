@@ -4,11 +4,11 @@
 //
 // Speed comes from three ideas: (1) per view, every primitive is projected to a screen
 // rectangle and binned into 16x16-pixel tiles, sorted near to far, so a pixel tests only the
-// few primitives that can cover it and stops once the next one starts behind its current hit;
-// (2) anti-aliasing is adaptive: pixels whose centre sample sees a different surface than a
-// neighbour get `edge_samples` extra samples, all others one; (3) textures are mip-mapped and
-// filtered over the pixel footprint from analytic ray differentials, so distant surfaces need
-// no supersampling.
+// few primitives that can cover it (and whose rectangle holds it) and stops once the next one
+// starts behind its current hit; (2) anti-aliasing is adaptive: pixels whose centre sample sees
+// a different surface than a neighbour get `edge_samples` samples in all (the centre one
+// reused), all others one; (3) textures are mip-mapped and filtered over the pixel footprint
+// from analytic ray differentials, so distant surfaces need no supersampling.
 
 #include <Eigen/Geometry>
 #include <vector>
