@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   libopencv-dev libceres-dev
-  libsqlite3-dev sqlite3 libxlsxwriter-dev libpng-dev libjpeg62-turbo-dev libcairo2-dev libboost-dev
+  libsqlite3-dev sqlite3 libxlsxwriter-dev libpng-dev libjpeg62-turbo-dev libdeflate-dev libcairo2-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   time
   chromium chromium-driver

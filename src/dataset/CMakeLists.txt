@@ -7,10 +7,12 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core)
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # fast PNG inflate
 if(NOT TARGET slamtune_opencv)
   add_library(slamtune_opencv INTERFACE)
   target_include_directories(slamtune_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(slamtune_opencv INTERFACE opencv_core)
 endif()
 slamtune_add_layer(dataset DEPENDS slamtune_core slamtune_opencv)
-target_link_libraries(slamtune_dataset PRIVATE PNG::PNG JPEG::JPEG)
+target_link_libraries(slamtune_dataset PRIVATE PNG::PNG JPEG::JPEG PkgConfig::LIBDEFLATE)

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include <jpeglib.h>
+#include <libdeflate.h>
 // jerror.h after jpeglib.h: the message codes (JWRN_JPEG_EOF, ...).
 #include <jerror.h>
 #include <png.h>
@@ -12,7 +13,9 @@
 #include <array>
 #include <cerrno>
 #include <csetjmp>
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "core/input_error.hpp"
 
@@ -68,6 +71,120 @@ Format sniff(std::FILE* in) {
 void check_destination(const std::filesystem::path& file, const PixelDestination& d, int width) {
   if (d.first_row == nullptr || d.row_stride < static_cast<std::size_t>(width))
     throw InputError(file.string(), 0, "internal: no room to decode this image into");
+}
+
+// ---- PNG, fast path -----------------------------------------------------------------------
+
+// KITTI's images and synth's are 8-bit grey, non-interlaced PNGs. For those, inflating the
+// image data in one call of libdeflate (about twice as fast as zlib's streaming inflate) and
+// undoing the row filters here halves the decoding time, which stvo pays for every frame.
+// Anything else, or anything unexpected (bad CRC, truncation, odd chunks), returns false and
+// goes to libpng, which decodes it or words the error.
+
+std::uint32_t be32(const unsigned char* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+         std::uint32_t{p[3]};
+}
+
+std::uint8_t paeth(int a, int b, int c) {
+  const int p = a + b - c;
+  const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+  return static_cast<std::uint8_t>(pa <= pb && pa <= pc ? a : pb <= pc ? b : c);
+}
+
+// Undoes PNG filter `type` of one row of grey bytes (one byte per pixel) into `out`.
+bool unfilter_row(int type, const std::uint8_t* in, const std::uint8_t* above, std::uint8_t* out,
+                  std::size_t width) {
+  switch (type) {
+    case 0:
+      std::memcpy(out, in, width);
+      return true;
+    case 1:
+      out[0] = in[0];
+      for (std::size_t x = 1; x < width; ++x)
+        out[x] = static_cast<std::uint8_t>(in[x] + out[x - 1]);
+      return true;
+    case 2:
+      for (std::size_t x = 0; x < width; ++x) out[x] = static_cast<std::uint8_t>(in[x] + above[x]);
+      return true;
+    case 3:
+      out[0] = static_cast<std::uint8_t>(in[0] + (above[0] >> 1));
+      for (std::size_t x = 1; x < width; ++x)
+        out[x] = static_cast<std::uint8_t>(in[x] + ((out[x - 1] + above[x]) >> 1));
+      return true;
+    case 4:
+      out[0] = static_cast<std::uint8_t>(in[0] + above[0]);  // paeth(0, b, 0) = b
+      for (std::size_t x = 1; x < width; ++x)
+        out[x] = static_cast<std::uint8_t>(in[x] + paeth(out[x - 1], above[x], above[x - 1]));
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool read_png_grey8_fast(std::FILE* in, const AllocatePixels& allocate,
+                         const std::filesystem::path& file) {
+  // Buffers kept per thread: fresh allocations of this size are mmap'ed and page-faulted on
+  // every call, which cost as much as the decoding itself.
+  thread_local std::vector<unsigned char> bytes, compressed;
+  thread_local std::vector<std::uint8_t> filtered;
+  if (std::fseek(in, 0, SEEK_END) != 0) return false;
+  const long size = std::ftell(in);
+  std::rewind(in);
+  if (size < 8 + 25 + 12) return false;
+  bytes.resize(static_cast<std::size_t>(size));
+  if (std::fread(bytes.data(), 1, bytes.size(), in) != bytes.size()) return false;
+  std::rewind(in);  // for libpng, should this path give up
+  std::size_t at = 8;
+  std::uint32_t width = 0, height = 0;
+  compressed.clear();
+  bool ended = false;
+  while (!ended) {
+    if (at + 12 > bytes.size()) return false;
+    const std::uint32_t length = be32(&bytes[at]);
+    if (length > bytes.size() - at - 12) return false;
+    const unsigned char* type = &bytes[at + 4];
+    const unsigned char* data = type + 4;
+    const bool critical = (type[0] & 0x20) == 0;
+    if (critical && libdeflate_crc32(0, type, length + 4) != be32(data + length)) return false;
+    if (std::memcmp(type, "IHDR", 4) == 0) {
+      if (at != 8 || length != 13) return false;
+      width = be32(data);
+      height = be32(data + 4);
+      // bit depth 8, colour type 0 (grey), compression 0, filter 0, interlace 0
+      if (data[8] != 8 || data[9] != 0 || data[10] != 0 || data[11] != 0 || data[12] != 0)
+        return false;
+      if (width == 0 || height == 0 || width > (1u << 20) || height > (1u << 20)) return false;
+    } else if (std::memcmp(type, "IDAT", 4) == 0) {
+      compressed.insert(compressed.end(), data, data + length);
+    } else if (std::memcmp(type, "IEND", 4) == 0) {
+      ended = true;
+    } else if (critical) {
+      return false;  // PLTE or an unknown critical chunk: libpng decides
+    }
+    at += 12 + length;
+  }
+  if (width == 0 || compressed.empty()) return false;
+  const std::size_t row_bytes = width + 1;  // filter type byte + one byte per pixel
+  filtered.resize(row_bytes * height);
+  libdeflate_decompressor* inflater = libdeflate_alloc_decompressor();
+  if (inflater == nullptr) return false;
+  const libdeflate_result result = libdeflate_zlib_decompress(
+      inflater, compressed.data(), compressed.size(), filtered.data(), filtered.size(), nullptr);
+  libdeflate_free_decompressor(inflater);
+  if (result != LIBDEFLATE_SUCCESS) return false;
+  for (std::uint32_t y = 0; y < height; ++y)
+    if (filtered[y * row_bytes] > 4) return false;
+  const PixelDestination destination = allocate(static_cast<int>(width), static_cast<int>(height));
+  check_destination(file, destination, static_cast<int>(width));
+  const std::vector<std::uint8_t> zero_row(width, 0);
+  for (std::uint32_t y = 0; y < height; ++y) {
+    std::uint8_t* out = destination.first_row + y * destination.row_stride;
+    const std::uint8_t* above =
+        y == 0 ? zero_row.data() : destination.first_row + (y - 1) * destination.row_stride;
+    unfilter_row(filtered[y * row_bytes], &filtered[y * row_bytes + 1], above, out, width);
+  }
+  return true;
 }
 
 // ---- PNG -------------------------------------------------------------------------------
@@ -241,7 +358,7 @@ void read_gray_image(const std::filesystem::path& file, const AllocatePixels& al
   }
   switch (sniff(in.get())) {
     case Format::png:
-      read_png(in.get(), file, allocate);
+      if (!read_png_grey8_fast(in.get(), allocate, file)) read_png(in.get(), file, allocate);
       return;
     case Format::jpeg:
       read_jpeg(in.get(), file, allocate);

@@ -204,3 +204,17 @@ TEST(ImageFile, UnwritablePathIsAnInputErrorNamingTheFile) {
   EXPECT_NE(message.find("x.png"), std::string::npos) << message;
   EXPECT_FALSE(fs::exists(file));
 }
+
+TEST(ImageFile, RealKittiFramesDecodeExactlyLikeOpenCv) {
+  const fs::path frames = fs::path(SLAMTUNE_SHARED_DIR) / "data" /
+                          "kitti-raw-2011_09_26_drive_0001" / "image_00" / "data";
+  if (!fs::is_directory(frames)) GTEST_SKIP() << "no " << frames;
+  for (const char* name : {"0000000000.png", "0000000107.png"}) {
+    const fs::path file = frames / name;
+    const cv::Mat expected = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(expected.type(), CV_8UC1) << file;
+    const cv::Mat ours = load_gray_image(file);
+    ASSERT_EQ(ours.size, expected.size);
+    EXPECT_EQ(max_abs_difference(ours, expected), 0.0) << file;
+  }
+}
