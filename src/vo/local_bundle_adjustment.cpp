@@ -16,6 +16,7 @@ struct PoseBlock {
   std::array<double, 6> x{};  // increment on it (see reprojection_error.hpp)
   KeyFrame* kf = nullptr;
   bool fixed = false;
+  Eigen::Isometry3d current = Eigen::Isometry3d::Identity();  // reference composed with x
 };
 
 Eigen::Isometry3d to_pose(const PoseBlock& b) {
@@ -78,11 +79,17 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
   for (const auto& [id, b] : poses) (b.fixed ? report.fixed_keyframes : report.keyframes) += 1;
   if (edges.empty()) return report;
 
+  // The current pose of every block, composed once per evaluation of the errors below rather
+  // than once per observation.
+  const auto update_current = [&]() {
+    for (auto& [id, b] : poses) b.current = to_pose(b);
+  };
   const auto rms = [&]() {
+    update_current();
     double sum = 0;
     for (const auto& e : edges) {
       const Eigen::Vector3d x((*e.position)[0], (*e.position)[1], (*e.position)[2]);
-      sum += std::min(squared_error(camera, e.obs, to_pose(*e.pose), x), 1e6);
+      sum += std::min(squared_error(camera, e.obs, e.pose->current, x), 1e6);
     }
     return std::sqrt(sum / static_cast<double>(edges.size()));
   };
@@ -100,7 +107,10 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.enable_fast_removal = true;
+  // No fast removal: its hash sets cost more to fill than the few linear-time removals of
+  // outliers cost. Blocks are added exactly once each, so Ceres' aliasing checks are skipped.
+  problem_options.enable_fast_removal = false;
+  problem_options.disable_all_safety_checks = true;
   ceres::Problem problem(problem_options);
   // Residual blocks of each edge: (u, v) and, for a stereo observation, (uR, 0).
   std::vector<std::array<ceres::ResidualBlockId, 2>> residual_ids(edges.size(), {nullptr, nullptr});
@@ -135,9 +145,10 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
     report.iterations += static_cast<int>(summary.iterations.size()) - 1;
   };
   const auto classify = [&]() {
+    update_current();
     for (auto& e : edges) {
       const Eigen::Vector3d x((*e.position)[0], (*e.position)[1], (*e.position)[2]);
-      const Eigen::Isometry3d pose = to_pose(*e.pose);
+      const Eigen::Isometry3d& pose = e.pose->current;
       const double chi2 = e.obs.stereo() ? options.chi2_stereo : options.chi2_mono;
       e.outlier = (pose * x).z() <= 0.0 || squared_error(camera, e.obs, pose, x) > chi2;
     }
