@@ -31,6 +31,26 @@ make_sequence small-curves-300 small 300 curves 2
 "$bin/stvo_accuracy" --sequence "$data/small-curves-300" --sweep ORBextractor.iniThFAST=8,14,20,30,45
 "$bin/stvo_accuracy" --sequence "$data/small-curves-300" --sweep Debug.placebo=0,0.5,1
 
-echo "== memory: 5000 frames (peak resident memory is the last column)"
-make_sequence small-curves-5000 small 5000 curves 5
-"$bin/stvo_accuracy" --sequence "$data/small-curves-5000"
+echo "== memory: 5000 frames at 1241x376 (peak resident memory is the last column)"
+# Rendering 5000 KITTI-geometry pairs takes hours on a shared machine, so the long sequence
+# drives the 1000-frame street forwards, backwards, forwards ... (symbolic links, no ground
+# truth): 5000 frames of map building with the same images. The turn-arounds are abrupt
+# velocity reversals that the motion model may miss for a frame.
+pingpong="$data/kitti-pingpong-5000"
+if [ ! -f "$pingpong/times.txt" ]; then
+  src="$data/kitti-curves-1000"
+  mkdir -p "$pingpong/image_0" "$pingpong/image_1"
+  cp "$src/calib.txt" "$pingpong/"
+  : > "$pingpong/times.txt"
+  i=0 k=0 step=1
+  while [ $i -lt 5000 ]; do
+    for cam in image_0 image_1; do
+      ln -sf "$(realpath "$src/$cam/$(printf %06d $k).png")" "$pingpong/$cam/$(printf %06d $i).png"
+    done
+    printf '%e\n' "$(echo "$i * 0.1" | bc -l)" >> "$pingpong/times.txt"
+    i=$((i + 1))
+    if [ $((k + step)) -gt 999 ] || [ $((k + step)) -lt 0 ]; then step=$((-step)); fi
+    k=$((k + step))
+  done
+fi
+"$bin/stvo_accuracy" --sequence "$pingpong"
