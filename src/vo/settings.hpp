@@ -74,11 +74,15 @@ struct Settings {
   int kf_redundant_observers = 3;   // KeyFrame.redundantObservers
 
   // --- Local map and bundle adjustment ---
-  int local_map_keyframes = 20;         // LocalMap.maxKeyFrames
-  bool local_ba = true;                 // LocalBA.enabled
-  int ba_window = 6;                    // LocalBA.windowSize
-  int ba_iterations = 5;                // LocalBA.iterations
-  int ba_refine_iterations = 5;         // LocalBA.refineIterations
+  int local_map_keyframes = 20;  // LocalMap.maxKeyFrames
+  bool local_ba = true;          // LocalBA.enabled
+  int ba_window = 6;             // LocalBA.windowSize
+  int ba_iterations = 5;         // LocalBA.iterations
+  // 0 by default: on the real KITTI drive the refine pass mostly stopped after one iteration,
+  // and t_err over 3 seeds of the 1000-frame synthetic street stayed the same without it
+  // (bench/stvo.md); it cost a Ceres preprocessing and a Jacobian evaluation per keyframe,
+  // about a quarter of local BA's time.
+  int ba_refine_iterations = 0;         // LocalBA.refineIterations
   double ba_function_tolerance = 1e-6;  // LocalBA.functionTolerance
   std::string ba_kernel = "huber";      // LocalBA.robustKernel
 
