@@ -19,7 +19,8 @@ gens=${GENS:-15}
 frames=${FRAMES:-120}
 workers=${WORKERS:-2}
 share=${BOHB_SHARE:-0.5}
-bohb_r=${BOHB_R:-9}           # max_resource: the smallest prefix is 1/BOHB_R of the frames
+bohb_r=${BOHB_R:-9}           # max_resource: frames: smallest prefix 1/R; repeats: up to R runs
+bohb_resource=${BOHB_RESOURCE:-frames}  # frames (prefixes) or repeats (runs averaged)
 tpe_share=${TPE_SHARE:-0}     # > 0: also TPE (model-based, full fidelity) on that share
 slamtune=$build/bin/slamtune
 [ -x "$slamtune" ] && [ -x "$build/bin/stvo" ] || { echo "build slamtune and stvo first" >&2; exit 2; }
@@ -49,7 +50,7 @@ steps:
       name: bohb
       sequences: [train]
       parameters: space
-      optimizer: {kind: bohb, max_resource: $bohb_r, eta: 3, resource: frames, iterations: 0}
+      optimizer: {kind: bohb, max_resource: $bohb_r, eta: 3, resource: $bohb_resource, iterations: 0}
       budget: {runs: $bohb_runs}
 EOF
 if [ "$tpe_runs" -gt 0 ]; then
@@ -77,15 +78,21 @@ EOF
 python3 - "$out/csv" "$ga_runs" <<'PY'
 import csv, math, sys
 folder, ga_total = sys.argv[1], int(sys.argv[2])
+def full_repeats(name):
+    # With the repeats resource only trials at the most repeats are at full fidelity.
+    with open(f"{folder}/train_{name}.csv") as f:
+        return max((int(row["repeats"] or 1) for row in csv.DictReader(f)), default=1)
 def curve(name):
     # (runs so far, frames-weighted runs so far, best full-fidelity objective so far)
     points, runs, weighted, best = [], 0, 0.0, math.inf
+    most = full_repeats(name)
     with open(f"{folder}/train_{name}.csv") as f:
         for row in csv.DictReader(f):
             n = int(row["runs"] or 0)
             runs += n
             weighted += n * float(row["frames_fraction"] or 1)
-            if row["objective"] and not row["failure"] and float(row["frames_fraction"] or 1) >= 1:
+            if (row["objective"] and not row["failure"] and
+                    float(row["frames_fraction"] or 1) >= 1 and int(row["repeats"] or 1) >= most):
                 best = min(best, float(row["objective"]))
             points.append((runs, weighted, best))
     return points
@@ -135,9 +142,11 @@ cache = json.load(open(cache_file)) if os.path.exists(cache_file) else {}
 def incumbents(name):
     runs, best, points = 0, math.inf, []
     with open(f"{out}/csv/train_{name}.csv") as f:
+        most = max((int(row["repeats"] or 1) for row in csv.DictReader(f)), default=1)
+    with open(f"{out}/csv/train_{name}.csv") as f:
         for row in csv.DictReader(f):
             runs += int(row["runs"] or 0)
-            full = float(row["frames_fraction"] or 1) >= 1
+            full = float(row["frames_fraction"] or 1) >= 1 and int(row["repeats"] or 1) >= most
             if row["objective"] and not row["failure"] and full and float(row["objective"]) < best:
                 best = float(row["objective"])
                 points.append((runs, best, row["config"]))
