@@ -24,8 +24,14 @@ void nearest_matches(const std::vector<double>& queries, const std::vector<doubl
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const double q = queries[i];
     if (i > 0 && q < queries[i - 1]) hint = 0;  // unsorted input: search from the start
-    // First k with shifted(k) >= q, searching from the previous answer.
-    std::size_t lo = hint, hi = n;
+    // First k with shifted(k) >= q, searching from the previous answer: gallop forward (the
+    // answer is usually a step or two on), then bisect the last stride.
+    std::size_t lo = hint, stride = 1;
+    while (lo + stride < n && shifted(lo + stride) < q) {
+      lo += stride;
+      stride *= 2;
+    }
+    std::size_t hi = std::min(n, lo + stride);
     while (lo < hi) {
       const std::size_t mid = lo + (hi - lo) / 2;
       if (shifted(mid) < q)
