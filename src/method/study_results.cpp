@@ -213,7 +213,9 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
   (void)file;
   std::vector<TrainedCandidate> candidates;
   std::map<std::string, SelectedConfig> by_key;
-  std::map<std::string, SelectedConfig> best_failing_by_key;  // for `fallback: best`
+  // Configs that ran without failure but missed eq. 4.1, their best trial each: for
+  // `fallback: best`.
+  std::map<std::string, SelectedConfig> not_passed_by_key;
   for (const auto& train : trains) {
     if (!step.from.empty() &&
         std::find(step.from.begin(), step.from.end(), train.name) == step.from.end()) {
@@ -240,11 +242,11 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
       const bool trial_failed = std::any_of(
           train.sequences.begin(), train.sequences.end(),
           [&](const std::string& sequence) { return !trial.sequence_means.at(sequence); });
-      const auto best = best_failing_by_key.find(key);
+      const auto best = not_passed_by_key.find(key);
       if (!passes && !trial_failed &&
-          (best == best_failing_by_key.end() || *trial.objective < best->second.objective)) {
-        best_failing_by_key[key] = {key,        trial.config,       *trial.objective,
-                                    train.name, trial.optimizer_id, false};
+          (best == not_passed_by_key.end() || *trial.objective < best->second.objective)) {
+        not_passed_by_key[key] = {key,        trial.config,       *trial.objective,
+                                  train.name, trial.optimizer_id, false};
       }
     }
   }
@@ -255,7 +257,7 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
   for (const auto& p : passed) out.push_back(by_key.at(p.id));
   if (out.empty() && step.fallback == SelectFallback::best) {
     // Nothing passed: the best configs that ran without failure, best first, marked as such.
-    for (auto& [key, config] : best_failing_by_key) out.push_back(config);
+    for (auto& [key, config] : not_passed_by_key) out.push_back(config);
     std::stable_sort(out.begin(), out.end(),
                      [](const auto& a, const auto& b) { return a.objective < b.objective; });
     const std::size_t keep = step.top > 0 ? step.top : step.fallback_count;

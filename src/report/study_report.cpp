@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/input_error.hpp"
@@ -60,13 +61,19 @@ std::optional<Figure> top_view(
                                               {}, [](const std::string&) {});
     std::vector<TopViewSeries> series;
     traj::Trajectory truth;
+    // Runs mostly share a frame range: open the sequence once per range.
+    std::map<std::pair<std::size_t, std::size_t>, target::SequenceRef> ranges;
     for (const auto& [label, run] : runs) {
       if (!run || run->trajectory.empty() || !std::filesystem::exists(run->trajectory)) continue;
       const auto first = static_cast<std::size_t>(run->first_frame);
       const auto end = static_cast<std::size_t>(run->end_frame);
       if (end <= first || end > gt_all.size()) continue;
-      const auto range =
-          target::sequence_ref(dataset::open_stereo_sequence(entry->path, {first, end}), sequence);
+      auto [at, added] = ranges.try_emplace({first, end});
+      if (added) {
+        at->second = target::sequence_ref(dataset::open_stereo_sequence(entry->path, {first, end}),
+                                          sequence);
+      }
+      const target::SequenceRef& range = at->second;
       auto estimate = traj::read_trajectory(run->trajectory, traj::TrajectoryFormat::automatic, {},
                                             [](const std::string&) {});
       const auto paired = target::frames_of_poses(estimate, range);

@@ -336,16 +336,14 @@ Trajectory read_kitti(const std::filesystem::path& file, bool keep_file_rotation
     }
     Eigen::Matrix3d m;
     m << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
-    // Positions only: the same validity test as nearest_rotation's, without the projection.
-    const auto rotation =
-        positions_only ? std::optional<Eigen::Quaterniond>{} : nearest_rotation(m);
-    if (positions_only ? !is_proper_rotation_candidate(m) : !rotation) {
+    // nearest_rotation's own validity test, so positions-only reads reject the same lines.
+    if (!is_proper_rotation_candidate(m)) {
       throw InputError(reader.file_name(), reader.line_number(),
                        "the 3x3 rotation part is singular or a reflection (determinant <= 0); "
                        "write a rotation matrix");
     }
     trajectory.positions.emplace_back(v[3], v[7], v[11]);
-    if (!positions_only) trajectory.orientations.push_back(*rotation);
+    if (!positions_only) trajectory.orientations.push_back(*nearest_rotation(m));
     if (keep_file_rotations) trajectory.file_rotations.push_back(m);
   }
   require_poses(trajectory, reader);
