@@ -33,6 +33,18 @@ inline float dot(const Vec3& a, const Vec3& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 
+// max(0, n . sun) for the local normal n turned into the world by the primitive's yaw.
+inline float lambert(const Vec3& n, float cos_yaw, float sin_yaw, const Vec3& sun) {
+  const Vec3 nw{cos_yaw * n.x + sin_yaw * n.z, n.y, -sin_yaw * n.x + cos_yaw * n.z};
+  return std::max(0.0f, dot(nw, sun));
+}
+
+inline Vec3 face_normal(int face) {
+  const float sign = (face & 1) != 0 ? 1.0f : -1.0f;
+  const int axis = face >> 1;
+  return {axis == 0 ? sign : 0.0f, axis == 1 ? sign : 0.0f, axis == 2 ? sign : 0.0f};
+}
+
 }  // namespace
 
 struct RayCaster::View {
@@ -49,11 +61,15 @@ struct RayCaster::View {
     float x0, x1, y0, y1;  // screen rectangle (pixel coordinates) outside which rays miss it
     float zmin;
     float cos_yaw, sin_yaw;
+    // Lambert factor max(0, n . sun) of the six axis-aligned faces (index axis * 2 + (normal
+    // positive)): the same for every sample of a face, so computed once per view.
+    float face_lambert[6];
   };
   std::vector<Prim> prims;      // sorted by zmin
   std::vector<int> tile_start;  // tiles_x * tiles_y + 1 offsets into tile_items
   std::vector<int> tile_items;
   int tiles_x = 0;
+  float ground_lambert = 0.0f;
 };
 
 struct RayCaster::Hit {
@@ -61,7 +77,8 @@ struct RayCaster::Hit {
   int prim = -1;   // index into view.prims; -1 = ground, -2 = sky
   std::uint32_t part = 0;
   Vec3 d{};       // ray direction (local frame of the primitive, world for the ground)
-  Vec3 normal{};  // local frame
+  Vec3 normal{};  // local frame; set only for curved parts (face < 0)
+  int face = -1;  // axis-aligned surface: normal axis * 2 + (normal positive); -1 = curved
   int material = 0;
   float ao = 1.0f;  // ambient occlusion of recesses
 };
@@ -86,6 +103,8 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
   view.ground_offset_x = kWrap * std::floor(c.x() / kWrap);
   view.ground_offset_z = kWrap * std::floor(c.z() / kWrap);
   view.ground_origin = to_vec({c.x() - view.ground_offset_x, c.y(), c.z() - view.ground_offset_z});
+  const Vec3 sun{world_.sun_direction.x(), world_.sun_direction.y(), world_.sun_direction.z()};
+  view.ground_lambert = lambert(face_normal(2), 1.0f, 0.0f, sun);
 
   const int tiles_x = (rig_.width + kTile - 1) / kTile;
   const int tiles_y = (rig_.height + kTile - 1) / kTile;
@@ -164,6 +183,8 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
     vp.zmin = static_cast<float>(std::max(zmin, static_cast<double>(kNear)));
     vp.cos_yaw = static_cast<float>(std::cos(p.yaw));
     vp.sin_yaw = static_cast<float>(std::sin(p.yaw));
+    for (int face = 0; face < 6; ++face)
+      vp.face_lambert[face] = lambert(face_normal(face), vp.cos_yaw, vp.sin_yaw, sun);
     Binned b{vp, x0, y0, x1, y1, {}};
     for (int i = 0; i < 8; ++i) b.corners[i] = corners[i].cast<float>();
     binned.push_back(b);
@@ -210,7 +231,8 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
   return view;
 }
 
-RayCaster::Hit RayCaster::trace(const View& view, float px, float py) const {
+[[gnu::always_inline]] inline RayCaster::Hit RayCaster::trace(const View& view, float px,
+                                                              float py) const {
   Hit hit;
   const Vec3 dw{view.a.x + px * view.bx.x + py * view.by.x,
                 view.a.y + px * view.bx.y + py * view.by.y,
@@ -219,7 +241,7 @@ RayCaster::Hit RayCaster::trace(const View& view, float px, float py) const {
     hit.t = (static_cast<float>(world_.ground_y) - view.ground_origin.y) / dw.y;
     hit.prim = -1;
     hit.d = dw;
-    hit.normal = {0.0f, -1.0f, 0.0f};
+    hit.face = 2;  // normal -y (up)
     hit.material = world_.ground_material;
   }
   const int tx = std::min(static_cast<int>(px) / kTile, view.tiles_x - 1);
@@ -255,8 +277,8 @@ RayCaster::Hit RayCaster::trace(const View& view, float px, float py) const {
       h.t = t_near;
       h.prim = index;
       h.d = d;
-      h.normal = {axis == 0 ? sign : 0.0f, axis == 1 ? sign : 0.0f, axis == 2 ? sign : 0.0f};
-      h.part = kFaceBase + static_cast<std::uint32_t>(axis * 2 + (sign > 0.0f ? 1 : 0));
+      h.face = axis * 2 + (sign > 0.0f ? 1 : 0);
+      h.part = kFaceBase + static_cast<std::uint32_t>(h.face);
       h.material = axis == 1 && sign < 0.0f ? p.top_material : p.side_material;
       if (p.openings >= 0 && axis == 0) {
         const OpeningGrid& g = world_.opening_grids[static_cast<std::size_t>(p.openings)];
@@ -303,12 +325,12 @@ RayCaster::Hit RayCaster::trace(const View& view, float px, float py) const {
               } else if (t_u <= t_v) {
                 h.t = t_u;
                 h.part = kRecessRevealU;
-                h.normal = {0.0f, 0.0f, d.z > 0.0f ? -1.0f : 1.0f};
+                h.face = 4 + (d.z > 0.0f ? 0 : 1);
                 h.ao = 0.7f;
               } else {
                 h.t = t_v;
                 h.part = kRecessRevealV;
-                h.normal = {0.0f, d.y > 0.0f ? -1.0f : 1.0f, 0.0f};
+                h.face = 2 + (d.y > 0.0f ? 0 : 1);
                 h.ao = 0.7f;
               }
             }
@@ -332,6 +354,7 @@ RayCaster::Hit RayCaster::trace(const View& view, float px, float py) const {
         hit.d = d;
         const float px_l = o.x + t_side * d.x, pz_l = o.z + t_side * d.z;
         hit.normal = {px_l / r, 0.0f, pz_l / r};
+        hit.face = -1;
         hit.material = p.side_material;
         hit.ao = 1.0f;
         continue;
@@ -345,7 +368,7 @@ RayCaster::Hit RayCaster::trace(const View& view, float px, float py) const {
         hit.prim = index;
         hit.part = kCap;
         hit.d = d;
-        hit.normal = {0.0f, cap < 0.0f ? -1.0f : 1.0f, 0.0f};
+        hit.face = 2 + (cap < 0.0f ? 0 : 1);
         hit.material = p.top_material;
         hit.ao = 1.0f;
       }
@@ -363,6 +386,7 @@ RayCaster::Hit RayCaster::trace(const View& view, float px, float py) const {
       hit.part = kRound;
       hit.d = d;
       hit.normal = {(o.x + t * d.x) / r, (o.y + t * d.y) / r, (o.z + t * d.z) / r};
+      hit.face = -1;
       hit.material = p.side_material;
       hit.ao = 1.0f;
     }
@@ -374,7 +398,7 @@ RayCaster::Hit RayCaster::trace(const View& view, float px, float py) const {
   return hit;
 }
 
-float RayCaster::shade(const View& view, const Hit& hit) const {
+[[gnu::always_inline]] inline float RayCaster::shade(const View& view, const Hit& hit) const {
   if (hit.prim == -2) {
     const float len = std::sqrt(dot(hit.d, hit.d));
     const float up = std::clamp(-hit.d.y / len, 0.0f, 1.0f);
@@ -384,51 +408,71 @@ float RayCaster::shade(const View& view, const Hit& hit) const {
   // (ray differentials): their difference is the pixel footprint on the surface.
   Vec3 o, ddx, ddy;
   float gain = 1.0f, u_offset = 0.0f, v_offset = 0.0f;
-  float cos_yaw = 1.0f, sin_yaw = 0.0f;
-  const Primitive* prim = nullptr;
+  const View::Prim* vp = nullptr;
   if (hit.prim == -1) {
     o = view.ground_origin;
     ddx = view.bx;
     ddy = view.by;
   } else {
-    const View::Prim& vp = view.prims[static_cast<std::size_t>(hit.prim)];
-    prim = vp.prim;
-    o = vp.o;
-    ddx = vp.ddx;
-    ddy = vp.ddy;
-    gain = prim->gain;
-    u_offset = prim->u_offset;
-    v_offset = prim->v_offset;
-    cos_yaw = vp.cos_yaw;
-    sin_yaw = vp.sin_yaw;
+    vp = &view.prims[static_cast<std::size_t>(hit.prim)];
+    o = vp->o;
+    ddx = vp->ddx;
+    ddy = vp->ddy;
+    gain = vp->prim->gain;
+    u_offset = vp->prim->u_offset;
+    v_offset = vp->prim->v_offset;
   }
   const Vec3& d = hit.d;
-  const Vec3& n = hit.normal;
-  const Vec3 p{o.x + hit.t * d.x, o.y + hit.t * d.y, o.z + hit.t * d.z};
-  const float n_d = dot(n, d);
-  const auto footprint = [&](const Vec3& dd) {
-    const Vec3 d2{d.x + dd.x, d.y + dd.y, d.z + dd.z};
-    const float denom = dot(n, d2);
-    const float t2 = std::abs(denom) > 1e-9f ? hit.t * n_d / denom : hit.t;
-    return Vec3{o.x + t2 * d2.x - p.x, o.y + t2 * d2.y - p.y, o.z + t2 * d2.z - p.z};
-  };
-  const Vec3 dpx = footprint(ddx);
-  const Vec3 dpy = footprint(ddy);
   // Texture coordinates (metres) and their derivatives, by surface part.
   float u = 0.0f, v = 0.0f, dudx = 0.0f, dvdx = 0.0f, dudy = 0.0f, dvdy = 0.0f;
-  const auto planar = [&](int ua, int va) {
-    const float pc[3] = {p.x, p.y, p.z}, xc[3] = {dpx.x, dpx.y, dpx.z},
-                yc[3] = {dpy.x, dpy.y, dpy.z};
-    u = pc[ua];
-    v = pc[va];
-    dudx = xc[ua];
-    dvdx = xc[va];
-    dudy = yc[ua];
-    dvdy = yc[va];
-  };
-  if (hit.prim == -1) {
-    planar(0, 2);
-  } else if (hit.part == kRound) {
+  float sun_factor = 0.0f;  // max(0, n . sun) with the normal in the world
+  if (hit.face >= 0) {
+    // Axis-aligned plane (the ground, box faces, recess walls, caps): the normal is +-e_k, so
+    // n . d = +-d[k] and only the two in-plane coordinates matter. The same arithmetic as the
+    // general case below with the zero terms left out (the sign cancels in t2), so the same
+    // values.
+    const float pd[3] = {d.x, d.y, d.z}, po[3] = {o.x, o.y, o.z};
+    const float px[3] = {ddx.x, ddx.y, ddx.z}, py[3] = {ddy.x, ddy.y, ddy.z};
+    const auto planar = [&](int k, int ua, int va) {
+      const float pu = po[ua] + hit.t * pd[ua], pv = po[va] + hit.t * pd[va];
+      const float t_dk = hit.t * pd[k];
+      const auto footprint = [&](const float* dd, float& du, float& dv) {
+        const float denom = pd[k] + dd[k];
+        const float t2 = std::abs(denom) > 1e-9f ? t_dk / denom : hit.t;
+        du = po[ua] + t2 * (pd[ua] + dd[ua]) - pu;
+        dv = po[va] + t2 * (pd[va] + dd[va]) - pv;
+      };
+      footprint(px, dudx, dvdx);
+      footprint(py, dudy, dvdy);
+      u = pu;
+      v = pv;
+    };
+    switch (hit.face >> 1) {
+      case 0:
+        planar(0, 2, 1);
+        break;
+      case 1:
+        planar(1, 0, 2);
+        break;
+      default:
+        planar(2, 0, 1);
+        break;
+    }
+    sun_factor =
+        vp == nullptr ? view.ground_lambert : vp->face_lambert[static_cast<std::size_t>(hit.face)];
+  } else {
+    const Primitive* prim = vp->prim;
+    const Vec3& n = hit.normal;
+    const Vec3 p{o.x + hit.t * d.x, o.y + hit.t * d.y, o.z + hit.t * d.z};
+    const float n_d = dot(n, d);
+    const auto footprint = [&](const Vec3& dd) {
+      const Vec3 d2{d.x + dd.x, d.y + dd.y, d.z + dd.z};
+      const float denom = dot(n, d2);
+      const float t2 = std::abs(denom) > 1e-9f ? hit.t * n_d / denom : hit.t;
+      return Vec3{o.x + t2 * d2.x - p.x, o.y + t2 * d2.y - p.y, o.z + t2 * d2.z - p.z};
+    };
+    const Vec3 dpx = footprint(ddx);
+    const Vec3 dpy = footprint(ddy);
     if (prim->shape == Shape::cylinder) {
       const float r = prim->half.x();
       u = r * std::atan2(p.x, p.z);
@@ -445,12 +489,8 @@ float RayCaster::shade(const View& view, const Hit& hit) const {
       dvdx = dpx.y + dpx.z;
       dvdy = dpy.y + dpy.z;
     }
-  } else if (std::abs(n.x) > 0.5f) {
-    planar(2, 1);
-  } else if (std::abs(n.z) > 0.5f) {
-    planar(0, 1);
-  } else {
-    planar(0, 2);
+    const Vec3 sun{world_.sun_direction.x(), world_.sun_direction.y(), world_.sun_direction.z()};
+    sun_factor = lambert(n, vp->cos_yaw, vp->sin_yaw, sun);
   }
   const Material& material = world_.materials[static_cast<std::size_t>(hit.material)];
   const MipTexture& texture = world_.textures[static_cast<std::size_t>(material.texture)];
@@ -466,11 +506,8 @@ float RayCaster::shade(const View& view, const Hit& hit) const {
     albedo *= 0.6f +
               0.4f / 128.0f * st.sample(u * ss, v * ss, dudx * ss, dvdx * ss, dudy * ss, dvdy * ss);
   }
-  // Lambertian light from the sun plus sky light; the normal turned into the world by the yaw.
-  const Vec3 nw{cos_yaw * n.x + sin_yaw * n.z, n.y, -sin_yaw * n.x + cos_yaw * n.z};
-  const Vec3 sun{world_.sun_direction.x(), world_.sun_direction.y(), world_.sun_direction.z()};
-  const float light =
-      world_.ambient * hit.ao + world_.diffuse * std::max(0.0f, dot(nw, sun)) * hit.ao;
+  // Lambertian light from the sun plus sky light.
+  const float light = world_.ambient * hit.ao + world_.diffuse * sun_factor * hit.ao;
   float value = albedo * light;
   // Aerial perspective: far surfaces fade toward the horizon's brightness.
   // d is the ray direction of camera depth 1 turned into the hit's frame (rotations keep its
