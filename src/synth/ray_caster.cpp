@@ -231,6 +231,149 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
   return view;
 }
 
+// The face of box `vp` that the ray d (local frame) enters at t_near, nearer than `hit`: the
+// face itself, or the recess behind it when the ray passes through an opening of a facade.
+[[gnu::always_inline]] inline void RayCaster::box_hit(const View& view, int index, float dx,
+                                                      float dy, float dz, float ix, float iy,
+                                                      float iz, float t_near, float ny, float nz,
+                                                      Hit& hit) const {
+  const View::Prim& vp = view.prims[static_cast<std::size_t>(index)];
+  const Vec3 d{dx, dy, dz};
+  const Primitive& p = *vp.prim;
+  const Vec3& o = vp.o;
+  int axis = 0;
+  if (t_near == ny) axis = 1;
+  if (t_near == nz) axis = 2;
+  const float dir[3] = {d.x, d.y, d.z};
+  const float sign = dir[axis] > 0.0f ? -1.0f : 1.0f;
+  Hit h;
+  h.t = t_near;
+  h.prim = index;
+  h.d = d;
+  h.face = axis * 2 + (sign > 0.0f ? 1 : 0);
+  h.part = kFaceBase + static_cast<std::uint32_t>(h.face);
+  h.material = axis == 1 && sign < 0.0f ? p.top_material : p.side_material;
+  if (p.openings >= 0 && axis == 0) {
+    const OpeningGrid& g = world_.opening_grids[static_cast<std::size_t>(p.openings)];
+    if (sign == g.facade_sign) {
+      const float py_local = o.y + t_near * d.y;
+      const float pz_local = o.z + t_near * d.z;
+      const float u = pz_local + p.half.z();
+      const float v = p.half.y() - py_local;  // height above the bottom
+      const float column_f = std::floor((u - g.margin) / g.spacing);
+      const int column = static_cast<int>(column_f);
+      const int floor_index = static_cast<int>(std::floor(v / g.floor_height));
+      if (column >= 0 && column < g.columns && floor_index >= 0 && floor_index <= g.floors) {
+        const float centre_u = g.margin + column_f * g.spacing + 0.5f * g.window_width;
+        float half_w = 0.5f * g.window_width;
+        float v0 = static_cast<float>(floor_index) * g.floor_height + g.sill;
+        float v1 = v0 + g.window_height;
+        int back_material = g.glass_material;
+        if (floor_index == 0) {  // ground floor: doors and shop windows
+          if ((column % g.door_every) == g.door_phase) {
+            v0 = 0.02f;
+            v1 = std::min(2.3f, g.floor_height - 0.3f);
+            half_w = 0.55f;
+            back_material = g.door_material;
+          } else {
+            v0 = 0.6f;
+            v1 = std::min(2.5f, g.floor_height - 0.3f);
+            half_w = std::min(0.7f * g.window_width, 0.5f * g.spacing - 0.25f);
+          }
+        }
+        if (std::abs(u - centre_u) < half_w && v > v0 && v < v1) {
+          // Inside the opening: continue through the recess box to its exit face.
+          const float back = g.facade_sign * (p.half.x() - g.depth);
+          const float t_back = (back - o.x) * ix;
+          const float z_lo = centre_u - half_w - p.half.z(), z_hi = centre_u + half_w - p.half.z();
+          const float y_lo = p.half.y() - v1, y_hi = p.half.y() - v0;
+          const float t_u = ((d.z > 0.0f ? z_hi : z_lo) - o.z) * iz;
+          const float t_v = ((d.y > 0.0f ? y_hi : y_lo) - o.y) * iy;
+          if (t_back <= t_u && t_back <= t_v) {
+            h.t = t_back;
+            h.part = kRecessBack;
+            h.material = back_material;
+            h.ao = 0.8f;
+          } else if (t_u <= t_v) {
+            h.t = t_u;
+            h.part = kRecessRevealU;
+            h.face = 4 + (d.z > 0.0f ? 0 : 1);
+            h.ao = 0.7f;
+          } else {
+            h.t = t_v;
+            h.part = kRecessRevealV;
+            h.face = 2 + (d.y > 0.0f ? 0 : 1);
+            h.ao = 0.7f;
+          }
+        }
+      }
+    }
+  }
+  hit = h;
+}
+
+// Cylinder (mantle, then caps) or sphere `vp` against the ray d (local frame): updates `hit`
+// when it is nearer.
+inline void RayCaster::round_hit(const View& view, int index, float dx, float dy, float dz,
+                                 Hit& hit) const {
+  const View::Prim& vp = view.prims[static_cast<std::size_t>(index)];
+  const Vec3 d{dx, dy, dz};
+  const Primitive& p = *vp.prim;
+  const Vec3& o = vp.o;
+  if (p.shape == Shape::cylinder) {
+    const float r = p.half.x();
+    const float qa = d.x * d.x + d.z * d.z;
+    const float qb = o.x * d.x + o.z * d.z;
+    const float qc = o.x * o.x + o.z * o.z - r * r;
+    const float disc = qb * qb - qa * qc;
+    if (disc < 0.0f || qa <= 0.0f) return;
+    const float t_side = (-qb - std::sqrt(disc)) / qa;
+    const float y_side = o.y + t_side * d.y;
+    if (t_side > kNear && t_side < hit.t && std::abs(y_side) <= p.half.y()) {
+      hit.t = t_side;
+      hit.prim = index;
+      hit.part = kRound;
+      hit.d = d;
+      const float px_l = o.x + t_side * d.x, pz_l = o.z + t_side * d.z;
+      hit.normal = {px_l / r, 0.0f, pz_l / r};
+      hit.face = -1;
+      hit.material = p.side_material;
+      hit.ao = 1.0f;
+      return;
+    }
+    for (float cap : {-p.half.y(), p.half.y()}) {
+      const float t_cap = (cap - o.y) / d.y;
+      if (t_cap <= kNear || t_cap >= hit.t) continue;
+      const float cx = o.x + t_cap * d.x, cz = o.z + t_cap * d.z;
+      if (cx * cx + cz * cz > r * r) continue;
+      hit.t = t_cap;
+      hit.prim = index;
+      hit.part = kCap;
+      hit.d = d;
+      hit.face = 2 + (cap < 0.0f ? 0 : 1);
+      hit.material = p.top_material;
+      hit.ao = 1.0f;
+    }
+  } else {
+    const float r = p.half.x();
+    const float qa = dot(d, d);
+    const float qb = dot(o, d);
+    const float qc = dot(o, o) - r * r;
+    const float disc = qb * qb - qa * qc;
+    if (disc < 0.0f) return;
+    const float t = (-qb - std::sqrt(disc)) / qa;
+    if (t <= kNear || t >= hit.t) return;
+    hit.t = t;
+    hit.prim = index;
+    hit.part = kRound;
+    hit.d = d;
+    hit.normal = {(o.x + t * d.x) / r, (o.y + t * d.y) / r, (o.z + t * d.z) / r};
+    hit.face = -1;
+    hit.material = p.side_material;
+    hit.ao = 1.0f;
+  }
+}
+
 [[gnu::always_inline]] inline RayCaster::Hit RayCaster::trace(const View& view, float px,
                                                               float py) const {
   Hit hit;
@@ -253,11 +396,9 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
     if (vp.zmin >= hit.t) break;  // this and every later primitive start behind the hit
     // The tile's list holds every primitive touching the tile; most cover only part of it.
     if (px < vp.x0 || px > vp.x1 || py < vp.y0 || py > vp.y1) continue;
-    const Primitive& p = *vp.prim;
     const Vec3 d{vp.d0.x + px * vp.ddx.x + py * vp.ddy.x, vp.d0.y + px * vp.ddx.y + py * vp.ddy.y,
                  vp.d0.z + px * vp.ddx.z + py * vp.ddy.z};
-    const Vec3& o = vp.o;
-    if (p.shape == Shape::box) {
+    if (vp.prim->shape == Shape::box) {
       const float ix = 1.0f / d.x, iy = 1.0f / d.y, iz = 1.0f / d.z;
       const float ax = vp.box_lo.x * ix, bx = vp.box_hi.x * ix;
       const float ay = vp.box_lo.y * iy, by = vp.box_hi.y * iy;
@@ -268,127 +409,9 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
       const float t_near = std::max(nx, std::max(ny, nz));
       const float t_far = std::min(fx, std::min(fy, fz));
       if (!(t_near <= t_far) || t_near <= kNear || t_near >= hit.t) continue;
-      int axis = 0;
-      if (t_near == ny) axis = 1;
-      if (t_near == nz) axis = 2;
-      const float dir[3] = {d.x, d.y, d.z};
-      const float sign = dir[axis] > 0.0f ? -1.0f : 1.0f;
-      Hit h;
-      h.t = t_near;
-      h.prim = index;
-      h.d = d;
-      h.face = axis * 2 + (sign > 0.0f ? 1 : 0);
-      h.part = kFaceBase + static_cast<std::uint32_t>(h.face);
-      h.material = axis == 1 && sign < 0.0f ? p.top_material : p.side_material;
-      if (p.openings >= 0 && axis == 0) {
-        const OpeningGrid& g = world_.opening_grids[static_cast<std::size_t>(p.openings)];
-        if (sign == g.facade_sign) {
-          const float py_local = o.y + t_near * d.y;
-          const float pz_local = o.z + t_near * d.z;
-          const float u = pz_local + p.half.z();
-          const float v = p.half.y() - py_local;  // height above the bottom
-          const float column_f = std::floor((u - g.margin) / g.spacing);
-          const int column = static_cast<int>(column_f);
-          const int floor_index = static_cast<int>(std::floor(v / g.floor_height));
-          if (column >= 0 && column < g.columns && floor_index >= 0 && floor_index <= g.floors) {
-            const float centre_u = g.margin + column_f * g.spacing + 0.5f * g.window_width;
-            float half_w = 0.5f * g.window_width;
-            float v0 = static_cast<float>(floor_index) * g.floor_height + g.sill;
-            float v1 = v0 + g.window_height;
-            int back_material = g.glass_material;
-            if (floor_index == 0) {  // ground floor: doors and shop windows
-              if ((column % g.door_every) == g.door_phase) {
-                v0 = 0.02f;
-                v1 = std::min(2.3f, g.floor_height - 0.3f);
-                half_w = 0.55f;
-                back_material = g.door_material;
-              } else {
-                v0 = 0.6f;
-                v1 = std::min(2.5f, g.floor_height - 0.3f);
-                half_w = std::min(0.7f * g.window_width, 0.5f * g.spacing - 0.25f);
-              }
-            }
-            if (std::abs(u - centre_u) < half_w && v > v0 && v < v1) {
-              // Inside the opening: continue through the recess box to its exit face.
-              const float back = g.facade_sign * (p.half.x() - g.depth);
-              const float t_back = (back - o.x) * ix;
-              const float z_lo = centre_u - half_w - p.half.z(),
-                          z_hi = centre_u + half_w - p.half.z();
-              const float y_lo = p.half.y() - v1, y_hi = p.half.y() - v0;
-              const float t_u = ((d.z > 0.0f ? z_hi : z_lo) - o.z) * iz;
-              const float t_v = ((d.y > 0.0f ? y_hi : y_lo) - o.y) * iy;
-              if (t_back <= t_u && t_back <= t_v) {
-                h.t = t_back;
-                h.part = kRecessBack;
-                h.material = back_material;
-                h.ao = 0.8f;
-              } else if (t_u <= t_v) {
-                h.t = t_u;
-                h.part = kRecessRevealU;
-                h.face = 4 + (d.z > 0.0f ? 0 : 1);
-                h.ao = 0.7f;
-              } else {
-                h.t = t_v;
-                h.part = kRecessRevealV;
-                h.face = 2 + (d.y > 0.0f ? 0 : 1);
-                h.ao = 0.7f;
-              }
-            }
-          }
-        }
-      }
-      hit = h;
-    } else if (p.shape == Shape::cylinder) {
-      const float r = p.half.x();
-      const float qa = d.x * d.x + d.z * d.z;
-      const float qb = o.x * d.x + o.z * d.z;
-      const float qc = o.x * o.x + o.z * o.z - r * r;
-      const float disc = qb * qb - qa * qc;
-      if (disc < 0.0f || qa <= 0.0f) continue;
-      const float t_side = (-qb - std::sqrt(disc)) / qa;
-      const float y_side = o.y + t_side * d.y;
-      if (t_side > kNear && t_side < hit.t && std::abs(y_side) <= p.half.y()) {
-        hit.t = t_side;
-        hit.prim = index;
-        hit.part = kRound;
-        hit.d = d;
-        const float px_l = o.x + t_side * d.x, pz_l = o.z + t_side * d.z;
-        hit.normal = {px_l / r, 0.0f, pz_l / r};
-        hit.face = -1;
-        hit.material = p.side_material;
-        hit.ao = 1.0f;
-        continue;
-      }
-      for (float cap : {-p.half.y(), p.half.y()}) {
-        const float t_cap = (cap - o.y) / d.y;
-        if (t_cap <= kNear || t_cap >= hit.t) continue;
-        const float cx = o.x + t_cap * d.x, cz = o.z + t_cap * d.z;
-        if (cx * cx + cz * cz > r * r) continue;
-        hit.t = t_cap;
-        hit.prim = index;
-        hit.part = kCap;
-        hit.d = d;
-        hit.face = 2 + (cap < 0.0f ? 0 : 1);
-        hit.material = p.top_material;
-        hit.ao = 1.0f;
-      }
+      box_hit(view, index, d.x, d.y, d.z, ix, iy, iz, t_near, ny, nz, hit);
     } else {
-      const float r = p.half.x();
-      const float qa = dot(d, d);
-      const float qb = dot(o, d);
-      const float qc = dot(o, o) - r * r;
-      const float disc = qb * qb - qa * qc;
-      if (disc < 0.0f) continue;
-      const float t = (-qb - std::sqrt(disc)) / qa;
-      if (t <= kNear || t >= hit.t) continue;
-      hit.t = t;
-      hit.prim = index;
-      hit.part = kRound;
-      hit.d = d;
-      hit.normal = {(o.x + t * d.x) / r, (o.y + t * d.y) / r, (o.z + t * d.z) / r};
-      hit.face = -1;
-      hit.material = p.side_material;
-      hit.ao = 1.0f;
+      round_hit(view, index, d.x, d.y, d.z, hit);
     }
   }
   if (hit.t == kInf) {
@@ -396,6 +419,103 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
     hit.d = dw;
   }
   return hit;
+}
+
+// trace() for the four pixels (x .. x + 3, y), x a multiple of 4 (so one tile holds them all).
+// The ray-box slab test, most of the work, runs over the four lanes in loops the compiler turns
+// into SSE; hits, recesses and round shapes are then handled per lane by the same code as in
+// trace(). Every lane sees the same arithmetic as there, so each finds exactly trace()'s hit.
+[[gnu::always_inline]] inline void RayCaster::trace4(const View& view, int x, int y,
+                                                     Hit* hits) const {
+  constexpr int kLanes = 4;
+  float px[kLanes], t[kLanes];
+  const float py = static_cast<float>(y);
+  for (int l = 0; l < kLanes; ++l) {
+    px[l] = static_cast<float>(x + l);
+    Hit& hit = hits[l];
+    hit = Hit{};
+    const Vec3 dw{view.a.x + px[l] * view.bx.x + py * view.by.x,
+                  view.a.y + px[l] * view.bx.y + py * view.by.y,
+                  view.a.z + px[l] * view.bx.z + py * view.by.z};
+    hit.d = dw;  // kept for the sky; replaced by the direction of any nearer hit
+    if (world_.has_ground && dw.y > 1e-7f) {
+      hit.t = (static_cast<float>(world_.ground_y) - view.ground_origin.y) / dw.y;
+      hit.face = 2;  // normal -y (up)
+      hit.material = world_.ground_material;
+    }
+    t[l] = hit.t;
+  }
+  const int tile = (y / kTile) * view.tiles_x + x / kTile;
+  for (int k = view.tile_start[tile]; k < view.tile_start[tile + 1]; ++k) {
+    const int index = view.tile_items[k];
+    const View::Prim& vp = view.prims[index];
+    // A lane takes part while the primitive may start in front of its hit (trace() stops at the
+    // first primitive that does not: all later ones start further away) and its pixel lies in
+    // the primitive's screen rectangle.
+    if (py < vp.y0 || py > vp.y1 || px[kLanes - 1] < vp.x0 || px[0] > vp.x1) continue;
+    std::int32_t active[kLanes];
+    int any = 0;
+    for (int l = 0; l < kLanes; ++l) {
+      active[l] =
+          -static_cast<std::int32_t>(!(vp.zmin >= t[l]) & (px[l] >= vp.x0) & (px[l] <= vp.x1));
+      any |= active[l];
+    }
+    if (any == 0) {
+      bool all_behind = true;
+      for (int l = 0; l < kLanes; ++l) all_behind = all_behind && vp.zmin >= t[l];
+      if (all_behind) break;
+      continue;
+    }
+    float dx[kLanes], dy[kLanes], dz[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+      dx[l] = vp.d0.x + px[l] * vp.ddx.x + py * vp.ddy.x;
+      dy[l] = vp.d0.y + px[l] * vp.ddx.y + py * vp.ddy.y;
+      dz[l] = vp.d0.z + px[l] * vp.ddx.z + py * vp.ddy.z;
+    }
+    if (vp.prim->shape != Shape::box) {
+      for (int l = 0; l < kLanes; ++l)
+        if (active[l] != 0) {
+          round_hit(view, index, dx[l], dy[l], dz[l], hits[l]);
+          t[l] = hits[l].t;
+        }
+      continue;
+    }
+    float ix[kLanes], iy[kLanes], iz[kLanes], near[kLanes], near_y[kLanes], near_z[kLanes];
+    std::int32_t accept[kLanes];
+    int accepted = 0;
+    for (int l = 0; l < kLanes; ++l) {
+      ix[l] = 1.0f / dx[l];
+      iy[l] = 1.0f / dy[l];
+      iz[l] = 1.0f / dz[l];
+      const float ax = vp.box_lo.x * ix[l], bx = vp.box_hi.x * ix[l];
+      const float ay = vp.box_lo.y * iy[l], by = vp.box_hi.y * iy[l];
+      const float az = vp.box_lo.z * iz[l], bz = vp.box_hi.z * iz[l];
+      // std::min(a, b) is b < a ? b : a and std::max(a, b) is a < b ? b : a, spelt out so that
+      // the lanes keep trace()'s results for NaN too (0 * inf on a slab plane).
+      const float nx = bx < ax ? bx : ax, fx = ax < bx ? bx : ax;
+      const float ny = by < ay ? by : ay, fy = ay < by ? by : ay;
+      const float nz = bz < az ? bz : az, fz = az < bz ? bz : az;
+      const float nyz = ny < nz ? nz : ny, fyz = fz < fy ? fz : fy;
+      const float t_near = nx < nyz ? nyz : nx;
+      const float t_far = fyz < fx ? fyz : fx;
+      near[l] = t_near;
+      near_y[l] = ny;
+      near_z[l] = nz;
+      // Bitwise, not short-circuit, so the loop has no branches to stop vectorisation.
+      accept[l] = active[l] & -static_cast<std::int32_t>((t_near <= t_far) & (t_near > kNear) &
+                                                         (t_near < t[l]));
+      accepted |= accept[l];
+    }
+    if (accepted == 0) continue;
+    for (int l = 0; l < kLanes; ++l)
+      if (accept[l] != 0) {
+        box_hit(view, index, dx[l], dy[l], dz[l], ix[l], iy[l], iz[l], near[l], near_y[l],
+                near_z[l], hits[l]);
+        t[l] = hits[l].t;
+      }
+  }
+  for (int l = 0; l < kLanes; ++l)
+    if (hits[l].t == kInf) hits[l].prim = -2;
 }
 
 [[gnu::always_inline]] inline float RayCaster::shade(const View& view, const Hit& hit) const {
@@ -550,11 +670,20 @@ void RayCaster::render(const Eigen::Isometry3d& camera_to_world,
   radiance.assign(static_cast<std::size_t>(w) * h, 0.0f);
   std::vector<std::uint32_t> ids(static_cast<std::size_t>(w) * h, 0);
   for_rows([&](int y) {
-    for (int x = 0; x < w; ++x) {
+    const std::size_t row = static_cast<std::size_t>(y) * w;
+    int x = 0;
+    Hit hits[4];
+    for (; x + 4 <= w; x += 4) {
+      trace4(view, x, y, hits);
+      for (int l = 0; l < 4; ++l) {
+        radiance[row + x + l] = shade(view, hits[l]);
+        ids[row + x + l] = static_cast<std::uint32_t>(hits[l].prim + 2) << 4 | hits[l].part;
+      }
+    }
+    for (; x < w; ++x) {
       const Hit hit = trace(view, static_cast<float>(x), static_cast<float>(y));
-      const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      radiance[i] = shade(view, hit);
-      ids[i] = static_cast<std::uint32_t>(hit.prim + 2) << 4 | hit.part;
+      radiance[row + x] = shade(view, hit);
+      ids[row + x] = static_cast<std::uint32_t>(hit.prim + 2) << 4 | hit.part;
     }
   });
   const int samples = settings_.edge_samples;
