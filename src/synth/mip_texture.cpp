@@ -1,6 +1,7 @@
 #include "synth/mip_texture.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -13,8 +14,16 @@ bool is_power_of_two(int n) {
 
 template <typename Quantise>
 void MipTexture::store(Level& level, const std::vector<float>& values, Quantise quantise) {
-  level.blocked = level.width >= kBlock && level.height >= kBlock;
-  level.blocks_per_row = level.width / kBlock;
+  const auto log2 = [](int n) { return std::countr_zero(static_cast<unsigned>(n)); };
+  if (level.width >= kBlock && level.height >= kBlock) {  // 8x8 blocks of 64 texels
+    level.block_row_shift = log2(level.width * kBlock);
+    level.row_shift = 3;
+    level.block_shift = 6;
+  } else {  // row-major
+    level.block_row_shift = log2(level.width * kBlock);
+    level.row_shift = log2(level.width);
+    level.block_shift = 3;
+  }
   level.texels.resize(values.size());
   for (int y = 0; y < level.height; ++y)
     for (int x = 0; x < level.width; ++x)

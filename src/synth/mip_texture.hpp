@@ -42,13 +42,21 @@ class MipTexture {
     // Stored in 8x8 blocks of 64 bytes (one cache line) when both sides allow it: the four
     // texels of a bilinear fetch, and those of neighbouring pixels, then mostly share a line.
     std::vector<std::uint8_t> texels;
-    bool blocked = false;
-    int blocks_per_row = 0;
-    std::size_t index(int x, int y) const {
-      if (!blocked) return static_cast<std::size_t>(y) * width + x;
-      return (static_cast<std::size_t>(y >> 3) * blocks_per_row + (x >> 3)) * 64 +
-             static_cast<std::size_t>((y & 7) * 8 + (x & 7));
+    // The index of texel (x, y) is row(y) + column(x), shifts only: blocked, a block row holds
+    // width * 8 texels and a block 64, row y & 7 of a block starts at 8 * (y & 7); unblocked
+    // (a side under 8), plain row-major order, the same formulas with other shifts. Separable,
+    // so a bilinear fetch computes two rows and two columns and needs no branch.
+    int block_row_shift = 0;  // log2 of the texels in one row of blocks
+    int row_shift = 0;        // log2 of the distance between rows within a block
+    int block_shift = 0;      // log2 of the texels in one block (6), or 3 when unblocked
+    std::size_t row(int y) const {
+      return (static_cast<std::size_t>(y >> 3) << block_row_shift) +
+             (static_cast<std::size_t>(y & 7) << row_shift);
     }
+    std::size_t column(int x) const {
+      return (static_cast<std::size_t>(x >> 3) << block_shift) | static_cast<std::size_t>(x & 7);
+    }
+    std::size_t index(int x, int y) const { return row(y) + column(x); }
   };
   static constexpr int kBlock = 8;
   template <typename Quantise>
@@ -92,20 +100,12 @@ inline float fast_log2(float x) {
   const int x1 = (x0 + 1) & level.x_mask;
   const int y1 = (y0 + 1) & level.y_mask;
   const std::uint8_t* t = level.texels.data();
-  float a, b, c, d;
-  if (level.blocked && (x0 & (kBlock - 1)) != kBlock - 1 && (y0 & (kBlock - 1)) != kBlock - 1) {
-    // All four texels in one 8x8 block (49 of 64 positions): one index, fixed offsets.
-    const std::uint8_t* q = t + level.index(x0, y0);
-    a = q[0];
-    b = q[1];
-    c = q[kBlock];
-    d = q[kBlock + 1];
-  } else {
-    a = t[level.index(x0, y0)];
-    b = t[level.index(x1, y0)];
-    c = t[level.index(x0, y1)];
-    d = t[level.index(x1, y1)];
-  }
+  const std::size_t row0 = level.row(y0), row1 = level.row(y1);
+  const std::size_t column0 = level.column(x0), column1 = level.column(x1);
+  const float a = t[row0 + column0];
+  const float b = t[row0 + column1];
+  const float c = t[row1 + column0];
+  const float d = t[row1 + column1];
   const float top = a + ax * (b - a);
   const float bottom = c + ax * (d - c);
   return top + ay * (bottom - top);
