@@ -29,6 +29,15 @@ struct Vec3 {
   float x, y, z;
 };
 
+// Four lanes of floats and of comparison masks (0 or -1), GCC/Clang vector extensions: plain
+// arithmetic operators that compile to SSE2 (baseline x86-64) or the target's equivalent.
+using F4 = float __attribute__((vector_size(16)));
+using I4 = std::int32_t __attribute__((vector_size(16)));
+
+inline bool none(const I4& mask) {
+  return (mask[0] | mask[1] | mask[2] | mask[3]) == 0;
+}
+
 inline float dot(const Vec3& a, const Vec3& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
@@ -421,22 +430,26 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
   return hit;
 }
 
-// trace() for the four pixels (x .. x + 3, y), x a multiple of 4 (so one tile holds them all).
+// trace() for four rays, through (px[l], py[l]), all within the area whose primitives `tile`
+// lists (the tile's pixels and one pixel around them: the four pixels of a row of the tile, or
+// the anti-aliasing samples of one of its pixels). The lists are conservative and in one global
+// near-to-far order, so any list covering a point gives the hit trace() finds there.
 // The ray-box slab test, most of the work, runs over the four lanes in loops the compiler turns
 // into SSE; hits, recesses and round shapes are then handled per lane by the same code as in
 // trace(). Every lane sees the same arithmetic as there, so each finds exactly trace()'s hit.
-[[gnu::always_inline]] inline void RayCaster::trace4(const View& view, int x, int y,
+[[gnu::always_inline]] inline void RayCaster::trace4(const View& view, const float* px_in,
+                                                     const float* py_in, int tile,
                                                      Hit* hits) const {
   constexpr int kLanes = 4;
-  float px[kLanes], t[kLanes];
-  const float py = static_cast<float>(y);
+  F4 px, py, t;
   for (int l = 0; l < kLanes; ++l) {
-    px[l] = static_cast<float>(x + l);
+    px[l] = px_in[l];
+    py[l] = py_in[l];
     Hit& hit = hits[l];
     hit = Hit{};
-    const Vec3 dw{view.a.x + px[l] * view.bx.x + py * view.by.x,
-                  view.a.y + px[l] * view.bx.y + py * view.by.y,
-                  view.a.z + px[l] * view.bx.z + py * view.by.z};
+    const Vec3 dw{view.a.x + px[l] * view.bx.x + py[l] * view.by.x,
+                  view.a.y + px[l] * view.bx.y + py[l] * view.by.y,
+                  view.a.z + px[l] * view.bx.z + py[l] * view.by.z};
     hit.d = dw;  // kept for the sky; replaced by the direction of any nearer hit
     if (world_.has_ground && dw.y > 1e-7f) {
       hit.t = (static_cast<float>(world_.ground_y) - view.ground_origin.y) / dw.y;
@@ -445,33 +458,26 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
     }
     t[l] = hit.t;
   }
-  const int tile = (y / kTile) * view.tiles_x + x / kTile;
+  const float px_min = std::min(std::min(px[0], px[1]), std::min(px[2], px[3]));
+  const float px_max = std::max(std::max(px[0], px[1]), std::max(px[2], px[3]));
+  const float py_min = std::min(std::min(py[0], py[1]), std::min(py[2], py[3]));
+  const float py_max = std::max(std::max(py[0], py[1]), std::max(py[2], py[3]));
   for (int k = view.tile_start[tile]; k < view.tile_start[tile + 1]; ++k) {
     const int index = view.tile_items[k];
     const View::Prim& vp = view.prims[index];
     // A lane takes part while the primitive may start in front of its hit (trace() stops at the
-    // first primitive that does not: all later ones start further away) and its pixel lies in
+    // first primitive that does not: all later ones start further away) and its ray lies in
     // the primitive's screen rectangle.
-    if (py < vp.y0 || py > vp.y1 || px[kLanes - 1] < vp.x0 || px[0] > vp.x1) continue;
-    std::int32_t active[kLanes];
-    int any = 0;
-    for (int l = 0; l < kLanes; ++l) {
-      active[l] =
-          -static_cast<std::int32_t>(!(vp.zmin >= t[l]) & (px[l] >= vp.x0) & (px[l] <= vp.x1));
-      any |= active[l];
-    }
-    if (any == 0) {
-      bool all_behind = true;
-      for (int l = 0; l < kLanes; ++l) all_behind = all_behind && vp.zmin >= t[l];
-      if (all_behind) break;
+    if (py_max < vp.y0 || py_min > vp.y1 || px_max < vp.x0 || px_min > vp.x1) continue;
+    const I4 in_front = ~(vp.zmin >= t);
+    const I4 active = in_front & (px >= vp.x0) & (px <= vp.x1) & (py >= vp.y0) & (py <= vp.y1);
+    if (none(active)) {
+      if (none(in_front)) break;  // every lane's hit is nearer than this and all later ones
       continue;
     }
-    float dx[kLanes], dy[kLanes], dz[kLanes];
-    for (int l = 0; l < kLanes; ++l) {
-      dx[l] = vp.d0.x + px[l] * vp.ddx.x + py * vp.ddy.x;
-      dy[l] = vp.d0.y + px[l] * vp.ddx.y + py * vp.ddy.y;
-      dz[l] = vp.d0.z + px[l] * vp.ddx.z + py * vp.ddy.z;
-    }
+    const F4 dx = vp.d0.x + px * vp.ddx.x + py * vp.ddy.x;
+    const F4 dy = vp.d0.y + px * vp.ddx.y + py * vp.ddy.y;
+    const F4 dz = vp.d0.z + px * vp.ddx.z + py * vp.ddy.z;
     if (vp.prim->shape != Shape::box) {
       for (int l = 0; l < kLanes; ++l)
         if (active[l] != 0) {
@@ -480,37 +486,24 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
         }
       continue;
     }
-    float ix[kLanes], iy[kLanes], iz[kLanes], near[kLanes], near_y[kLanes], near_z[kLanes];
-    std::int32_t accept[kLanes];
-    int accepted = 0;
-    for (int l = 0; l < kLanes; ++l) {
-      ix[l] = 1.0f / dx[l];
-      iy[l] = 1.0f / dy[l];
-      iz[l] = 1.0f / dz[l];
-      const float ax = vp.box_lo.x * ix[l], bx = vp.box_hi.x * ix[l];
-      const float ay = vp.box_lo.y * iy[l], by = vp.box_hi.y * iy[l];
-      const float az = vp.box_lo.z * iz[l], bz = vp.box_hi.z * iz[l];
-      // std::min(a, b) is b < a ? b : a and std::max(a, b) is a < b ? b : a, spelt out so that
-      // the lanes keep trace()'s results for NaN too (0 * inf on a slab plane).
-      const float nx = bx < ax ? bx : ax, fx = ax < bx ? bx : ax;
-      const float ny = by < ay ? by : ay, fy = ay < by ? by : ay;
-      const float nz = bz < az ? bz : az, fz = az < bz ? bz : az;
-      const float nyz = ny < nz ? nz : ny, fyz = fz < fy ? fz : fy;
-      const float t_near = nx < nyz ? nyz : nx;
-      const float t_far = fyz < fx ? fyz : fx;
-      near[l] = t_near;
-      near_y[l] = ny;
-      near_z[l] = nz;
-      // Bitwise, not short-circuit, so the loop has no branches to stop vectorisation.
-      accept[l] = active[l] & -static_cast<std::int32_t>((t_near <= t_far) & (t_near > kNear) &
-                                                         (t_near < t[l]));
-      accepted |= accept[l];
-    }
-    if (accepted == 0) continue;
+    const F4 ix = 1.0f / dx, iy = 1.0f / dy, iz = 1.0f / dz;
+    const F4 ax = vp.box_lo.x * ix, bx = vp.box_hi.x * ix;
+    const F4 ay = vp.box_lo.y * iy, by = vp.box_hi.y * iy;
+    const F4 az = vp.box_lo.z * iz, bz = vp.box_hi.z * iz;
+    // std::min(a, b) is b < a ? b : a and std::max(a, b) is a < b ? b : a, spelt out so that
+    // the lanes keep trace()'s results for NaN too (0 * inf on a slab plane).
+    const F4 nx = bx < ax ? bx : ax, fx = ax < bx ? bx : ax;
+    const F4 ny = by < ay ? by : ay, fy = ay < by ? by : ay;
+    const F4 nz = bz < az ? bz : az, fz = az < bz ? bz : az;
+    const F4 nyz = ny < nz ? nz : ny, fyz = fz < fy ? fz : fy;
+    const F4 t_near = nx < nyz ? nyz : nx;
+    const F4 t_far = fyz < fx ? fyz : fx;
+    const I4 accept = active & (t_near <= t_far) & (t_near > kNear) & (t_near < t);
+    if (none(accept)) continue;
     for (int l = 0; l < kLanes; ++l)
       if (accept[l] != 0) {
-        box_hit(view, index, dx[l], dy[l], dz[l], ix[l], iy[l], iz[l], near[l], near_y[l],
-                near_z[l], hits[l]);
+        box_hit(view, index, dx[l], dy[l], dz[l], ix[l], iy[l], iz[l], t_near[l], ny[l], nz[l],
+                hits[l]);
         t[l] = hits[l].t;
       }
   }
@@ -673,8 +666,12 @@ void RayCaster::render(const Eigen::Isometry3d& camera_to_world,
     const std::size_t row = static_cast<std::size_t>(y) * w;
     int x = 0;
     Hit hits[4];
-    for (; x + 4 <= w; x += 4) {
-      trace4(view, x, y, hits);
+    const float fy = static_cast<float>(y);
+    const float py[4] = {fy, fy, fy, fy};
+    for (; x + 4 <= w; x += 4) {  // x a multiple of 4: the four pixels share a tile
+      const float fx = static_cast<float>(x);
+      const float px[4] = {fx, fx + 1.0f, fx + 2.0f, fx + 3.0f};
+      trace4(view, px, py, (y / kTile) * view.tiles_x + x / kTile, hits);
       for (int l = 0; l < 4; ++l) {
         radiance[row + x + l] = shade(view, hits[l]);
         ids[row + x + l] = static_cast<std::uint32_t>(hits[l].prim + 2) << 4 | hits[l].part;

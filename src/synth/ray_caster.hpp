@@ -39,7 +39,7 @@ class RayCaster {
   struct Hit;
   View make_view(const Eigen::Isometry3d& camera_to_world) const;
   Hit trace(const View& view, float px, float py) const;
-  void trace4(const View& view, int x, int y, Hit* hits) const;
+  void trace4(const View& view, const float* px, const float* py, int tile, Hit* hits) const;
   void box_hit(const View& view, int index, float dx, float dy, float dz, float ix, float iy,
                float iz, float t_near, float ny, float nz, Hit& hit) const;
   void round_hit(const View& view, int index, float dx, float dy, float dz, Hit& hit) const;
