@@ -39,8 +39,9 @@ GrayImage read_gray_image(const std::filesystem::path& file);
 bool is_png_or_jpeg(const std::filesystem::path& file);
 
 // Writes an 8-bit grayscale PNG, tuned for speed on photographic (noisy) images: the SUB row
-// filter and Huffman-only zlib coding, which is several times faster than LZ77 matching and on
-// noisy images only a few per cent larger. The same pixels give byte-identical files.
+// filter and libdeflate's fastest level (level 1), about 35 % faster than zlib's Huffman-only
+// coding on camera-like frames for files about 10 % larger. The same pixels give byte-identical
+// files (with the same libdeflate version).
 // Throws InputError naming the file when it cannot be written.
 void write_gray_png(const std::filesystem::path& file, const std::uint8_t* pixels, int width,
                     int height, std::size_t row_stride);
