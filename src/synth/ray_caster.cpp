@@ -86,7 +86,6 @@ struct RayCaster::Hit {
   int prim = -1;   // index into view.prims; -1 = ground, -2 = sky
   std::uint32_t part = 0;
   Vec3 d{};       // ray direction (local frame of the primitive, world for the ground)
-  Vec3 normal{};  // local frame; set only for curved parts (face < 0)
   int face = -1;  // axis-aligned surface: normal axis * 2 + (normal positive); -1 = curved
   int material = 0;
   float ao = 1.0f;  // ambient occlusion of recesses
@@ -255,13 +254,13 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
   if (t_near == nz) axis = 2;
   const float dir[3] = {d.x, d.y, d.z};
   const float sign = dir[axis] > 0.0f ? -1.0f : 1.0f;
-  Hit h;
-  h.t = t_near;
-  h.prim = index;
-  h.d = d;
-  h.face = axis * 2 + (sign > 0.0f ? 1 : 0);
-  h.part = kFaceBase + static_cast<std::uint32_t>(h.face);
-  h.material = axis == 1 && sign < 0.0f ? p.top_material : p.side_material;
+  hit.t = t_near;
+  hit.prim = index;
+  hit.ao = 1.0f;
+  hit.d = d;
+  hit.face = axis * 2 + (sign > 0.0f ? 1 : 0);
+  hit.part = kFaceBase + static_cast<std::uint32_t>(hit.face);
+  hit.material = axis == 1 && sign < 0.0f ? p.top_material : p.side_material;
   if (p.openings >= 0 && axis == 0) {
     const OpeningGrid& g = world_.opening_grids[static_cast<std::size_t>(p.openings)];
     if (sign == g.facade_sign) {
@@ -299,26 +298,25 @@ RayCaster::View RayCaster::make_view(const Eigen::Isometry3d& camera_to_world) c
           const float t_u = ((d.z > 0.0f ? z_hi : z_lo) - o.z) * iz;
           const float t_v = ((d.y > 0.0f ? y_hi : y_lo) - o.y) * iy;
           if (t_back <= t_u && t_back <= t_v) {
-            h.t = t_back;
-            h.part = kRecessBack;
-            h.material = back_material;
-            h.ao = 0.8f;
+            hit.t = t_back;
+            hit.part = kRecessBack;
+            hit.material = back_material;
+            hit.ao = 0.8f;
           } else if (t_u <= t_v) {
-            h.t = t_u;
-            h.part = kRecessRevealU;
-            h.face = 4 + (d.z > 0.0f ? 0 : 1);
-            h.ao = 0.7f;
+            hit.t = t_u;
+            hit.part = kRecessRevealU;
+            hit.face = 4 + (d.z > 0.0f ? 0 : 1);
+            hit.ao = 0.7f;
           } else {
-            h.t = t_v;
-            h.part = kRecessRevealV;
-            h.face = 2 + (d.y > 0.0f ? 0 : 1);
-            h.ao = 0.7f;
+            hit.t = t_v;
+            hit.part = kRecessRevealV;
+            hit.face = 2 + (d.y > 0.0f ? 0 : 1);
+            hit.ao = 0.7f;
           }
         }
       }
     }
   }
-  hit = h;
 }
 
 // Cylinder (mantle, then caps) or sphere `vp` against the ray d (local frame): updates `hit`
@@ -343,8 +341,6 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
       hit.prim = index;
       hit.part = kRound;
       hit.d = d;
-      const float px_l = o.x + t_side * d.x, pz_l = o.z + t_side * d.z;
-      hit.normal = {px_l / r, 0.0f, pz_l / r};
       hit.face = -1;
       hit.material = p.side_material;
       hit.ao = 1.0f;
@@ -376,7 +372,6 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
     hit.prim = index;
     hit.part = kRound;
     hit.d = d;
-    hit.normal = {(o.x + t * d.x) / r, (o.y + t * d.y) / r, (o.z + t * d.z) / r};
     hit.face = -1;
     hit.material = p.side_material;
     hit.ao = 1.0f;
@@ -574,9 +569,12 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
     sun_factor =
         vp == nullptr ? view.ground_lambert : vp->face_lambert[static_cast<std::size_t>(hit.face)];
   } else {
+    // Cylinder mantle or sphere: the normal is the hit point (local frame) over the radius.
     const Primitive* prim = vp->prim;
-    const Vec3& n = hit.normal;
     const Vec3 p{o.x + hit.t * d.x, o.y + hit.t * d.y, o.z + hit.t * d.z};
+    const float r = prim->half.x();
+    const Vec3 n = prim->shape == Shape::cylinder ? Vec3{p.x / r, 0.0f, p.z / r}
+                                                  : Vec3{p.x / r, p.y / r, p.z / r};
     const float n_d = dot(n, d);
     const auto footprint = [&](const Vec3& dd) {
       const Vec3 d2{d.x + dd.x, d.y + dd.y, d.z + dd.z};
@@ -587,7 +585,6 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
     const Vec3 dpx = footprint(ddx);
     const Vec3 dpy = footprint(ddy);
     if (prim->shape == Shape::cylinder) {
-      const float r = prim->half.x();
       u = r * std::atan2(p.x, p.z);
       v = p.y;
       dudx = (p.z * dpx.x - p.x * dpx.z) / r;
