@@ -62,6 +62,9 @@ class MipTexture {
   template <typename Quantise>
   static void store(Level& level, const std::vector<float>& values, Quantise quantise);
   float bilinear(const Level& level, float u, float v) const;
+  // The mean of sample_lod at (u0, v0) and at (u1, v1), same level of detail: the levels and
+  // their blend are chosen once for both taps.
+  float sample_lod_pair(float u0, float v0, float u1, float v1, float lod) const;
 
   std::vector<Level> levels_;
 };
@@ -126,6 +129,26 @@ inline float fast_log2(float x) {
   return a + blend * (b - a);
 }
 
+[[gnu::always_inline]] inline float MipTexture::sample_lod_pair(float u0, float v0, float u1,
+                                                                float v1, float lod) const {
+  // sample_lod's arithmetic for each tap, its branches taken once.
+  const float max_level = static_cast<float>(levels_.size() - 1);
+  lod = std::clamp(lod, 0.0f, max_level);
+  const auto lower = static_cast<std::size_t>(lod);
+  const float blend =
+      std::clamp((lod - static_cast<float>(lower) - 0.35f) * (1.0f / 0.3f), 0.0f, 1.0f);
+  if (blend <= 0.0f || lower + 1 >= levels_.size()) {
+    const Level& level = levels_[lower];
+    return 0.5f * (bilinear(level, u0, v0) + bilinear(level, u1, v1));
+  }
+  const Level& coarse = levels_[lower + 1];
+  if (blend >= 1.0f) return 0.5f * (bilinear(coarse, u0, v0) + bilinear(coarse, u1, v1));
+  const Level& fine = levels_[lower];
+  const float a0 = bilinear(fine, u0, v0), b0 = bilinear(coarse, u0, v0);
+  const float a1 = bilinear(fine, u1, v1), b1 = bilinear(coarse, u1, v1);
+  return 0.5f * ((a0 + blend * (b0 - a0)) + (a1 + blend * (b1 - a1)));
+}
+
 [[gnu::always_inline]] inline float MipTexture::sample(float u, float v, float dudx, float dvdx,
                                                        float dudy, float dvdy) const {
   // Squared lengths of the footprint's axes in texels (no square roots needed).
@@ -147,7 +170,7 @@ inline float fast_log2(float x) {
   const float lod = width2 > 1.0f ? 0.5f * detail::fast_log2(width2) : 0.0f;
   const float step_u = 0.25f * (x_major ? dudx : dudy);
   const float step_v = 0.25f * (x_major ? dvdx : dvdy);
-  return 0.5f * (sample_lod(u - step_u, v - step_v, lod) + sample_lod(u + step_u, v + step_v, lod));
+  return sample_lod_pair(u - step_u, v - step_v, u + step_u, v + step_v, lod);
 }
 
 }  // namespace slamtune::synth
