@@ -3,7 +3,7 @@
 //
 // Why not OpenCV's imgcodecs: on Debian it links GDAL, GDCM, OpenEXR and ~140 shared libraries,
 // which every program linking it must load at start-up (about 150 ms for `slamtune --version`).
-// This module needs only libpng, zlib and libjpeg.
+// This module needs only libpng (with its zlib), libdeflate and libjpeg.
 
 #include <cstddef>
 #include <cstdint>
