@@ -632,6 +632,100 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
   return value;
 }
 
+// shade() for four hits on one plane of one primitive (same primitive, part, face, material
+// and occlusion; most packets of four neighbouring pixels): everything that depends on the
+// surface only is looked up once, and the per-pixel arithmetic runs on four lanes, the same
+// operations in the same order as in shade(), so each lane gets exactly shade()'s value. Only
+// the texture fetches stay per lane. False (and nothing written) when the hits do not qualify.
+[[gnu::always_inline]] inline bool RayCaster::shade4(const View& view, const Hit* hits,
+                                                     float* out) const {
+  const Hit& first = hits[0];
+  if (first.face < 0 || first.prim == -2) return false;
+  for (int l = 1; l < 4; ++l)
+    if (hits[l].prim != first.prim || hits[l].part != first.part || hits[l].face != first.face ||
+        hits[l].material != first.material || hits[l].ao != first.ao)
+      return false;
+  Vec3 o, ddx, ddy;
+  float gain = 1.0f, u_offset = 0.0f, v_offset = 0.0f, sun_factor = view.ground_lambert;
+  if (first.prim != -1) {
+    const View::Prim& vp = view.prims[static_cast<std::size_t>(first.prim)];
+    o = vp.o;
+    ddx = vp.ddx;
+    ddy = vp.ddy;
+    gain = vp.prim->gain;
+    u_offset = vp.prim->u_offset;
+    v_offset = vp.prim->v_offset;
+    sun_factor = vp.face_lambert[static_cast<std::size_t>(first.face)];
+  } else {
+    o = view.ground_origin;
+    ddx = view.bx;
+    ddy = view.by;
+  }
+  const int k = first.face >> 1;
+  static constexpr int kU[3] = {2, 0, 0}, kV[3] = {1, 2, 1};  // in-plane axes, as in shade()
+  const int ua = kU[k], va = kV[k];
+  const auto component = [](const Vec3& v, int axis) {
+    return axis == 0 ? v.x : axis == 1 ? v.y : v.z;
+  };
+  F4 t, dx, dy, dz;
+  for (int l = 0; l < 4; ++l) {
+    t[l] = hits[l].t;
+    dx[l] = hits[l].d.x;
+    dy[l] = hits[l].d.y;
+    dz[l] = hits[l].d.z;
+  }
+  const F4 d_k = k == 0 ? dx : k == 1 ? dy : dz;
+  const F4 d_u = ua == 0 ? dx : dz;  // ua is x or z
+  const F4 d_v = va == 1 ? dy : dz;  // va is y or z
+  const float o_u = component(o, ua), o_v = component(o, va);
+  const F4 pu = o_u + t * d_u, pv = o_v + t * d_v;
+  const F4 t_dk = t * d_k;
+  const auto footprint = [&](const Vec3& dd, F4& du, F4& dv) {
+    const F4 denom = d_k + component(dd, k);
+    const I4 sign_bit = {INT32_MIN, INT32_MIN, INT32_MIN, INT32_MIN};
+    const F4 magnitude = reinterpret_cast<F4>(reinterpret_cast<I4>(denom) & ~sign_bit);
+    const F4 t2 = magnitude > 1e-9f ? t_dk / denom : t;
+    du = o_u + t2 * (d_u + component(dd, ua)) - pu;
+    dv = o_v + t2 * (d_v + component(dd, va)) - pv;
+  };
+  F4 dudx, dvdx, dudy, dvdy;
+  footprint(ddx, dudx, dvdx);
+  footprint(ddy, dudy, dvdy);
+  const Material& material = world_.materials[static_cast<std::size_t>(first.material)];
+  const MipTexture& texture = world_.textures[static_cast<std::size_t>(material.texture)];
+  const float s = material.texels_per_metre;
+  const F4 tu = (pu + u_offset) * s, tv = (pv + v_offset) * s;
+  const F4 tdudx = dudx * s, tdvdx = dvdx * s, tdudy = dudy * s, tdvdy = dvdy * s;
+  F4 albedo;
+  for (int l = 0; l < 4; ++l)
+    albedo[l] = texture.sample(tu[l], tv[l], tdudx[l], tdvdx[l], tdudy[l], tdvdy[l]);
+  albedo = albedo * material.gain * gain;
+  if (first.prim == -1 && world_.ground_stain_material >= 0) {
+    const Material& stain =
+        world_.materials[static_cast<std::size_t>(world_.ground_stain_material)];
+    const MipTexture& st = world_.textures[static_cast<std::size_t>(stain.texture)];
+    const float ss = stain.texels_per_metre;
+    const F4 su = pu * ss, sv = pv * ss;
+    const F4 sdudx = dudx * ss, sdvdx = dvdx * ss, sdudy = dudy * ss, sdvdy = dvdy * ss;
+    F4 stained;
+    for (int l = 0; l < 4; ++l)
+      stained[l] = st.sample(su[l], sv[l], sdudx[l], sdvdx[l], sdudy[l], sdvdy[l]);
+    albedo *= 0.6f + 0.4f / 128.0f * stained;
+  }
+  const float light = world_.ambient * first.ao + world_.diffuse * sun_factor * first.ao;
+  const F4 value = albedo * light;
+  const F4 length2 = dx * dx + dy * dy + dz * dz;
+  F4 length;
+  for (int l = 0; l < 4; ++l) length[l] = std::sqrt(length2[l]);
+  const F4 x = t * length / world_.haze_distance;
+  F4 visibility = 1.0f - x * (1.0f - x * (0.5f - x * (1.0f / 6.0f - x / 24.0f)));
+  for (int l = 0; l < 4; ++l)
+    if (!(x[l] < 0.25f)) visibility[l] = std::exp(-x[l]);
+  const F4 result = world_.sky_horizon + visibility * (value - world_.sky_horizon);
+  for (int l = 0; l < 4; ++l) out[l] = result[l];
+  return true;
+}
+
 template <typename RowFn>
 void RayCaster::for_rows(RowFn&& fn) const {
   // Rows in blocks handed out by a counter; each pixel depends on nothing but its coordinates,
@@ -669,8 +763,9 @@ void RayCaster::render(const Eigen::Isometry3d& camera_to_world,
       const float fx = static_cast<float>(x);
       const float px[4] = {fx, fx + 1.0f, fx + 2.0f, fx + 3.0f};
       trace4(view, px, py, (y / kTile) * view.tiles_x + x / kTile, hits);
+      const bool shaded = shade4(view, hits, &radiance[row + x]);
       for (int l = 0; l < 4; ++l) {
-        radiance[row + x + l] = shade(view, hits[l]);
+        if (!shaded) radiance[row + x + l] = shade(view, hits[l]);
         ids[row + x + l] = static_cast<std::uint32_t>(hits[l].prim + 2) << 4 | hits[l].part;
       }
     }

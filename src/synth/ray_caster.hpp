@@ -44,6 +44,7 @@ class RayCaster {
                float iz, float t_near, float ny, float nz, Hit& hit) const;
   void round_hit(const View& view, int index, float dx, float dy, float dz, Hit& hit) const;
   float shade(const View& view, const Hit& hit) const;
+  bool shade4(const View& view, const Hit* hits, float* out) const;
   template <typename RowFn>
   void for_rows(RowFn&& fn) const;
 
