@@ -62,6 +62,16 @@ std::vector<Contender> contenders() {
          o.hyperband = h;
          return std::make_unique<Bohb>(s, o, seed);
        }},
+      // The resource of a short noisy SLAM sequence (bench/optim_stvo_anytime.sh): up to 3 runs
+      // averaged, every rung over the whole sequence.
+      {"bohb(repeats,R=3)",
+       [](const SearchSpace& s, std::uint64_t seed) {
+         BohbOptions o;
+         o.hyperband.max_resource = 3;
+         o.hyperband.resource = ResourceKind::kRepeats;
+         o.hyperband.iterations = 0;
+         return std::make_unique<Bohb>(s, o, seed);
+       }},
   };
 }
 

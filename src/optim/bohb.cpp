@@ -24,7 +24,13 @@ Bohb::Bohb(SearchSpace space, BohbOptions options, std::uint64_t seed)
 }
 
 void Bohb::on_result(const TrialRecord& record) {
-  told_by_budget_[record.request.fidelity.resource].push_back(record.request.id);
+  const Fidelity& fidelity = record.request.fidelity;
+  auto& pool = observations_by_fidelity_[fidelity.frames_fraction];
+  const auto [it, inserted] =
+      pool.try_emplace(config_key(record.request.config), record.request.id);
+  if (!inserted && trials()[it->second].request.fidelity.repeats <= fidelity.repeats) {
+    it->second = record.request.id;
+  }
 }
 
 Config Bohb::new_config(double resource) {
@@ -38,10 +44,10 @@ Config Bohb::new_config(double resource) {
 }
 
 std::optional<Config> Bohb::from_model() {
-  // The largest budget with enough observations.
-  const std::vector<TrialId>* observed = nullptr;
-  for (auto it = told_by_budget_.rbegin(); it != told_by_budget_.rend(); ++it) {
-    if (it->second.size() >= 2 * min_points_) {
+  // The highest fidelity with enough observations.
+  const std::map<std::string, TrialId>* observed = nullptr;
+  for (auto it = observations_by_fidelity_.rbegin(); it != observations_by_fidelity_.rend(); ++it) {
+    if (it->second.size() >= min_points_ + 2) {
       observed = &it->second;
       break;
     }
@@ -49,7 +55,7 @@ std::optional<Config> Bohb::from_model() {
   if (!observed) return std::nullopt;
 
   std::vector<const TrialRecord*> ranked;
-  for (const TrialId id : *observed) ranked.push_back(&trials()[id]);
+  for (const auto& [key, id] : *observed) ranked.push_back(&trials()[id]);
   std::stable_sort(ranked.begin(), ranked.end(),
                    [](const TrialRecord* a, const TrialRecord* b) { return ranks_before(*a, *b); });
   const double n = static_cast<double>(ranked.size());
@@ -57,8 +63,7 @@ std::optional<Config> Bohb::from_model() {
       ranked.begin(), ranked.end(), [](const TrialRecord* r) { return r->outcome->ok(); }));
   const std::size_t n_good = std::min(
       n_ok, std::max(min_points_, static_cast<std::size_t>(std::floor(bohb_.top_fraction * n))));
-  const std::size_t n_bad =
-      std::max(min_points_, static_cast<std::size_t>(std::floor((1 - bohb_.top_fraction) * n)));
+  const std::size_t n_bad = std::min(ranked.size(), std::max(min_points_, ranked.size() - n_good));
   if (n_good == 0 || n_good >= ranked.size()) return std::nullopt;
 
   const auto& params = space().parameters();
@@ -96,7 +101,8 @@ std::optional<Config> Bohb::from_model() {
     return points;
   };
   auto good_points = group(0, n_good);
-  auto bad_points = group(n_good, std::min(ranked.size(), n_good + n_bad));
+  auto bad_points = group(ranked.size() - n_bad, ranked.size());
+  last_model_observations_ = ranked.size();
   const ProductKde l(dims, std::move(good_points), bohb_.min_bandwidth);
   const ProductKde g(dims, std::move(bad_points), bohb_.min_bandwidth);
 

@@ -2,15 +2,24 @@
 // BOHB (Falkner, Klein, Hutter, ICML 2018): Hyperband's brackets and successive halving, with
 // the random sampling of new configs replaced by a TPE-style model:
 // - a fraction random_fraction (rho, default 1/3) of new configs stays uniformly random;
-// - otherwise the model is fitted on the largest budget that has at least 2 * min_points told
-//   trials (min_points defaults to d + 1): the best n_good = max(min_points, top_fraction * N)
-//   successes form l(x), the next n_bad = max(min_points, (1 - top_fraction) * N) trials -
-//   failures rank last, so they are always "bad" - form g(x), both multivariate product-kernel
-//   KDEs (product_kde.hpp);
+// - otherwise the model is fitted on the highest fidelity that has N >= min_points + 2
+//   observations (the paper's N_min + 2; min_points defaults to d + 1): the best
+//   n_good = max(min_points, top_fraction * N) successes form l(x), the worst
+//   n_bad = max(min_points, N - n_good) observations - failures rank last, so they are always
+//   "bad" - form g(x) (the two overlap while N < 2 min_points, as in the paper), both
+//   multivariate product-kernel KDEs (product_kde.hpp);
 // - n_samples draws from l with bandwidths times bandwidth_factor; the one maximising
 //   l(x) / g(x) is the new config.
+//
+// Observations are pooled by what they measure, the frames fraction, not by budget: with the
+// repeats resource every rung estimates the same objective (only more precisely), so all
+// configs feed one model, each through its most-repeated evaluation. Per budget, a study of a
+// few dozen runs would fit its first model only near its end (R = 3, eta = 3, d = 5: three
+// observations per budget every 12 runs). With the frames resource a prefix is another
+// objective, so each budget keeps its own observations, as in the paper.
 
 #include <map>
+#include <string>
 
 #include "optim/hyperband.hpp"
 
@@ -40,6 +49,8 @@ class Bohb final : public Hyperband {
   std::string_view kind() const override { return "bohb"; }
   // New configs so far that came from the model (the rest were random), for reports and tests.
   std::size_t model_based() const { return model_based_; }
+  // Observations behind the last model fitted (0 before the first), for tests and reports.
+  std::size_t last_model_observations() const { return last_model_observations_; }
 
  private:
   Config new_config(double resource) override;
@@ -48,8 +59,10 @@ class Bohb final : public Hyperband {
 
   BohbOptions bohb_;
   std::size_t min_points_ = 0;
-  std::map<double, std::vector<TrialId>> told_by_budget_;
+  // Frames fraction -> config key -> its told trial with the most repeats (latest on ties).
+  std::map<double, std::map<std::string, TrialId>> observations_by_fidelity_;
   std::size_t model_based_ = 0;
+  std::size_t last_model_observations_ = 0;
 };
 
 }  // namespace slamtune::optim

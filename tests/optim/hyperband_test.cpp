@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "optim/bohb.hpp"
@@ -160,10 +161,38 @@ TEST(Bohb, UsesTheModelOnceABudgetHasEnoughObservations) {
   }
   // Same brackets as Hyperband: 3 iterations of (9+3+1) + (5+1) + 3 = 22 trials.
   EXPECT_EQ(bohb.trials().size(), 66u);
-  // 17 new configs per iteration; the first 2 * (d + 1) = 6 observations are needed first, and
+  // 17 new configs per iteration; the first d + 3 = 5 observations are needed first, and
   // a third of the new configs stay random.
   EXPECT_GT(bohb.model_based(), 15u);
   EXPECT_LT(bohb.model_based(), 51u);
+}
+
+// R = 3, eta = 3: one iteration asks 3 configs at r = 1, promotes 1 to r = 3, and asks 2 more at
+// r = 3, so 5 distinct configs. With d = 2 the model needs d + 3 = 5 observations of one fidelity.
+TEST(Bohb, PoolsTheRungsOfTheRepeatsResourceIntoOneModel) {
+  const auto first_ask_after_one_iteration = [](ResourceKind resource) {
+    BohbOptions o;
+    o.hyperband.max_resource = 3;
+    o.hyperband.resource = resource;
+    o.hyperband.iterations = 0;
+    o.random_fraction = 0.0;  // every new config tries the model
+    auto bohb = std::make_unique<Bohb>(unit_square(), o, 11);
+    for (int k = 0; k < 6; ++k) {
+      for (const auto& r : bohb->ask(1)) bohb->tell(r.id, Outcome::success(bowl(r.config)));
+    }
+    EXPECT_EQ(bohb->model_based(), 0u);
+    const auto next = bohb->ask(1);
+    EXPECT_EQ(next.size(), 1u);
+    return bohb;
+  };
+  // Repeats: every rung estimates the same objective, so the 5 configs form one model.
+  const auto pooled = first_ask_after_one_iteration(ResourceKind::kRepeats);
+  EXPECT_EQ(pooled->model_based(), 1u);
+  EXPECT_EQ(pooled->last_model_observations(), 5u);
+  // Frames: a prefix is another objective; 3 observations at 1/3 and 3 at 1 are too few.
+  const auto per_budget = first_ask_after_one_iteration(ResourceKind::kFrames);
+  EXPECT_EQ(per_budget->model_based(), 0u);
+  EXPECT_EQ(per_budget->last_model_observations(), 0u);
 }
 
 }  // namespace
