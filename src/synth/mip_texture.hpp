@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "synth/lanes4.hpp"
+
 namespace slamtune::synth {
 
 class MipTexture {
@@ -25,6 +27,9 @@ class MipTexture {
   // Texture value at (u, v) in level-0 texel units (any real number; wraps), filtered over the
   // parallelogram spanned by the derivatives of (u, v) across one pixel in x and in y.
   float sample(float u, float v, float dudx, float dvdx, float dudy, float dvdy) const;
+  // sample() for four points at once: the footprint analysis (sizes, axis, level of detail) on
+  // four lanes, the fetches per lane; each lane gets exactly sample()'s value.
+  F4 sample4(F4 u, F4 v, F4 dudx, F4 dvdx, F4 dudy, F4 dvdy) const;
   // Trilinear sample at an explicit level of detail (0 = full resolution).
   float sample_lod(float u, float v, float lod) const;
 
@@ -171,6 +176,41 @@ inline float fast_log2(float x) {
   const float step_u = 0.25f * (x_major ? dudx : dudy);
   const float step_v = 0.25f * (x_major ? dvdx : dvdy);
   return sample_lod_pair(u - step_u, v - step_v, u + step_u, v + step_v, lod);
+}
+
+[[gnu::always_inline]] inline F4 MipTexture::sample4(F4 u, F4 v, F4 dudx, F4 dvdx, F4 dudy,
+                                                     F4 dvdy) const {
+  // sample()'s expressions lane by lane (std::max(a, b) is a < b ? b : a).
+  const F4 len2_x = dudx * dudx + dvdx * dvdx;
+  const F4 len2_y = dudy * dudy + dvdy * dvdy;
+  const I4 magnified = (len2_x <= 1.0f) & (len2_y <= 1.0f);
+  const I4 x_major = len2_x >= len2_y;
+  const F4 major2 = x_major ? len2_x : len2_y;
+  const F4 minor_raw = x_major ? len2_y : len2_x;
+  const F4 minor2 = minor_raw < 1e-12f ? F4{1e-12f, 1e-12f, 1e-12f, 1e-12f} : minor_raw;
+  const I4 nearly_round = major2 <= 4.0f * minor2;
+  const F4 quarter_major = 0.25f * major2;
+  const F4 width2 = quarter_major < minor2 ? minor2 : quarter_major;
+  const F4 size2 = nearly_round ? major2 : width2;  // whose level of detail is wanted
+  // detail::fast_log2 on four lanes
+  const I4 bits = reinterpret_cast<I4>(size2);
+  const F4 exponent = __builtin_convertvector(((bits >> 23) & 255) - 127, F4);
+  const F4 f = reinterpret_cast<F4>((bits & 0x7FFFFF) | 0x3F800000) - 1.0f;
+  const F4 log2 = exponent + f * (1.3465f - 0.3465f * f);
+  const F4 lod = size2 > 1.0f ? 0.5f * log2 : F4{};
+  const F4 step_u = 0.25f * (x_major ? dudx : dudy);
+  const F4 step_v = 0.25f * (x_major ? dvdx : dvdy);
+  F4 out;
+  for (int l = 0; l < 4; ++l) {
+    if (magnified[l] != 0)
+      out[l] = bilinear(levels_[0], u[l], v[l]);
+    else if (nearly_round[l] != 0)
+      out[l] = sample_lod(u[l], v[l], lod[l]);
+    else
+      out[l] = sample_lod_pair(u[l] - step_u[l], v[l] - step_v[l], u[l] + step_u[l],
+                               v[l] + step_v[l], lod[l]);
+  }
+  return out;
 }
 
 }  // namespace slamtune::synth

@@ -7,6 +7,8 @@
 #include <limits>
 #include <thread>
 
+#include "synth/lanes4.hpp"
+
 namespace slamtune::synth {
 namespace {
 
@@ -28,15 +30,6 @@ enum Part : std::uint32_t {
 struct Vec3 {
   float x, y, z;
 };
-
-// Four lanes of floats and of comparison masks (0 or -1), GCC/Clang vector extensions: plain
-// arithmetic operators that compile to SSE2 (baseline x86-64) or the target's equivalent.
-using F4 = float __attribute__((vector_size(16)));
-using I4 = std::int32_t __attribute__((vector_size(16)));
-
-inline bool none(const I4& mask) {
-  return (mask[0] | mask[1] | mask[2] | mask[3]) == 0;
-}
 
 inline float dot(const Vec3& a, const Vec3& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
@@ -696,10 +689,7 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
   const float s = material.texels_per_metre;
   const F4 tu = (pu + u_offset) * s, tv = (pv + v_offset) * s;
   const F4 tdudx = dudx * s, tdvdx = dvdx * s, tdudy = dudy * s, tdvdy = dvdy * s;
-  F4 albedo;
-  for (int l = 0; l < 4; ++l)
-    albedo[l] = texture.sample(tu[l], tv[l], tdudx[l], tdvdx[l], tdudy[l], tdvdy[l]);
-  albedo = albedo * material.gain * gain;
+  F4 albedo = texture.sample4(tu, tv, tdudx, tdvdx, tdudy, tdvdy) * material.gain * gain;
   if (first.prim == -1 && world_.ground_stain_material >= 0) {
     const Material& stain =
         world_.materials[static_cast<std::size_t>(world_.ground_stain_material)];
@@ -707,10 +697,7 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
     const float ss = stain.texels_per_metre;
     const F4 su = pu * ss, sv = pv * ss;
     const F4 sdudx = dudx * ss, sdvdx = dvdx * ss, sdudy = dudy * ss, sdvdy = dvdy * ss;
-    F4 stained;
-    for (int l = 0; l < 4; ++l)
-      stained[l] = st.sample(su[l], sv[l], sdudx[l], sdvdx[l], sdudy[l], sdvdy[l]);
-    albedo *= 0.6f + 0.4f / 128.0f * stained;
+    albedo *= 0.6f + 0.4f / 128.0f * st.sample4(su, sv, sdudx, sdvdx, sdudy, sdvdy);
   }
   const float light = world_.ambient * first.ao + world_.diffuse * sun_factor * first.ao;
   const F4 value = albedo * light;
