@@ -67,6 +67,7 @@ class MipTexture {
   template <typename Quantise>
   static void store(Level& level, const std::vector<float>& values, Quantise quantise);
   float bilinear(const Level& level, float u, float v) const;
+  static F4 bilinear4(const Level& level, F4 u, F4 v);
   // The mean of sample_lod at (u0, v0) and at (u1, v1), same level of detail: the levels and
   // their blend are chosen once for both taps.
   float sample_lod_pair(float u0, float v0, float u1, float v1, float lod) const;
@@ -116,6 +117,40 @@ inline float fast_log2(float x) {
   const float d = t[row1 + column1];
   const float top = a + ax * (b - a);
   const float bottom = c + ax * (d - c);
+  return top + ay * (bottom - top);
+}
+
+// bilinear() on four lanes of one level: the same operations lane by lane.
+[[gnu::always_inline]] inline F4 MipTexture::bilinear4(const Level& level, F4 u, F4 v) {
+  const F4 x = u * level.scale - 0.5f;
+  const F4 y = v * level.scale - 0.5f;
+  I4 xi = __builtin_convertvector(x, I4);  // truncation, as static_cast<int>
+  I4 yi = __builtin_convertvector(y, I4);
+  xi += x < __builtin_convertvector(xi, F4);  // the mask is -1 where floor is one lower
+  yi += y < __builtin_convertvector(yi, F4);
+  const F4 ax = x - __builtin_convertvector(xi, F4);
+  const F4 ay = y - __builtin_convertvector(yi, F4);
+  const I4 x0 = xi & level.x_mask;
+  const I4 y0 = yi & level.y_mask;
+  const I4 x1 = (x0 + 1) & level.x_mask;
+  const I4 y1 = (y0 + 1) & level.y_mask;
+  const auto row = [&](const I4& yy) {
+    return ((yy >> 3) << level.block_row_shift) + ((yy & 7) << level.row_shift);
+  };
+  const auto column = [&](const I4& xx) { return ((xx >> 3) << level.block_shift) | (xx & 7); };
+  const I4 row0 = row(y0), row1 = row(y1), column0 = column(x0), column1 = column(x1);
+  const std::uint8_t* t = level.texels.data();
+  I4 a, b, c, d;
+  for (int l = 0; l < 4; ++l) {
+    a[l] = t[row0[l] + column0[l]];
+    b[l] = t[row0[l] + column1[l]];
+    c[l] = t[row1[l] + column0[l]];
+    d[l] = t[row1[l] + column1[l]];
+  }
+  const F4 fa = __builtin_convertvector(a, F4), fb = __builtin_convertvector(b, F4);
+  const F4 fc = __builtin_convertvector(c, F4), fd = __builtin_convertvector(d, F4);
+  const F4 top = fa + ax * (fb - fa);
+  const F4 bottom = fc + ax * (fd - fc);
   return top + ay * (bottom - top);
 }
 
@@ -200,6 +235,46 @@ inline float fast_log2(float x) {
   const F4 lod = size2 > 1.0f ? 0.5f * log2 : F4{};
   const F4 step_u = 0.25f * (x_major ? dudx : dudy);
   const F4 step_v = 0.25f * (x_major ? dvdx : dvdy);
+  // The fetches on four lanes too when every lane takes the same path through sample() (the
+  // same kind of footprint, mip level and kind of blend), as neighbouring pixels mostly do.
+  if (none(~magnified)) return bilinear4(levels_[0], u, v);
+  if (none(magnified) && (none(nearly_round) || none(~nearly_round))) {
+    // sample_lod's level choice lane by lane (std::clamp(x, lo, hi) is x < lo ? lo : hi < x ?
+    // hi : x)
+    const float max_level = static_cast<float>(levels_.size() - 1);
+    const F4 zero{};
+    const F4 clamped_low = lod < 0.0f ? zero : lod;
+    const F4 clamped =
+        max_level < clamped_low ? F4{max_level, max_level, max_level, max_level} : clamped_low;
+    const I4 lower = __builtin_convertvector(clamped, I4);
+    const F4 raw = (clamped - __builtin_convertvector(lower, F4) - 0.35f) * (1.0f / 0.3f);
+    const F4 blend_low = raw < 0.0f ? zero : raw;
+    const F4 blend = 1.0f < blend_low ? F4{1.0f, 1.0f, 1.0f, 1.0f} : blend_low;
+    const auto level = static_cast<std::size_t>(lower[0]);
+    const auto kind = [&](int l) {  // 0: the lower level only, 1: the upper only, 2: both
+      return blend[l] <= 0.0f || level + 1 >= levels_.size() ? 0 : blend[l] >= 1.0f ? 1 : 2;
+    };
+    const int k = kind(0);
+    if (lower[1] == lower[0] && lower[2] == lower[0] && lower[3] == lower[0] && kind(1) == k &&
+        kind(2) == k && kind(3) == k) {
+      const Level& fine = levels_[level];
+      const Level& coarse = levels_[k == 0 ? level : level + 1];
+      if (nearly_round[0] != 0) {
+        if (k == 0) return bilinear4(fine, u, v);
+        if (k == 1) return bilinear4(coarse, u, v);
+        const F4 a = bilinear4(fine, u, v), b = bilinear4(coarse, u, v);
+        return a + blend * (b - a);
+      }
+      const F4 u0 = u - step_u, v0 = v - step_v, u1 = u + step_u, v1 = v + step_v;
+      if (k != 2) {
+        const Level& only = k == 0 ? fine : coarse;
+        return 0.5f * (bilinear4(only, u0, v0) + bilinear4(only, u1, v1));
+      }
+      const F4 a0 = bilinear4(fine, u0, v0), b0 = bilinear4(coarse, u0, v0);
+      const F4 a1 = bilinear4(fine, u1, v1), b1 = bilinear4(coarse, u1, v1);
+      return 0.5f * ((a0 + blend * (b0 - a0)) + (a1 + blend * (b1 - a1)));
+    }
+  }
   F4 out;
   for (int l = 0; l < 4; ++l) {
     if (magnified[l] != 0)
