@@ -320,6 +320,16 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
   const Vec3 d{dx, dy, dz};
   const Primitive& p = *vp.prim;
   const Vec3& o = vp.o;
+  // Round shapes are never in a recess, so ambient occlusion is 1.
+  const auto take = [&](float t, auto part, int face, auto material) {
+    hit.t = t;
+    hit.prim = index;
+    hit.part = part;
+    hit.d = d;
+    hit.face = face;
+    hit.material = material;
+    hit.ao = 1.0f;
+  };
   if (p.shape == Shape::cylinder) {
     const float r = p.half.x();
     const float qa = d.x * d.x + d.z * d.z;
@@ -330,13 +340,7 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
     const float t_side = (-qb - std::sqrt(disc)) / qa;
     const float y_side = o.y + t_side * d.y;
     if (t_side > kNear && t_side < hit.t && std::abs(y_side) <= p.half.y()) {
-      hit.t = t_side;
-      hit.prim = index;
-      hit.part = kRound;
-      hit.d = d;
-      hit.face = -1;
-      hit.material = p.side_material;
-      hit.ao = 1.0f;
+      take(t_side, kRound, -1, p.side_material);
       return;
     }
     for (float cap : {-p.half.y(), p.half.y()}) {
@@ -344,13 +348,7 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
       if (t_cap <= kNear || t_cap >= hit.t) continue;
       const float cx = o.x + t_cap * d.x, cz = o.z + t_cap * d.z;
       if (cx * cx + cz * cz > r * r) continue;
-      hit.t = t_cap;
-      hit.prim = index;
-      hit.part = kCap;
-      hit.d = d;
-      hit.face = 2 + (cap < 0.0f ? 0 : 1);
-      hit.material = p.top_material;
-      hit.ao = 1.0f;
+      take(t_cap, kCap, 2 + (cap < 0.0f ? 0 : 1), p.top_material);
     }
   } else {
     const float r = p.half.x();
@@ -361,13 +359,7 @@ inline void RayCaster::round_hit(const View& view, int index, float dx, float dy
     if (disc < 0.0f) return;
     const float t = (-qb - std::sqrt(disc)) / qa;
     if (t <= kNear || t >= hit.t) return;
-    hit.t = t;
-    hit.prim = index;
-    hit.part = kRound;
-    hit.d = d;
-    hit.face = -1;
-    hit.material = p.side_material;
-    hit.ao = 1.0f;
+    take(t, kRound, -1, p.side_material);
   }
 }
 
