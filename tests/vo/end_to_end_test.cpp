@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -24,7 +25,10 @@ using namespace slamtune;
 namespace {
 
 #ifdef SLAMTUNE_HAVE_SYNTH
-// 80 frames of the small preset (640x192, curves), rendered once per test binary run.
+// 80 frames of the small preset (640x192, curves), rendered once for the build folder. ctest
+// runs every test in its own process, two at a time, so several processes may find the folder
+// missing at once: each renders into a folder of its own and renames it into place (atomic);
+// a process that loses the race drops its copy. Nobody ever sees a half-written sequence.
 const fs::path& small_sequence() {
   static const fs::path dir = [] {
     const fs::path out = fs::path(SLAMTUNE_BINARY_DIR) / "test-data" / "stvo-small-curves-80";
@@ -34,8 +38,17 @@ const fs::path& small_sequence() {
       o.frames = 80;
       o.trajectory = synth::TrajectoryKind::curves;
       o.seed = 3;
-      fs::remove_all(out);
-      synth::generate_sequence(o, out);
+      const fs::path mine = out.string() + ".rendering-" + std::to_string(::getpid());
+      fs::remove_all(mine);
+      synth::generate_sequence(o, mine);
+      std::error_code taken;
+      fs::rename(mine, out, taken);  // fails when another process got there first...
+      if (taken && !fs::exists(out / "poses.txt")) {
+        fs::remove_all(out);  // ...or when an interrupted older run left a partial folder
+        taken.clear();
+        fs::rename(mine, out, taken);
+      }
+      if (taken) fs::remove_all(mine);
     }
     return out;
   }();
