@@ -63,7 +63,8 @@ std::optional<Config> Bohb::from_model() {
       ranked.begin(), ranked.end(), [](const TrialRecord* r) { return r->outcome->ok(); }));
   const std::size_t n_good = std::min(
       n_ok, std::max(min_points_, static_cast<std::size_t>(std::floor(bohb_.top_fraction * n))));
-  const std::size_t n_bad = std::min(ranked.size(), std::max(min_points_, ranked.size() - n_good));
+  // At most ranked.size(): the threshold above keeps min_points_ <= ranked.size() - 2.
+  const std::size_t n_bad = std::max(min_points_, ranked.size() - n_good);
   if (n_good == 0 || n_good >= ranked.size()) return std::nullopt;
 
   const auto& params = space().parameters();

@@ -15,12 +15,11 @@ bool is_power_of_two(int n) {
 template <typename Quantise>
 void MipTexture::store(Level& level, const std::vector<float>& values, Quantise quantise) {
   const auto log2 = [](int n) { return std::countr_zero(static_cast<unsigned>(n)); };
+  level.block_row_shift = log2(level.width * kBlock);
   if (level.width >= kBlock && level.height >= kBlock) {  // 8x8 blocks of 64 texels
-    level.block_row_shift = log2(level.width * kBlock);
     level.row_shift = 3;
     level.block_shift = 6;
   } else {  // row-major
-    level.block_row_shift = log2(level.width * kBlock);
     level.row_shift = log2(level.width);
     level.block_shift = 3;
   }

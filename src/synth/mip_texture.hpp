@@ -91,6 +91,14 @@ inline float fast_log2(float x) {
   return exponent + f * (1.3465f - 0.3465f * f);
 }
 
+// fast_log2 on four lanes: the same bit manipulation and quadratic.
+inline F4 fast_log2(F4 x) {
+  const I4 bits = reinterpret_cast<I4>(x);
+  const F4 exponent = __builtin_convertvector(((bits >> 23) & 255) - 127, F4);
+  const F4 f = reinterpret_cast<F4>((bits & 0x7FFFFF) | 0x3F800000) - 1.0f;
+  return exponent + f * (1.3465f - 0.3465f * f);
+}
+
 }  // namespace detail
 
 [[gnu::always_inline]] inline float MipTexture::bilinear(const Level& level, float u,
@@ -227,12 +235,7 @@ inline float fast_log2(float x) {
   const F4 quarter_major = 0.25f * major2;
   const F4 width2 = quarter_major < minor2 ? minor2 : quarter_major;
   const F4 size2 = nearly_round ? major2 : width2;  // whose level of detail is wanted
-  // detail::fast_log2 on four lanes
-  const I4 bits = reinterpret_cast<I4>(size2);
-  const F4 exponent = __builtin_convertvector(((bits >> 23) & 255) - 127, F4);
-  const F4 f = reinterpret_cast<F4>((bits & 0x7FFFFF) | 0x3F800000) - 1.0f;
-  const F4 log2 = exponent + f * (1.3465f - 0.3465f * f);
-  const F4 lod = size2 > 1.0f ? 0.5f * log2 : F4{};
+  const F4 lod = size2 > 1.0f ? 0.5f * detail::fast_log2(size2) : F4{};
   const F4 step_u = 0.25f * (x_major ? dudx : dudy);
   const F4 step_v = 0.25f * (x_major ? dvdx : dvdy);
   // The fetches on four lanes too when every lane takes the same path through sample() (the
