@@ -174,6 +174,7 @@ def cell(p):
 
 ga_curves = {n: curve(rows(n, "ga")) for n in ga_names}
 targets = [c[0][-1][2] for c in ga_curves.values()]
+train_targets = [c[0][-1][1] for c in ga_curves.values()]
 target = statistics.mean(targets)
 print(f"Training ATE / mean ATE over {reeval} held-out seeds of each optimiser's incumbent, "
       "metres, at % of the GA's runs\n")
@@ -183,6 +184,7 @@ print("|---|" + "---:|" * len(checkpoints))
 for n, c in ga_curves.items():
     print(f"| GA {n} | " + " | ".join(cell(at(c, ga_total * p / 100)) for p in checkpoints) + " |")
 at20 = {"bohb": [], "tpe": [], "random": []}
+train20 = {"bohb": [], "tpe": [], "random": []}
 for n in model_names:
     for step in ("bohb", "tpe", "random"):
         table = rows(n, step)
@@ -191,6 +193,7 @@ for n in model_names:
         print(f"| {step.upper()} {n} | " + " | ".join(cell(at(c, ga_total * p / 100)) for p in checkpoints) + " |")
         p20 = at(c, ga_total * 0.2)
         at20[step].append(p20[2] if p20 else math.inf)
+        train20[step].append(p20[1] if p20 else math.inf)
 # The incumbent an optimiser hands out after 20 % of the GA's runs, against the GA's final one.
 # (Not "any incumbent on the way": a later incumbent can be better in training and worse on
 # held-out seeds, and the user gets the later one.)
@@ -205,4 +208,15 @@ for step in ("bohb", "tpe", "random"):
           + f"; as good as the GA's final in {pairs} of {len(values) * len(targets)} "
           f"(optimiser seed, GA seed) pairs; as good as the GA seeds' mean in "
           f"{sum(v <= target for v in values)} of {len(values)} seeds")
+# The goal read literally, on the anytime curves themselves: the best training value so far.
+# Both are a minimum over noisy runs, the GA's over five times as many, so this reading favours
+# the GA's luck; with the repeats resource BOHB's values are means of several runs as well.
+print(f"\nGA's final best training value: " + ", ".join(f"{t:.5f}" for t in train_targets) + " m")
+for step in ("bohb", "tpe", "random"):
+    values = train20[step]
+    if not values: continue
+    pairs = sum(v <= t for v in values for t in train_targets)
+    print(f"{step.upper()} after {int(ga_total * 0.2)} runs (20 %): best training value "
+          f"median {statistics.median(values):.5f}, per seed " + ", ".join(f"{v:.4f}" for v in values)
+          + f"; at or below the GA's final best in {pairs} of {len(values) * len(train_targets)} pairs")
 PY
