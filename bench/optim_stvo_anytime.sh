@@ -18,6 +18,9 @@
 # training value so far is partly luck. Every incumbent (each config an optimiser would hand out,
 # whenever its best improved) is therefore re-run REEVAL (default 10) times on held-out seeds,
 # and the goal is judged on that mean: the GA's final incumbent's held-out mean is the target.
+# The configs that decide the goal (each GA seed's final incumbent, each optimiser's incumbent
+# at 20 %) are then re-run CONFIRM (default 30) times on other fresh seeds, an estimate that
+# played no part in picking them, and compared with a 95 % interval of the difference.
 set -euo pipefail
 build=$(cd "${1:-build}" && pwd)
 out=${2:-/tmp/optim-stvo}
@@ -33,6 +36,7 @@ bohb_resource=${BOHB_RESOURCE:-repeats}   # repeats (runs averaged) or frames (p
 tpe_share=${TPE_SHARE:-0.2}
 random_share=${RANDOM_SHARE:-0}  # > 0: random search too, the baseline model-based search must beat
 reeval=${REEVAL:-10}
+confirm=${CONFIRM:-30}   # fresh seeds for the final comparison (0 = none)
 slamtune=$build/bin/slamtune
 [ -x "$slamtune" ] && [ -x "$build/bin/stvo" ] || { echo "build slamtune and stvo first" >&2; exit 2; }
 mkdir -p "$out/data" "$out/csv"
@@ -118,12 +122,31 @@ done
 echo "kind: stvo" > "$out/target.yaml"
 ga_names=$(for s in $ga_seeds; do printf 'ga-p%s-g%s-s%s ' "$pop" "$gens" "$s"; done)
 model_names=$(for s in $seeds; do printf 'model-%s-r%s-s%s ' "$bohb_resource" "$bohb_r" "$s"; done)
-python3 - "$out" "$ga_runs" "$reeval" "$frames" "$slamtune" "$ga_names" "$model_names" <<'PY'
+python3 - "$out" "$ga_runs" "$reeval" "$frames" "$slamtune" "$ga_names" "$model_names" "$confirm" <<'PY'
 import csv, json, math, os, statistics, subprocess, sys
 out, ga_total, reeval, frames, slamtune = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4], sys.argv[5]
-ga_names, model_names = sys.argv[6].split(), sys.argv[7].split()
-cache_file = f"{out}/reeval-{reeval}.json"
-cache = json.load(open(cache_file)) if os.path.exists(cache_file) else {}
+ga_names, model_names, confirm = sys.argv[6].split(), sys.argv[7].split(), int(sys.argv[8])
+caches = {}
+
+def rerun(config, repeats, seed):
+    # Statistics of `repeats` runs of a config from base seed `seed`, cached per (repeats, seed).
+    cache_file = f"{out}/reeval-{repeats}.json" if seed == 1000 else f"{out}/reeval-{repeats}-s{seed}.json"
+    if cache_file not in caches:
+        caches[cache_file] = json.load(open(cache_file)) if os.path.exists(cache_file) else {}
+    cache = caches[cache_file]
+    if config not in cache:
+        sets = [a for kv in config.split(",") if kv for a in ("--set", kv)]
+        result = subprocess.run([slamtune, "run", "--target", f"{out}/target.yaml", "--sequence",
+                                 f"{out}/data/train", "--frames", f"0:{frames}", "--repeats",
+                                 str(repeats), "--seed", str(seed), "--json", "--progress", "none"]
+                                + sets, capture_output=True, text=True, check=True)
+        s = json.loads(result.stdout)["statistics"]
+        ok = s["ok"] > 0
+        cache[config] = {"mean": s["ate_rmse"]["mean"] if ok else None,
+                         "std": s["ate_rmse"]["std"] if ok else None,
+                         "n": s["ok"], "failed": s["failed"]}
+        json.dump(cache, open(cache_file, "w"), indent=1)
+    return cache[config]
 
 def rows(study, step):
     path = f"{out}/csv/{study}/train_{step}.csv"
@@ -143,22 +166,13 @@ def incumbents(table):
     return points
 
 def held_out(config):
-    if config not in cache:
-        sets = [a for kv in config.split(",") if kv for a in ("--set", kv)]
-        result = subprocess.run([slamtune, "run", "--target", f"{out}/target.yaml", "--sequence",
-                                 f"{out}/data/train", "--frames", f"0:{frames}", "--repeats",
-                                 str(reeval), "--seed", "1000", "--json", "--progress", "none"]
-                                + sets, capture_output=True, text=True, check=True)
-        s = json.loads(result.stdout)["statistics"]
-        cache[config] = {"mean": s["ate_rmse"]["mean"] if s["ok"] else None, "failed": s["failed"]}
-        json.dump(cache, open(cache_file, "w"), indent=1)
-    m = cache[config]["mean"]
+    m = rerun(config, reeval, 1000)["mean"]
     return m if m is not None else math.inf
 
 def curve(table):
     # The incumbents, and the runs the optimiser had in all (its curve ends there).
     total = sum(int(r["runs"] or 0) for r in table)
-    return [(runs, train, held_out(config)) for runs, train, config in incumbents(table)], total
+    return [(runs, train, held_out(config), config) for runs, train, config in incumbents(table)], total
 
 def at(c, r):
     points, total = c
@@ -184,6 +198,7 @@ print("|---|" + "---:|" * len(checkpoints))
 for n, c in ga_curves.items():
     print(f"| GA {n} | " + " | ".join(cell(at(c, ga_total * p / 100)) for p in checkpoints) + " |")
 at20 = {"bohb": [], "tpe": [], "random": []}
+configs20 = {"bohb": [], "tpe": [], "random": []}
 train20 = {"bohb": [], "tpe": [], "random": []}
 for n in model_names:
     for step in ("bohb", "tpe", "random"):
@@ -194,6 +209,7 @@ for n in model_names:
         p20 = at(c, ga_total * 0.2)
         at20[step].append(p20[2] if p20 else math.inf)
         train20[step].append(p20[1] if p20 else math.inf)
+        if p20: configs20[step].append((n, p20[3]))
 # The incumbent an optimiser hands out after 20 % of the GA's runs, against the GA's final one.
 # (Not "any incumbent on the way": a later incumbent can be better in training and worse on
 # held-out seeds, and the user gets the later one.)
@@ -219,4 +235,28 @@ for step in ("bohb", "tpe", "random"):
     print(f"{step.upper()} after {int(ga_total * 0.2)} runs (20 %): best training value "
           f"median {statistics.median(values):.5f}, per seed " + ", ".join(f"{v:.4f}" for v in values)
           + f"; at or below the GA's final best in {pairs} of {len(values) * len(train_targets)} pairs")
+if confirm > 0:
+    # Fresh seeds (base 2000) for the configs that decide the goal: an estimate that played no
+    # part in choosing them. Difference of means with a 95 % normal interval (Welch).
+    def stats(config):
+        r = rerun(config, confirm, 2000)
+        return (r["mean"], r["std"], r["n"]) if r["mean"] is not None else (math.inf, 0.0, 0)
+    ga_stats = [stats(c[0][-1][3]) for c in ga_curves.values()]
+    print(f"\nConfirmation on {confirm} fresh seeds: mean +- 95 % half-width, and the difference "
+          "to each GA seed's final incumbent (negative: better than the GA), metres\n")
+    print("| config | mean | " + " | ".join(f"minus {g}" for g in ga_names) + " |")
+    print("|---|---:|" + "---:|" * len(ga_names))
+    def row(label, st):
+        m, sd, n = st
+        half = 1.96 * sd / math.sqrt(n) if n else math.inf
+        cells = []
+        for gm, gsd, gn in ga_stats:
+            h = 1.96 * math.sqrt(sd * sd / max(n, 1) + gsd * gsd / max(gn, 1))
+            cells.append(f"{m - gm:+.4f} +- {h:.4f}")
+        print(f"| {label} | {m:.4f} +- {half:.4f} | " + " | ".join(cells) + " |")
+    for name, st in zip(ga_names, ga_stats):
+        row(f"GA {name}, final", st)
+    for step, items in configs20.items():
+        for n, config in items:
+            row(f"{step.upper()} {n}, at 20 %", stats(config))
 PY
