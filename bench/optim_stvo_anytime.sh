@@ -130,7 +130,7 @@ caches = {}
 
 def rerun(config, repeats, seed):
     # Statistics of `repeats` runs of a config from base seed `seed`, cached per (repeats, seed).
-    cache_file = f"{out}/reeval-{repeats}.json" if seed == 1000 else f"{out}/reeval-{repeats}-s{seed}.json"
+    cache_file = f"{out}/reeval-{repeats}-s{seed}.json"
     if cache_file not in caches:
         caches[cache_file] = json.load(open(cache_file)) if os.path.exists(cache_file) else {}
     cache = caches[cache_file]
@@ -197,66 +197,62 @@ print("| optimiser, seed | " + " | ".join(f"{p} % ({int(ga_total * p / 100)})" f
 print("|---|" + "---:|" * len(checkpoints))
 for n, c in ga_curves.items():
     print(f"| GA {n} | " + " | ".join(cell(at(c, ga_total * p / 100)) for p in checkpoints) + " |")
-at20 = {"bohb": [], "tpe": [], "random": []}
-configs20 = {"bohb": [], "tpe": [], "random": []}
-train20 = {"bohb": [], "tpe": [], "random": []}
+at20 = {"bohb": [], "tpe": [], "random": []}  # (study, incumbent point or None) per optimiser seed
 for n in model_names:
     for step in ("bohb", "tpe", "random"):
         table = rows(n, step)
         if table is None: continue
         c = curve(table)
         print(f"| {step.upper()} {n} | " + " | ".join(cell(at(c, ga_total * p / 100)) for p in checkpoints) + " |")
-        p20 = at(c, ga_total * 0.2)
-        at20[step].append(p20[2] if p20 else math.inf)
-        train20[step].append(p20[1] if p20 else math.inf)
-        if p20: configs20[step].append((n, p20[3]))
+        at20[step].append((n, at(c, ga_total * 0.2)))
+
+def judge(column, goal_targets, what, reached, extra=lambda values: ""):
+    # Each optimiser's value at 20 % (point[column]; inf if it had fewer runs) against each GA
+    # seed's final one.
+    for step, points in at20.items():
+        if not points: continue
+        values = [p[column] if p else math.inf for _, p in points]
+        pairs = sum(v <= t for v in values for t in goal_targets)
+        print(f"{step.upper()} after {int(ga_total * 0.2)} runs (20 %): {what} median "
+              f"{statistics.median(values):.5f}, per seed " + ", ".join(f"{v:.4f}" for v in values)
+              + f"; {reached} in {pairs} of {len(values) * len(goal_targets)} (optimiser seed, "
+              "GA seed) pairs" + extra(values))
 # The incumbent an optimiser hands out after 20 % of the GA's runs, against the GA's final one.
 # (Not "any incumbent on the way": a later incumbent can be better in training and worse on
 # held-out seeds, and the user gets the later one.)
 print(f"\nGA's final incumbent, held-out mean: " + ", ".join(f"{t:.5f}" for t in targets)
       + (f" (mean {target:.5f})" if len(targets) > 1 else "") + " m")
-for step in ("bohb", "tpe", "random"):
-    values = at20[step]
-    if not values: continue
-    pairs = sum(v <= t for v in values for t in targets)
-    print(f"{step.upper()} after {int(ga_total * 0.2)} runs (20 %): held-out mean of the incumbent "
-          f"median {statistics.median(values):.5f}, per seed " + ", ".join(f"{v:.4f}" for v in values)
-          + f"; as good as the GA's final in {pairs} of {len(values) * len(targets)} "
-          f"(optimiser seed, GA seed) pairs; as good as the GA seeds' mean in "
-          f"{sum(v <= target for v in values)} of {len(values)} seeds")
+judge(2, targets, "held-out mean of the incumbent", "as good as the GA's final",
+      lambda values: f"; as good as the GA seeds' mean in {sum(v <= target for v in values)} "
+                     f"of {len(values)} seeds")
 # The goal read literally, on the anytime curves themselves: the best training value so far.
 # Both are a minimum over noisy runs, the GA's over five times as many, so this reading favours
 # the GA's luck; with the repeats resource BOHB's values are means of several runs as well.
 print(f"\nGA's final best training value: " + ", ".join(f"{t:.5f}" for t in train_targets) + " m")
-for step in ("bohb", "tpe", "random"):
-    values = train20[step]
-    if not values: continue
-    pairs = sum(v <= t for v in values for t in train_targets)
-    print(f"{step.upper()} after {int(ga_total * 0.2)} runs (20 %): best training value "
-          f"median {statistics.median(values):.5f}, per seed " + ", ".join(f"{v:.4f}" for v in values)
-          + f"; at or below the GA's final best in {pairs} of {len(values) * len(train_targets)} pairs")
+judge(1, train_targets, "best training value", "at or below the GA's final best")
 if confirm > 0:
     # Fresh seeds (base 2000) for the configs that decide the goal: an estimate that played no
     # part in choosing them. Difference of means with a 95 % normal interval (Welch).
     def stats(config):
         r = rerun(config, confirm, 2000)
         return (r["mean"], r["std"], r["n"]) if r["mean"] is not None else (math.inf, 0.0, 0)
-    ga_stats = [stats(c[0][-1][3]) for c in ga_curves.values()]
+    ga_configs = [c[0][-1][3] for c in ga_curves.values()]
+    ga_stats = [stats(config) for config in ga_configs]
     print(f"\nConfirmation on {confirm} fresh seeds: mean +- 95 % half-width, and the difference "
           "to each GA seed's final incumbent (negative: better than the GA), metres\n")
     print("| config | mean | " + " | ".join(f"minus {g}" for g in ga_names) + " |")
     print("|---|---:|" + "---:|" * len(ga_names))
-    def row(label, st):
-        m, sd, n = st
+    def row(label, config):
+        m, sd, n = stats(config)
         half = 1.96 * sd / math.sqrt(n) if n else math.inf
         cells = []
-        for gm, gsd, gn in ga_stats:
+        for ga_config, (gm, gsd, gn) in zip(ga_configs, ga_stats):
             h = 1.96 * math.sqrt(sd * sd / max(n, 1) + gsd * gsd / max(gn, 1))
-            cells.append(f"{m - gm:+.4f} +- {h:.4f}")
+            cells.append("same config" if config == ga_config else f"{m - gm:+.4f} +- {h:.4f}")
         print(f"| {label} | {m:.4f} +- {half:.4f} | " + " | ".join(cells) + " |")
-    for name, st in zip(ga_names, ga_stats):
-        row(f"GA {name}, final", st)
-    for step, items in configs20.items():
-        for n, config in items:
-            row(f"{step.upper()} {n}, at 20 %", stats(config))
+    for name, config in zip(ga_names, ga_configs):
+        row(f"GA {name}, final", config)
+    for step, points in at20.items():
+        for n, p in points:
+            if p: row(f"{step.upper()} {n}, at 20 %", p[3])
 PY
