@@ -10,7 +10,8 @@
 # - GA_SEEDS (default 5): the thesis GA, POP x GENS runs (thesis 200 x 15 = 3,000);
 # - SEEDS (default "5 6 7 8"): BOHB (resource BOHB_RESOURCE, max resource BOHB_R, eta 3) on
 #   BOHB_SHARE (default 0.2) of the GA's runs, TPE on TPE_SHARE (default 0.2; 0 = no TPE) and
-#   random search on RANDOM_SHARE (default 0).
+#   random search on RANDOM_SHARE (default 0); all three with CONFIRM_RUNS (default 1): a
+#   config needs that many runs, re-runs paid from the budget, before it can be the incumbent.
 # A study's `seed:` drives both its optimiser and its training runs' seeds, so the seeds give
 # independent replicates. Re-running continues the stored studies (the runs are not repeated).
 #
@@ -37,6 +38,7 @@ tpe_share=${TPE_SHARE:-0.2}
 random_share=${RANDOM_SHARE:-0}  # > 0: random search too, the baseline model-based search must beat
 reeval=${REEVAL:-10}
 confirm=${CONFIRM:-30}   # fresh seeds for the final comparison (0 = none)
+confirm_runs=${CONFIRM_RUNS:-1}  # optimizer confirm_runs of BOHB, TPE and random search
 slamtune=$build/bin/slamtune
 [ -x "$slamtune" ] && [ -x "$build/bin/stvo" ] || { echo "build slamtune and stvo first" >&2; exit 2; }
 mkdir -p "$out/data" "$out/csv"
@@ -86,14 +88,17 @@ EOF
   echo "== $name: $ga_runs runs" >&2
   run_study "$out/$name.yaml" "$name"
 done
+# Studies with confirmation are other studies (other asks): their own names.
+suffix=$([ "$confirm_runs" -gt 1 ] && echo "-c$confirm_runs" || true)
+confirm_key=$([ "$confirm_runs" -gt 1 ] && echo ", confirm_runs: $confirm_runs" || true)
 for s in $seeds; do
-  name=model-$bohb_resource-r$bohb_r-s$s
+  name=model-$bohb_resource-r$bohb_r$suffix-s$s
   { study_head "$name" "$s"; cat <<EOF
   - train:
       name: bohb
       sequences: [train]
       parameters: space
-      optimizer: {kind: bohb, max_resource: $bohb_r, eta: 3, resource: $bohb_resource, iterations: 0}
+      optimizer: {kind: bohb, max_resource: $bohb_r, eta: 3, resource: $bohb_resource, iterations: 0$confirm_key}
       budget: {runs: $bohb_runs}
 EOF
     if [ "$tpe_runs" -gt 0 ]; then cat <<EOF
@@ -101,7 +106,7 @@ EOF
       name: tpe
       sequences: [train]
       parameters: space
-      optimizer: {kind: tpe}
+      optimizer: {kind: tpe$confirm_key}
       budget: {runs: $tpe_runs}
 EOF
     fi
@@ -110,7 +115,7 @@ EOF
       name: random
       sequences: [train]
       parameters: space
-      optimizer: {kind: random}
+      optimizer: {kind: random$confirm_key}
       budget: {runs: $random_runs}
 EOF
     fi
@@ -121,7 +126,7 @@ done
 
 echo "kind: stvo" > "$out/target.yaml"
 ga_names=$(for s in $ga_seeds; do printf 'ga-p%s-g%s-s%s ' "$pop" "$gens" "$s"; done)
-model_names=$(for s in $seeds; do printf 'model-%s-r%s-s%s ' "$bohb_resource" "$bohb_r" "$s"; done)
+model_names=$(for s in $seeds; do printf 'model-%s-r%s%s-s%s ' "$bohb_resource" "$bohb_r" "$suffix" "$s"; done)
 python3 - "$out" "$ga_runs" "$reeval" "$frames" "$slamtune" "$ga_names" "$model_names" "$confirm" <<'PY'
 import csv, json, math, os, statistics, subprocess, sys
 out, ga_total, reeval, frames, slamtune = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4], sys.argv[5]
@@ -152,9 +157,13 @@ def rows(study, step):
     path = f"{out}/csv/{study}/train_{step}.csv"
     return list(csv.DictReader(open(path))) if os.path.exists(path) else None
 
-def incumbents(table):
-    # (runs so far, training objective, config) whenever the best full-fidelity value improved.
-    # With the repeats resource only trials at the most repeats count as full fidelity.
+def incumbents(table, history):
+    # (runs so far, training objective, config) whenever the incumbent changed: the study's own
+    # record of the optimiser's incumbent (the lowest mean over a config's runs) when it has
+    # one, else, for studies from before it was recorded, the lowest single full-fidelity value
+    # (with the repeats resource only trials at the most repeats count as full fidelity).
+    if history:
+        return [(int(r["runs"]), float(r["mean"]), r["config"]) for r in history]
     most = max((int(r["repeats"] or 1) for r in table), default=1)
     runs, best, points = 0, math.inf, []
     for r in table:
@@ -169,10 +178,12 @@ def held_out(config):
     m = rerun(config, reeval, 1000)["mean"]
     return m if m is not None else math.inf
 
-def curve(table):
+def curve(study, step):
     # The incumbents, and the runs the optimiser had in all (its curve ends there).
+    table = rows(study, step)
     total = sum(int(r["runs"] or 0) for r in table)
-    return [(runs, train, held_out(config), config) for runs, train, config in incumbents(table)], total
+    points = incumbents(table, rows(study, f"{step}_incumbents"))
+    return [(runs, train, held_out(config), config) for runs, train, config in points], total
 
 def at(c, r):
     points, total = c
@@ -186,7 +197,7 @@ def at(c, r):
 def cell(p):
     return "-" if not p else f"{p[1]:.4f} / {p[2]:.4f}"
 
-ga_curves = {n: curve(rows(n, "ga")) for n in ga_names}
+ga_curves = {n: curve(n, "ga") for n in ga_names}
 targets = [c[0][-1][2] for c in ga_curves.values()]
 train_targets = [c[0][-1][1] for c in ga_curves.values()]
 target = statistics.mean(targets)
@@ -200,9 +211,8 @@ for n, c in ga_curves.items():
 at20 = {"bohb": [], "tpe": [], "random": []}  # (study, incumbent point or None) per optimiser seed
 for n in model_names:
     for step in ("bohb", "tpe", "random"):
-        table = rows(n, step)
-        if table is None: continue
-        c = curve(table)
+        if rows(n, step) is None: continue
+        c = curve(n, step)
         print(f"| {step.upper()} {n} | " + " | ".join(cell(at(c, ga_total * p / 100)) for p in checkpoints) + " |")
         at20[step].append((n, at(c, ga_total * 0.2)))
 

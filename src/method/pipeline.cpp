@@ -295,7 +295,15 @@ void Pipeline::run_train(const TrainStep& step) {
   std::size_t used_runs = 0;
   double used_seconds = 0.0;
   std::size_t trials = 0;
-  std::optional<double> best;
+  // The optimiser's incumbent whenever it changes (config or mean), with the runs spent so far:
+  // the anytime curve of what the step would hand out. Rebuilt in order on resume (the asks and
+  // tells replay), so storing the whole list each time keeps it exact.
+  nlohmann::json incumbents = nlohmann::json::array();
+  const auto incumbent_text = [&] {
+    const auto* incumbent = optimizer->incumbent();
+    return incumbent ? fmt::format("{:.5f} ({} runs)", incumbent->mean(), incumbent->runs)
+                     : std::string("-");
+  };
   // Seeds in training: run k of a config (counted over this step's trials of that config) uses
   // seed k of the "train" family, so configs are compared on common random numbers, and a
   // config asked again (the GA re-running a parent, Hyperband promoting one) gets fresh runs
@@ -313,9 +321,10 @@ void Pipeline::run_train(const TrainStep& step) {
       const auto repeats =
           static_cast<std::size_t>(std::max(request.fidelity.repeats, 1)) * step.repeats;
       const nlohmann::json attributes = {
-          {"optimizer_id", request.id}, {"group", request.group},
-          {"stage", request.stage},     {"frames_fraction", request.fidelity.frames_fraction},
-          {"repeats", repeats},         {"resource", request.fidelity.resource}};
+          {"optimizer_id", request.id},  {"group", request.group},
+          {"stage", request.stage},      {"frames_fraction", request.fidelity.frames_fraction},
+          {"repeats", repeats},          {"resource", request.fidelity.resource},
+          {"confirms", request.confirms}};
       const auto trial = storage_.add_trial(
           study_, {step.name, request.config,
                    train_trial_key(static_cast<std::int64_t>(request.id)), attributes});
@@ -370,24 +379,31 @@ void Pipeline::run_train(const TrainStep& step) {
       if (objective.value) {
         storage_.set_trial_state(records[i].id, study::TrialState::complete, objective.value);
         optimizer->tell(requests[i].id, optim::Outcome::success(*objective.value));
-        if (requests[i].fidelity.frames_fraction >= 1.0 && (!best || *objective.value < *best)) {
-          best = objective.value;
-        }
       } else {
         storage_.set_trial_state(records[i].id, study::TrialState::failed);
         optimizer->tell(requests[i].id,
                         optim::Outcome::failure(cause.empty() ? objective.failure : cause));
       }
+      if (const auto* incumbent = optimizer->incumbent()) {
+        const auto config = to_json(incumbent->config);
+        if (incumbents.empty() || incumbents.back()["config"] != config ||
+            incumbents.back()["mean"].get<double>() != incumbent->mean()) {
+          incumbents.push_back({{"runs", used_runs},
+                                {"trials", trials},
+                                {"config", config},
+                                {"mean", incumbent->mean()},
+                                {"config_runs", incumbent->runs}});
+          storage_.set_study_value(study_, incumbents_key(step.name), incumbents);
+        }
+      }
     }
     if (trials % std::max<std::size_t>(batch * 5, 10) < requests.size()) {
-      log_ << fmt::format("[{}] {} trials, {} runs, {:.0f} s of run time, best {}\n", step.name,
-                          trials, used_runs, used_seconds,
-                          best ? fmt::format("{:.5f}", *best) : std::string("-"));
+      log_ << fmt::format("[{}] {} trials, {} runs, {:.0f} s of run time, incumbent {}\n",
+                          step.name, trials, used_runs, used_seconds, incumbent_text());
     }
   }
-  log_ << fmt::format("[{}] finished: {} trials, {} runs, {:.0f} s of run time, best {}{}\n",
-                      step.name, trials, used_runs, used_seconds,
-                      best ? fmt::format("{:.5f}", *best) : std::string("-"),
+  log_ << fmt::format("[{}] finished: {} trials, {} runs, {:.0f} s of run time, incumbent {}{}\n",
+                      step.name, trials, used_runs, used_seconds, incumbent_text(),
                       optimizer->finished() ? " (optimiser done)" : " (budget spent)");
   mark_done(step.name, {{"trials", trials}, {"runs", used_runs}, {"run_seconds", used_seconds}});
 }

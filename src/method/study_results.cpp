@@ -15,6 +15,10 @@ std::string train_trial_key(std::int64_t optimizer_id) {
   return fmt::format("trial/{}", optimizer_id);
 }
 
+std::string incumbents_key(const std::string& train_step) {
+  return "incumbents:" + train_step;
+}
+
 std::string sensitivity_trial_key(const std::string& parameter, const ParamValue& value) {
   return parameter + "=" + slamtune::to_string(value);
 }
@@ -167,6 +171,7 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
     view.repeats = trial.attributes.value("repeats", std::int64_t{1});
     view.group = trial.attributes.value("group", -1);
     view.stage = trial.attributes.value("stage", -1);
+    view.confirms = trial.attributes.value("confirms", false);
     view.finished =
         trial.state == study::TrialState::complete || trial.state == study::TrialState::failed;
     view.objective = trial.state == study::TrialState::complete ? trial.objective : std::nullopt;
@@ -203,6 +208,14 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   }
   std::stable_sort(result.trials.begin(), result.trials.end(),
                    [](const auto& a, const auto& b) { return a.optimizer_id < b.optimizer_id; });
+  if (const auto stored = storage.study_value(study, incumbents_key(step.name))) {
+    for (const auto& j : *stored) {
+      result.incumbents.push_back({j.at("runs").get<std::size_t>(),
+                                   j.at("trials").get<std::size_t>(),
+                                   config_from_json(j.at("config")), j.at("mean").get<double>(),
+                                   j.at("config_runs").get<std::int64_t>()});
+    }
+  }
   if (!std::isfinite(result.started_at)) result.started_at = 0.0;
   return result;
 }

@@ -64,6 +64,7 @@ struct TrainTrialView {
   std::int64_t repeats = 1;
   int group = -1;
   int stage = -1;
+  bool confirms = false;  // a confirming re-run of an earlier config (optimizer confirm_runs)
   std::size_t runs = 0;
   double run_seconds = 0.0;  // sum of the trial's run wall times
   double finished_at = 0.0;  // latest run end, unix seconds
@@ -72,11 +73,22 @@ struct TrainTrialView {
   bool full_fidelity() const { return frames_fraction >= 1.0; }
 };
 
+// The optimiser's incumbent (its noise-aware answer: the lowest mean over a config's runs,
+// Optimizer::incumbent()) from the moment it changed: the step's anytime curve.
+struct IncumbentPoint {
+  std::size_t runs = 0;    // training runs spent when it became the incumbent
+  std::size_t trials = 0;  // trials told by then
+  Config config;
+  double mean = 0.0;             // its objective, the mean over its runs
+  std::int64_t config_runs = 0;  // as the optimiser counts them (trials x fidelity repeats)
+};
+
 struct TrainResult {
   std::string name;
   std::string optimizer;
   std::vector<std::string> sequences;
-  std::vector<TrainTrialView> trials;  // in the optimiser's order
+  std::vector<TrainTrialView> trials;      // in the optimiser's order
+  std::vector<IncumbentPoint> incumbents;  // in order; empty for studies from before v0.5
   std::size_t runs = 0;
   double run_seconds = 0.0;
   double started_at = 0.0;  // earliest run start, unix seconds
@@ -122,6 +134,7 @@ struct StudyResults {
 };
 
 // Trial keys and step names in storage.
+std::string incumbents_key(const std::string& train_step);
 inline constexpr const char* kBaselineStep = "baseline";
 inline constexpr const char* kSensitivityStep = "sensitivity";
 inline constexpr const char* kDefaultTrialKey = "default";

@@ -92,9 +92,16 @@ std::vector<AnytimePoint> run_benchmark(Optimizer& optimizer, const BenchmarkFun
       const double truth = f.evaluate(r.config);
       best_evaluated = std::min(best_evaluated, truth);
       if (r.fidelity.frames_fraction >= 1.0) best_full = std::min(best_full, truth);
-      const auto* best = optimizer.best();
-      curve.push_back({runs, f.evaluate(best->request.config), best->outcome->value(),
-                       best_evaluated, best_full});
+      // Before any full-fidelity success (a bracket still on prefixes) the incumbent is the best
+      // of the highest resource so far.
+      if (const auto* incumbent = optimizer.incumbent()) {
+        curve.push_back(
+            {runs, f.evaluate(incumbent->config), incumbent->mean(), best_evaluated, best_full});
+      } else {
+        const auto* best = optimizer.best();
+        curve.push_back({runs, f.evaluate(best->request.config), best->outcome->value(),
+                         best_evaluated, best_full});
+      }
     }
   }
   return curve;

@@ -37,7 +37,8 @@ class Optimizer;
 // A run over a fraction q of the frames costs q runs and has noise noise_sd / sqrt(q) (the
 // synthetic analogue of an ATE over a prefix of the sequence).
 // After every told trial the curve gets a point: runs so far and the true (noise-free) value
-// of the optimiser's incumbent, best(), which is what the study would hand to the user.
+// of the optimiser's incumbent() (its lowest mean; best() until a full-fidelity success),
+// which is what the study would hand to the user.
 struct AnytimePoint {
   double runs = 0.0;  // repeats * frames_fraction summed
   double incumbent_true = 0.0;

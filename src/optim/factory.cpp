@@ -100,6 +100,13 @@ void read_fixed_fidelity(Keys& keys, Optimizer& optimizer) {
   optimizer.set_fixed_fidelity(f);
 }
 
+// `confirm_runs:` for the kinds whose search tolerates re-runs between its own trials: a config
+// needs that many runs before it can be the incumbent (1 = the lowest mean, no re-runs). Not for
+// grid (a fixed order) or the GA (the thesis's procedure, generation by generation).
+void read_confirmation(Keys& keys, Optimizer& optimizer) {
+  optimizer.set_confirmation_runs(static_cast<int>(keys.count("confirm_runs", 1, 1)));
+}
+
 HyperbandOptions read_hyperband(Keys& keys) {
   HyperbandOptions o;
   o.max_resource = keys.number("max_resource", o.max_resource);
@@ -148,6 +155,7 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
     } else if (kind == "random") {
       optimizer = std::make_unique<RandomSearch>(std::move(space), seed);
       read_fixed_fidelity(keys, *optimizer);
+      read_confirmation(keys, *optimizer);
       keys.check_unknown();
     } else if (kind == "ga") {
       GeneticOptions o;
@@ -163,8 +171,9 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
       keys.check_unknown();
     } else if (kind == "hyperband") {
       const auto o = read_hyperband(keys);
-      keys.check_unknown();
       optimizer = std::make_unique<Hyperband>(std::move(space), o, seed);
+      read_confirmation(keys, *optimizer);
+      keys.check_unknown();
     } else if (kind == "tpe") {
       TpeOptions o;
       o.n_startup = keys.count("n_startup", o.n_startup);
@@ -177,6 +186,7 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
       o.exact_limit = keys.count("exact_limit", o.exact_limit);
       optimizer = std::make_unique<Tpe>(std::move(space), o, seed);
       read_fixed_fidelity(keys, *optimizer);
+      read_confirmation(keys, *optimizer);
       keys.check_unknown();
     } else {
       BohbOptions o;
@@ -188,8 +198,9 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
       o.min_bandwidth = keys.number("min_bandwidth", o.min_bandwidth);
       o.min_points = keys.count("min_points", o.min_points);
       o.max_kde_points = keys.count("max_kde_points", o.max_kde_points, 2);
-      keys.check_unknown();
       optimizer = std::make_unique<Bohb>(std::move(space), o, seed);
+      read_confirmation(keys, *optimizer);
+      keys.check_unknown();
     }
     return optimizer;
   } catch (const std::invalid_argument& e) {

@@ -84,7 +84,7 @@ void GeneticAlgorithm::complete_generation() {
   g.failures = static_cast<std::size_t>(std::count_if(
       g.ranked.begin(), g.ranked.end(), [](const Individual& i) { return !i.outcome->ok(); }));
   completed_.push_back(std::move(g));
-  if (!finished()) breed_next_generation();
+  if (!search_finished()) breed_next_generation();
 }
 
 void GeneticAlgorithm::breed_next_generation() {

@@ -61,7 +61,7 @@ class GeneticAlgorithm final : public Optimizer {
   GeneticAlgorithm(SearchSpace space, GeneticOptions options, std::uint64_t seed);
 
   std::string_view kind() const override { return "ga"; }
-  bool finished() const override { return completed_.size() >= options_.generations; }
+  bool search_finished() const override { return completed_.size() >= options_.generations; }
   const GeneticOptions& options() const { return options_; }
   // Every fully evaluated generation, oldest first.
   const std::vector<Generation>& generations() const { return completed_; }

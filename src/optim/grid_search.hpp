@@ -13,7 +13,7 @@ class GridSearch final : public Optimizer {
   explicit GridSearch(SearchSpace space);
 
   std::string_view kind() const override { return "grid"; }
-  bool finished() const override { return next_ >= size_; }
+  bool search_finished() const override { return next_ >= size_; }
   std::uint64_t grid_size() const { return size_; }
 
  private:

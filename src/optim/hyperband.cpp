@@ -114,7 +114,7 @@ Hyperband::Hyperband(SearchSpace space, HyperbandOptions options, std::uint64_t 
   if (options_.max_repeats < 1) throw std::invalid_argument("Hyperband max_repeats must be >= 1");
 }
 
-bool Hyperband::finished() const {
+bool Hyperband::search_finished() const {
   return options_.iterations != 0 && started_ >= options_.iterations * plan_.size() &&
          active_.empty();
 }

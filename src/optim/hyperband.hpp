@@ -62,7 +62,7 @@ class Hyperband : public Optimizer {
   Hyperband(SearchSpace space, HyperbandOptions options, std::uint64_t seed);
 
   std::string_view kind() const override { return "hyperband"; }
-  bool finished() const override;
+  bool search_finished() const override;
   const HyperbandOptions& options() const { return options_; }
   const std::vector<BracketPlan>& brackets() const { return plan_; }
 
@@ -72,6 +72,12 @@ class Hyperband : public Optimizer {
   // Called for every told trial, after the bracket bookkeeping.
   virtual void on_result(const TrialRecord& /*record*/) {}
   Rng& rng() { return rng_; }
+  // Every rung runs the whole sequence or a prefix of it; only the whole measures the objective.
+  double full_frames_fraction() const override { return 1.0; }
+  // The top rung's repeats: only configs that got that far were fully evaluated.
+  int full_evaluation_runs() const override {
+    return fidelity_for(options_.max_resource, options_).repeats;
+  }
 
  private:
   struct Bracket {

@@ -1,5 +1,6 @@
 #include "optim/optimizer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -22,6 +23,8 @@ std::uint64_t digest_of(const std::vector<TrialRequest>& requests) {
     mix(config_key(r.config));
     mix(to_string(ParamValue{r.fidelity.resource}) + "/" + std::to_string(r.fidelity.repeats) +
         "/" + to_string(ParamValue{r.fidelity.frames_fraction}));
+    // Only when set, so that the logs of studies without confirmation keep their digests.
+    if (r.confirms) mix("confirms");
   }
   return h;
 }
@@ -99,14 +102,22 @@ Optimizer::Optimizer(SearchSpace space) : space_(std::move(space)) {
 
 std::vector<TrialRequest> Optimizer::ask(std::size_t n) {
   std::vector<TrialRequest> requests;
-  if (n > 0 && !finished()) {
-    const TrialId first = trials_.size();
-    auto proposals = propose(n, first);
-    if (proposals.size() > n) throw std::logic_error("optimiser proposed more than asked");
-    for (auto& p : proposals) {
-      TrialRequest r{trials_.size(), std::move(p.config), p.fidelity, p.group, p.stage};
-      trials_.push_back({r, std::nullopt});
-      requests.push_back(std::move(r));
+  const auto add = [&](Proposal p, bool confirms) {
+    TrialRequest r{trials_.size(), std::move(p.config), p.fidelity, p.group, p.stage, confirms};
+    trials_.push_back({r, std::nullopt});
+    requests.push_back(std::move(r));
+  };
+  if (n > 0) {
+    // Confirmations first: the incumbent should not wait behind a batch of new configs.
+    while (requests.size() < n && !confirmations_.empty()) {
+      add(std::move(confirmations_.front()), true);
+      confirmations_.pop_front();
+    }
+    const std::size_t wanted = n - requests.size();
+    if (wanted > 0 && !search_finished()) {
+      auto proposals = propose(wanted, trials_.size());
+      if (proposals.size() > wanted) throw std::logic_error("optimiser proposed more than asked");
+      for (auto& p : proposals) add(std::move(p), false);
     }
     outstanding_ += requests.size();
   }
@@ -125,7 +136,77 @@ void Optimizer::tell(TrialId id, const Outcome& outcome) {
   record.outcome = outcome;
   --outstanding_;
   events_.push_back({Event::Kind::kTell, 0, 0, 0, id, outcome});
-  observe(record);
+  pool(record);
+  if (record.request.confirms) {
+    confirming_.erase(config_key(record.request.config));
+  } else {
+    observe(record);
+  }
+  queue_confirmation(record);
+}
+
+bool Optimizer::finished() const {
+  if (!search_finished() || !confirmations_.empty()) return false;
+  // A trial still out could make its config a challenger that needs confirming.
+  return confirmation_runs_ <= 1 || outstanding_ == 0;
+}
+
+void Optimizer::pool(const TrialRecord& record) {
+  const double fraction = record.request.fidelity.frames_fraction;
+  const std::string key = config_key(record.request.config);
+  const auto [it, inserted] = estimates_[fraction].try_emplace(key);
+  ConfigEstimate& e = it->second;
+  if (inserted) {
+    e.config = record.request.config;
+    e.frames_fraction = fraction;
+    e.first = record.request.id;
+  }
+  const bool ranked = fraction == full_frames_fraction();
+  const auto ranking = [&] { return RankKey{e.mean(), e.first, key}; };
+  if (ranked && !e.failed && e.runs > 0) {
+    ranked_all_.erase(ranking());
+    ranked_qualified_.erase(ranking());
+  }
+  if (record.outcome->ok()) {
+    const int repeats = std::max(record.request.fidelity.repeats, 1);
+    e.sum += record.outcome->value() * repeats;
+    e.runs += repeats;
+  } else {
+    e.failed = true;
+  }
+  if (ranked && !e.failed && e.runs > 0) {
+    ranked_all_.insert(ranking());
+    if (e.runs >= qualifying_runs()) ranked_qualified_.insert(ranking());
+  }
+}
+
+void Optimizer::queue_confirmation(const TrialRecord& record) {
+  if (confirmation_runs_ <= 1 || record.request.confirms || !record.outcome->ok()) return;
+  const double fraction = record.request.fidelity.frames_fraction;
+  if (fraction != full_frames_fraction()) return;
+  const std::string key = config_key(record.request.config);
+  if (confirming_.contains(key)) return;
+  const ConfigEstimate& e = estimates_.at(fraction).at(key);
+  if (e.failed || e.runs >= confirmation_runs_) return;
+  // Only a challenger: a config that would be the incumbent now, or beats it on its runs so far.
+  const ConfigEstimate* current = incumbent();
+  if (current != &e && !(e.mean() < current->mean())) return;
+  Fidelity fidelity = record.request.fidelity;
+  fidelity.repeats = confirmation_runs_ - e.runs;
+  confirmations_.push_back({e.config, fidelity, -1, -1});
+  confirming_.insert(key);
+}
+
+const ConfigEstimate* Optimizer::incumbent() const {
+  const auto& ranked = ranked_qualified_.empty() ? ranked_all_ : ranked_qualified_;
+  if (ranked.empty()) return nullptr;
+  return &estimates_.at(full_frames_fraction()).at(std::get<2>(*ranked.begin()));
+}
+
+void Optimizer::set_confirmation_runs(int runs) {
+  if (!trials_.empty()) throw std::logic_error("set_confirmation_runs after the first ask");
+  if (runs < 1) throw std::invalid_argument("confirmation runs must be >= 1");
+  confirmation_runs_ = runs;
 }
 
 void Optimizer::replay(const std::vector<Event>& events) {

@@ -15,13 +15,23 @@
 //   options and seed reaches the same state through replay(events) (which checks every
 //   replayed request against the recorded one). Outstanding requests (asked, not told) are
 //   outstanding again after the replay, with the same ids: run them and tell.
+// - Noise: one run of a noisy objective can be lucky, and the lowest single value then sticks
+//   as the answer however long the search runs. incumbent() is the config with the lowest
+//   mean over all its runs; with set_confirmation_runs(k > 1), a config whose first runs beat
+//   the incumbent is re-run (a confirming trial, paid from the budget like any other) until it
+//   has k runs, and only configs with k runs can be the incumbent. This is the intensification
+//   of SMAC (Hutter et al. 2011) in its simplest form: a challenger must hold up on fresh runs.
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
+#include <map>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "core/config.hpp"
@@ -51,6 +61,9 @@ struct TrialRequest {
   // (0-based), and Hyperband rung; -1 when not applicable.
   int group = -1;
   int stage = -1;
+  // A re-run of an earlier config to confirm it before it may become the incumbent; not the
+  // search's own proposal (its outcome refines the config's mean, the search never sees it).
+  bool confirms = false;
 };
 
 // The outcome of a trial: a value, or a failure (with an optional cause) that is not a number.
@@ -72,6 +85,18 @@ class Outcome {
 struct TrialRecord {
   TrialRequest request;
   std::optional<Outcome> outcome;  // empty while outstanding
+};
+
+// What all told runs of one config at one frames fraction say: the trials' values pooled,
+// each weighted by its repeats (a trial's value is already the mean of its repeats).
+struct ConfigEstimate {
+  Config config;
+  double frames_fraction = 1.0;
+  double sum = 0.0;     // sum of value * repeats over the successful trials
+  int runs = 0;         // successful runs pooled
+  bool failed = false;  // some trial of this config failed: it is never the incumbent
+  TrialId first = 0;    // its first trial, for deterministic ties
+  double mean() const { return sum / runs; }
 };
 
 // One ask or tell, in order: the replay log.
@@ -97,8 +122,9 @@ class Optimizer {
   Optimizer& operator=(const Optimizer&) = delete;
 
   virtual std::string_view kind() const = 0;
-  // No request will come any more (grid exhausted, last generation or bracket done).
-  virtual bool finished() const = 0;
+  // No request will come any more: the search is done (grid exhausted, last generation or
+  // bracket done) and no confirming re-run is queued or could still be triggered.
+  bool finished() const;
 
   std::vector<TrialRequest> ask(std::size_t n);
   // Throws std::invalid_argument for an unknown id or an id told before.
@@ -116,6 +142,24 @@ class Optimizer {
   // The successful trial with the lowest value among those at the highest resource that has a
   // success (lower resources are not comparable); nullptr before any success.
   const TrialRecord* best() const;
+  // The config this optimiser hands out now, noise-aware: among successful configs at the full
+  // frames fraction, the lowest mean over their runs, where only configs with qualifying_runs()
+  // runs count once one has them. nullptr before any success at full fidelity.
+  const ConfigEstimate* incumbent() const;
+  // Every config's pooled estimate, by frames fraction then config_key.
+  const std::map<double, std::map<std::string, ConfigEstimate>>& estimates() const {
+    return estimates_;
+  }
+
+  // Runs a config needs before it can be the incumbent (1: no confirmation). Set before the
+  // first ask; only optimisers whose search tolerates interleaved re-runs offer it (factory).
+  void set_confirmation_runs(int runs);
+  int confirmation_runs() const { return confirmation_runs_; }
+  // Runs that make a config a candidate for incumbent: the confirmation runs when set, else
+  // what the search itself gives its fully evaluated configs (Hyperband's top rung).
+  int qualifying_runs() const {
+    return confirmation_runs_ > 1 ? confirmation_runs_ : full_evaluation_runs();
+  }
 
   // Single-fidelity optimisers (grid, random, ga, tpe) run every trial at this fidelity, e.g.
   // 3 repeats averaged; Hyperband and BOHB set their own per rung. Set before the first ask.
@@ -130,10 +174,17 @@ class Optimizer {
     int group = -1;
     int stage = -1;
   };
+  // The search has nothing more to propose (grid exhausted, last generation or bracket done).
+  virtual bool search_finished() const = 0;
   // Up to n proposals; the first gets id `first_id`, the next first_id + 1, ...
   virtual std::vector<Proposal> propose(std::size_t n, TrialId first_id) = 0;
-  // The record of a trial just told (its outcome is set).
+  // The record of a trial the search proposed, just told (its outcome is set). Confirming
+  // re-runs are not passed here; they show in estimates().
   virtual void observe(const TrialRecord& record) = 0;
+  // The frames fraction at which trials measure the objective itself (prefixes do not).
+  virtual double full_frames_fraction() const { return fixed_fidelity_.frames_fraction; }
+  // Runs the search gives the configs it evaluates fully, e.g. the repeats of the top rung.
+  virtual int full_evaluation_runs() const { return 1; }
 
  private:
   SearchSpace space_;
@@ -141,6 +192,18 @@ class Optimizer {
   std::vector<Event> events_;
   std::size_t outstanding_ = 0;
   Fidelity fixed_fidelity_;
+
+  void pool(const TrialRecord& record);
+  void queue_confirmation(const TrialRecord& record);
+  std::map<double, std::map<std::string, ConfigEstimate>> estimates_;
+  // Successful full-fidelity configs ranked by (mean, first trial), all and those with
+  // qualifying_runs(): the incumbent is the front of one, kept in order as means change.
+  using RankKey = std::tuple<double, TrialId, std::string>;
+  std::set<RankKey> ranked_all_;
+  std::set<RankKey> ranked_qualified_;
+  int confirmation_runs_ = 1;
+  std::deque<Proposal> confirmations_;  // queued, not asked yet
+  std::set<std::string> confirming_;    // config keys with a queued or outstanding re-run
 };
 
 // Orders outcomes for ranking: successes by value, then failures; ties by trial id, so every

@@ -15,7 +15,7 @@ RandomSearch::RandomSearch(SearchSpace space, std::uint64_t seed)
   cardinality_ = this->space().cardinality();
 }
 
-bool RandomSearch::finished() const {
+bool RandomSearch::search_finished() const {
   return cardinality_ && seen_.size() >= *cardinality_;
 }
 
@@ -48,7 +48,7 @@ Config RandomSearch::draw_unseen() {
 
 std::vector<Optimizer::Proposal> RandomSearch::propose(std::size_t n, TrialId /*first_id*/) {
   std::vector<Proposal> proposals;
-  while (proposals.size() < n && !finished())
+  while (proposals.size() < n && !search_finished())
     proposals.push_back({draw_unseen(), fixed_fidelity()});
   return proposals;
 }

@@ -15,7 +15,7 @@ class RandomSearch final : public Optimizer {
   RandomSearch(SearchSpace space, std::uint64_t seed);
 
   std::string_view kind() const override { return "random"; }
-  bool finished() const override;
+  bool search_finished() const override;
 
  private:
   std::vector<Proposal> propose(std::size_t n, TrialId first_id) override;

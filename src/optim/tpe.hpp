@@ -74,7 +74,7 @@ class Tpe final : public Optimizer {
   Tpe(SearchSpace space, TpeOptions options, std::uint64_t seed);
 
   std::string_view kind() const override { return "tpe"; }
-  bool finished() const override { return false; }
+  bool search_finished() const override { return false; }
 
  private:
   std::vector<Proposal> propose(std::size_t n, TrialId first_id) override;

@@ -79,14 +79,29 @@ Table train_table(const method::TrainResult& train) {
   Table t{"train_" + train.name,
           fmt::format("Training '{}' ({}) on {}", train.name, train.optimizer,
                       fmt::join(train.sequences, ", ")),
-          {"trial", "group", "stage", "frames_fraction", "repeats", "objective", "runs",
+          {"trial", "group", "stage", "confirms", "frames_fraction", "repeats", "objective", "runs",
            "run_seconds", "failure", "config"},
           {}};
   for (const auto& trial : train.trials) {
     t.add_row({Cell{trial.optimizer_id}, Cell{std::int64_t{trial.group}},
-               Cell{std::int64_t{trial.stage}}, trial.frames_fraction, Cell{trial.repeats},
-               optional_number(trial.objective), count(trial.runs), trial.run_seconds,
-               text(trial.failure), text(config_key(trial.config))});
+               Cell{std::int64_t{trial.stage}}, text(trial.confirms ? "yes" : "no"),
+               trial.frames_fraction, Cell{trial.repeats}, optional_number(trial.objective),
+               count(trial.runs), trial.run_seconds, text(trial.failure),
+               text(config_key(trial.config))});
+  }
+  return t;
+}
+
+Table incumbents_table(const method::TrainResult& train) {
+  Table t{"train_" + train.name + "_incumbents",
+          fmt::format("Incumbent of '{}' ({}) whenever it changed: lowest mean over a config's "
+                      "runs",
+                      train.name, train.optimizer),
+          {"runs", "trials", "mean", "config_runs", "config"},
+          {}};
+  for (const auto& p : train.incumbents) {
+    t.add_row(
+        {count(p.runs), count(p.trials), p.mean, Cell{p.config_runs}, text(config_key(p.config))});
   }
   return t;
 }
@@ -162,7 +177,10 @@ std::vector<Table> study_tables(const method::StudyResults& results) {
     tables.push_back(sensitivity_table(*results.sensitivity));
     tables.push_back(sensitivity_points_table(*results.sensitivity));
   }
-  for (const auto& train : results.trains) tables.push_back(train_table(train));
+  for (const auto& train : results.trains) {
+    tables.push_back(train_table(train));
+    tables.push_back(incumbents_table(train));
+  }
   if (results.selection) tables.push_back(selection_table(*results.selection));
   for (const auto& test : results.tests) {
     tables.push_back(rates_table(test));

@@ -17,6 +17,7 @@ Table baseline_runs_table(const method::BaselineResult& baseline);
 Table sensitivity_table(const method::SensitivityResult& sensitivity);
 Table sensitivity_points_table(const method::SensitivityResult& sensitivity);
 Table train_table(const method::TrainResult& train);
+Table incumbents_table(const method::TrainResult& train);
 Table selection_table(const std::vector<method::SelectedConfig>& selection);
 Table rates_table(const method::TestResult& test);
 Table error_reduction_table(const method::TestResult& test);

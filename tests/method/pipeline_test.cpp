@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/input_error.hpp"
+#include "core/statistics.hpp"
 #include "model_executor.hpp"
 
 namespace slamtune::method {
@@ -189,6 +190,66 @@ TEST_F(PipelineTest, ReRunConfigsInTrainingGetFreshSeedsAndConfigsShareTheirFirs
   }
   EXPECT_GT(re_run, 0u);              // the GA did re-run parents
   EXPECT_EQ(first_seeds.size(), 1u);  // every config's first run used the same seed
+}
+
+// With confirm_runs, a config that beats the incumbent on its first run is re-run on fresh seeds
+// before it takes over; the stored incumbent history ends at a config with that many runs, its
+// mean the mean of those runs, and a resumed study rebuilds the same history without a run.
+TEST_F(PipelineTest, ConfirmingReRunsDecideTheIncumbentAndItsHistorySurvivesAResume) {
+  const std::string text = std::string(kStudy).replace(
+      kStudy.find("optimizer: {kind: random}, budget: {runs: 30}"),
+      std::string("optimizer: {kind: random}, budget: {runs: 30}").size(),
+      "optimizer: {kind: random, confirm_runs: 3}, budget: {runs: 30}");
+  file = parse_study_file(text, "/tmp/model.yaml");
+  {
+    Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
+    pipeline.run();
+  }
+  const auto results = collect_results(file, *storage);
+  const auto& train = results.trains[0];
+  std::map<std::string, std::vector<double>> values;  // per config: each run's ATE
+  std::set<std::string> seen;
+  std::size_t confirming = 0;
+  for (const auto& trial : train.trials) {
+    const std::string key = config_key(trial.config);
+    if (trial.confirms) {
+      ++confirming;
+      EXPECT_TRUE(seen.contains(key)) << "a confirming trial re-runs an earlier config";
+      EXPECT_EQ(static_cast<std::size_t>(trial.repeats) + values[key].size(), 3u);
+    }
+    seen.insert(key);
+    for (std::int64_t r = 0; r < trial.repeats; ++r) values[key].push_back(*trial.objective);
+  }
+  EXPECT_GT(confirming, 0u);
+  ASSERT_FALSE(train.incumbents.empty());
+  for (std::size_t i = 1; i < train.incumbents.size(); ++i) {
+    EXPECT_GE(train.incumbents[i].runs, train.incumbents[i - 1].runs);
+  }
+  const auto& last = train.incumbents.back();
+  EXPECT_EQ(last.config_runs, 3);
+  const auto& runs = values.at(config_key(last.config));
+  EXPECT_NEAR(last.mean, mean(runs), 1e-12);
+  // No config with 3 runs has a lower mean.
+  for (const auto& [key, v] : values) {
+    if (v.size() >= 3) {
+      EXPECT_GE(mean(v), last.mean - 1e-12) << key;
+    }
+  }
+
+  const std::size_t executed = executor->executed;
+  for (const auto* step : {"baseline", "sensitivity", "rs", "select", "test", "full"}) {
+    storage->set_study_value(1, std::string("done:") + step, nullptr);
+  }
+  Pipeline again(file, model_setup(), *storage, *executor, log, true);
+  again.run();
+  EXPECT_EQ(executor->executed, executed);
+  const auto resumed = collect_results(file, *storage).trains[0].incumbents;
+  ASSERT_EQ(resumed.size(), train.incumbents.size());
+  for (std::size_t i = 0; i < resumed.size(); ++i) {
+    EXPECT_EQ(resumed[i].runs, train.incumbents[i].runs);
+    EXPECT_EQ(resumed[i].config, train.incumbents[i].config);
+    EXPECT_EQ(resumed[i].mean, train.incumbents[i].mean);
+  }
 }
 
 // A space where every config that runs is worse than the default (a = 1.0 in the model):

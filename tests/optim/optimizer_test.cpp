@@ -55,7 +55,10 @@ const std::vector<std::string> kAllKinds = {"{kind: grid}",
                                             "{kind: ga, population: 12, generations: 4}",
                                             "{kind: hyperband, max_resource: 9}",
                                             "{kind: tpe, n_startup: 5}",
-                                            "{kind: bohb, max_resource: 9, iterations: 0}"};
+                                            "{kind: bohb, max_resource: 9, iterations: 0}",
+                                            "{kind: tpe, n_startup: 5, confirm_runs: 3}",
+                                            "{kind: bohb, max_resource: 1, iterations: 0, "
+                                            "confirm_runs: 3}"};
 
 TEST(Optimizer, EveryKindIsDeterministicAndResumesByReplay) {
   for (const auto& yaml : kAllKinds) {
@@ -72,6 +75,7 @@ TEST(Optimizer, EveryKindIsDeterministicAndResumesByReplay) {
     for (std::size_t i = 0; i < a->trials().size(); ++i) {
       EXPECT_EQ(a->trials()[i].request.config, b->trials()[i].request.config) << yaml;
       EXPECT_EQ(a->trials()[i].request.fidelity, b->trials()[i].request.fidelity) << yaml;
+      EXPECT_EQ(a->trials()[i].request.confirms, b->trials()[i].request.confirms) << yaml;
     }
     // Both continue identically after the outstanding ones are told.
     for (const auto& r : pending) {
@@ -147,6 +151,14 @@ TEST(Factory, UnknownKindsKeysAndBadValuesNameTheLine) {
   expect_factory_error("kind: tpe\ngamma: 2\n", 1, "gamma");
   expect_factory_error("{population: 3}", 1, "kind");
   expect_factory_error("kind: grid\neta: 3\n", 2, "unknown key 'eta'");
+  // Confirmation runs only where the search tolerates re-runs between its own trials.
+  expect_factory_error("kind: ga\npopulation: 8\nconfirm_runs: 3\n", 3,
+                       "unknown key 'confirm_runs'");
+  expect_factory_error("kind: grid\nconfirm_runs: 3\n", 2, "unknown key 'confirm_runs'");
+  expect_factory_error("kind: bohb\nconfirm_runs: 0\n", 2, "whole number >= 1");
+  EXPECT_EQ(make("{kind: bohb, confirm_runs: 3}")->confirmation_runs(), 3);
+  EXPECT_EQ(make("{kind: random, confirm_runs: 2}")->confirmation_runs(), 2);
+  EXPECT_EQ(make("{kind: tpe}")->confirmation_runs(), 1);
   for (const auto& kind : optimizer_kinds()) EXPECT_EQ(make("{kind: " + kind + "}")->kind(), kind);
 }
 
