@@ -45,6 +45,14 @@ PipelineSetup model_setup() {
   return setup;
 }
 
+// kStudy with the train step's optimizer and budget replaced.
+StudyFile with_training(const std::string& optimizer_and_budget) {
+  const std::string original = "optimizer: {kind: random}, budget: {runs: 30}";
+  const std::string text =
+      std::string(kStudy).replace(kStudy.find(original), original.size(), optimizer_and_budget);
+  return parse_study_file(text, "/tmp/model.yaml");
+}
+
 class PipelineTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -162,11 +170,7 @@ TEST_F(PipelineTest, SeveralTrainingSequencesAreNormalisedByTheDefault) {
 // Training compares configs on common seeds (run k of every config shares seed k), and a
 // config asked again - the GA re-running its parents - gets fresh seeds, not a copy of its run.
 TEST_F(PipelineTest, ReRunConfigsInTrainingGetFreshSeedsAndConfigsShareTheirFirstSeed) {
-  const std::string text = std::string(kStudy).replace(
-      kStudy.find("optimizer: {kind: random}, budget: {runs: 30}"),
-      std::string("optimizer: {kind: random}, budget: {runs: 30}").size(),
-      "optimizer: {kind: ga, population: 8, generations: 4}, budget: {runs: 32}");
-  file = parse_study_file(text, "/tmp/model.yaml");
+  file = with_training("optimizer: {kind: ga, population: 8, generations: 4}, budget: {runs: 32}");
   Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
   pipeline.run();
   std::map<study::TrialId, std::string> config_of_trial;
@@ -196,11 +200,7 @@ TEST_F(PipelineTest, ReRunConfigsInTrainingGetFreshSeedsAndConfigsShareTheirFirs
 // before it takes over; the stored incumbent history ends at a config with that many runs, its
 // mean the mean of those runs, and a resumed study rebuilds the same history without a run.
 TEST_F(PipelineTest, ConfirmingReRunsDecideTheIncumbentAndItsHistorySurvivesAResume) {
-  const std::string text = std::string(kStudy).replace(
-      kStudy.find("optimizer: {kind: random}, budget: {runs: 30}"),
-      std::string("optimizer: {kind: random}, budget: {runs: 30}").size(),
-      "optimizer: {kind: random, confirm_runs: 3}, budget: {runs: 30}");
-  file = parse_study_file(text, "/tmp/model.yaml");
+  file = with_training("optimizer: {kind: random, confirm_runs: 3}, budget: {runs: 30}");
   {
     Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
     pipeline.run();
