@@ -181,7 +181,7 @@ void Optimizer::pool(const TrialRecord& record) {
 }
 
 void Optimizer::queue_confirmation(const TrialRecord& record) {
-  if (confirmation_runs_ <= 1 || record.request.confirms || !record.outcome->ok()) return;
+  if (confirmation_runs_ <= 1 || !record.outcome->ok()) return;
   const double fraction = record.request.fidelity.frames_fraction;
   if (fraction != full_frames_fraction()) return;
   const std::string key = config_key(record.request.config);
@@ -189,10 +189,12 @@ void Optimizer::queue_confirmation(const TrialRecord& record) {
   const ConfigEstimate& e = estimates_.at(fraction).at(key);
   if (e.failed || e.runs >= confirmation_runs_) return;
   // Only a challenger: a config that would be the incumbent now, or beats it on its runs so far.
+  // A race, in doubling stages (1, 2, 4, ... more runs): one that falls behind the incumbent
+  // after a stage stops there, so most challengers cost a run or two, not k - 1.
   const ConfigEstimate* current = incumbent();
   if (current != &e && !(e.mean() < current->mean())) return;
   Fidelity fidelity = record.request.fidelity;
-  fidelity.repeats = confirmation_runs_ - e.runs;
+  fidelity.repeats = std::min(e.runs, confirmation_runs_ - e.runs);
   confirmations_.push_back({e.config, fidelity, -1, -1});
   confirming_.insert(key);
 }

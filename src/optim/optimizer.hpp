@@ -17,10 +17,11 @@
 //   outstanding again after the replay, with the same ids: run them and tell.
 // - Noise: one run of a noisy objective can be lucky, and the lowest single value then sticks
 //   as the answer however long the search runs. incumbent() is the config with the lowest
-//   mean over all its runs; with set_confirmation_runs(k > 1), a config whose first runs beat
-//   the incumbent is re-run (a confirming trial, paid from the budget like any other) until it
-//   has k runs, and only configs with k runs can be the incumbent. This is the intensification
-//   of SMAC (Hutter et al. 2011) in its simplest form: a challenger must hold up on fresh runs.
+//   mean over all its runs; with set_confirmation_runs(k > 1), a config whose runs so far beat
+//   the incumbent is re-run (confirming trials, paid from the budget like any other) in doubling
+//   stages while it stays ahead, until it has k runs, and only configs with k runs can be the
+//   incumbent. This is the intensification of SMAC (Hutter et al. 2011) in a simple form: a
+//   challenger must hold up on fresh runs, and one that falls behind stops early.
 
 #include <cstddef>
 #include <cstdint>

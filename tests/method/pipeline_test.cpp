@@ -196,7 +196,7 @@ TEST_F(PipelineTest, ReRunConfigsInTrainingGetFreshSeedsAndConfigsShareTheirFirs
   EXPECT_EQ(first_seeds.size(), 1u);  // every config's first run used the same seed
 }
 
-// With confirm_runs, a config that beats the incumbent on its first run is re-run on fresh seeds
+// With confirm_runs, a config that beats the incumbent on its first run is raced on fresh seeds
 // before it takes over; the stored incumbent history ends at a config with that many runs, its
 // mean the mean of those runs, and a resumed study rebuilds the same history without a run.
 TEST_F(PipelineTest, ConfirmingReRunsDecideTheIncumbentAndItsHistorySurvivesAResume) {
@@ -215,7 +215,9 @@ TEST_F(PipelineTest, ConfirmingReRunsDecideTheIncumbentAndItsHistorySurvivesARes
     if (trial.confirms) {
       ++confirming;
       EXPECT_TRUE(seen.contains(key)) << "a confirming trial re-runs an earlier config";
-      EXPECT_EQ(static_cast<std::size_t>(trial.repeats) + values[key].size(), 3u);
+      // Doubling stages: never more new runs than it had, never beyond 3 in all.
+      EXPECT_LE(static_cast<std::size_t>(trial.repeats), values[key].size());
+      EXPECT_LE(static_cast<std::size_t>(trial.repeats) + values[key].size(), 3u);
     }
     seen.insert(key);
     for (std::int64_t r = 0; r < trial.repeats; ++r) values[key].push_back(*trial.objective);

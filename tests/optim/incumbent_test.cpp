@@ -33,9 +33,9 @@ TrialRequest ask_one(Optimizer& o) {
   return r.at(0);
 }
 
-TEST(Incumbent, AChallengerIsReRunBeforeItTakesOver) {
-  auto o = random_confirming(3);
-  // A first config: the incumbent on its one run, and re-run to 3 runs.
+TEST(Incumbent, AChallengerIsRacedInDoublingStagesBeforeItTakesOver) {
+  auto o = random_confirming(4);
+  // A first config: the incumbent on its one run, raced to 4 runs in stages of 1 and 2.
   const auto a = ask_one(*o);
   EXPECT_FALSE(a.confirms);
   o->tell(a.id, Outcome::success(0.5));
@@ -43,56 +43,80 @@ TEST(Incumbent, AChallengerIsReRunBeforeItTakesOver) {
   const auto a2 = ask_one(*o);
   EXPECT_TRUE(a2.confirms);
   EXPECT_EQ(a2.config, a.config);
-  EXPECT_EQ(a2.fidelity.repeats, 2);
+  EXPECT_EQ(a2.fidelity.repeats, 1);
   EXPECT_EQ(a2.group, -1);
   o->tell(a2.id, Outcome::success(0.8));
-  EXPECT_EQ(o->incumbent()->runs, 3);
-  EXPECT_DOUBLE_EQ(o->incumbent()->mean(), (0.5 + 2 * 0.8) / 3);
+  const auto a3 = ask_one(*o);
+  EXPECT_TRUE(a3.confirms);
+  EXPECT_EQ(a3.fidelity.repeats, 2);
+  o->tell(a3.id, Outcome::success(0.7));
+  EXPECT_EQ(o->incumbent()->runs, 4);
+  EXPECT_DOUBLE_EQ(o->incumbent()->mean(), (0.5 + 0.8 + 2 * 0.7) / 4);
 
-  // B beats A's mean on its one run: it is a challenger, not the incumbent yet.
+  // B beats A's mean on its one run, then falls behind after one more: the race stops there.
   const auto b = ask_one(*o);
   EXPECT_FALSE(b.confirms);
   o->tell(b.id, Outcome::success(0.6));
-  EXPECT_EQ(o->incumbent()->config, a.config);
-  EXPECT_EQ(o->best()->request.id, a.id);  // the lowest single value is still A's lucky run
+  EXPECT_EQ(o->incumbent()->config, a.config);  // a challenger is not the incumbent yet
+  EXPECT_EQ(o->best()->request.id, a.id);       // the lowest single value is A's first run
   const auto b2 = ask_one(*o);
   EXPECT_TRUE(b2.confirms);
   EXPECT_EQ(b2.config, b.config);
-  o->tell(b2.id, Outcome::success(0.65));
-  EXPECT_EQ(o->incumbent()->config, b.config);
-  EXPECT_DOUBLE_EQ(o->incumbent()->mean(), (0.6 + 2 * 0.65) / 3);
+  o->tell(b2.id, Outcome::success(0.9));
+  EXPECT_EQ(o->estimates().at(1.0).at(config_key(b.config)).runs, 2);
+
+  // C stays ahead through both stages and takes over.
+  const auto c = ask_one(*o);
+  EXPECT_FALSE(c.confirms);
+  o->tell(c.id, Outcome::success(0.62));
+  const auto c2 = ask_one(*o);
+  EXPECT_TRUE(c2.confirms);
+  o->tell(c2.id, Outcome::success(0.64));
+  EXPECT_EQ(o->incumbent()->config, a.config);
+  const auto c3 = ask_one(*o);
+  EXPECT_TRUE(c3.confirms);
+  EXPECT_EQ(c3.fidelity.repeats, 2);
+  o->tell(c3.id, Outcome::success(0.66));
+  EXPECT_EQ(o->incumbent()->config, c.config);
+  EXPECT_DOUBLE_EQ(o->incumbent()->mean(), (0.62 + 0.64 + 2 * 0.66) / 4);
 
   // Worse than the incumbent, or failed: no re-run.
-  const auto c = ask_one(*o);
-  o->tell(c.id, Outcome::success(0.9));
   const auto d = ask_one(*o);
-  EXPECT_FALSE(d.confirms);
-  o->tell(d.id, Outcome::failure("crash"));
-  const auto e_f = o->ask(2);
-  ASSERT_EQ(e_f.size(), 2u);
-  EXPECT_FALSE(e_f[0].confirms);
-  EXPECT_FALSE(e_f[1].confirms);
+  o->tell(d.id, Outcome::success(0.9));
+  const auto e = ask_one(*o);
+  EXPECT_FALSE(e.confirms);
+  o->tell(e.id, Outcome::failure("crash"));
+  const auto f_g = o->ask(2);
+  ASSERT_EQ(f_g.size(), 2u);
+  EXPECT_FALSE(f_g[0].confirms);
+  EXPECT_FALSE(f_g[1].confirms);
 
-  // Two challengers in one batch are both confirmed, in the order they were told.
-  o->tell(e_f[0].id, Outcome::success(0.1));
-  o->tell(e_f[1].id, Outcome::success(0.2));
+  // Two challengers in one batch are both raced, in the order they were told.
+  o->tell(f_g[0].id, Outcome::success(0.1));
+  o->tell(f_g[1].id, Outcome::success(0.2));
   const auto confirm = o->ask(3);
   ASSERT_EQ(confirm.size(), 3u);
   EXPECT_TRUE(confirm[0].confirms);
-  EXPECT_EQ(confirm[0].config, e_f[0].config);
+  EXPECT_EQ(confirm[0].config, f_g[0].config);
   EXPECT_TRUE(confirm[1].confirms);
-  EXPECT_EQ(confirm[1].config, e_f[1].config);
+  EXPECT_EQ(confirm[1].config, f_g[1].config);
   EXPECT_FALSE(confirm[2].confirms);  // the rest of the batch is the search's own
   // A config whose confirming run fails is never the incumbent.
   o->tell(confirm[0].id, Outcome::failure("lost track"));
   o->tell(confirm[1].id, Outcome::success(0.3));
   o->tell(confirm[2].id, Outcome::success(5.0));
-  EXPECT_EQ(o->incumbent()->config, e_f[1].config);
-  EXPECT_DOUBLE_EQ(o->incumbent()->mean(), (0.2 + 2 * 0.3) / 3);
-  EXPECT_EQ(o->best()->request.id, e_f[0].id);  // 0.1, the failed config's lucky run
-  const auto& failed = o->estimates().at(1.0).at(config_key(e_f[0].config));
+  const auto g3 = ask_one(*o);
+  EXPECT_TRUE(g3.confirms);
+  EXPECT_EQ(g3.config, f_g[1].config);
+  EXPECT_EQ(g3.fidelity.repeats, 2);
+  o->tell(g3.id, Outcome::success(0.35));
+  EXPECT_EQ(o->incumbent()->config, f_g[1].config);
+  EXPECT_DOUBLE_EQ(o->incumbent()->mean(), (0.2 + 0.3 + 2 * 0.35) / 4);
+  EXPECT_EQ(o->best()->request.id, f_g[0].id);  // 0.1, the failed config's lucky run
+  const auto& failed = o->estimates().at(1.0).at(config_key(f_g[0].config));
   EXPECT_TRUE(failed.failed);
   EXPECT_EQ(failed.runs, 1);
+  EXPECT_FALSE(ask_one(*o).confirms);
 }
 
 TEST(Incumbent, WithoutConfirmationItIsTheLowestMeanOfAConfig) {
@@ -180,9 +204,10 @@ double incumbent_regret(Optimizer& o, std::uint64_t noise_seed, int budget) {
 }
 
 // 40 seeds, 200 runs each; the margin asked (3 standard errors and one-sided p < 1e-3) is far
-// beyond the seed-to-seed spread (measured: random 0.28 -> 0.09, 6 SE; BOHB 0.16 -> 0.035, 4.6 SE).
+// beyond the seed-to-seed spread. Measured: random 0.28 -> 0.051 (8 SE), BOHB 0.16 -> 0.040
+// (4.5 SE).
 TEST(Incumbent, ConfirmationHandsOutStableConfigsUnderHeteroscedasticNoise) {
-  constexpr int kConfirm = 5;
+  constexpr int kConfirm = 8;
   constexpr int kSeeds = 40;
   const SearchSpace space({Parameter::range("x", ParamType::kFloat, 0, 1),
                            Parameter::range("y", ParamType::kFloat, 0, 1)});
