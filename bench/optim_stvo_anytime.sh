@@ -88,8 +88,9 @@ EOF
   echo "== $name: $ga_runs runs" >&2
   run_study "$out/$name.yaml" "$name"
 done
-# Studies with confirmation are other studies (other asks): their own names.
-suffix=$([ "$confirm_runs" -gt 1 ] && echo "-c$confirm_runs" || true)
+# Studies with confirmation are other studies (other asks): their own names; TAG names a study
+# set made by another version of an optimiser (a stored study replays only with its own).
+suffix=$([ "$confirm_runs" -gt 1 ] && echo "-c$confirm_runs" || true)${TAG:+-$TAG}
 confirm_key=$([ "$confirm_runs" -gt 1 ] && echo ", confirm_runs: $confirm_runs" || true)
 for s in $seeds; do
   name=model-$bohb_resource-r$bohb_r$suffix-s$s

@@ -23,6 +23,16 @@ Bohb::Bohb(SearchSpace space, BohbOptions options, std::uint64_t seed)
   min_points_ = bohb_.min_points != 0 ? bohb_.min_points : this->space().size() + 1;
 }
 
+void Bohb::on_result(const TrialRecord& record) {
+  const Fidelity& fidelity = record.request.fidelity;
+  auto& pool = observations_by_fidelity_[fidelity.frames_fraction];
+  const auto [it, inserted] =
+      pool.try_emplace(config_key(record.request.config), record.request.id);
+  if (!inserted && trials()[it->second].request.fidelity.repeats <= fidelity.repeats) {
+    it->second = record.request.id;
+  }
+}
+
 Config Bohb::new_config(double resource) {
   if (draw_unit(rng()) >= bohb_.random_fraction) {
     if (auto c = from_model()) {
@@ -35,8 +45,8 @@ Config Bohb::new_config(double resource) {
 
 std::optional<Config> Bohb::from_model() {
   // The highest fidelity with enough observations.
-  const std::map<std::string, ConfigEstimate>* observed = nullptr;
-  for (auto it = estimates().rbegin(); it != estimates().rend(); ++it) {
+  const std::map<std::string, TrialId>* observed = nullptr;
+  for (auto it = observations_by_fidelity_.rbegin(); it != observations_by_fidelity_.rend(); ++it) {
     if (it->second.size() >= min_points_ + 2) {
       observed = &it->second;
       break;
@@ -44,18 +54,13 @@ std::optional<Config> Bohb::from_model() {
   }
   if (!observed) return std::nullopt;
 
-  // Successes by mean, then failures (always "bad"); ties by first trial, so it is deterministic.
-  std::vector<const ConfigEstimate*> ranked;
-  for (const auto& [key, estimate] : *observed) ranked.push_back(&estimate);
+  std::vector<const TrialRecord*> ranked;
+  for (const auto& [key, id] : *observed) ranked.push_back(&trials()[id]);
   std::stable_sort(ranked.begin(), ranked.end(),
-                   [](const ConfigEstimate* a, const ConfigEstimate* b) {
-                     if (a->failed != b->failed) return b->failed;
-                     if (!a->failed && a->mean() != b->mean()) return a->mean() < b->mean();
-                     return a->first < b->first;
-                   });
+                   [](const TrialRecord* a, const TrialRecord* b) { return ranks_before(*a, *b); });
   const double n = static_cast<double>(ranked.size());
   const auto n_ok = static_cast<std::size_t>(std::count_if(
-      ranked.begin(), ranked.end(), [](const ConfigEstimate* e) { return !e->failed; }));
+      ranked.begin(), ranked.end(), [](const TrialRecord* r) { return r->outcome->ok(); }));
   const std::size_t n_good = std::min(
       n_ok, std::max(min_points_, static_cast<std::size_t>(std::floor(bohb_.top_fraction * n))));
   // At most ranked.size(): the threshold above keeps min_points_ <= ranked.size() - 2.
@@ -92,7 +97,7 @@ std::optional<Config> Bohb::from_model() {
     const std::size_t keep = std::min(size, std::max<std::size_t>(bohb_.max_kde_points, 2));
     for (std::size_t k = 0; k < keep; ++k) {
       const std::size_t i = begin + (keep == size ? k : k * (size - 1) / (keep - 1));
-      points.push_back(encode(ranked[i]->config));
+      points.push_back(encode(ranked[i]->request.config));
     }
     return points;
   };

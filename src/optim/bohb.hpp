@@ -13,11 +13,18 @@
 //
 // Observations are pooled by what they measure, the frames fraction, not by budget: with the
 // repeats resource every rung estimates the same objective (only more precisely), so all
-// configs feed one model, each through the mean of all its runs (Optimizer::estimates(), which
-// includes confirming re-runs). Per budget, a study of a
+// configs feed one model, each through its most-repeated evaluation. Per budget, a study of a
 // few dozen runs would fit its first model only near its end (R = 3, eta = 3, d = 5: three
 // observations per budget every 12 runs). With the frames resource a prefix is another
 // objective, so each budget keeps its own observations, as in the paper.
+//
+// The model learns from the search's own trials only. Confirming re-runs (confirm_runs) decide
+// the incumbent but stay out: ranked among single runs, a config's mean over several runs loses
+// to lucky single runs of worse configs, and the good group would drift towards luck. Kept out,
+// the search proposes what it would without confirmation (bench/optim.md, stvo, session 5).
+
+#include <map>
+#include <string>
 
 #include "optim/hyperband.hpp"
 
@@ -52,10 +59,13 @@ class Bohb final : public Hyperband {
 
  private:
   Config new_config(double resource) override;
+  void on_result(const TrialRecord& record) override;
   std::optional<Config> from_model();
 
   BohbOptions bohb_;
   std::size_t min_points_ = 0;
+  // Frames fraction -> config key -> its told trial with the most repeats (latest on ties).
+  std::map<double, std::map<std::string, TrialId>> observations_by_fidelity_;
   std::size_t model_based_ = 0;
   std::size_t last_model_observations_ = 0;
 };

@@ -204,8 +204,8 @@ double incumbent_regret(Optimizer& o, std::uint64_t noise_seed, int budget) {
 }
 
 // 40 seeds, 200 runs each; the margin asked (3 standard errors and one-sided p < 1e-3) is far
-// beyond the seed-to-seed spread. Measured: random 0.28 -> 0.051 (8 SE), BOHB 0.16 -> 0.040
-// (4.5 SE).
+// beyond the seed-to-seed spread. Measured: random 0.28 -> 0.051 (8 SE), BOHB 0.16 -> 0.052
+// (4 SE).
 TEST(Incumbent, ConfirmationHandsOutStableConfigsUnderHeteroscedasticNoise) {
   constexpr int kConfirm = 8;
   constexpr int kSeeds = 40;
