@@ -21,7 +21,7 @@
 // The model learns from the search's own trials only. Confirming re-runs (confirm_runs) decide
 // the incumbent but stay out: ranked among single runs, a config's mean over several runs loses
 // to lucky single runs of worse configs, and the good group would drift towards luck. Kept out,
-// the search proposes what it would without confirmation (bench/optim.md, stvo, session 5).
+// the model learns as it would without confirmation (bench/optim.md, stvo, session 5).
 
 #include <map>
 #include <string>
