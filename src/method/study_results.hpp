@@ -88,7 +88,7 @@ struct TrainResult {
   std::string optimizer;
   std::vector<std::string> sequences;
   std::vector<TrainTrialView> trials;      // in the optimiser's order
-  std::vector<IncumbentPoint> incumbents;  // in order; empty for studies from before v0.5
+  std::vector<IncumbentPoint> incumbents;  // in order; empty if stored before it was recorded
   std::size_t runs = 0;
   double run_seconds = 0.0;
   double started_at = 0.0;  // earliest run start, unix seconds
