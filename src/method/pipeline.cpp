@@ -299,6 +299,8 @@ void Pipeline::run_train(const TrainStep& step) {
   // the anytime curve of what the step would hand out. Rebuilt in order on resume (the asks and
   // tells replay), so storing the whole list each time keeps it exact.
   nlohmann::json incumbents = nlohmann::json::array();
+  const optim::ConfigEstimate* last_incumbent = nullptr;  // as last recorded
+  double last_incumbent_mean = 0.0;
   const auto incumbent_text = [&] {
     const auto* incumbent = optimizer->incumbent();
     return incumbent ? fmt::format("{:.5f} ({} runs)", incumbent->mean(), incumbent->runs)
@@ -384,17 +386,17 @@ void Pipeline::run_train(const TrainStep& step) {
         optimizer->tell(requests[i].id,
                         optim::Outcome::failure(cause.empty() ? objective.failure : cause));
       }
-      if (const auto* incumbent = optimizer->incumbent()) {
-        const auto config = to_json(incumbent->config);
-        if (incumbents.empty() || incumbents.back()["config"] != config ||
-            incumbents.back()["mean"].get<double>() != incumbent->mean()) {
-          incumbents.push_back({{"runs", used_runs},
-                                {"trials", trials},
-                                {"config", config},
-                                {"mean", incumbent->mean()},
-                                {"config_runs", incumbent->runs}});
-          storage_.set_study_value(study_, incumbents_key(step.name), incumbents);
-        }
+      // Estimates live as long as the optimiser, so the pointer names the config.
+      const auto* incumbent = optimizer->incumbent();
+      if (incumbent && (incumbent != last_incumbent || incumbent->mean() != last_incumbent_mean)) {
+        last_incumbent = incumbent;
+        last_incumbent_mean = incumbent->mean();
+        incumbents.push_back({{"runs", used_runs},
+                              {"trials", trials},
+                              {"config", to_json(incumbent->config)},
+                              {"mean", incumbent->mean()},
+                              {"config_runs", incumbent->runs}});
+        storage_.set_study_value(study_, incumbents_key(step.name), incumbents);
       }
     }
     if (trials % std::max<std::size_t>(batch * 5, 10) < requests.size()) {

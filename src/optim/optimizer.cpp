@@ -136,13 +136,15 @@ void Optimizer::tell(TrialId id, const Outcome& outcome) {
   record.outcome = outcome;
   --outstanding_;
   events_.push_back({Event::Kind::kTell, 0, 0, 0, id, outcome});
-  pool(record);
+  // One key for the pooling and the race: a tell on a 10,000-trial history stays a few us.
+  const std::string key = config_key(record.request.config);
+  pool(record, key);
   if (record.request.confirms) {
-    confirming_.erase(config_key(record.request.config));
+    confirming_.erase(key);
   } else {
     observe(record);
   }
-  queue_confirmation(record);
+  queue_confirmation(record, key);
 }
 
 bool Optimizer::finished() const {
@@ -151,9 +153,8 @@ bool Optimizer::finished() const {
   return confirmation_runs_ <= 1 || outstanding_ == 0;
 }
 
-void Optimizer::pool(const TrialRecord& record) {
+void Optimizer::pool(const TrialRecord& record, const std::string& key) {
   const double fraction = record.request.fidelity.frames_fraction;
-  const std::string key = config_key(record.request.config);
   const auto [it, inserted] = estimates_[fraction].try_emplace(key);
   ConfigEstimate& e = it->second;
   if (inserted) {
@@ -180,11 +181,10 @@ void Optimizer::pool(const TrialRecord& record) {
   }
 }
 
-void Optimizer::queue_confirmation(const TrialRecord& record) {
+void Optimizer::queue_confirmation(const TrialRecord& record, const std::string& key) {
   if (confirmation_runs_ <= 1 || !record.outcome->ok()) return;
   const double fraction = record.request.fidelity.frames_fraction;
   if (fraction != full_frames_fraction()) return;
-  const std::string key = config_key(record.request.config);
   if (confirming_.contains(key)) return;
   const ConfigEstimate& e = estimates_.at(fraction).at(key);
   if (e.failed || e.runs >= confirmation_runs_) return;

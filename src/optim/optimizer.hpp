@@ -194,8 +194,9 @@ class Optimizer {
   std::size_t outstanding_ = 0;
   Fidelity fixed_fidelity_;
 
-  void pool(const TrialRecord& record);
-  void queue_confirmation(const TrialRecord& record);
+  // `key` is config_key of the record's config.
+  void pool(const TrialRecord& record, const std::string& key);
+  void queue_confirmation(const TrialRecord& record, const std::string& key);
   std::map<double, std::map<std::string, ConfigEstimate>> estimates_;
   // Successful full-fidelity configs ranked by (mean, first trial), all and those with
   // qualifying_runs(): the incumbent is the front of one, kept in order as means change.

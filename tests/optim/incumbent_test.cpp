@@ -33,6 +33,15 @@ TrialRequest ask_one(Optimizer& o) {
   return r.at(0);
 }
 
+// The next request, which must re-run `config` with `repeats` more runs.
+TrialRequest ask_rerun(Optimizer& o, const Config& config, int repeats) {
+  const auto r = ask_one(o);
+  EXPECT_TRUE(r.confirms);
+  EXPECT_EQ(r.config, config);
+  EXPECT_EQ(r.fidelity.repeats, repeats);
+  return r;
+}
+
 TEST(Incumbent, AChallengerIsRacedInDoublingStagesBeforeItTakesOver) {
   auto o = random_confirming(4);
   // A first config: the incumbent on its one run, raced to 4 runs in stages of 1 and 2.
@@ -40,15 +49,10 @@ TEST(Incumbent, AChallengerIsRacedInDoublingStagesBeforeItTakesOver) {
   EXPECT_FALSE(a.confirms);
   o->tell(a.id, Outcome::success(0.5));
   EXPECT_EQ(o->incumbent()->config, a.config);
-  const auto a2 = ask_one(*o);
-  EXPECT_TRUE(a2.confirms);
-  EXPECT_EQ(a2.config, a.config);
-  EXPECT_EQ(a2.fidelity.repeats, 1);
+  const auto a2 = ask_rerun(*o, a.config, 1);
   EXPECT_EQ(a2.group, -1);
   o->tell(a2.id, Outcome::success(0.8));
-  const auto a3 = ask_one(*o);
-  EXPECT_TRUE(a3.confirms);
-  EXPECT_EQ(a3.fidelity.repeats, 2);
+  const auto a3 = ask_rerun(*o, a.config, 2);
   o->tell(a3.id, Outcome::success(0.7));
   EXPECT_EQ(o->incumbent()->runs, 4);
   EXPECT_DOUBLE_EQ(o->incumbent()->mean(), (0.5 + 0.8 + 2 * 0.7) / 4);
@@ -59,9 +63,7 @@ TEST(Incumbent, AChallengerIsRacedInDoublingStagesBeforeItTakesOver) {
   o->tell(b.id, Outcome::success(0.6));
   EXPECT_EQ(o->incumbent()->config, a.config);  // a challenger is not the incumbent yet
   EXPECT_EQ(o->best()->request.id, a.id);       // the lowest single value is A's first run
-  const auto b2 = ask_one(*o);
-  EXPECT_TRUE(b2.confirms);
-  EXPECT_EQ(b2.config, b.config);
+  const auto b2 = ask_rerun(*o, b.config, 1);
   o->tell(b2.id, Outcome::success(0.9));
   EXPECT_EQ(o->estimates().at(1.0).at(config_key(b.config)).runs, 2);
 
@@ -69,13 +71,10 @@ TEST(Incumbent, AChallengerIsRacedInDoublingStagesBeforeItTakesOver) {
   const auto c = ask_one(*o);
   EXPECT_FALSE(c.confirms);
   o->tell(c.id, Outcome::success(0.62));
-  const auto c2 = ask_one(*o);
-  EXPECT_TRUE(c2.confirms);
+  const auto c2 = ask_rerun(*o, c.config, 1);
   o->tell(c2.id, Outcome::success(0.64));
   EXPECT_EQ(o->incumbent()->config, a.config);
-  const auto c3 = ask_one(*o);
-  EXPECT_TRUE(c3.confirms);
-  EXPECT_EQ(c3.fidelity.repeats, 2);
+  const auto c3 = ask_rerun(*o, c.config, 2);
   o->tell(c3.id, Outcome::success(0.66));
   EXPECT_EQ(o->incumbent()->config, c.config);
   EXPECT_DOUBLE_EQ(o->incumbent()->mean(), (0.62 + 0.64 + 2 * 0.66) / 4);
@@ -105,10 +104,7 @@ TEST(Incumbent, AChallengerIsRacedInDoublingStagesBeforeItTakesOver) {
   o->tell(confirm[0].id, Outcome::failure("lost track"));
   o->tell(confirm[1].id, Outcome::success(0.3));
   o->tell(confirm[2].id, Outcome::success(5.0));
-  const auto g3 = ask_one(*o);
-  EXPECT_TRUE(g3.confirms);
-  EXPECT_EQ(g3.config, f_g[1].config);
-  EXPECT_EQ(g3.fidelity.repeats, 2);
+  const auto g3 = ask_rerun(*o, f_g[1].config, 2);
   o->tell(g3.id, Outcome::success(0.35));
   EXPECT_EQ(o->incumbent()->config, f_g[1].config);
   EXPECT_DOUBLE_EQ(o->incumbent()->mean(), (0.2 + 0.3 + 2 * 0.35) / 4);
