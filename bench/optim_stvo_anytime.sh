@@ -12,6 +12,7 @@
 #   BOHB_SHARE (default 0.2) of the GA's runs, TPE on TPE_SHARE (default 0.2; 0 = no TPE) and
 #   random search on RANDOM_SHARE (default 0); all three with CONFIRM_RUNS (default 1): a
 #   config needs that many runs, re-runs paid from the budget, before it can be the incumbent.
+# BOHB_OPTIONS adds keys to BOHB's optimizer map (with a TAG naming the study set).
 # A study's `seed:` drives both its optimiser and its training runs' seeds, so the seeds give
 # independent replicates. Re-running continues the stored studies (the runs are not repeated).
 #
@@ -39,6 +40,7 @@ random_share=${RANDOM_SHARE:-0}  # > 0: random search too, the baseline model-ba
 reeval=${REEVAL:-10}
 confirm=${CONFIRM:-30}   # fresh seeds for the final comparison (0 = none)
 confirm_runs=${CONFIRM_RUNS:-1}  # optimizer confirm_runs of BOHB, TPE and random search
+bohb_options=${BOHB_OPTIONS:-}  # more keys of BOHB's optimizer map, e.g. "min_bandwidth: 0.02"
 slamtune=$build/bin/slamtune
 [ -x "$slamtune" ] && [ -x "$build/bin/stvo" ] || { echo "build slamtune and stvo first" >&2; exit 2; }
 mkdir -p "$out/data" "$out/csv"
@@ -91,6 +93,7 @@ done
 # Studies with confirmation are other studies (other asks): their own names; TAG names a study
 # set made by another version of an optimiser (a stored study replays only with its own).
 suffix=$([ "$confirm_runs" -gt 1 ] && echo "-c$confirm_runs" || true)${TAG:+-$TAG}
+[ -z "$bohb_options" ] || [ -n "${TAG:-}" ] || { echo "BOHB_OPTIONS needs a TAG (other studies)" >&2; exit 2; }
 confirm_key=$([ "$confirm_runs" -gt 1 ] && echo ", confirm_runs: $confirm_runs" || true)
 for s in $seeds; do
   name=model-$bohb_resource-r$bohb_r$suffix-s$s
@@ -99,7 +102,7 @@ for s in $seeds; do
       name: bohb
       sequences: [train]
       parameters: space
-      optimizer: {kind: bohb, max_resource: $bohb_r, eta: 3, resource: $bohb_resource, iterations: 0$confirm_key}
+      optimizer: {kind: bohb, max_resource: $bohb_r, eta: 3, resource: $bohb_resource, iterations: 0$confirm_key${bohb_options:+, $bohb_options}}
       budget: {runs: $bohb_runs}
 EOF
     if [ "$tpe_runs" -gt 0 ]; then cat <<EOF
