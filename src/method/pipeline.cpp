@@ -1,10 +1,14 @@
 #include "method/pipeline.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
+#include <variant>
+#include <vector>
 
 #include "core/input_error.hpp"
 #include "core/random.hpp"
@@ -19,10 +23,6 @@ namespace {
 // A multi-fidelity run never gets fewer frames than this (or the whole range when shorter):
 // a handful of frames gives an ATE of noise.
 constexpr std::size_t kMinFidelityFrames = 20;
-
-std::string done_key(const std::string& step) {
-  return "done:" + step;
-}
 
 double value_as_number(const Parameter& parameter, const ParamValue& value) {
   if (std::holds_alternative<std::string>(value)) {
@@ -89,7 +89,7 @@ Pipeline::Pipeline(const StudyFile& file, PipelineSetup setup, study::Storage& s
 }
 
 bool Pipeline::done(const std::string& step) const {
-  return storage_.study_value(study_, done_key(step)).has_value();
+  return step_done(storage_, study_, step);
 }
 
 void Pipeline::mark_done(const std::string& step, const nlohmann::json& summary) {
@@ -132,15 +132,61 @@ study::RunSpec Pipeline::run_spec(const std::string& sequence, std::int64_t repe
   return spec;
 }
 
+bool Pipeline::continues_with_raised_budget(const TrainStep& step, std::size_t index) const {
+  const auto summary = storage_.study_value(study_, done_key(step.name));
+  // Summaries from before the stop reason was stored say nothing: such a step stays done.
+  if (!summary || summary->value("stopped", "") != "budget") return false;
+  const auto runs = summary->at("runs").get<std::size_t>();
+  const auto seconds = summary->at("run_seconds").get<double>();
+  // The training loop's own stop test, on what the step spent.
+  if ((step.budget.runs && runs >= *step.budget.runs) ||
+      (step.budget.seconds && seconds >= *step.budget.seconds)) {
+    return false;
+  }
+  // A select that draws on this step, and every test after it (they test its selection), would
+  // be stale if stored.
+  std::vector<std::string> stale;
+  bool selected_from = false;
+  for (std::size_t i = index + 1; i < file_.steps.size(); ++i) {
+    const auto& later = file_.steps[i];
+    if (const auto* select = std::get_if<SelectStep>(&later)) {
+      selected_from = selected_from || select->from.empty() ||
+                      std::ranges::find(select->from, step.name) != select->from.end();
+    }
+    const bool uses_training =
+        std::holds_alternative<SelectStep>(later) || std::holds_alternative<TestStep>(later);
+    if (selected_from && uses_training && done(step_name(later))) {
+      stale.push_back(step_name(later));
+    }
+  }
+  if (!stale.empty()) {
+    throw InputError(
+        file_.path.string(), step.line,
+        fmt::format("train '{}' stopped at its budget after {} runs ({:.0f} s of run time) and "
+                    "the study file's budget now allows more, but {} stored results of those "
+                    "{} runs: put the budget back, or start a new study (another 'study:' name)",
+                    step.name, runs, seconds, fmt::join(stale, ", "), runs));
+  }
+  log_ << fmt::format(
+      "[{}] stopped at its budget after {} runs; the study file allows more: "
+      "continuing\n",
+      step.name, runs);
+  return true;
+}
+
 void Pipeline::run(const std::string& only) {
   bool matched = only.empty();
-  for (const auto& step : file_.steps) {
+  for (std::size_t index = 0; index < file_.steps.size(); ++index) {
+    const auto& step = file_.steps[index];
     const std::string name = step_name(step);
     if (!only.empty() && name != only) continue;
     matched = true;
     if (done(name)) {
-      log_ << fmt::format("[{}] done (stored in {})\n", name, storage_.url());
-      continue;
+      const auto* train = std::get_if<TrainStep>(&step);
+      if (!train || !continues_with_raised_budget(*train, index)) {
+        log_ << fmt::format("[{}] done (stored in {})\n", name, storage_.url());
+        continue;
+      }
     }
     log_ << fmt::format("[{}] starting\n", name);
     std::visit(
@@ -404,10 +450,17 @@ void Pipeline::run_train(const TrainStep& step) {
                           step.name, trials, used_runs, used_seconds, incumbent_text());
     }
   }
+  // Stored, so that a raised budget continues the step (continues_with_raised_budget).
+  const bool budget_spent =
+      !optimizer->finished() && ((step.budget.runs && used_runs >= *step.budget.runs) ||
+                                 (step.budget.seconds && used_seconds >= *step.budget.seconds));
   log_ << fmt::format("[{}] finished: {} trials, {} runs, {:.0f} s of run time, incumbent {}{}\n",
                       step.name, trials, used_runs, used_seconds, incumbent_text(),
-                      optimizer->finished() ? " (optimiser done)" : " (budget spent)");
-  mark_done(step.name, {{"trials", trials}, {"runs", used_runs}, {"run_seconds", used_seconds}});
+                      budget_spent ? " (budget spent)" : " (optimiser done)");
+  mark_done(step.name, {{"trials", trials},
+                        {"runs", used_runs},
+                        {"run_seconds", used_seconds},
+                        {"stopped", budget_spent ? "budget" : "optimiser"}});
 }
 
 std::vector<SelectedConfig> Pipeline::current_selection() const {

@@ -75,6 +75,10 @@ class Pipeline {
                           double frames_fraction = 1.0) const;
   bool done(const std::string& step) const;
   void mark_done(const std::string& step, const nlohmann::json& summary);
+  // A done train step that stopped at its budget, which the study file has since raised: the
+  // step continues (its trials replay, then new ones run). Throws InputError when a later
+  // select or test step was stored from the shorter training.
+  bool continues_with_raised_budget(const TrainStep& step, std::size_t index) const;
   SearchSpace train_space(const TrainStep& step) const;
   std::vector<SelectedConfig> current_selection() const;
 

@@ -70,7 +70,7 @@ std::string study_status(const std::filesystem::path& study_file, const std::str
                      "finished", "queued", "running", "failures");
   for (const auto& step : file.steps) {
     const std::string name = step_name(step);
-    const bool done = opened->study_value(info->id, "done:" + name).has_value();
+    const bool done = step_done(*opened, info->id, name);
     const auto trials = opened->list_trials(info->id, name);
     study::RunFilter filter;
     filter.step = name;

@@ -19,6 +19,15 @@ std::string incumbents_key(const std::string& train_step) {
   return "incumbents:" + train_step;
 }
 
+std::string done_key(const std::string& step) {
+  return "done:" + step;
+}
+
+bool step_done(study::Storage& storage, study::StudyId study, const std::string& step) {
+  const auto marker = storage.study_value(study, done_key(step));
+  return marker && !marker->is_null();
+}
+
 std::string sensitivity_trial_key(const std::string& parameter, const ParamValue& value) {
   return parameter + "=" + slamtune::to_string(value);
 }
@@ -358,7 +367,7 @@ StudyResults collect_results(const StudyFile& file, study::Storage& storage) {
   for (const auto& step : file.steps) {
     if (const auto* t = std::get_if<TrainStep>(&step)) {
       results.trains.push_back(collect_train(*t, storage, info->id));
-      results.trains.back().done = storage.study_value(info->id, "done:" + t->name).has_value();
+      results.trains.back().done = step_done(storage, info->id, t->name);
     } else if (const auto* s = std::get_if<SelectStep>(&step)) {
       results.selection = select_configs(file, *s, baseline, results.trains);
     } else if (const auto* test = std::get_if<TestStep>(&step)) {

@@ -135,6 +135,10 @@ struct StudyResults {
 
 // Trial keys and step names in storage.
 std::string incumbents_key(const std::string& train_step);
+// The marker of a finished step (its summary). A marker set to null is cleared: storage has no
+// delete for study values.
+std::string done_key(const std::string& step);
+bool step_done(study::Storage& storage, study::StudyId study, const std::string& step);
 inline constexpr const char* kBaselineStep = "baseline";
 inline constexpr const char* kSensitivityStep = "sensitivity";
 inline constexpr const char* kDefaultTrialKey = "default";

@@ -143,6 +143,12 @@ TEST_F(PipelineTest, ResumeRunsNothingTwiceAndAFreshStartIsRefused) {
   Pipeline again(file, model_setup(), *storage, *executor, log, true);
   again.run();
   EXPECT_EQ(executor->executed, first);
+  // Each step really ran again (a cleared marker is not "done"), from storage alone.
+  for (const auto* step : {"[baseline]", "[rs]", "[full]"}) {
+    const std::string line = std::string(step) + " starting";
+    const std::string text = log.str();
+    EXPECT_NE(text.find(line), text.rfind(line)) << step << " was not replayed";
+  }
   const auto after = collect_results(file, *storage);
   ASSERT_EQ(before.trains[0].trials.size(), after.trains[0].trials.size());
   EXPECT_EQ(before.selection->front().key, after.selection->front().key);
@@ -252,6 +258,77 @@ TEST_F(PipelineTest, ConfirmingReRunsDecideTheIncumbentAndItsHistorySurvivesARes
     EXPECT_EQ(resumed[i].config, train.incumbents[i].config);
     EXPECT_EQ(resumed[i].mean, train.incumbents[i].mean);
   }
+}
+
+TEST_F(PipelineTest, ARaisedBudgetContinuesAFinishedTrainingWithoutRepeatingARun) {
+  const auto train_with = [&](const std::string& budget) {
+    return with_training("optimizer: {kind: random}, budget: {runs: " + budget + "}");
+  };
+  file = train_with("30");
+  {
+    Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
+    for (const auto* step : {"baseline", "sensitivity", "rs"}) pipeline.run(step);
+  }
+  const auto before = collect_results(file, *storage).trains[0].trials;
+  ASSERT_EQ(before.size(), 30u);
+  const std::size_t executed = executor->executed;
+
+  file = train_with("40");
+  {
+    Pipeline pipeline(file, model_setup(), *storage, *executor, log, true);
+    pipeline.run("rs");
+  }
+  EXPECT_NE(log.str().find("[rs] stopped at its budget after 30 runs; the study file allows "
+                           "more: continuing"),
+            std::string::npos)
+      << log.str();
+  // The 30 trials replay (same configs, no run), then 10 new trials run once each.
+  EXPECT_EQ(executor->executed, executed + 10);
+  const auto after = collect_results(file, *storage).trains[0].trials;
+  ASSERT_EQ(after.size(), 40u);
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    EXPECT_EQ(config_key(after[i].config), config_key(before[i].config)) << i;
+    EXPECT_EQ(after[i].objective, before[i].objective) << i;
+  }
+  // Asked again with the same budget, the step is done.
+  {
+    Pipeline pipeline(file, model_setup(), *storage, *executor, log, true);
+    pipeline.run("rs");
+  }
+  EXPECT_EQ(executor->executed, executed + 10);
+
+  // Once select is stored from the 40-run training, a raised budget would leave it stale.
+  {
+    Pipeline pipeline(file, model_setup(), *storage, *executor, log, true);
+    pipeline.run("select");
+  }
+  file = train_with("50");
+  Pipeline pipeline(file, model_setup(), *storage, *executor, log, true);
+  try {
+    pipeline.run();
+    FAIL() << "a raised budget under a stored select step must be refused";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/tmp/model.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("after 40 runs"), std::string::npos) << what;
+    EXPECT_NE(what.find("but select stored results of those 40 runs"), std::string::npos) << what;
+  }
+  EXPECT_EQ(collect_results(file, *storage).trains[0].trials.size(), 40u);
+}
+
+TEST_F(PipelineTest, ATrainingTheOptimiserEndedStaysDoneUnderARaisedBudget) {
+  file = with_training("optimizer: {kind: ga, population: 4, generations: 3}, budget: {runs: 100}");
+  {
+    Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
+    for (const auto* step : {"baseline", "sensitivity", "rs"}) pipeline.run(step);
+  }
+  const std::size_t executed = executor->executed;
+  file = with_training("optimizer: {kind: ga, population: 4, generations: 3}, budget: {runs: 200}");
+  Pipeline pipeline(file, model_setup(), *storage, *executor, log, true);
+  pipeline.run("rs");
+  EXPECT_EQ(executor->executed, executed);
+  EXPECT_NE(log.str().find("[rs] done"), std::string::npos) << log.str();
+  EXPECT_EQ(log.str().find("continuing"), std::string::npos) << log.str();
 }
 
 // A space where every config that runs is worse than the default (a = 1.0 in the model):
