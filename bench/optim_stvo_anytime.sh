@@ -12,6 +12,8 @@
 #   BOHB_SHARE (default 0.2) of the GA's runs, TPE on TPE_SHARE (default 0.2; 0 = no TPE) and
 #   random search on RANDOM_SHARE (default 0); all three with CONFIRM_RUNS (default 1): a
 #   config needs that many runs, re-runs paid from the budget, before it can be the incumbent.
+#   GRID_SHARE and HYPERBAND_SHARE (default 0) add grid search and Hyperband (HYPERBAND_R,
+#   default 3, on BOHB_RESOURCE) to the same studies, for the curves of every optimiser.
 # BOHB_OPTIONS adds keys to BOHB's optimizer map (with a TAG naming the study set).
 # A study's `seed:` drives both its optimiser and its training runs' seeds, so the seeds give
 # independent replicates. Re-running continues the stored studies (the runs are not repeated).
@@ -36,6 +38,9 @@ share=${BOHB_SHARE:-0.2}
 bohb_r=${BOHB_R:-3}                       # frames: smallest prefix 1/R; repeats: up to R runs
 bohb_resource=${BOHB_RESOURCE:-repeats}   # repeats (runs averaged) or frames (prefixes)
 tpe_share=${TPE_SHARE:-0.2}
+grid_share=${GRID_SHARE:-0}
+hyperband_share=${HYPERBAND_SHARE:-0}
+hyperband_r=${HYPERBAND_R:-3}
 random_share=${RANDOM_SHARE:-0}  # > 0: random search too, the baseline model-based search must beat
 reeval=${REEVAL:-10}
 confirm=${CONFIRM:-30}   # fresh seeds for the final comparison (0 = none)
@@ -51,6 +56,8 @@ ga_runs=$((pop * gens))
 bohb_runs=$(python3 -c "print(max(1, int($ga_runs * $share)))")
 tpe_runs=$(python3 -c "print(int($ga_runs * $tpe_share))")
 random_runs=$(python3 -c "print(int($ga_runs * $random_share))")
+grid_runs=$(python3 -c "print(int($ga_runs * $grid_share))")
+hyperband_runs=$(python3 -c "print(int($ga_runs * $hyperband_share))")
 
 # study NAME SEED: the common head of every study file.
 study_head() {
@@ -123,18 +130,40 @@ EOF
       budget: {runs: $random_runs}
 EOF
     fi
+    if [ "$grid_runs" -gt 0 ]; then cat <<EOF
+  - train:
+      name: grid
+      sequences: [train]
+      parameters: space
+      optimizer: {kind: grid}
+      budget: {runs: $grid_runs}
+EOF
+    fi
+    if [ "$hyperband_runs" -gt 0 ]; then cat <<EOF
+  - train:
+      name: hyperband
+      sequences: [train]
+      parameters: space
+      optimizer: {kind: hyperband, max_resource: $hyperband_r, eta: 3, resource: $bohb_resource, iterations: 0$confirm_key}
+      budget: {runs: $hyperband_runs}
+EOF
+    fi
   } > "$out/$name.yaml"
-  echo "== $name: BOHB $bohb_runs runs, TPE $tpe_runs runs, random $random_runs runs" >&2
+  echo "== $name: BOHB $bohb_runs runs, TPE $tpe_runs runs, random $random_runs runs," \
+    "grid $grid_runs runs, Hyperband $hyperband_runs runs" >&2
   run_study "$out/$name.yaml" "$name"
 done
 
 echo "kind: stvo" > "$out/target.yaml"
 ga_names=$(for s in $ga_seeds; do printf 'ga-p%s-g%s-s%s ' "$pop" "$gens" "$s"; done)
 model_names=$(for s in $seeds; do printf 'model-%s-r%s%s-s%s ' "$bohb_resource" "$bohb_r" "$suffix" "$s"; done)
-python3 - "$out" "$ga_runs" "$reeval" "$frames" "$slamtune" "$ga_names" "$model_names" "$confirm" <<'PY'
+python3 - "$out" "$ga_runs" "$reeval" "$frames" "$slamtune" "$ga_names" "$model_names" "$confirm" "$share" <<'PY'
 import csv, json, math, os, statistics, subprocess, sys
 out, ga_total, reeval, frames, slamtune = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4], sys.argv[5]
 ga_names, model_names, confirm = sys.argv[6].split(), sys.argv[7].split(), int(sys.argv[8])
+# Every optimiser is judged where BOHB's budget ends (BOHB_SHARE of the GA's runs; the goal: 20 %).
+share = float(sys.argv[9])
+share_label = f"{100 * share:g} %"
 caches = {}
 
 def rerun(config, repeats, seed):
@@ -207,31 +236,33 @@ train_targets = [c[0][-1][1] for c in ga_curves.values()]
 target = statistics.mean(targets)
 print(f"Training ATE / mean ATE over {reeval} held-out seeds of each optimiser's incumbent, "
       "metres, at % of the GA's runs\n")
-checkpoints = (5, 10, 15, 20, 40, 60, 100)
+checkpoints = (5, 10, 15, 20, 30, 40, 60, 100)
 print("| optimiser, seed | " + " | ".join(f"{p} % ({int(ga_total * p / 100)})" for p in checkpoints) + " |")
 print("|---|" + "---:|" * len(checkpoints))
 for n, c in ga_curves.items():
     print(f"| GA {n} | " + " | ".join(cell(at(c, ga_total * p / 100)) for p in checkpoints) + " |")
-at20 = {"bohb": [], "tpe": [], "random": []}  # (study, incumbent point or None) per optimiser seed
+steps = ("bohb", "tpe", "random", "grid", "hyperband")
+at_share = {step: [] for step in steps}  # (study, incumbent point or None) per optimiser seed
 for n in model_names:
-    for step in ("bohb", "tpe", "random"):
+    for step in steps:
         if rows(n, step) is None: continue
         c = curve(n, step)
         print(f"| {step.upper()} {n} | " + " | ".join(cell(at(c, ga_total * p / 100)) for p in checkpoints) + " |")
-        at20[step].append((n, at(c, ga_total * 0.2)))
+        at_share[step].append((n, at(c, ga_total * share)))
 
 def judge(column, goal_targets, what, reached, extra=lambda values: ""):
-    # Each optimiser's value at 20 % (point[column]; inf if it had fewer runs) against each GA
-    # seed's final one.
-    for step, points in at20.items():
+    # Each optimiser's value at the share (point[column]; inf if it had fewer runs) against each
+    # GA seed's final one.
+    for step, points in at_share.items():
         if not points: continue
         values = [p[column] if p else math.inf for _, p in points]
         pairs = sum(v <= t for v in values for t in goal_targets)
-        print(f"{step.upper()} after {int(ga_total * 0.2)} runs (20 %): {what} median "
+        print(f"{step.upper()} after {int(ga_total * share)} runs ({share_label}): {what} median "
               f"{statistics.median(values):.5f}, per seed " + ", ".join(f"{v:.4f}" for v in values)
               + f"; {reached} in {pairs} of {len(values) * len(goal_targets)} (optimiser seed, "
               "GA seed) pairs" + extra(values))
-# The incumbent an optimiser hands out after 20 % of the GA's runs, against the GA's final one.
+# The incumbent an optimiser hands out after BOHB's share of the GA's runs, against the GA's
+# final one.
 # (Not "any incumbent on the way": a later incumbent can be better in training and worse on
 # held-out seeds, and the user gets the later one.)
 print(f"\nGA's final incumbent, held-out mean: " + ", ".join(f"{t:.5f}" for t in targets)
@@ -266,7 +297,7 @@ if confirm > 0:
         print(f"| {label} | {m:.4f} +- {half:.4f} | " + " | ".join(cells) + " |")
     for name, config in zip(ga_names, ga_configs):
         row(f"GA {name}, final", config)
-    for step, points in at20.items():
+    for step, points in at_share.items():
         for n, p in points:
-            if p: row(f"{step.upper()} {n}, at 20 %", p[3])
+            if p: row(f"{step.upper()} {n}, at {share_label}", p[3])
 PY
