@@ -83,16 +83,23 @@ run_study() {  # FILE NAME
   "$slamtune" export "$1" --format csv --out "$out/csv/$2" > /dev/null
 }
 
-for s in $ga_seeds; do
-  name=ga-p$pop-g$gens-s$s
-  { study_head "$name" "$s"; cat <<EOF
+# train_step NAME RUNS OPTIMIZER: a train step over the whole space (nothing when RUNS is 0).
+train_step() {
+  [ "$2" -gt 0 ] || return 0
+  cat <<EOF
   - train:
-      name: ga
+      name: $1
       sequences: [train]
       parameters: space
-      optimizer: {kind: ga, population: $pop, generations: $gens}
-      budget: {runs: $ga_runs}
+      optimizer: {$3}
+      budget: {runs: $2}
 EOF
+}
+
+for s in $ga_seeds; do
+  name=ga-p$pop-g$gens-s$s
+  { study_head "$name" "$s"
+    train_step ga "$ga_runs" "kind: ga, population: $pop, generations: $gens"
   } > "$out/$name.yaml"
   echo "== $name: $ga_runs runs" >&2
   run_study "$out/$name.yaml" "$name"
@@ -104,50 +111,12 @@ suffix=$([ "$confirm_runs" -gt 1 ] && echo "-c$confirm_runs" || true)${TAG:+-$TA
 confirm_key=$([ "$confirm_runs" -gt 1 ] && echo ", confirm_runs: $confirm_runs" || true)
 for s in $seeds; do
   name=model-$bohb_resource-r$bohb_r$suffix-s$s
-  { study_head "$name" "$s"; cat <<EOF
-  - train:
-      name: bohb
-      sequences: [train]
-      parameters: space
-      optimizer: {kind: bohb, max_resource: $bohb_r, eta: 3, resource: $bohb_resource, iterations: 0$confirm_key${bohb_options:+, $bohb_options}}
-      budget: {runs: $bohb_runs}
-EOF
-    if [ "$tpe_runs" -gt 0 ]; then cat <<EOF
-  - train:
-      name: tpe
-      sequences: [train]
-      parameters: space
-      optimizer: {kind: tpe$confirm_key}
-      budget: {runs: $tpe_runs}
-EOF
-    fi
-    if [ "$random_runs" -gt 0 ]; then cat <<EOF
-  - train:
-      name: random
-      sequences: [train]
-      parameters: space
-      optimizer: {kind: random$confirm_key}
-      budget: {runs: $random_runs}
-EOF
-    fi
-    if [ "$grid_runs" -gt 0 ]; then cat <<EOF
-  - train:
-      name: grid
-      sequences: [train]
-      parameters: space
-      optimizer: {kind: grid}
-      budget: {runs: $grid_runs}
-EOF
-    fi
-    if [ "$hyperband_runs" -gt 0 ]; then cat <<EOF
-  - train:
-      name: hyperband
-      sequences: [train]
-      parameters: space
-      optimizer: {kind: hyperband, max_resource: $hyperband_r, eta: 3, resource: $bohb_resource, iterations: 0$confirm_key}
-      budget: {runs: $hyperband_runs}
-EOF
-    fi
+  { study_head "$name" "$s"
+    train_step bohb "$bohb_runs" "kind: bohb, max_resource: $bohb_r, eta: 3, resource: $bohb_resource, iterations: 0$confirm_key${bohb_options:+, $bohb_options}"
+    train_step tpe "$tpe_runs" "kind: tpe$confirm_key"
+    train_step random "$random_runs" "kind: random$confirm_key"
+    train_step grid "$grid_runs" "kind: grid"
+    train_step hyperband "$hyperband_runs" "kind: hyperband, max_resource: $hyperband_r, eta: 3, resource: $bohb_resource, iterations: 0$confirm_key"
   } > "$out/$name.yaml"
   echo "== $name: BOHB $bohb_runs runs, TPE $tpe_runs runs, random $random_runs runs," \
     "grid $grid_runs runs, Hyperband $hyperband_runs runs" >&2
