@@ -139,10 +139,7 @@ bool Pipeline::continues_with_raised_budget(const TrainStep& step, std::size_t i
   const auto runs = summary->at("runs").get<std::size_t>();
   const auto seconds = summary->at("run_seconds").get<double>();
   // The training loop's own stop test, on what the step spent.
-  if ((step.budget.runs && runs >= *step.budget.runs) ||
-      (step.budget.seconds && seconds >= *step.budget.seconds)) {
-    return false;
-  }
+  if (step.budget.spent(runs, seconds)) return false;
   // A select that draws on this step, and every test after it (they test its selection), would
   // be stale if stored.
   std::vector<std::string> stale;
@@ -360,8 +357,7 @@ void Pipeline::run_train(const TrainStep& step) {
   // replay in the same order on resume, so the counts, and the seeds, are the same.
   std::map<std::string, std::int64_t> earlier_runs_of_config;
   while (!optimizer->finished()) {
-    if (step.budget.runs && used_runs >= *step.budget.runs) break;
-    if (step.budget.seconds && used_seconds >= *step.budget.seconds) break;
+    if (step.budget.spent(used_runs, used_seconds)) break;
     const auto requests = optimizer->ask(batch);
     if (requests.empty()) break;
     std::vector<study::TrialRecord> records;
@@ -451,9 +447,7 @@ void Pipeline::run_train(const TrainStep& step) {
     }
   }
   // Stored, so that a raised budget continues the step (continues_with_raised_budget).
-  const bool budget_spent =
-      !optimizer->finished() && ((step.budget.runs && used_runs >= *step.budget.runs) ||
-                                 (step.budget.seconds && used_seconds >= *step.budget.seconds));
+  const bool budget_spent = !optimizer->finished() && step.budget.spent(used_runs, used_seconds);
   log_ << fmt::format("[{}] finished: {} trials, {} runs, {:.0f} s of run time, incumbent {}{}\n",
                       step.name, trials, used_runs, used_seconds, incumbent_text(),
                       budget_spent ? " (budget spent)" : " (optimiser done)");

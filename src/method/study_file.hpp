@@ -64,6 +64,10 @@ struct Budget {
   std::optional<std::size_t> runs;  // target runs of this step
   std::optional<double> seconds;    // run time of this step (rule: sum of run wall times /
                                     // workers, so a resumed step is charged what it used)
+  // Whether a step that used `used_runs` runs and `used_seconds` of run time must stop.
+  bool spent(std::size_t used_runs, double used_seconds) const {
+    return (runs && used_runs >= *runs) || (seconds && used_seconds >= *seconds);
+  }
 };
 
 struct TrainStep {
