@@ -26,6 +26,7 @@ struct TrajPairOptions {
   std::string relation = "trans";
   bool json = false;
   std::string plot;
+  bool drop_duplicate_stamps = false;
 };
 
 inline void add_pair_arguments(CLI::App* sub, TrajPairOptions& o) {
@@ -33,6 +34,9 @@ inline void add_pair_arguments(CLI::App* sub, TrajPairOptions& o) {
   sub->add_option("EST", o.est_file, "estimated trajectory file")->required();
   sub->add_option("--ref-format", o.ref_format, "auto, kitti, tum or euroc (default: detect)");
   sub->add_option("--est-format", o.est_format, "auto, kitti, tum or euroc (default: detect)");
+  sub->add_flag("--drop-duplicate-stamps", o.drop_duplicate_stamps,
+                "keep only the first pose of each repeated timestamp (default: keep every pose, "
+                "as evo does)");
 }
 
 inline void add_evaluation_options(CLI::App* sub, TrajPairOptions& o) {
@@ -72,11 +76,13 @@ inline TrajPair read_pair(const TrajPairOptions& o, bool rotations) {
   if (!o.ref_times.empty()) ref_options.times = o.ref_times;
   ref_options.keep_file_rotations = rotations;
   ref_options.positions_only = !rotations;
+  ref_options.drop_duplicate_stamps = o.drop_duplicate_stamps;
   traj::ReadOptions est_options;
   est_options.format = traj::parse_format(o.est_format, "--est-format");
   if (!o.est_times.empty()) est_options.times = o.est_times;
   est_options.keep_file_rotations = rotations;
   est_options.positions_only = !rotations;
+  est_options.drop_duplicate_stamps = o.drop_duplicate_stamps;
   // The two files parse in parallel: on large files reading is most of the run time.
   auto est = std::async(std::launch::async,
                         [&] { return traj::read_trajectory(o.est_file, est_options); });

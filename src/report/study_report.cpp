@@ -74,8 +74,7 @@ std::optional<Figure> top_view(
                                           sequence);
       }
       const target::SequenceRef& range = at->second;
-      auto estimate = traj::read_trajectory(run->trajectory, traj::TrajectoryFormat::automatic, {},
-                                            [](const std::string&) {});
+      auto estimate = target::read_run_estimate(run->trajectory, traj::TrajectoryFormat::automatic);
       const auto paired = target::frames_of_poses(estimate, range);
       const auto* frame_of = std::get_if<std::vector<std::size_t>>(&paired);
       if (!frame_of || frame_of->size() < 3) continue;

@@ -36,6 +36,15 @@ std::variant<std::vector<std::size_t>, std::string> frames_by_stamp(
 
 }  // namespace
 
+traj::Trajectory read_run_estimate(const std::filesystem::path& file,
+                                   traj::TrajectoryFormat format) {
+  traj::ReadOptions options;
+  options.format = format;
+  options.drop_duplicate_stamps = true;
+  options.warn = [](const std::string&) {};
+  return traj::read_trajectory(file, options);
+}
+
 std::variant<std::vector<std::size_t>, std::string> frames_of_poses(
     const traj::Trajectory& estimate, const SequenceRef& sequence) {
   if (estimate.has_stamps() && !sequence.times.empty()) {

@@ -5,14 +5,22 @@
 // ATE and every plot of the run pair poses through this one function.
 
 #include <cstddef>
+#include <filesystem>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "target/run_types.hpp"
 #include "traj/trajectory.hpp"
+#include "traj/trajectory_io.hpp"
 
 namespace slamtune::target {
+
+// Reads a run's estimate for pairing with its frames, quietly (the run records the outcome).
+// Poses are paired with frames one to one, so of several poses with the same stamp only the
+// first is kept; the trajectory verbs keep them all, as evo does, for its figures.
+traj::Trajectory read_run_estimate(const std::filesystem::path& file,
+                                   traj::TrajectoryFormat format);
 
 // Frame index within [0, sequence.frame_count()) per pose, strictly increasing. With stamps
 // (TUM output) and sequence times, the frame with the nearest time (within 0.01 s); otherwise

@@ -132,7 +132,10 @@ class ProcessTarget final : public Target {
     const bool viewed = sequence_path != sequence.path;
     context.first_frame = viewed ? 0 : sequence.first_frame;
     context.end_frame = viewed ? sequence.frame_count() : sequence.end_frame;
-    context.parameters = &config;
+    // A {param:NAME} takes the config's value, else the target listing's default: a settings
+    // file falls back on its template the same way.
+    const Config argv_values = with_defaults(config);
+    context.parameters = &argv_values;
 
     ProcessOptions process;
     process.argv = expand_command(spec_.command, context, spec_.source.string());
@@ -251,8 +254,7 @@ class ProcessTarget final : public Target {
     }
     traj::Trajectory estimate;
     try {
-      estimate = traj::read_trajectory(result.trajectory_file, spec_.output_format, std::nullopt,
-                                       [](const std::string&) {});
+      estimate = read_run_estimate(result.trajectory_file, spec_.output_format);
     } catch (const InputError& e) {
       result.outcome = Outcome::invalid_trajectory;
       result.cause = e.what();

@@ -53,6 +53,9 @@ void nearest_matches(const std::vector<double>& queries, const std::vector<doubl
         best_diff = diff;
       }
     }
+    // Equal stamps (kept, as evo keeps them): argmin names the first of them. `lo` already is
+    // the first of its stamp; a match below it may be the last of several.
+    while (best != n && best > 0 && best < lo && stamps[best - 1] == stamps[best]) --best;
     if (best != n && best_diff <= max_diff) {
       query_ids.push_back(i);
       match_ids.push_back(best);
@@ -83,14 +86,21 @@ Association associate_tum(const Trajectory& ref, const Trajectory& est, double m
     std::size_t r;
     std::size_t e;
   };
+  // associate.py reads each file into a dict keyed by stamp, so of several poses with one
+  // stamp only the last exists for it: the others never become candidates.
+  const auto shadowed = [](const std::vector<double>& stamps, std::size_t k) {
+    return k + 1 < stamps.size() && stamps[k + 1] == stamps[k];
+  };
   std::vector<Candidate> candidates;
   std::size_t first = 0;
   for (std::size_t r = 0; r < ref.size(); ++r) {
+    if (shadowed(ref.stamps, r)) continue;
     const double a = ref.stamps[r];
     while (first < est.size() && est.stamps[first] + offset <= a - max_diff) ++first;
     for (std::size_t e = first; e < est.size(); ++e) {
       const double b = est.stamps[e] + offset;
       if (b >= a + max_diff) break;
+      if (shadowed(est.stamps, e)) continue;
       const double diff = std::abs(a - b);
       if (diff < max_diff) candidates.push_back({diff, r, e});
     }

@@ -6,10 +6,13 @@
 // - By time, evo's way (`associate_trajectories`): the shorter trajectory (the estimate when
 //   both are equally long) queries the other for the nearest stamp after adding `offset` to the
 //   estimate's stamps; a pair is kept when the difference is <= max_diff (default 0.01 s). Not
-//   one-to-one: two queries may share a partner.
+//   one-to-one: two queries may share a partner. Poses with equal stamps are all kept (evo keeps
+//   them): each duplicated query is matched again, and a duplicated stamp that is searched
+//   answers with its first pose (numpy's argmin).
 // - By time, TUM's way (`associate.py`): every (ref, est) combination closer than max_diff
 //   (strictly, default 0.02 s) is a candidate; candidates are taken greedily by increasing
-//   difference, each pose used at most once; pairs come out in reference order.
+//   difference, each pose used at most once; pairs come out in reference order. associate.py
+//   keys poses by stamp, so of equal stamps only the last pose takes part.
 
 #include <cstddef>
 #include <string>

@@ -265,9 +265,13 @@ Eigen::Quaterniond unit_quaternion(double w, double x, double y, double z,
   return q;
 }
 
-// Stamps must increase. Equal stamps: keep the first pose, drop the later ones, warn once.
+// Stamps must not decrease. Equal stamps are kept by default, as evo keeps them (each duplicate
+// is a pose of its own and may match a reference pose again); with `drop_duplicates` only the
+// first pose of each stamp is kept. Either way one warning says how many there were.
 class StampChecker {
  public:
+  explicit StampChecker(bool drop_duplicates) : drop_duplicates_(drop_duplicates) {}
+
   // True when the pose at this stamp is to be kept.
   bool accept(double stamp, const std::string& file, std::size_t line, const std::string& what) {
     if (has_previous_) {
@@ -280,7 +284,7 @@ class StampChecker {
       if (stamp == previous_) {
         if (duplicates_ == 0) first_duplicate_line_ = line;
         ++duplicates_;
-        return false;
+        return !drop_duplicates_;
       }
     }
     previous_ = stamp;
@@ -290,15 +294,19 @@ class StampChecker {
 
   void report(const std::string& file, const WarningSink& warn) const {
     if (duplicates_ == 0 || !warn) return;
-    warn(
-        fmt::format("{}: {} pose{} with a duplicated timestamp dropped (first on line {}); the "
-                    "first pose of each timestamp is kept",
-                    file, duplicates_, duplicates_ == 1 ? "" : "s", first_duplicate_line_));
+    const char* plural = duplicates_ == 1 ? "" : "s";
+    warn(drop_duplicates_
+             ? fmt::format("{}: {} pose{} with a duplicated timestamp dropped (first on line {}); "
+                           "the first pose of each timestamp is kept",
+                           file, duplicates_, plural, first_duplicate_line_)
+             : fmt::format("{}: {} pose{} repeat the previous pose's timestamp (first on line {}); "
+                           "kept, as evo keeps them (--drop-duplicate-stamps keeps only the "
+                           "first pose of each timestamp)",
+                           file, duplicates_, plural, first_duplicate_line_));
   }
 
-  std::size_t duplicates() const { return duplicates_; }
-
  private:
+  bool drop_duplicates_ = false;
   double previous_ = 0.0;
   bool has_previous_ = false;
   std::size_t duplicates_ = 0;
@@ -380,16 +388,17 @@ StampLines read_times(const std::filesystem::path& file) {
 }
 
 // Attaches the stamps of a times file to a KITTI trajectory, applying the same rules as a
-// stamped format (increasing; duplicates dropped with a warning).
+// stamped format (not decreasing; duplicates kept or dropped, with a warning).
 void attach_times(Trajectory& trajectory, const std::filesystem::path& times_file,
-                  const std::filesystem::path& pose_file, const WarningSink& warn) {
+                  const std::filesystem::path& pose_file, const WarningSink& warn,
+                  bool drop_duplicates) {
   const StampLines times = read_times(times_file);
   if (times.stamps.size() != trajectory.size()) {
     throw InputError(times_file.string(), 0,
                      fmt::format("{} timestamps for {} poses in {}; give one timestamp per pose",
                                  times.stamps.size(), trajectory.size(), pose_file.string()));
   }
-  StampChecker checker;
+  StampChecker checker(drop_duplicates);
   Trajectory kept;
   kept.stamps.reserve(trajectory.size());
   kept.positions.reserve(trajectory.size());
@@ -408,11 +417,11 @@ void attach_times(Trajectory& trajectory, const std::filesystem::path& times_fil
 }
 
 Trajectory read_stamped(const std::filesystem::path& file, TrajectoryFormat format,
-                        const WarningSink& warn, bool positions_only) {
+                        const WarningSink& warn, bool positions_only, bool drop_duplicates) {
   const bool euroc = format == TrajectoryFormat::euroc;
   BlockLineReader reader(file);
   Trajectory trajectory;
-  StampChecker checker;
+  StampChecker checker(drop_duplicates);
   std::string_view line;
   bool first_line = true;
   while (reader.next(line)) {
@@ -533,7 +542,8 @@ Trajectory read_trajectory(const std::filesystem::path& file, const ReadOptions&
   if (format == TrajectoryFormat::automatic) format = detect_format(file);
   if (format == TrajectoryFormat::kitti) {
     Trajectory trajectory = read_kitti(file, options.keep_file_rotations, options.positions_only);
-    if (options.times) attach_times(trajectory, *options.times, file, options.warn);
+    if (options.times)
+      attach_times(trajectory, *options.times, file, options.warn, options.drop_duplicate_stamps);
     return trajectory;
   }
   if (options.times) {
@@ -542,7 +552,8 @@ Trajectory read_trajectory(const std::filesystem::path& file, const ReadOptions&
                                  "goes with KITTI poses",
                                  file.string(), format_name(format)));
   }
-  return read_stamped(file, format, options.warn, options.positions_only);
+  return read_stamped(file, format, options.warn, options.positions_only,
+                      options.drop_duplicate_stamps);
 }
 
 Trajectory read_trajectory(const std::filesystem::path& file, TrajectoryFormat format,

@@ -5,8 +5,9 @@
 //
 // Every problem in a file is an InputError naming the file, the 1-based line and what to change:
 // wrong column count, text where a number belongs, NaN/inf, an empty file, stamps going
-// backwards, a zero quaternion. Duplicated stamps are not an error: the first pose is kept, the
-// later ones dropped, and one warning says how many. Rotations are re-orthonormalised and
+// backwards, a zero quaternion. Duplicated stamps are not an error: by default every pose is
+// kept, as evo keeps them (ReadOptions::drop_duplicate_stamps keeps the first of each stamp),
+// and one warning says how many. Rotations are re-orthonormalised and
 // quaternions normalised on load. Numbers are parsed with std::from_chars; the file is read in
 // large blocks, never with an iostream per number.
 
@@ -48,6 +49,9 @@ struct ReadOptions {
   // singular KITTI rotation is still an error) but not kept, so Trajectory::orientations stays
   // empty. For translation APE on large files: 32 bytes less per pose to allocate and touch.
   bool positions_only = false;
+  // Keep only the first pose of each run of equal stamps. Off by default: evo keeps every pose,
+  // and its figures are the reference.
+  bool drop_duplicate_stamps = false;
   WarningSink warn = warn_on_stderr;
 };
 

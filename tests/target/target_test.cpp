@@ -1,5 +1,6 @@
 #include "target/target.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -147,6 +148,34 @@ TEST_F(TargetRuns, ParameterWithoutAWayInIsAnInputError) {
   Config config = mode("good");
   config["unknown"] = std::int64_t{3};
   EXPECT_THROW(run(*target, config, "x"), InputError);
+}
+
+// A target whose only way in is its argv: every tuned parameter is a {param:NAME} and the
+// target file lists each with a default. The default config (empty, as the baseline runs it)
+// takes the listing's defaults; a config's own value wins over the default.
+TEST_F(TargetRuns, ArgvParametersFallBackOnTheListingsDefaults) {
+  const std::string yaml = fmt::format(
+      "kind: command\n"
+      "executable: {}\n"
+      "command: [\"{{executable}}\", --mode, \"{{param:mode}}\", --truth, {}, --first,\n"
+      "          \"{{first_frame}}\", --frames, \"{{param:frames}}\", --output, \"{{output}}\",\n"
+      "          --seed, \"{{seed}}\", --noise, \"{{param:noise}}\"]\n"
+      "timeout: 20s\n"
+      "parameters:\n"
+      "  - {{name: mode, type: categorical, default: good, choices: [good, short]}}\n"
+      "  - {{name: frames, type: int, default: 20, min: 1}}\n"
+      "  - {{name: noise, type: float, default: 0.2, min: 0}}\n",
+      program("fake_slam").string(), sequence.ground_truth->string());
+  const auto target = make_target(parse_target_spec(yaml, "argv-only.yaml", dir.path()));
+  const RunResult by_default = run(*target, Config{}, "defaults");
+  ASSERT_EQ(by_default.outcome, Outcome::ok) << by_default.cause;
+  EXPECT_EQ(by_default.metrics["frames_tracked"], 20);
+  EXPECT_GT(by_default.metrics["ate_rmse"].get<double>(), 0.1);  // noise 0.2 from the listing
+  const RunResult exact = run(*target, Config{{"noise", 0.0}}, "exact");
+  ASSERT_EQ(exact.outcome, Outcome::ok) << exact.cause;
+  EXPECT_NEAR(exact.metrics["ate_rmse"].get<double>(), 0.0, 1e-6);
+  const RunResult shorter = run(*target, Config{{"frames", std::int64_t{5}}}, "short");
+  EXPECT_EQ(shorter.outcome, Outcome::incomplete) << shorter.cause;
 }
 
 TEST_F(TargetRuns, StvoAdapterWritesParamsAndReadsStats) {

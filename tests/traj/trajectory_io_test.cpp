@@ -178,17 +178,36 @@ TEST(TrajectoryIoBadInput, TimestampsGoingBackwards) {
   EXPECT_THAT(message, HasSubstr("a.tum:3: timestamp 1.5 is earlier than the previous one (2)"));
 }
 
-TEST(TrajectoryIoBadInput, DuplicatedTimestampsWarnAndKeepFirst) {
-  const auto dir = scratch_dir();
-  const auto file = write_file(dir / "a.tum",
-                               "1 0 0 0 0 0 0 1\n"
-                               "2 5 0 0 0 0 0 1\n"
-                               "2 6 0 0 0 0 0 1\n"
-                               "3 0 0 0 0 0 0 1\n"
-                               "3 7 0 0 0 0 0 1\n");
+std::filesystem::path duplicated_stamps_file() {
+  return write_file(scratch_dir() / "a.tum",
+                    "1 0 0 0 0 0 0 1\n"
+                    "2 5 0 0 0 0 0 1\n"
+                    "2 6 0 0 0 0 0 1\n"
+                    "3 0 0 0 0 0 0 1\n"
+                    "3 7 0 0 0 0 0 1\n");
+}
+
+// evo keeps every pose of a duplicated stamp; so does slamtune by default, with a warning.
+TEST(TrajectoryIoBadInput, DuplicatedTimestampsAreKeptAsEvoKeepsThemWithAWarning) {
   std::vector<std::string> warnings;
-  const Trajectory t = read_trajectory(file, TrajectoryFormat::automatic, {},
+  const Trajectory t = read_trajectory(duplicated_stamps_file(), TrajectoryFormat::automatic, {},
                                        [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(t.size(), 5u);
+  EXPECT_EQ(t.stamps, (std::vector<double>{1, 2, 2, 3, 3}));
+  EXPECT_EQ(t.positions[2].x(), 6.0);
+  EXPECT_EQ(t.positions[4].x(), 7.0);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], HasSubstr("2 poses repeat the previous pose's timestamp"));
+  EXPECT_THAT(warnings[0], HasSubstr("first on line 3"));
+  EXPECT_THAT(warnings[0], HasSubstr("--drop-duplicate-stamps"));
+}
+
+TEST(TrajectoryIoBadInput, DuplicatedTimestampsDroppedOnRequestKeepTheFirst) {
+  std::vector<std::string> warnings;
+  ReadOptions options;
+  options.drop_duplicate_stamps = true;
+  options.warn = [&](const std::string& w) { warnings.push_back(w); };
+  const Trajectory t = read_trajectory(duplicated_stamps_file(), options);
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t.positions[1].x(), 5.0);  // first pose of stamp 2 kept
   EXPECT_EQ(t.positions[2].x(), 0.0);  // first pose of stamp 3 kept
