@@ -1,41 +1,8 @@
-// slamtune: find better parameters for SLAM and visual-odometry systems, against ground truth.
-#include <CLI/CLI.hpp>
-#include <algorithm>
-#include <exception>
-#include <fmt/format.h>
-#include <iostream>
-
-#include "cli/verb_registry.hpp"
-#include "cli/version.hpp"
-#include "core/input_error.hpp"
+// slamtune-full: every verb of slamtune (studies, targets, synth, reports and the trajectory
+// verbs with --plot). Users call `slamtune`, which runs the trajectory verbs itself and hands
+// everything else to this program (see lean_main.cpp).
+#include "cli/run_app.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "slamtune - tunes SLAM and visual-odometry parameters against ground truth.\n"
-      "Trajectory evaluation agrees with evo; studies are stored, resumable and parallel."};
-  app.set_version_flag("--version", std::string("slamtune ") + slamtune::cli::kVersion);
-  app.require_subcommand(1);
-  app.fallthrough(false);
-
-  auto verbs = slamtune::cli::verb_registry();
-  std::sort(verbs.begin(), verbs.end(),
-            [](const auto& a, const auto& b) { return a.order < b.order; });
-  int exit_code = slamtune::kExitOk;
-  for (const auto& verb : verbs) verb.add(app, exit_code);
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    // CLI11 uses 0 for --help/--version and its own codes for usage errors; usage errors are
-    // bad input, which every slamtune program reports with exit code 2.
-    return code == 0 ? 0 : slamtune::kExitBadInput;
-  } catch (const slamtune::InputError& e) {
-    std::cerr << "slamtune: error: " << e.what() << "\n";
-    return slamtune::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "slamtune: error: " << e.what() << "\n";
-    return slamtune::kExitFailure;
-  }
-  return exit_code;
+  return slamtune::cli::run_app(argc, argv);
 }

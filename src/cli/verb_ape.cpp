@@ -3,10 +3,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cli/top_view_figure.hpp"
 #include "cli/traj_common.hpp"
 #include "cli/verb_registry.hpp"
 #include "core/input_error.hpp"
-#include "traj/trajectory_plot.hpp"
 
 namespace {
 
@@ -46,11 +46,12 @@ void add_ape(CLI::App& app, int& exit_code) {
         reference[k] = pair.ref.positions[result.association.ref_index(k)];
         estimate[k] = result.alignment.apply(pair.est.positions[result.association.est_index(k)]);
       }
-      traj::plot_top_view(o.plot, reference, estimate, result.errors,
-                          {.title = fmt::format("APE, {} alignment, rmse {:.4f} {}",
-                                                traj::to_string(result.alignment.type),
-                                                result.stats.rmse, angle ? "deg" : "m"),
-                           .error_label = angle ? "APE [deg]" : "APE [m]"});
+      slamtune::cli::write_top_view_figure(
+          o.plot, reference, estimate, result.errors,
+          {.title = fmt::format("APE, {} alignment, rmse {:.4f} {}",
+                                traj::to_string(result.alignment.type), result.stats.rmse,
+                                angle ? "deg" : "m"),
+           .error_label = angle ? "APE [deg]" : "APE [m]"});
     }
     exit_code = slamtune::kExitOk;
   });

@@ -3,11 +3,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cli/top_view_figure.hpp"
 #include "cli/traj_common.hpp"
 #include "cli/verb_registry.hpp"
 #include "core/input_error.hpp"
 #include "traj/rpe.hpp"
-#include "traj/trajectory_plot.hpp"
 
 namespace {
 
@@ -65,7 +65,7 @@ void add_rpe(CLI::App& app, int& exit_code) {
         estimate.push_back(
             result.alignment.apply(pair.est.positions[result.association.est_index(j)]));
       }
-      traj::plot_top_view(
+      slamtune::cli::write_top_view_figure(
           o.plot, reference, estimate, result.errors,
           {.title = fmt::format("RPE, delta {} {}, rmse {:.4f} {}", rpe.delta,
                                 traj::to_string(rpe.unit), result.stats.rmse, angle ? "deg" : "m"),
