@@ -267,6 +267,7 @@ Figure::Figure(double width, double height, std::size_t rows, std::size_t cols)
       rows_(std::max<std::size_t>(rows, 1)),
       cols_(std::max<std::size_t>(cols, 1)) {
   axes_.resize(rows_ * cols_);
+  asked_.assign(rows_ * cols_, false);
 }
 
 Axes& Figure::axes(std::size_t row, std::size_t col) {
@@ -274,6 +275,7 @@ Axes& Figure::axes(std::size_t row, std::size_t col) {
     throw InputError("plot", 0,
                      fmt::format("axes ({}, {}) outside the {}x{} grid", row, col, rows_, cols_));
   }
+  asked_[row * cols_ + col] = true;
   return axes_[row * cols_ + col];
 }
 
@@ -307,37 +309,116 @@ void set_line(cairo_t* cr, const LineStyle& style) {
 
 enum class Align { left, center, right };
 
+// Where draw_text puts a text relative to its anchor, before rotation: the pen position and
+// the ink's extents. One function for drawing and for measuring, so the room a layout
+// reserves is the room the text takes.
+struct TextPlacement {
+  double pen_x = 0.0, pen_y = 0.0;
+  cairo_text_extents_t ext{};
+};
+
+TextPlacement place_text(cairo_t* cr, const std::string& text, double size, Align h,
+                         double v_anchor) {
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  TextPlacement placed;
+  cairo_text_extents(cr, text.c_str(), &placed.ext);
+  const double w = placed.ext.width;
+  const double dx = h == Align::left ? 0.0 : h == Align::center ? -w / 2 : -w;
+  // Vertical placement from the font's cap height (~0.72 em), independent of the glyphs.
+  const double cap = 0.72 * size;
+  placed.pen_x = dx - placed.ext.x_bearing;
+  placed.pen_y = cap * (1.0 - v_anchor);
+  return placed;
+}
+
 void draw_text(cairo_t* cr, const std::string& text, double x, double y, double size, Align h,
                double v_anchor /*0 top .. 1 bottom of text*/, double angle = 0.0) {
   if (text.empty()) return;
   cairo_save(cr);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t ext;
-  cairo_text_extents(cr, text.c_str(), &ext);
+  const TextPlacement placed = place_text(cr, text, size, h, v_anchor);
   cairo_translate(cr, x, y);
   cairo_rotate(cr, angle);
-  const double dx = h == Align::left ? 0.0 : h == Align::center ? -ext.width / 2 : -ext.width;
-  // Vertical placement from the font's cap height (~0.72 em), independent of the glyphs.
-  const double cap = 0.72 * size;
-  cairo_move_to(cr, dx - ext.x_bearing, cap * (1.0 - v_anchor));
+  cairo_move_to(cr, placed.pen_x, placed.pen_y);
   cairo_show_text(cr, text.c_str());
   cairo_restore(cr);
 }
 
+// The ink of draw_text(text, x, y, ...) as offsets from (x, y): an axis-aligned box around the
+// rotated glyphs.
+struct Extent {
+  double left = 0.0, top = 0.0, right = 0.0, bottom = 0.0;
+};
+
+Extent text_extent(cairo_t* cr, const std::string& text, double size, Align h, double v_anchor,
+                   double angle = 0.0) {
+  if (text.empty()) return {};
+  cairo_save(cr);
+  const TextPlacement placed = place_text(cr, text, size, h, v_anchor);
+  cairo_restore(cr);
+  const double x0 = placed.pen_x + placed.ext.x_bearing, x1 = x0 + placed.ext.width;
+  const double y0 = placed.pen_y + placed.ext.y_bearing, y1 = y0 + placed.ext.height;
+  const double c = std::cos(angle), s = std::sin(angle);
+  Extent box{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+             -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (const double x : {x0, x1}) {
+    for (const double y : {y0, y1}) {
+      const double rx = x * c - y * s, ry = x * s + y * c;
+      box = {std::min(box.left, rx), std::min(box.top, ry), std::max(box.right, rx),
+             std::max(box.bottom, ry)};
+    }
+  }
+  return box;
+}
+
 double text_width(cairo_t* cr, const std::string& text, double size) {
   cairo_save(cr);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t ext;
-  cairo_text_extents(cr, text.c_str(), &ext);
+  const double advance = place_text(cr, text, size, Align::left, 0.0).ext.x_advance;
   cairo_restore(cr);
-  return ext.x_advance;
+  return advance;
+}
+
+// The size (at most `size`, at least 8) at which a title fits `width`: long parameter names in
+// a grid's panel titles would otherwise run into the neighbouring panel or off the figure.
+double fitting_size(cairo_t* cr, const std::string& text, double size, double width) {
+  const double w = text_width(cr, text, size);
+  return w <= width ? size : std::max(8.0, size * width / w);
 }
 
 struct Box {
   double x, y, w, h;
 };
+
+// Category names under the x axis: upright when the widest fits its slot, else rotated by
+// 45 degrees and hanging left of their ticks. The extents (from the tick at the plot's bottom
+// edge) are what the layout reserves room for.
+struct Categories {
+  bool rotate = false;
+  double size = 10.0;
+  double gap = 7.0;  // from the plot's bottom edge to the label's anchor
+  std::vector<Extent> extents;
+
+  double angle() const { return rotate ? -std::numbers::pi / 4 : 0.0; }
+  Align align() const { return rotate ? Align::right : Align::center; }
+  double v_anchor() const { return rotate ? 0.5 : 0.0; }
+  void draw(cairo_t* cr, const std::string& name, double x, double plot_bottom) const {
+    draw_text(cr, name, x, plot_bottom + gap, size, align(), v_anchor(), angle());
+  }
+};
+
+Categories layout_categories(cairo_t* cr, const std::vector<std::string>& names, double plot_w) {
+  Categories layout;
+  if (names.empty()) return layout;
+  double widest = 0.0;
+  for (const auto& name : names) widest = std::max(widest, text_width(cr, name, 10.0));
+  const double slot = plot_w / static_cast<double>(names.size());
+  if (widest > slot * 0.95) layout = {.rotate = true, .size = 9.0, .gap = 8.0, .extents = {}};
+  for (const auto& name : names) {
+    layout.extents.push_back(
+        text_extent(cr, name, layout.size, layout.align(), layout.v_anchor(), layout.angle()));
+  }
+  return layout;
+}
 
 }  // namespace
 
@@ -404,10 +485,26 @@ struct AxesRenderer {
     auto [y0, y1] = finish(yr, axes.ylim_);
 
     // Layout: room for tick labels, axis labels, title and colour bar.
-    const double left = axes.ylabel_.empty() ? 58.0 : 74.0;
+    double left = axes.ylabel_.empty() ? 58.0 : 74.0;
     const double right = mapped ? 80.0 : 18.0;
     const double top = axes.title_.empty() ? 14.0 : 34.0;
-    const double bottom = axes.xlabel_.empty() ? 34.0 : 52.0;
+    // Below the plot: the tick labels' band (numbers: 7 px gap and one line), then the x label.
+    double tick_band = 18.0;
+    const Categories categories =
+        layout_categories(cr, axes.categories_, std::max(10.0, cell.w - left - right));
+    for (std::size_t i = 0; i < categories.extents.size(); ++i) {
+      const Extent& e = categories.extents[i];
+      tick_band = std::max(tick_band, categories.gap + e.bottom);
+      // Category i sits at the fraction f of the plot's width; a long name hanging left of the
+      // first ones must end inside the cell: left (1 - f) + f (cell.w - right) + e.left >= 4.
+      const double f = (static_cast<double>(i) - x0) / (x1 - x0);
+      if (f >= 0.0 && f < 1.0) {
+        left = std::max(left, (4.0 - e.left - f * (cell.w - right)) / (1.0 - f));
+      }
+    }
+    const double xlabel_at = std::max(28.0, tick_band + 8.0);
+    const double bottom =
+        axes.xlabel_.empty() ? std::max(34.0, tick_band + 8.0) : std::max(52.0, xlabel_at + 22.0);
     Box plot{cell.x + left, cell.y + top, std::max(10.0, cell.w - left - right),
              std::max(10.0, cell.h - top - bottom)};
     if (axes.equal_aspect_) {
@@ -562,8 +659,10 @@ struct AxesRenderer {
     cairo_set_line_width(cr, 1.0);
     cairo_rectangle(cr, plot.x, plot.y, plot.w, plot.h);
     cairo_stroke(cr);
-    const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : 0.0;
-    const double ystep = yticks.size() > 1 ? yticks[1] - yticks[0] : 0.0;
+    // A lone tick has no step to take its decimals from: the axis span stands in (else 0.119
+    // would read "0").
+    const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : x1 - x0;
+    const double ystep = yticks.size() > 1 ? yticks[1] - yticks[0] : y1 - y0;
     if (axes.categories_.empty()) {
       for (const double t : xticks) {
         cairo_move_to(cr, px(t), plot.y + plot.h);
@@ -572,23 +671,12 @@ struct AxesRenderer {
         draw_text(cr, tick_label(t, xstep), px(t), plot.y + plot.h + 7, 10.0, Align::center, 0.0);
       }
     } else {
-      // Category names; rotated when they would collide.
-      double widest = 0.0;
-      for (const auto& name : axes.categories_)
-        widest = std::max(widest, text_width(cr, name, 10.0));
-      const double slot =
-          plot.w / std::max<double>(1.0, static_cast<double>(axes.categories_.size()));
-      const bool rotate = widest > slot * 0.95;
       for (std::size_t i = 0; i < axes.categories_.size(); ++i) {
         const double x = px(static_cast<double>(i));
         cairo_move_to(cr, x, plot.y + plot.h);
         cairo_line_to(cr, x, plot.y + plot.h + 4);
         cairo_stroke(cr);
-        if (rotate)
-          draw_text(cr, axes.categories_[i], x, plot.y + plot.h + 8, 9.0, Align::right, 0.5,
-                    -std::numbers::pi / 4);
-        else
-          draw_text(cr, axes.categories_[i], x, plot.y + plot.h + 7, 10.0, Align::center, 0.0);
+        categories.draw(cr, axes.categories_[i], x, plot.y + plot.h);
       }
     }
     for (const double t : yticks) {
@@ -597,11 +685,14 @@ struct AxesRenderer {
       cairo_stroke(cr);
       draw_text(cr, tick_label(t, ystep), plot.x - 7, py(t), 10.0, Align::right, 0.5);
     }
-    draw_text(cr, axes.xlabel_, plot.x + plot.w / 2, plot.y + plot.h + 28, 11.0, Align::center,
-              0.0);
+    draw_text(cr, axes.xlabel_, plot.x + plot.w / 2, plot.y + plot.h + xlabel_at, 11.0,
+              Align::center, 0.0);
     draw_text(cr, axes.ylabel_, cell.x + 8, plot.y + plot.h / 2, 11.0, Align::center, 0.0,
               -std::numbers::pi / 2);
-    draw_text(cr, axes.title_, plot.x + plot.w / 2, cell.y + 8, 13.0, Align::center, 0.0);
+    const double title_x = plot.x + plot.w / 2;
+    const double title_room = 2 * std::min(title_x - cell.x, cell.x + cell.w - title_x) - 8;
+    draw_text(cr, axes.title_, title_x, cell.y + 8, fitting_size(cr, axes.title_, 13.0, title_room),
+              Align::center, 0.0);
 
     if (mapped) draw_colorbar(cr, *mapped, vmin, vmax, plot);
     if (axes.legend_) draw_legend(cr, axes, plot);
@@ -732,7 +823,8 @@ void Figure::save(const std::filesystem::path& file) const {
   const double title_height = title_.empty() ? 0.0 : 30.0;
   if (!title_.empty()) {
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    draw_text(cr, title_, width_ / 2, 8, 15.0, Align::center, 0.0);
+    draw_text(cr, title_, width_ / 2, 8, fitting_size(cr, title_, 15.0, width_ - 16), Align::center,
+              0.0);
   }
   const double cell_w = width_ / static_cast<double>(cols_);
   const double cell_h = (height_ - title_height) / static_cast<double>(rows_);
@@ -740,7 +832,7 @@ void Figure::save(const std::filesystem::path& file) const {
     for (std::size_t c = 0; c < cols_; ++c) {
       const Box cell{static_cast<double>(c) * cell_w,
                      title_height + static_cast<double>(r) * cell_h, cell_w, cell_h};
-      AxesRenderer::render(axes_[r * cols_ + c], cr, cell);
+      if (asked_[r * cols_ + c]) AxesRenderer::render(axes_[r * cols_ + c], cr, cell);
     }
   }
   cairo_destroy(cr);

@@ -14,7 +14,10 @@
 // Everything is in data coordinates; the axes range is the data's bounding box plus a margin
 // unless set_xlim/set_ylim fix it. Series draw in the order they were added. A colour-mapped
 // series adds a colour bar to the right of its axes. Bars use the x axis as categories when
-// set_categories() names them. Nothing here knows about trajectories or studies.
+// set_categories() names them, and the axes reserve room below for the names (rotated when
+// they would collide), measured with cairo. Only the axes asked for through Figure::axes() are
+// drawn: the spare cells of a grid with fewer panels than cells stay blank. Nothing here knows
+// about trajectories or studies.
 
 #include <array>
 #include <cstddef>
@@ -129,6 +132,7 @@ class Figure {
   // Size in pixels (PNG) or points (SVG); a grid of rows x cols axes.
   explicit Figure(double width = 800, double height = 600, std::size_t rows = 1,
                   std::size_t cols = 1);
+  // The axes of one cell; asking for it is what makes the cell drawn.
   Axes& axes(std::size_t row = 0, std::size_t col = 0);
   void set_title(std::string title) { title_ = std::move(title); }
   // Renders to `file`: ".svg" or ".png" (case-insensitive); InputError for any other
@@ -140,6 +144,7 @@ class Figure {
   std::size_t rows_, cols_;
   std::string title_;
   std::vector<Axes> axes_;
+  std::vector<bool> asked_;  // per cell: axes() was called for it
 };
 
 // "Nice" tick positions (1, 2, 2.5, 5 x 10^k steps) covering [lo, hi], about `target` of them.

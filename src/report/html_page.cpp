@@ -60,11 +60,13 @@ std::string base64_encode(const std::vector<std::uint8_t>& bytes) {
 namespace {
 
 constexpr const char* kStyle = R"(
-body{font-family:-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;margin:2em auto;max-width:1100px;color:#222;padding:0 1em}
+body{font-family:-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;margin:2em auto;max-width:1100px;color:#222;padding:0 1em;overflow-wrap:break-word}
 h1{border-bottom:3px solid #2b6cb0;padding-bottom:.3em}
 h2{margin-top:2em;border-bottom:1px solid #ccc}
-table{border-collapse:collapse;margin:1em 0;font-size:13px}
-th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}
+table{border-collapse:collapse;font-size:13px}
+.table-scroll{overflow-x:auto;margin:1em 0}
+th,td{border:1px solid #bbb;padding:3px 8px;text-align:right;vertical-align:top}
+td.long{text-align:left;overflow-wrap:anywhere}
 th{background:#e8eef6}
 td:first-child,th:first-child{text-align:left}
 caption{caption-side:top;text-align:left;font-weight:bold;padding:4px 0}
@@ -73,6 +75,9 @@ figure svg,figure img{max-width:100%;height:auto;border:1px solid #ddd}
 figcaption{font-size:13px;color:#555}
 .subtitle{color:#555}
 )";
+
+// Text cells longer than this are left-aligned and may wrap.
+constexpr std::size_t kLongCell = 40;
 
 std::string strip_xml_declaration(const std::string& svg) {
   if (svg.rfind("<?xml", 0) == 0) {
@@ -106,18 +111,36 @@ std::string prefix_svg_ids(const std::string& svg, const std::string& prefix) {
   return out;
 }
 
+// A config ("name=value,name=value,...") has no space to wrap at: a break opportunity after
+// each comma makes it wrap between parameters, and (td.long in kStyle) a "name=value" longer
+// than its column may still break anywhere, so the column narrows until the table fits.
+std::string render_cell(const Cell& cell) {
+  const std::string text = html_escape(cell_text(cell, 6));
+  if (!std::holds_alternative<std::string>(cell) || text.size() <= kLongCell) {
+    return "<td>" + text + "</td>";
+  }
+  std::string out = "<td class=\"long\">";
+  for (const char c : text) {
+    out += c;
+    if (c == ',') out += "<wbr>";
+  }
+  return out + "</td>";
+}
+
+// Each table in a box that scrolls sideways: a table that still does not fit (many columns of
+// numbers, which never wrap) scrolls on its own instead of widening the page.
 std::string render_table(const Table& table) {
-  std::string out = "<table>";
+  std::string out = "<div class=\"table-scroll\"><table>";
   if (!table.title.empty()) out += "<caption>" + html_escape(table.title) + "</caption>";
   out += "<thead><tr>";
   for (const auto& c : table.columns) out += "<th>" + html_escape(c) + "</th>";
   out += "</tr></thead><tbody>\n";
   for (const auto& row : table.rows) {
     out += "<tr>";
-    for (const auto& cell : row) out += "<td>" + html_escape(cell_text(cell, 6)) + "</td>";
+    for (const auto& cell : row) out += render_cell(cell);
     out += "</tr>\n";
   }
-  return out + "</tbody></table>\n";
+  return out + "</tbody></table></div>\n";
 }
 
 }  // namespace
