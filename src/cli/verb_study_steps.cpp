@@ -1,6 +1,6 @@
-// slamtune baseline | sensitivity | train | select | test: each runs one step of a study file,
-// resumably (the steps before it must already be stored). The five verbs differ only in their
-// name and help text, so they are registered from one table rather than five copies.
+// slamtune baseline | sensitivity | train | select | validate | test: each runs one step of a
+// study file, resumably (the steps before it must already be stored). The verbs differ only in
+// their name and help text, so they are registered from one table rather than copies.
 #include <array>
 #include <iostream>
 #include <memory>
@@ -29,7 +29,10 @@ constexpr std::array kStepVerbs{
     StepVerb{44, "select",
              "Run the select step: trained configs with training ATE <= l_d and no failure (eq. "
              "4.1)"},
-    StepVerb{45, "test",
+    StepVerb{45, "validate",
+             "Run the validate step: race the selected configs against the default on "
+             "validation sequences (Wilcoxon signed-rank, Holm) until each is decided"},
+    StepVerb{46, "test",
              "Run a test step: selected configs on the test sequences -> rates and error "
              "reduction"},
 };

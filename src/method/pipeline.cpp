@@ -88,6 +88,13 @@ Pipeline::Pipeline(const StudyFile& file, PipelineSetup setup, study::Storage& s
   study_ = storage_.open_study(file_.name, attributes).id;
 }
 
+// Each line is flushed: a log piped to a file (or a Slurm job's output) shows the steps as
+// they happen, not after the run lines that go to the unbuffered stderr.
+void Pipeline::say(const std::string& text) const {
+  log_ << text;
+  log_.flush();
+}
+
 bool Pipeline::done(const std::string& step) const {
   return step_done(storage_, study_, step);
 }
@@ -164,10 +171,10 @@ bool Pipeline::continues_with_raised_budget(const TrainStep& step, std::size_t i
                     "{} runs: put the budget back, or start a new study (another 'study:' name)",
                     step.name, runs, seconds, fmt::join(stale, ", "), runs));
   }
-  log_ << fmt::format(
-      "[{}] stopped at its budget after {} runs; the study file allows more: "
-      "continuing\n",
-      step.name, runs);
+  say(
+      fmt::format("[{}] stopped at its budget after {} runs; the study file allows more: "
+                  "continuing\n",
+                  step.name, runs));
   return true;
 }
 
@@ -181,11 +188,11 @@ void Pipeline::run(const std::string& only) {
     if (done(name)) {
       const auto* train = std::get_if<TrainStep>(&step);
       if (!train || !continues_with_raised_budget(*train, index)) {
-        log_ << fmt::format("[{}] done (stored in {})\n", name, storage_.url());
+        say(fmt::format("[{}] done (stored in {})\n", name, storage_.url()));
         continue;
       }
     }
-    log_ << fmt::format("[{}] starting\n", name);
+    say(fmt::format("[{}] starting\n", name));
     std::visit(
         [&](const auto& s) {
           using T = std::decay_t<decltype(s)>;
@@ -193,6 +200,7 @@ void Pipeline::run(const std::string& only) {
           if constexpr (std::is_same_v<T, SensitivityStep>) run_sensitivity(s);
           if constexpr (std::is_same_v<T, TrainStep>) run_train(s);
           if constexpr (std::is_same_v<T, SelectStep>) run_select(s);
+          if constexpr (std::is_same_v<T, ValidateStep>) run_validate(s);
           if constexpr (std::is_same_v<T, TestStep>) run_test(s);
         },
         step);
@@ -212,10 +220,10 @@ void Pipeline::run_baseline(const BaselineStep& step) {
   nlohmann::json summary = nlohmann::json::object();
   for (const auto& [name, seq] : result.sequences) {
     const auto& s = seq.summary;
-    log_ << fmt::format(
+    say(fmt::format(
         "[baseline] {}: {} runs, {} failed, mean {:.5f}, std {:.5f}, CI [{:.5f}, {:.5f}]\n", name,
         s.interval.runs, s.interval.failures, s.interval.mean, s.std_sample, s.interval.lower,
-        s.interval.upper);
+        s.interval.upper));
     if (s.interval.runs == 0) {
       throw InputError(file_.path.string(), 0,
                        fmt::format("every default run failed on '{}': no reference CI (see the "
@@ -251,21 +259,21 @@ void Pipeline::run_sensitivity(const SensitivityStep& step) {
       queued += storage_.enqueue_runs(trial.id, runs).size();
     }
   }
-  log_ << fmt::format("[sensitivity] {} parameters, {} runs on {}\n", parameters.size(), queued,
-                      step.sequence);
+  say(fmt::format("[sensitivity] {} parameters, {} runs on {}\n", parameters.size(), queued,
+                  step.sequence));
   execute(kSensitivityStep);
   const auto result = collect_sensitivity(file_, storage_, study_);
   if (!result || result->influences.empty()) {
     throw InputError(file_.path.string(), 0, "sensitivity: no run succeeded");
   }
-  log_ << sensitivity_text(result->influences);
+  say(sensitivity_text(result->influences));
   if (result->placebo_significant) {
-    log_ << fmt::format("[sensitivity] placebo {}: {}\n", step.placebo,
-                        *result->placebo_significant
-                            ? "SIGNIFICANT - the sweep is too noisy to trust (more repeats?)"
-                            : "not significant, as it must be");
+    say(fmt::format("[sensitivity] placebo {}: {}\n", step.placebo,
+                    *result->placebo_significant
+                        ? "SIGNIFICANT - the sweep is too noisy to trust (more repeats?)"
+                        : "not significant, as it must be"));
   }
-  log_ << fmt::format("[sensitivity] selected: {}\n", fmt::join(result->selected, ", "));
+  say(fmt::format("[sensitivity] selected: {}\n", fmt::join(result->selected, ", ")));
   mark_done(kSensitivityStep,
             {{"selected", result->selected},
              {"placebo_significant", result->placebo_significant.value_or(false)}});
@@ -304,11 +312,10 @@ SearchSpace Pipeline::train_space(const TrainStep& step) const {
 
 void Pipeline::run_train(const TrainStep& step) {
   const SearchSpace space = train_space(step);
-  log_ << fmt::format("[{}] tuning {} parameters: ", step.name, space.size());
-  for (std::size_t i = 0; i < space.size(); ++i) {
-    log_ << (i ? ", " : "") << space.parameters()[i].name();
-  }
-  log_ << "\n";
+  std::vector<std::string> tuned;
+  for (const auto& p : space.parameters()) tuned.push_back(p.name());
+  say(fmt::format("[{}] tuning {} parameters: {}\n", step.name, space.size(),
+                  fmt::join(tuned, ", ")));
   auto optimizer =
       optim::make_optimizer(step.optimizer, file_.path.string(), space, derive_seed(file_.seed, 7));
   // The batch (how many trials are asked at once) shapes some optimisers' order (Hyperband
@@ -442,15 +449,15 @@ void Pipeline::run_train(const TrainStep& step) {
       }
     }
     if (trials % std::max<std::size_t>(batch * 5, 10) < requests.size()) {
-      log_ << fmt::format("[{}] {} trials, {} runs, {:.0f} s of run time, incumbent {}\n",
-                          step.name, trials, used_runs, used_seconds, incumbent_text());
+      say(fmt::format("[{}] {} trials, {} runs, {:.0f} s of run time, incumbent {}\n", step.name,
+                      trials, used_runs, used_seconds, incumbent_text()));
     }
   }
   // Stored, so that a raised budget continues the step (continues_with_raised_budget).
   const bool budget_spent = !optimizer->finished() && step.budget.spent(used_runs, used_seconds);
-  log_ << fmt::format("[{}] finished: {} trials, {} runs, {:.0f} s of run time, incumbent {}{}\n",
-                      step.name, trials, used_runs, used_seconds, incumbent_text(),
-                      budget_spent ? " (budget spent)" : " (optimiser done)");
+  say(fmt::format("[{}] finished: {} trials, {} runs, {:.0f} s of run time, incumbent {}{}\n",
+                  step.name, trials, used_runs, used_seconds, incumbent_text(),
+                  budget_spent ? " (budget spent)" : " (optimiser done)"));
   mark_done(step.name, {{"trials", trials},
                         {"runs", used_runs},
                         {"run_seconds", used_seconds},
@@ -475,8 +482,8 @@ void Pipeline::run_select(const SelectStep& step) {
   nlohmann::json list = nlohmann::json::array();
   const bool fell_back = !selection.empty() && !selection.front().passed;
   if (fell_back) {
-    log_ << "[select] no trained config passed eq. 4.1 (training ATE <= l_d, no failure); "
-            "fallback: best -> testing the best trained configs, marked as not passed\n";
+    say("[select] no trained config passed eq. 4.1 (training ATE <= l_d, no failure); "
+        "fallback: best -> testing the best trained configs, marked as not passed\n");
   }
   for (const auto& s : selection) {
     list.push_back({{"config", to_json(s.config)},
@@ -484,21 +491,108 @@ void Pipeline::run_select(const SelectStep& step) {
                     {"from", s.from},
                     {"trial", s.optimizer_id},
                     {"passed_eq_4_1", s.passed}});
-    log_ << fmt::format("[select] {}#{}  objective {:.5f}  {}{}\n", s.from, s.optimizer_id,
-                        s.objective, s.key, s.passed ? "" : "  (did not pass eq. 4.1)");
+    say(fmt::format("[select] {}#{}  objective {:.5f}  {}{}\n", s.from, s.optimizer_id, s.objective,
+                    s.key, s.passed ? "" : "  (did not pass eq. 4.1)"));
   }
   if (selection.empty()) {
-    log_ << fmt::format(
+    say(fmt::format(
         "[select] no trained config passed eq. 4.1 (training ATE <= l_d, no failure): nothing "
         "to test; a longer training budget may find one, or `fallback: best` tests the best {} "
         "anyway\n",
-        step.top > 0 ? step.top : step.fallback_count);
+        step.top > 0 ? step.top : step.fallback_count));
   }
   mark_done("select", {{"selected", list}});
 }
 
+std::vector<SelectedConfig> Pipeline::candidates_for_test(const TestStep& step) const {
+  const ValidateStep* validate = nullptr;
+  for (const auto& s : file_.steps) {
+    if (const auto* t = std::get_if<TestStep>(&s); t && t->name == step.name) break;
+    if (const auto* v = std::get_if<ValidateStep>(&s)) validate = v;
+  }
+  if (!validate) return current_selection();
+  return survivors(collect_validation(*validate, storage_, study_));
+}
+
+void Pipeline::run_validate(const ValidateStep& step) {
+  auto selection = current_selection();
+  if (selection.size() > step.candidates) selection.resize(step.candidates);
+  storage_.add_trial(study_, {step.name, Config{}, kDefaultTrialKey, {{"default", true}}});
+  for (std::size_t i = 0; i < selection.size(); ++i) {
+    const auto& s = selection[i];
+    const bool eligible = !step.require_eq_4_1 || s.passed;
+    storage_.add_trial(study_, {step.name,
+                                s.config,
+                                s.key,
+                                {{"rank", i},
+                                 {"from", s.from},
+                                 {"optimizer_id", s.optimizer_id},
+                                 {"objective", s.objective},
+                                 {"passed_eq_4_1", s.passed},
+                                 {"eligible", eligible}}});
+    if (!eligible) {
+      say(fmt::format("[{}] {}#{} did not pass eq. 4.1: not raced (require_eq_4_1)\n", step.name,
+                      s.from, s.optimizer_id));
+    }
+  }
+  say(fmt::format(
+      "[{}] racing {} candidates against the default on {}; a survivor needs "
+      "Holm-adjusted p < {:.3g} (alpha {} over {} looks)\n",
+      step.name, selection.size(), fmt::join(step.sequences, ", "),
+      step.alpha / static_cast<double>(step.looks().size()), step.alpha, step.looks().size()));
+  ValidationResult result = collect_validation(step, storage_, study_);
+  while (!result.race.finished) {
+    // The default and every candidate still in the race run the same seeds of the validation
+    // family on every validation sequence: repeat r of each is paired with the default's.
+    std::vector<study::RunSpec> runs;
+    for (const auto& sequence : step.sequences) {
+      for (std::size_t r = 0; r < result.race.next_repeats; ++r) {
+        const auto repeat = static_cast<std::int64_t>(r);
+        runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "validate", repeat)));
+      }
+    }
+    storage_.enqueue_runs(*result.default_trial, runs);
+    std::size_t racing = 0;
+    for (std::size_t i = 0; i < result.candidates.size(); ++i) {
+      if (!result.race.candidates[i].in_race()) continue;
+      storage_.enqueue_runs(result.candidates[i].trial, runs);
+      ++racing;
+    }
+    say(fmt::format("[{}] look {} of {}: {} candidates in the race, {} seeds per sequence\n",
+                    step.name, result.race.looks_done + 1, result.race.looks_planned, racing,
+                    result.race.next_repeats));
+    execute(step.name);
+    result = collect_validation(step, storage_, study_);
+  }
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < result.candidates.size(); ++i) {
+    const auto& c = result.candidates[i].config;
+    const auto& race = result.race.candidates[i];
+    say(
+        fmt::format("[{}] {}#{}: {} (look {}), {} pairs, error reduction {:.1f} %, p {:.3g}, "
+                    "Holm p {:.3g}\n",
+                    step.name, c.from, c.optimizer_id, to_string(race.state), race.decided_at_look,
+                    race.pairs, race.reduction_percent, race.test.p_greater, race.p_holm));
+    list.push_back({{"config", to_json(c.config)},
+                    {"from", c.from},
+                    {"trial", c.optimizer_id},
+                    {"state", to_string(race.state)},
+                    {"pairs", race.pairs},
+                    {"p_value", race.test.p_greater},
+                    {"p_holm", race.p_holm},
+                    {"error_reduction_percent", race.reduction_percent}});
+  }
+  const auto winners = survivors(result);
+  say(winners.empty()
+          ? fmt::format("[{}] no candidate beats the default with evidence: keep the default\n",
+                        step.name)
+          : fmt::format("[{}] {} survived; best {}#{}\n", step.name, winners.size(),
+                        winners.front().from, winners.front().optimizer_id));
+  mark_done(step.name, {{"candidates", list}, {"looks", result.race.looks_done}});
+}
+
 void Pipeline::run_test(const TestStep& step) {
-  const auto selection = current_selection();
+  const auto selection = candidates_for_test(step);
   for (const auto& selected : selection) {
     const auto trial = storage_.add_trial(
         study_, {step.name,
@@ -513,7 +607,7 @@ void Pipeline::run_test(const TestStep& step) {
   const auto result = collect_test(file_, step, baseline, selection, storage_, study_);
   std::vector<CandidateScore> scores;
   for (const auto& c : result.candidates) scores.push_back(c.score);
-  if (!scores.empty()) log_ << rates_text(scores, result.references);
+  if (!scores.empty()) say(rates_text(scores, result.references));
   mark_done(step.name, rates_json(scores, result.references));
 }
 

@@ -64,9 +64,11 @@ class Pipeline {
   void run_sensitivity(const SensitivityStep& step);
   void run_train(const TrainStep& step);
   void run_select(const SelectStep& step);
+  void run_validate(const ValidateStep& step);
   void run_test(const TestStep& step);
 
   void execute(const std::string& step);
+  void say(const std::string& text) const;
   // Repeats 0..repeats-1 of every sequence with the baseline family's seeds (shared by the
   // baseline and the test steps, so a candidate's run r meets the noise of the default's).
   std::vector<study::RunSpec> baseline_family_runs(const std::vector<std::string>& sequences,
@@ -81,6 +83,9 @@ class Pipeline {
   bool continues_with_raised_budget(const TrainStep& step, std::size_t index) const;
   SearchSpace train_space(const TrainStep& step) const;
   std::vector<SelectedConfig> current_selection() const;
+  // What a test step tests: the survivors of the last validate step before it, else the
+  // selection.
+  std::vector<SelectedConfig> candidates_for_test(const TestStep& step) const;
 
   const StudyFile& file_;
   PipelineSetup setup_;

@@ -39,11 +39,12 @@ int run_study(const std::filesystem::path& study_file, const StudyRunOptions& op
   study::InterruptGuard interrupt_guard;
   Pipeline pipeline(file, prepared.setup, *storage, executor, log, resume);
   log << fmt::format("study '{}': storage {}, {} parallel runs, workdirs in {}\n", file.name,
-                     storage->url(), file.workers, executor_options.work_root.string());
+                     storage->url(), file.workers, executor_options.work_root.string())
+      << std::flush;
   try {
     pipeline.run(options.only_step);
   } catch (const PipelineCancelled& e) {
-    log << fmt::format("study '{}': {}\n", file.name, e.what());
+    log << fmt::format("study '{}': {}\n", file.name, e.what()) << std::flush;
     return kExitFailure;
   }
   return kExitOk;

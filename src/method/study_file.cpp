@@ -5,23 +5,34 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
 #include "core/input_error.hpp"
 #include "core/parse_number.hpp"
+#include "dataset/frame_range.hpp"
 
 namespace slamtune::method {
 
 std::string step_kind(const StepSpec& step) {
-  static const char* kKinds[] = {"baseline", "sensitivity", "train", "select", "test"};
+  static const char* kKinds[] = {"baseline", "sensitivity", "train", "select", "test", "validate"};
   return kKinds[step.index()];
 }
 
 std::string step_name(const StepSpec& step) {
   if (const auto* t = std::get_if<TrainStep>(&step)) return t->name;
   if (const auto* t = std::get_if<TestStep>(&step)) return t->name;
+  if (const auto* v = std::get_if<ValidateStep>(&step)) return v->name;
   return step_kind(step);
+}
+
+std::vector<std::size_t> ValidateStep::looks() const {
+  std::vector<std::size_t> out;
+  for (std::size_t n = min_repeats; n < max_repeats; n += std::max<std::size_t>(repeats_step, 1))
+    out.push_back(n);
+  out.push_back(max_repeats);
+  return out;
 }
 
 const SequenceEntry* StudyFile::find_sequence(const std::string& sequence) const {
@@ -125,6 +136,22 @@ class Reader {
 std::filesystem::path resolve(const std::filesystem::path& base, const std::string& path) {
   const std::filesystem::path p(path);
   return p.is_absolute() ? p : (base / p).lexically_normal();
+}
+
+// Whether two sequence entries share frames of one recording: the same name, or the same
+// folder with overlapping frame ranges ("" is the whole sequence).
+bool sequences_overlap(const SequenceEntry& a, const SequenceEntry& b) {
+  if (a.name == b.name) return true;
+  if (std::filesystem::weakly_canonical(a.path) != std::filesystem::weakly_canonical(b.path))
+    return false;
+  const auto range = [](const SequenceEntry& s) {
+    const auto spec = dataset::parse_frame_range(s.frames, "frames of '" + s.name + "'");
+    return std::pair<std::size_t, std::size_t>{
+        spec.begin, spec.end.value_or(std::numeric_limits<std::size_t>::max())};
+  };
+  const auto [a0, a1] = range(a);
+  const auto [b0, b1] = range(b);
+  return a0 < b1 && b0 < a1;
 }
 
 }  // namespace
@@ -343,10 +370,59 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
       if (body["name"]) s.name = r.text(body["name"], "name");
       read_repeated_runs(body, at, "test needs 'sequences' (the test set)", s);
       spec = s;
+    } else if (kind == "validate") {
+      r.only_keys(body, what,
+                  {"name", "sequences", "candidates", "repeats", "alpha", "require_eq_4_1"});
+      ValidateStep s;
+      s.line = r.line(at);
+      if (body["name"]) s.name = r.text(body["name"], "name");
+      if (!body["sequences"]) r.fail(at, "validate needs 'sequences' (the validation set)");
+      s.sequences = r.names(body["sequences"], "sequences");
+      check_sequences(body["sequences"], s.sequences, "sequences");
+      if (body["candidates"]) s.candidates = r.count(body["candidates"], "candidates", false);
+      if (const auto repeats = body["repeats"]) {
+        if (repeats.IsScalar()) {
+          s.min_repeats = s.max_repeats = r.count(repeats, "repeats", false);
+        } else {
+          r.require_map(repeats, "'repeats'");
+          r.only_keys(repeats, "'repeats'", {"min", "max", "step"});
+          if (repeats["min"]) s.min_repeats = r.count(repeats["min"], "repeats.min", false);
+          if (repeats["max"]) s.max_repeats = r.count(repeats["max"], "repeats.max", false);
+          if (repeats["step"]) s.repeats_step = r.count(repeats["step"], "repeats.step", false);
+          if (s.min_repeats > s.max_repeats) {
+            r.fail(repeats,
+                   fmt::format("repeats: min {} is above max {}", s.min_repeats, s.max_repeats));
+          }
+        }
+      }
+      if (body["alpha"]) s.alpha = r.probability(body["alpha"], "alpha");
+      if (body["require_eq_4_1"]) s.require_eq_4_1 = body["require_eq_4_1"].as<bool>(true);
+      const std::size_t pairs = s.sequences.size() * s.max_repeats;
+      if (pairs < 2) {
+        r.fail(at, fmt::format("a race needs at least 2 sequences x seeds to pair the candidates "
+                               "with the default; this one has {} (add a validation sequence or "
+                               "raise repeats)",
+                               pairs));
+      }
+      // The smallest p-value n pairs can give is 2^-n; below the threshold a survivor must
+      // meet, the race could only ever say "keep the default".
+      const double threshold =
+          s.alpha / static_cast<double>(s.candidates) / static_cast<double>(s.looks().size());
+      if (std::ldexp(1.0, -static_cast<int>(pairs)) >= threshold) {
+        r.fail(at, fmt::format("with {} sequences x {} seeds = {} pairs the smallest possible "
+                               "p-value is {:.3g}, above the {:.3g} a survivor must reach "
+                               "(alpha {} / {} candidates / {} looks): raise repeats.max or add "
+                               "validation sequences",
+                               s.sequences.size(), s.max_repeats, pairs,
+                               std::ldexp(1.0, -static_cast<int>(pairs)), threshold, s.alpha,
+                               s.candidates, s.looks().size()));
+      }
+      spec = s;
     } else {
-      r.fail(
-          item.begin()->first,
-          fmt::format("unknown step '{}' (use baseline, sensitivity, train, select, test)", kind));
+      r.fail(item.begin()->first,
+             fmt::format("unknown step '{}' (use baseline, sensitivity, train, select, validate, "
+                         "test)",
+                         kind));
     }
     const std::string name = step_name(spec);
     if (!step_names.insert(name).second) {
@@ -358,6 +434,31 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
   }
 
   // Cross-step checks: what a step needs from an earlier one.
+  // The sequences that chose the config (sensitivity and training) and those that chose among
+  // the candidates (validation): a validation or test sequence must be none of them, by name or
+  // by the same frames of the same recording.
+  std::set<std::string> tuned, validated;
+  for (const auto& step : study.steps) {
+    if (const auto* t = std::get_if<TrainStep>(&step))
+      tuned.insert(t->sequences.begin(), t->sequences.end());
+    if (const auto* s = std::get_if<SensitivityStep>(&step)) tuned.insert(s->sequence);
+  }
+  const auto require_held_out = [&](const std::vector<std::string>& names, std::size_t line,
+                                    const std::string& role, const std::set<std::string>& seen,
+                                    const char* seen_role) {
+    for (const auto& name : names) {
+      for (const auto& other : seen) {
+        if (sequences_overlap(*study.find_sequence(name), *study.find_sequence(other))) {
+          throw InputError(
+              source, line,
+              fmt::format("{} sequence '{}' {} '{}', which {}: a {} sequence must be one the "
+                          "earlier steps never saw (define another sequence, or other frames)",
+                          role, name, name == other ? "is" : "covers the frames of", other,
+                          seen_role, role));
+        }
+      }
+    }
+  };
   std::set<std::string> baselined;
   std::set<std::string> trained;
   bool has_select = false;
@@ -404,8 +505,14 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
           }
         }
       }
+    } else if (const auto* validate = std::get_if<ValidateStep>(&step)) {
+      if (!has_select) throw InputError(source, line, "validate needs an earlier select step");
+      validated.insert(validate->sequences.begin(), validate->sequences.end());
+      require_held_out(validate->sequences, line, "validation", tuned, "tunes the parameters");
     } else if (const auto* test = std::get_if<TestStep>(&step)) {
       if (!has_select) throw InputError(source, line, "test needs an earlier select step");
+      require_held_out(test->sequences, line, "test", tuned, "tunes the parameters");
+      require_held_out(test->sequences, line, "test", validated, "validates the candidates");
       for (const auto& seq : test->sequences) {
         if (!baselined.contains(seq)) {
           throw InputError(source, line,

@@ -103,7 +103,30 @@ struct TestStep {
   double level = 0.95;
 };
 
-using StepSpec = std::variant<BaselineStep, SensitivityStep, TrainStep, SelectStep, TestStep>;
+// The race of the selected configs against the default on validation sequences that no tuning
+// step used (F-race style): each look runs every candidate still in the race and the default on
+// the same seeds, tests each candidate against the default with Wilcoxon's signed-rank test on
+// the paired log ratios over sequences x seeds, and adds seeds while a candidate is undecided.
+// A candidate survives when it beats the default with Holm's correction over the candidates and
+// a Bonferroni split of alpha over the looks, so the chance that any config without a real gain
+// survives stays <= alpha however often the race looks.
+struct ValidateStep {
+  std::string name = "validate";
+  std::vector<std::string> sequences;
+  std::size_t candidates = 5;    // the best k of the selection enter the race
+  std::size_t min_repeats = 2;   // seeds per sequence at the first look
+  std::size_t max_repeats = 10;  // seeds per sequence at the last look
+  std::size_t repeats_step = 2;  // seeds added per look
+  double alpha = 0.05;           // family-wise error over candidates and looks
+  bool require_eq_4_1 = true;    // race only configs that passed thesis eq. 4.1
+  std::size_t line = 0;
+
+  // Seeds per sequence at each look: min, min + step, ..., max.
+  std::vector<std::size_t> looks() const;
+};
+
+using StepSpec =
+    std::variant<BaselineStep, SensitivityStep, TrainStep, SelectStep, TestStep, ValidateStep>;
 std::string step_kind(const StepSpec& step);  // "baseline", "sensitivity", ...
 std::string step_name(const StepSpec& step);  // kind, or the train/test step's name
 

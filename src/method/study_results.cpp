@@ -364,22 +364,88 @@ StudyResults collect_results(const StudyFile& file, study::Storage& storage) {
   if (!info) return results;
   BaselineResult baseline = collect_baseline(file, storage, info->id);
   results.sensitivity = collect_sensitivity(file, storage, info->id);
+  // What a test step tests: the selection, or the survivors of a validate step before it.
+  std::vector<SelectedConfig> candidates;
   for (const auto& step : file.steps) {
     if (const auto* t = std::get_if<TrainStep>(&step)) {
       results.trains.push_back(collect_train(*t, storage, info->id));
       results.trains.back().done = step_done(storage, info->id, t->name);
     } else if (const auto* s = std::get_if<SelectStep>(&step)) {
       results.selection = select_configs(file, *s, baseline, results.trains);
+      candidates = *results.selection;
+    } else if (const auto* v = std::get_if<ValidateStep>(&step)) {
+      results.validations.push_back(collect_validation(*v, storage, info->id));
+      candidates = survivors(results.validations.back());
     } else if (const auto* test = std::get_if<TestStep>(&step)) {
-      results.tests.push_back(collect_test(
-          file, *test, baseline, results.selection.value_or(std::vector<SelectedConfig>{}), storage,
-          info->id));
+      results.tests.push_back(collect_test(file, *test, baseline, candidates, storage, info->id));
     }
   }
   for (const auto& step : file.steps) {
     if (std::holds_alternative<BaselineStep>(step)) results.baseline = std::move(baseline);
   }
   return results;
+}
+
+ValidationResult collect_validation(const ValidateStep& step, study::Storage& storage,
+                                    study::StudyId study) {
+  ValidationResult result;
+  result.name = step.name;
+  result.sequences = step.sequences;
+  result.done = step_done(storage, study, step.name);
+  std::map<study::TrialId, std::size_t> index_of;  // candidate trial -> position
+  for (const auto& trial : storage.list_trials(study, step.name)) {
+    if (trial.key == kDefaultTrialKey) {
+      result.default_trial = trial.id;
+      continue;
+    }
+    ValidationCandidate c;
+    c.trial = trial.id;
+    c.config.key = trial.key;
+    c.config.config = trial.config;
+    c.config.from = trial.attributes.value("from", "");
+    c.config.optimizer_id = trial.attributes.value("optimizer_id", std::int64_t{0});
+    c.config.objective = trial.attributes.value("objective", 0.0);
+    c.config.passed = trial.attributes.value("passed_eq_4_1", true);
+    c.eligible = trial.attributes.value("eligible", true);
+    index_of[trial.id] = result.candidates.size();
+    result.candidates.push_back(std::move(c));
+  }
+  RaceRuns default_runs;
+  std::vector<RaceRuns> candidate_runs(result.candidates.size());
+  study::RunFilter filter;
+  filter.step = step.name;
+  for (const auto& run : storage.list_runs(study, filter)) {
+    if (run.state != study::RunState::finished || !run.result) {
+      ++result.queued;
+      continue;
+    }
+    ++result.runs;
+    const auto key = std::make_pair(run.spec.sequence, run.spec.repeat);
+    const auto ate = run.result->ate_rmse();
+    if (result.default_trial && run.trial == *result.default_trial) {
+      default_runs[key] = ate;
+    } else if (const auto it = index_of.find(run.trial); it != index_of.end()) {
+      candidate_runs[it->second][key] = ate;
+    }
+  }
+  std::vector<bool> eligible;
+  for (const auto& c : result.candidates) eligible.push_back(c.eligible);
+  result.race = decide_race(step, default_runs, candidate_runs, eligible);
+  return result;
+}
+
+std::vector<SelectedConfig> survivors(const ValidationResult& validation) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < validation.candidates.size(); ++i) {
+    if (validation.race.candidates[i].state == RaceState::survived) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return validation.race.candidates[a].mean_log_ratio >
+           validation.race.candidates[b].mean_log_ratio;
+  });
+  std::vector<SelectedConfig> out;
+  for (const auto i : order) out.push_back(validation.candidates[i].config);
+  return out;
 }
 
 }  // namespace slamtune::method

@@ -16,6 +16,7 @@
 #include "method/rates.hpp"
 #include "method/sensitivity_analysis.hpp"
 #include "method/study_file.hpp"
+#include "method/validation_race.hpp"
 #include "study/storage.hpp"
 
 namespace slamtune::method {
@@ -123,6 +124,24 @@ struct TestResult {
   std::size_t queued = 0;
 };
 
+struct ValidationCandidate {
+  SelectedConfig config;
+  study::TrialId trial = 0;
+  bool eligible = true;  // may race (passed eq. 4.1, or the step does not require it)
+};
+
+struct ValidationResult {
+  std::string name;
+  std::vector<std::string> sequences;
+  std::vector<ValidationCandidate> candidates;  // in the selection's order
+  RaceOutcome race;                             // race.candidates parallel to candidates
+  std::optional<study::TrialId> default_trial;
+  std::size_t runs = 0;    // finished runs of the step
+  std::size_t queued = 0;  // runs not finished yet
+  bool done = false;
+  bool started() const { return default_trial.has_value(); }
+};
+
 struct StudyResults {
   std::string name;
   std::string storage;
@@ -130,6 +149,7 @@ struct StudyResults {
   std::optional<SensitivityResult> sensitivity;
   std::vector<TrainResult> trains;
   std::optional<std::vector<SelectedConfig>> selection;
+  std::vector<ValidationResult> validations;
   std::vector<TestResult> tests;
 };
 
@@ -169,5 +189,12 @@ TestResult collect_test(const StudyFile& file, const TestStep& step, const Basel
                         study::StudyId study);
 
 RunView run_view(const study::RunRecord& run);
+
+// The validate step's race as storage holds it (its entrants are its trials).
+ValidationResult collect_validation(const ValidateStep& step, study::Storage& storage,
+                                    study::StudyId study);
+// The survivors of a race, the winner first, then the others by mean log ratio: what a test
+// step after the validate step tests.
+std::vector<SelectedConfig> survivors(const ValidationResult& validation);
 
 }  // namespace slamtune::method

@@ -77,6 +77,13 @@ class ProcessTarget final : public Target {
 
   const TargetSpec& spec() const override { return spec_; }
 
+  std::string settings_text(const Config& values) const override {
+    return spec_.settings_template ? patch_settings(template_text_, spec_.settings_format, values,
+                                                    spec_.settings_template->string(),
+                                                    PatchOptions{spec_.add_missing_keys})
+                                   : write_settings(spec_.settings_format, values);
+  }
+
   RunResult run(const Config& config, const SequenceRef& sequence,
                 const RunOptions& options) const override {
     RunResult result;
@@ -104,14 +111,7 @@ class ProcessTarget final : public Target {
                            "' cannot reach the target: its command has neither {config} nor "
                            "{param:" +
                            file_values.begin()->first + "}");
-    if (uses_config_file_) {
-      const std::string text = spec_.settings_template
-                                   ? patch_settings(template_text_, spec_.settings_format,
-                                                    file_values, spec_.settings_template->string(),
-                                                    PatchOptions{spec_.add_missing_keys})
-                                   : write_settings(spec_.settings_format, file_values);
-      write_text_file(settings_path, text);
-    }
+    if (uses_config_file_) write_text_file(settings_path, settings_text(file_values));
 
     std::filesystem::path sequence_path = sequence.path;
     if (spec_.kind == TargetKind::orbslam2 && !sequence.is_whole())

@@ -24,6 +24,10 @@ class Target {
   // template) and failures of the tuner's own machine (cannot create the workdir).
   virtual RunResult run(const Config& config, const SequenceRef& sequence,
                         const RunOptions& options) const = 0;
+  // The settings file of `values` in the target's own format: its template patched (an
+  // ORB-SLAM2 settings file), or written fresh (an stvo parameter file). What a run gets for the
+  // parameters that do not travel as {param:NAME}, and what `recommend --write` writes.
+  virtual std::string settings_text(const Config& values) const = 0;
   // The config with the target's defaults filled in for keys it lists but `config` lacks.
   Config with_defaults(const Config& config) const;
 };

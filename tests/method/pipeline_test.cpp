@@ -155,9 +155,12 @@ TEST_F(PipelineTest, ResumeRunsNothingTwiceAndAFreshStartIsRefused) {
 }
 
 TEST_F(PipelineTest, SeveralTrainingSequencesAreNormalisedByTheDefault) {
-  const std::string text = std::string(kStudy).replace(kStudy.find("sequences: [train], optimizer"),
-                                                       std::string("sequences: [train]").size(),
-                                                       "sequences: [train, big]");
+  // Training on big too: the test steps keep to test-a, the sequence training never saw.
+  std::string text = std::string(kStudy).replace(kStudy.find("sequences: [train], optimizer"),
+                                                 std::string("sequences: [train]").size(),
+                                                 "sequences: [train, big]");
+  for (std::size_t at; (at = text.find("sequences: [test-a, big]")) != std::string::npos;)
+    text.replace(at, std::string("sequences: [test-a, big]").size(), "sequences: [test-a]");
   file = parse_study_file(text, "/tmp/model.yaml");
   Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
   pipeline.run();
