@@ -1,13 +1,18 @@
-// The rates and spearman verbs end to end: the slamtune executable of this build on the
-// thesis's own tables. Skipped when the executable has not been built.
+// Verbs end to end through the slamtune executable of this build: rates and spearman on the
+// thesis's own tables, and a whole study with a validate step on a command target (fake_slam)
+// through a pipe, as a log file or a Slurm job's output sees it. Skipped when the executables
+// have not been built.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -71,6 +76,107 @@ TEST_F(CliVerbs, BadCsvExitsTwoNamingFileAndLine) {
                        kData + "/thesis_generations.csv");
   EXPECT_EQ(out.exit_code, 2);
   EXPECT_NE(out.text.find("thesis_generations.csv:2:"), std::string::npos) << out.text;
+}
+
+// The lines of `text`, and the index of the first one containing `needle` (npos if none).
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::size_t first_line(const std::vector<std::string>& lines, const std::string& needle) {
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].find(needle) != std::string::npos) return i;
+  return std::string::npos;
+}
+
+std::size_t last_line(const std::vector<std::string>& lines, const std::string& needle) {
+  std::size_t found = std::string::npos;
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].find(needle) != std::string::npos) found = i;
+  return found;
+}
+
+class CliStudy : public CliVerbs {
+ protected:
+  void SetUp() override {
+    CliVerbs::SetUp();
+    if (IsSkipped()) return;
+    const std::string fake = std::string(SLAMTUNE_BINARY_DIR) + "/bin/fake_slam";
+    if (!std::filesystem::exists(fake)) GTEST_SKIP() << "no " << fake;
+    dir = std::filesystem::path(SLAMTUNE_BINARY_DIR) / "test-scratch" / "method" / "cli-study";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    int seed = 21;
+    for (const char* name : {"train", "val-a", "val-b", "test-a"}) {
+      const auto out = run("synth --preset small --frames 10 --quiet --seed " +
+                           std::to_string(seed++) + " --out " + (dir / name).string());
+      ASSERT_EQ(out.exit_code, 0) << out.text;
+    }
+    // The only way into fake_slam is its argv; every parameter has its default in the listing.
+    std::ofstream(dir / "study.yaml") << "study: cli\nseed: 4\nworkers: 2\n"
+                                      << "target:\n  kind: command\n  executable: " << fake << R"(
+  command: ["{executable}", --truth, "{sequence}/poses.txt", --first, "{first_frame}",
+            --frames, "{param:frames}", --output, "{output}", --seed, "{seed}",
+            --noise, "{param:noise}"]
+  timeout: 20s
+  parameters:
+    - {name: noise, type: float, default: 0.2, min: 0}
+    - {name: frames, type: int, default: 10, min: 1}
+sequences:
+  train: train
+  val-a: val-a
+  val-b: val-b
+  test-a: test-a
+space:
+  noise: {type: float, min: 0.001, max: 0.25, log: true}
+steps:
+  - baseline: {sequences: [train, test-a], repeats: 4}
+  - train: {name: rs, sequences: [train], optimizer: {kind: random}, budget: {runs: 4},
+            parameters: space}
+  - select: {top: 1, fallback: best}
+  - validate: {sequences: [val-a, val-b], candidates: 1, repeats: 5}
+  - test: {name: test-full, sequences: [test-a], repeats: 4}
+)";
+  }
+  std::filesystem::path dir;
+};
+
+// Step lines are flushed as they happen: through a pipe (stdout block-buffered) the
+// [baseline] line comes before the first run line and run lines follow the [validate] line.
+TEST_F(CliStudy, StepLinesArriveInOrderThroughAPipeAndRecommendAnswers) {
+  const std::string study = (dir / "study.yaml").string();
+  const auto out = run("study run " + study + " --work " + (dir / "runs").string());
+  ASSERT_EQ(out.exit_code, 0) << out.text;
+  const auto lines = lines_of(out.text);
+  const auto baseline = first_line(lines, "[baseline] starting");
+  const auto first_run = first_line(lines, "slamtune: run ");
+  const auto validate = first_line(lines, "[validate] starting");
+  ASSERT_NE(baseline, std::string::npos) << out.text;
+  ASSERT_NE(validate, std::string::npos) << out.text;
+  EXPECT_LT(baseline, first_run) << out.text;
+  EXPECT_GT(last_line(lines, "slamtune: run "), validate) << out.text;
+  EXPECT_LT(first_line(lines, "[baseline] train: 4 runs, 0 failed"),
+            first_line(lines, "[rs] starting"));
+
+  // noise 0.001..0.25 (log) against the default 0.2: the best of 4 trained configs is far better.
+  const auto answer = run("recommend " + study + " --json --write " + (dir / "best.yaml").string());
+  ASSERT_EQ(answer.exit_code, 0) << answer.text;
+  const auto json_start = answer.text.find('{');
+  ASSERT_NE(json_start, std::string::npos) << answer.text;
+  const auto j = nlohmann::json::parse(
+      answer.text.substr(json_start, answer.text.rfind('}') - json_start + 1));
+  EXPECT_EQ(j["recommendation"], "config") << answer.text;
+  ASSERT_EQ(j["test"].size(), 1u);
+  EXPECT_EQ(j["test"][0]["sequence"], "test-a");
+  EXPECT_GT(j["test"][0]["error_reduction_percent"].get<double>(), 50.0);
+  EXPECT_EQ(j["test"][0]["verdict"], "better");
+  std::ifstream written(dir / "best.yaml");
+  std::stringstream text;
+  text << written.rdbuf();
+  EXPECT_NE(text.str().find("noise"), std::string::npos) << text.str();
 }
 
 }  // namespace
