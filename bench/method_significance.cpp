@@ -2,6 +2,8 @@
 // influence at all (ATE = noise) and counts p < alpha: the false-positive rate should be about
 // alpha for both p-value methods (exact permutation n <= 10, t-approximation above), and the
 // bootstrap CI should cover 0 about as often. Also the cost of one exact p-value at n = 10.
+// Takes no arguments (--help describes it).
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <random>
@@ -10,7 +12,13 @@
 #include "core/random.hpp"
 #include "core/significance.hpp"
 
-int main() {
+int main(int argc, char** argv) {
+  CLI::App app{
+      "False-positive rate of the Spearman p-value (exact permutation for n <= 10, "
+      "t-approximation above) and of the bootstrap CI on sweeps with no influence (both should "
+      "be about alpha = 0.05), and the cost of one exact p-value at n = 10. No arguments.",
+      "method_significance"};
+  CLI11_PARSE(app, argc, argv);
   using namespace slamtune;
   const double alpha = 0.05;
   for (const std::size_t n : {7u, 10u, 21u, 41u}) {

@@ -1,7 +1,7 @@
 // Anytime curves of every optimiser on noisy Branin and Hartmann-6: regret against the number
 // of runs spent, averaged over seeds.
 //
-//   optim_anytime [seeds=20] [max_runs=400]
+//   optim_anytime [seeds=20] [max_runs=400]   (--help)
 //
 // A run is one evaluation of the whole "sequence"; Hyperband and BOHB use the frames resource
 // (R = 27, eta = 3): a trial over a fraction q of the frames costs q runs and is noisier by
@@ -10,6 +10,7 @@
 //               at the highest resource), i.e. including the luck of picking under noise;
 //   found     - of the best config evaluated on the whole sequence so far (what a re-test of
 //               the optimiser's top configs can recover).
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_cli.hpp"
 #include "core/statistics.hpp"
 #include "optim/benchmark_functions.hpp"
 #include "optim/bohb.hpp"
@@ -78,8 +80,19 @@ std::vector<Contender> contenders() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int seeds = argc > 1 ? std::stoi(argv[1]) : 20;
-  const double max_runs = argc > 2 ? std::stod(argv[2]) : 400;
+  CLI::App app{
+      "Anytime curves of every optimiser on noisy Branin and Hartmann-6: mean regret against "
+      "the number of runs spent (checkpoints 25, 50, 100, ... up to max_runs).",
+      "optim_anytime"};
+  int seeds = 20;
+  double max_runs = 400;
+  app.add_option("seeds", seeds, "seeds each curve is averaged over")
+      ->capture_default_str()
+      ->check(bench::at_least(1));
+  app.add_option("max_runs", max_runs, "runs each optimiser may spend (the first checkpoint is 25)")
+      ->capture_default_str()
+      ->check(bench::at_least(25.0));
+  CLI11_PARSE(app, argc, argv);
   std::vector<double> checkpoints;
   for (double r = 25; r <= max_runs; r *= 2) checkpoints.push_back(r);
   struct Problem {

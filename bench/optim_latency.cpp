@@ -1,11 +1,12 @@
 // Ask + tell latency of every optimiser with 1,000 and 10,000 trials in its history.
 // Goal (issue 5): TPE ask <= 1 ms at 10,000 trials (Optuna's TPE takes ~85 ms at 1,000).
 //
-//   optim_latency [measured_asks=200] [kinds=grid,random,ga,hyperband,tpe,bohb]
+//   optim_latency [measured_asks=200] [kinds=grid,random,ga,hyperband,tpe,bohb]   (--help)
 //
 // The space is the thesis's: five parameters, 21 values each by the thesis rule, plus a
 // continuous log-scaled float so that nothing is accidentally finite. Outcomes are a smooth
 // function plus noise, with 10 % failures, so every optimiser exercises its ranking.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_cli.hpp"
 #include "core/random_draw.hpp"
 #include "core/search_space.hpp"
 #include "optim/bohb.hpp"
@@ -117,18 +119,24 @@ Timing measure(Optimizer& o, std::size_t history, std::size_t measured, Rng& rng
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::size_t measured = argc > 1 ? std::stoul(argv[1]) : 200;
-  // Optional comma-separated kinds (BOHB at 10,000 trials alone takes minutes to fill).
-  std::vector<std::string> kinds = {"grid", "random", "ga", "hyperband", "tpe", "bohb"};
-  if (argc > 2) {
-    kinds.clear();
-    std::string list = argv[2];
-    for (std::size_t start = 0; start <= list.size();) {
-      const auto comma = std::min(list.find(',', start), list.size());
-      kinds.push_back(list.substr(start, comma - start));
-      start = comma + 1;
-    }
-  }
+  CLI::App app{
+      "Ask + tell latency of every optimiser with 1,000 and 10,000 trials in its history, in "
+      "thread CPU time per call (goal: TPE ask <= 1 ms at 10,000 trials).",
+      "optim_latency"};
+  std::size_t measured = 200;
+  const std::vector<std::string> all_kinds = {"grid", "random", "ga", "hyperband", "tpe", "bohb"};
+  std::vector<std::string> kinds = all_kinds;
+  app.add_option("measured_asks", measured,
+                 "asks (and tells) timed per optimiser, after its history is filled")
+      ->capture_default_str()
+      ->check(bench::at_least(std::size_t{1}));
+  app.add_option("kinds", kinds,
+                 "comma-separated optimisers to time (BOHB at 10,000 trials alone takes minutes "
+                 "to fill)")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::IsMember(all_kinds));
+  CLI11_PARSE(app, argc, argv);
   const auto space = thesis_space();
   std::printf("ask+tell latency, sequential, %zu asks measured after the history is filled\n",
               measured);

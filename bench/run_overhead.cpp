@@ -1,15 +1,17 @@
 // Orchestration overhead per run: the same target launched directly (fork, exec, wait: the
 // least any launcher does) versus through slamtune's whole path (claim from SQLite, workdir,
 // settings, process control, trajectory reading, ATE scoring, result committed), one at a time.
-//   run_overhead [RUNS=200] [FRAMES=100]
+//   run_overhead [RUNS=200] [FRAMES=100]   (--help)
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 
+#include "bench_cli.hpp"
 #include "run_bench_common.hpp"
 #include "study/executor.hpp"
 
@@ -17,8 +19,19 @@ using namespace slamtune;
 using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
-  const int runs = argc > 1 ? std::atoi(argv[1]) : 200;
-  const std::size_t frames = argc > 2 ? static_cast<std::size_t>(std::atoi(argv[2])) : 100;
+  CLI::App app{
+      "Orchestration overhead per run: fake_slam launched directly (fork, exec, wait) versus "
+      "through slamtune's whole path (SQLite, workdir, process control, ATE, commit), 1 job.",
+      "run_overhead"};
+  int runs = 200;
+  std::size_t frames = 100;
+  app.add_option("RUNS", runs, "runs launched each way")
+      ->capture_default_str()
+      ->check(bench::at_least(1));
+  app.add_option("FRAMES", frames, "poses in the ground truth and in each trajectory")
+      ->capture_default_str()
+      ->check(bench::at_least(std::size_t{1}));
+  CLI11_PARSE(app, argc, argv);
   const auto dir = bench::scratch("overhead");
   const auto sequence = bench::tiny_sequence(dir, frames);
   const auto spec =

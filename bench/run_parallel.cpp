@@ -1,12 +1,14 @@
 // Throughput of the Executor with 1 and 2 parallel workers on a CPU-bound dummy target (each
 // run does the same fixed amount of CPU work in fake_slam: ITERATIONS x 10,000 square roots),
 // on the same number of runs. Measure on an otherwise idle machine.
-//   run_parallel [RUNS=16] [ITERATIONS=2000]
+//   run_parallel [RUNS=16] [ITERATIONS=2000]   (--help)
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
 
+#include "bench_cli.hpp"
 #include "run_bench_common.hpp"
 #include "study/executor.hpp"
 
@@ -40,8 +42,19 @@ double throughput(std::size_t jobs, int runs, int iterations, const std::filesys
 }
 
 int main(int argc, char** argv) {
-  const int runs = argc > 1 ? std::atoi(argv[1]) : 16;
-  const int iterations = argc > 2 ? std::atoi(argv[2]) : 2000;
+  CLI::App app{
+      "Throughput of the Executor with 1 and 2 parallel workers on a CPU-bound dummy target "
+      "(fake_slam --mode spin); measure on an otherwise idle machine.",
+      "run_parallel"};
+  int runs = 16;
+  int iterations = 2000;
+  app.add_option("RUNS", runs, "runs executed with 1 and again with 2 workers")
+      ->capture_default_str()
+      ->check(bench::at_least(1));
+  app.add_option("ITERATIONS", iterations, "CPU work per run, in units of 10,000 square roots")
+      ->capture_default_str()
+      ->check(bench::at_least(1));
+  CLI11_PARSE(app, argc, argv);
   const auto dir = bench::scratch("parallel");
   std::printf("cores reported: %u; %d runs of %d x 10,000 sqrt each\n",
               std::thread::hardware_concurrency(), runs, iterations);

@@ -1,17 +1,19 @@
 // Accuracy, speed and memory of stvo on a sequence with ground truth (CPU time, one thread):
 //   stvo_accuracy --sequence DIR [--frames A:B] [--seed N] [--repeats R] [--set k=v]...
-//                 [--sweep NAME=v1,v2,...]
+//                 [--sweep NAME=v1,v2,...]   (--help)
 // For each configuration (defaults plus --set, or each value of the swept parameter) and seed it
 // prints: frames, failed frames, keyframes, path length, SE(3)-aligned ATE RMSE (m and % of the
 // path), KITTI-devkit t_err (%) and r_err (deg/100 m) when the path is long enough, CPU ms per
 // frame without image decoding (and with it), frames per second, and the peak resident memory.
 #include <sys/resource.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "bench_cli.hpp"
 #include "core/input_error.hpp"
 #include "dataset/stereo_sequence.hpp"
 #include "traj/ape.hpp"
@@ -59,33 +61,30 @@ void report(const std::string& label, const traj::Trajectory* truth, const vo::S
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{
+      "Accuracy, speed and memory of stvo on a sequence with ground truth (CPU time, one "
+      "thread), for the defaults plus --set, or for each value of the swept parameter.",
+      "stvo_accuracy"};
+  std::string sequence_dir, frames, sweep;
+  std::vector<std::string> sets;
+  std::uint64_t seed = 1;
+  int repeats = 1;
+  app.add_option("--sequence", sequence_dir,
+                 "stereo sequence folder (KITTI odometry or raw layout)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--frames", frames, "frames A:B (A..B-1), A: or :B; default: all");
+  app.add_option("--seed", seed, "seed of the first run; repeat r uses seed + r")
+      ->capture_default_str()
+      ->check(bench::at_least(std::uint64_t{0}));
+  app.add_option("--repeats", repeats, "runs per configuration, with consecutive seeds")
+      ->capture_default_str()
+      ->check(bench::at_least(1));
+  app.add_option("--set", sets, "parameter override key=value (repeatable)");
+  app.add_option("--sweep", sweep,
+                 "run each value of one parameter in turn: NAME=v1,v2,... (on top of --set)");
+  CLI11_PARSE(app, argc, argv);
   try {
-    std::string sequence_dir, frames, sweep;
-    std::vector<std::string> sets;
-    std::uint64_t seed = 1;
-    int repeats = 1;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      const auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw InputError(a, 0, "needs a value");
-        return argv[++i];
-      };
-      if (a == "--sequence")
-        sequence_dir = next();
-      else if (a == "--frames")
-        frames = next();
-      else if (a == "--seed")
-        seed = std::stoull(next());
-      else if (a == "--repeats")
-        repeats = std::stoi(next());
-      else if (a == "--set")
-        sets.push_back(next());
-      else if (a == "--sweep")
-        sweep = next();
-      else
-        throw InputError(a, 0, "unknown option (see the comment at the top of stvo_accuracy.cpp)");
-    }
-    if (sequence_dir.empty()) throw InputError("--sequence", 0, "required");
     const auto seq =
         dataset::open_stereo_sequence(sequence_dir, dataset::parse_frame_range(frames));
     std::optional<traj::Trajectory> truth;

@@ -1,7 +1,8 @@
 // Times the stages of stvo's feature extraction on one stereo pair (CPU time, one thread):
-//   stvo_extract [LEFT.png RIGHT.png] [repeats]
+//   stvo_extract [LEFT.png RIGHT.png] [repeats]   (--help)
 // Default pair: frame 0 of ../shared/data/kitti-raw-2011_09_26_drive_0001. For comparison it
 // also times OpenCV's cv::ORB with the same feature count.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/core/utility.hpp>
@@ -9,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "bench_cli.hpp"
 #include "dataset/stereo_images.hpp"
 #include "vo/orb_extractor.hpp"
 #include "vo/run_stats.hpp"
@@ -18,14 +20,27 @@
 using namespace slamtune::vo;
 
 int main(int argc, char** argv) {
-  cv::setNumThreads(0);
   const std::filesystem::path drive =
       std::filesystem::path(SLAMTUNE_SHARED_DIR) / "data" / "kitti-raw-2011_09_26_drive_0001";
-  const std::string left_file =
-      argc > 2 ? argv[1] : (drive / "image_00/data/0000000000.png").string();
-  const std::string right_file =
-      argc > 2 ? argv[2] : (drive / "image_01/data/0000000000.png").string();
-  const int repeats = argc > 3 ? std::stoi(argv[3]) : 20;
+  CLI::App app{
+      "Times the stages of stvo's feature extraction on one stereo pair (CPU time, one "
+      "thread), next to OpenCV's cv::ORB with the same feature count.",
+      "stvo_extract"};
+  std::string left_file = (drive / "image_00/data/0000000000.png").string();
+  std::string right_file = (drive / "image_01/data/0000000000.png").string();
+  int repeats = 20;
+  auto* left_option = app.add_option("LEFT", left_file, "left image of the stereo pair")
+                          ->capture_default_str()
+                          ->check(CLI::ExistingFile);
+  auto* right_option = app.add_option("RIGHT", right_file, "right image of the same pair")
+                           ->capture_default_str()
+                           ->check(CLI::ExistingFile);
+  left_option->needs(right_option);
+  app.add_option("repeats", repeats, "timed calls per stage (after one untimed call)")
+      ->capture_default_str()
+      ->check(slamtune::bench::at_least(1));
+  CLI11_PARSE(app, argc, argv);
+  cv::setNumThreads(0);
   cv::Mat left, right;
   try {  // stvo's own image reader (libpng/libjpeg)
     left = slamtune::dataset::load_gray_image(left_file);
