@@ -2,12 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "core/input_error.hpp"
 #include "dataset/stereo_sequence.hpp"
+#include "method/recommendation.hpp"
 #include "report/exports.hpp"
 #include "report/html_page.hpp"
 #include "report/plots.hpp"
@@ -121,6 +123,22 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
   page.title = fmt::format("slamtune study '{}'", results.name);
   page.subtitle = fmt::format("study file {} - storage {}", file.path.string(), results.storage);
 
+  // The study's answer comes first: one config, or keep the default, with the held-out
+  // evidence. Without a race nothing has been shown to beat the default, and the page says so
+  // before any trained config appears.
+  Section answer{"Recommendation", {}, {}, {}};
+  try {
+    const auto rec = method::recommend(file, results);
+    answer.paragraphs = method::recommendation_lines(rec);
+  } catch (const InputError& e) {
+    answer.paragraphs.push_back(
+        "No recommendation: no config has been shown to be better than the default on "
+        "sequences the tuning never saw. The trained configs below are the best on training "
+        "only; do not use one on that basis.");
+    answer.paragraphs.push_back(e.what());
+  }
+  page.sections.push_back(std::move(answer));
+
   Section summary{"Summary", {}, {}, {}};
   if (results.sensitivity && results.sensitivity->placebo_significant) {
     summary.paragraphs.push_back(
@@ -149,11 +167,17 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
   }
   for (const auto& test : results.tests) {
     for (const auto& c : test.candidates) {
+      const bool worse =
+          c.score.rates.under_performing > 0 || c.score.rates.failure > 0 ||
+          std::any_of(c.score.error_reductions.begin(), c.score.error_reductions.end(),
+                      [](const auto& r) { return !r || *r < 0; });
       summary.paragraphs.push_back(fmt::format(
           "{} on test '{}': optimal {:.0f}%, proximal {:.0f}%, under-performing {:.0f}%, "
-          "success {:.0f}%, failure {:.0f}%.",
+          "success {:.0f}%, failure {:.0f}%.{}",
           c.score.name, test.name, c.score.rates.optimal, c.score.rates.proximal,
-          c.score.rates.under_performing, c.score.rates.success, c.score.rates.failure));
+          c.score.rates.under_performing, c.score.rates.success, c.score.rates.failure,
+          worse ? " Worse than the default (or failed) on held-out data: not a result to use."
+                : ""));
     }
   }
   if (summary.paragraphs.empty()) summary.paragraphs.push_back("No step has results yet.");
@@ -205,6 +229,17 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
   if (results.selection) {
     page.sections.push_back(
         {"Selection (thesis eq. 4.1)", {}, {selection_table(*results.selection)}, {}});
+  }
+  for (const auto& validation : results.validations) {
+    page.sections.push_back(
+        {fmt::format("Validation '{}': the race against the default", validation.name),
+         {fmt::format("{} look(s) of {} done{}; each candidate still in the race and the default "
+                      "run the same seeds on {}.",
+                      validation.race.looks_done, validation.race.looks_planned,
+                      validation.done ? "" : " (not finished)",
+                      fmt::join(validation.sequences, ", "))},
+         {validation_table(validation)},
+         {}});
   }
   for (const auto& test : results.tests) {
     Section s{fmt::format("Test '{}' ({} run{} per sequence)", test.name, test.repeats,

@@ -1,6 +1,7 @@
 #include "report/study_tables.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace slamtune::report {
 
@@ -119,6 +120,25 @@ Table selection_table(const std::vector<method::SelectedConfig>& selection) {
   return t;
 }
 
+Table validation_table(const method::ValidationResult& validation) {
+  Table t{validation.name,
+          fmt::format("Validation race on {} against the default (Wilcoxon signed-rank on paired "
+                      "log ratios; survivor: Holm-adjusted p < {:.3g})",
+                      fmt::join(validation.sequences, ", "), validation.race.threshold),
+          {"from", "trial", "state", "look", "pairs", "failures", "w_plus", "p_value", "p_holm",
+           "error_reduction_percent", "config"},
+          {}};
+  for (std::size_t i = 0; i < validation.candidates.size(); ++i) {
+    const auto& c = validation.candidates[i].config;
+    const auto& race = validation.race.candidates[i];
+    t.add_row({text(c.from), Cell{c.optimizer_id}, text(method::to_string(race.state)),
+               count(race.decided_at_look), count(race.pairs), count(race.failures),
+               race.test.w_plus, race.test.p_greater, race.p_holm, race.reduction_percent,
+               text(c.key)});
+  }
+  return t;
+}
+
 Table rates_table(const method::TestResult& test) {
   Table t{
       test.name + "_rates",
@@ -182,6 +202,7 @@ std::vector<Table> study_tables(const method::StudyResults& results) {
     tables.push_back(incumbents_table(train));
   }
   if (results.selection) tables.push_back(selection_table(*results.selection));
+  for (const auto& validation : results.validations) tables.push_back(validation_table(validation));
   for (const auto& test : results.tests) {
     tables.push_back(rates_table(test));
     tables.push_back(error_reduction_table(test));

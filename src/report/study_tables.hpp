@@ -1,7 +1,8 @@
 #pragma once
 // A study's results as tables, one per step (and its detail), shared by every export format
 // and the HTML report: baseline, baseline_runs, sensitivity, sensitivity_points,
-// train_<name>, selection, <test>_rates, <test>_error_reduction, <test>_runs.
+// train_<name>, selection, <validate> (the race), <test>_rates, <test>_error_reduction,
+// <test>_runs.
 
 #include <vector>
 
@@ -19,6 +20,7 @@ Table sensitivity_points_table(const method::SensitivityResult& sensitivity);
 Table train_table(const method::TrainResult& train);
 Table incumbents_table(const method::TrainResult& train);
 Table selection_table(const std::vector<method::SelectedConfig>& selection);
+Table validation_table(const method::ValidationResult& validation);
 Table rates_table(const method::TestResult& test);
 Table error_reduction_table(const method::TestResult& test);
 Table test_runs_table(const method::TestResult& test);

@@ -98,6 +98,12 @@ TEST_F(StudyReport, PageIsSelfContainedAndFiguresExistInBothFormats) {
   const std::string html = read_all(page);
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_NE(html.find("Spearman"), std::string::npos);
+  // This study has no validate step: the page says first that nothing is recommended, before
+  // any trained config appears.
+  const auto no_recommendation = html.find("No recommendation: no config has been shown");
+  ASSERT_NE(no_recommendation, std::string::npos);
+  EXPECT_LT(no_recommendation, html.find("<h2>Summary</h2>"));
+  EXPECT_LT(no_recommendation, html.find("<h2>Training</h2>"));
   EXPECT_NE(html.find("Rates on the test set of 'full'"), std::string::npos);
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_EQ(html.find("href=\"http"), std::string::npos);
