@@ -6,10 +6,21 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 slamtune=$build/bin/slamtune
 data=../shared/testdata/evo-kitti00
+echo "== start-up: slamtune --version (lean program) and /bin/true (the machine's floor)"
+if command -v hyperfine >/dev/null; then
+  hyperfine -N -w 10 -r 100 "$slamtune --version" "/bin/true"
+fi
 if [ -f "$data/KITTI_00_gt.txt" ]; then
   echo "== KITTI-00, sim3, whole process"
-  if command -v hyperfine >/dev/null; then
-    hyperfine -N -w 5 -r 50 "$slamtune ape $data/KITTI_00_gt.txt $data/KITTI_00_ORB.txt --align sim3"
+  ape="$slamtune ape $data/KITTI_00_gt.txt $data/KITTI_00_ORB.txt --align sim3"
+  if command -v hyperfine >/dev/null && command -v evo_ape >/dev/null; then
+    # The paired run: hyperfine times both commands in turn on the same files and prints the
+    # ratio ("... times faster than ...").
+    hyperfine -N -w 3 -r 20 "$ape" \
+      "evo_ape kitti $data/KITTI_00_gt.txt $data/KITTI_00_ORB.txt --align --correct_scale"
+  elif command -v hyperfine >/dev/null; then
+    echo "(evo_ape not on PATH: slamtune alone; pip install evo for the paired run)"
+    hyperfine -N -w 5 -r 50 "$ape" "$build/bin/slamtune-full ape $data/KITTI_00_gt.txt $data/KITTI_00_ORB.txt --align sim3"
   else
     for _ in 1 2 3 4 5; do
       /usr/bin/time -f "%e s wall, %M KB peak" "$slamtune" ape "$data/KITTI_00_gt.txt" "$data/KITTI_00_ORB.txt" --align sim3 >/dev/null

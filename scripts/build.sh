@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Configures and builds slamtune in build/ (Release). Under CI (CI=true) warnings are errors.
+#   scripts/build.sh                 everything (programs, tests, benchmarks)
+#   scripts/build.sh TARGET...       only those targets (the main job builds its programs only)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 werror=OFF
@@ -11,4 +13,6 @@ if [ ! -f build/CMakeCache.txt ]; then
 else
   cmake -S . -B build -DSLAMTUNE_WERROR="$werror" >/dev/null
 fi
-cmake --build build --parallel "$(nproc)"
+targets=()
+for target in "$@"; do targets+=(--target "$target"); done
+cmake --build build --parallel "$(nproc)" "${targets[@]}"

@@ -9,7 +9,7 @@ packages=(
   libopencv-dev libceres-dev
   libsqlite3-dev sqlite3 libxlsxwriter-dev libpng-dev libjpeg62-turbo-dev libdeflate-dev libcairo2-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  time
+  time hyperfine
   chromium chromium-driver
 )
 

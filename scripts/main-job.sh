@@ -6,5 +6,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh
+# Only the programs the main job runs (the tests and benchmarks are built by scripts/test.sh).
+bash scripts/build.sh slamtune slamtune-full stvo
 bash scripts/run-main-job-study.sh build

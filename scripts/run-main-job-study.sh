@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The main job after the build: synthesises a training sequence and two test sequences, runs
-# the whole thesis pipeline on stvo (examples/main-job.yaml), writes the HTML report and the
-# spreadsheet, and prints where they are. Re-running continues the stored study (--resume);
+# The main job after the build: synthesises two training, two validation and three test
+# sequences of one domain, runs the whole pipeline on stvo (examples/main-job.yaml), writes the
+# HTML report and the spreadsheet, prints the recommendation (and writes it as an stvo parameter
+# file), and says where everything is. Re-running continues the stored study (--resume);
 # delete the output folder to start afresh.
 #
 #   scripts/run-main-job-study.sh [BUILD_DIR]      (default: build)
@@ -19,17 +20,22 @@ mkdir -p "$out/data"
 cp "$root/examples/main-job.yaml" "$out/main-job.yaml"
 start=$(date +%s)
 
-# name frames trajectory seed: small (640x192) streets, exact poses in poses.txt.
+# name frames trajectory seed: small (640x192) streets, exact poses in poses.txt, all in the
+# main job's domain: a noisy, slow-shutter camera with drifting exposure (examples/main-job.yaml).
 synth() {
   if [ ! -f "$out/data/$1/poses.txt" ]; then
     echo "== synth $1 ($2 frames, $3)"
     "$slamtune" synth --out "$out/data/$1" --preset small --frames "$2" --trajectory "$3" \
-      --seed "$4" --quiet
+      --seed "$4" --noise 6 --motion-blur --exposure-drift 0.3 --threads 2 --quiet
   fi
 }
-synth train 60 curves 11
-synth test-a 50 curves 12
-synth test-b 50 straight 13
+synth train-a 50 curves 41
+synth train-b 50 straight 42
+synth val-a 50 curves 43
+synth val-b 50 straight 44
+synth test-a 50 curves 45
+synth test-b 50 straight 46
+synth test-c 50 curves 47
 
 echo "== study run"
 "$slamtune" study run "$out/main-job.yaml" --resume --work "$out/runs"
@@ -37,6 +43,8 @@ echo "== report"
 "$slamtune" report "$out/main-job.yaml" --out "$out/report"
 "$slamtune" export "$out/main-job.yaml" --format xlsx --out "$out/report" > /dev/null
 "$slamtune" export "$out/main-job.yaml" --format csv --out "$out/report/csv" > /dev/null
+echo "== recommendation"
+"$slamtune" recommend "$out/main-job.yaml" --write "$out/recommended-params.yaml"
 end=$(date +%s)
 echo
 echo "main job done in $((end - start)) s"
