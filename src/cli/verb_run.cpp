@@ -7,6 +7,7 @@
 
 #include "cli/verb_registry.hpp"
 #include "core/input_error.hpp"
+#include "core/statistics.hpp"
 #include "study/run_job.hpp"
 
 namespace {
@@ -15,6 +16,7 @@ struct RunVerbOptions {
   slamtune::study::RunJobOptions job;
   bool json = false;
   std::string progress = "auto";
+  std::string interval = "log-t";
 };
 
 const slamtune::cli::VerbRegistrar reg{
@@ -32,6 +34,10 @@ const slamtune::cli::VerbRegistrar reg{
       sub->add_option("--set", job.assignments, "parameter value name=value (repeatable)");
       sub->add_option("--repeats", job.repeats, "runs of the config, each with its own seed")
           ->default_val(1);
+      sub->add_option("--interval", options->interval,
+                      "ATE interval: log-t (default: t on log ATE, transformed back, never below "
+                      "0), bootstrap (BCa), t (Student t, the thesis's rule) or z")
+          ->default_val("log-t");
       sub->add_option("--seed", job.seed, "base seed; repeat i uses derive_seed(seed, i)")
           ->default_val(1);
       sub->add_option("--storage", job.storage, "sqlite:PATH keeps the runs (resumable)")
@@ -50,6 +56,12 @@ const slamtune::cli::VerbRegistrar reg{
       sub->callback([options, &exit_code] {
         using slamtune::study::ProgressMode;
         auto& job_options = options->job;
+        const auto interval = slamtune::parse_interval_kind(options->interval);
+        if (!interval) {
+          throw slamtune::InputError("--interval", 0,
+                                     "'" + options->interval + "': use log-t, bootstrap, t or z");
+        }
+        job_options.interval = *interval;
         const std::string& p = options->progress;
         if (p == "auto")
           job_options.progress = ProgressMode::automatic;

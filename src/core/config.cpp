@@ -48,7 +48,8 @@ ParamValue param_value_from_json(const nlohmann::json& j) {
 }
 
 Config config_from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw std::invalid_argument("a config must be a JSON object, got " + j.dump());
+  if (!j.is_object())
+    throw std::invalid_argument("a config must be a JSON object, got " + j.dump());
   Config config;
   for (const auto& [name, value] : j.items()) config[name] = param_value_from_json(value);
   return config;

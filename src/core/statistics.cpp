@@ -1,5 +1,7 @@
 #include "core/statistics.hpp"
 
+#include "core/skewed_intervals.hpp"
+
 #include <algorithm>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
@@ -40,7 +42,8 @@ double median(std::span<const double> values) {
   std::nth_element(copy.begin(), copy.begin() + static_cast<std::ptrdiff_t>(mid), copy.end());
   const double upper = copy[mid];
   if (copy.size() % 2 == 1) return upper;
-  const double lower = *std::max_element(copy.begin(), copy.begin() + static_cast<std::ptrdiff_t>(mid));
+  const double lower =
+      *std::max_element(copy.begin(), copy.begin() + static_cast<std::ptrdiff_t>(mid));
   return 0.5 * (lower + upper);
 }
 
@@ -57,12 +60,60 @@ Summary summarize(std::span<const double> values) {
 }
 
 double interval_quantile(std::size_t n, double level, IntervalKind kind) {
-  if (!(level > 0.0 && level < 1.0)) throw std::invalid_argument("confidence level must be in (0, 1)");
+  if (!(level > 0.0 && level < 1.0))
+    throw std::invalid_argument("confidence level must be in (0, 1)");
   const double p = 1.0 - (1.0 - level) / 2.0;
   if (kind == IntervalKind::normal_z || n < 2) {
     return boost::math::quantile(boost::math::normal_distribution<double>(), p);
   }
-  return boost::math::quantile(boost::math::students_t_distribution<double>(static_cast<double>(n - 1)), p);
+  return boost::math::quantile(
+      boost::math::students_t_distribution<double>(static_cast<double>(n - 1)), p);
+}
+
+std::string to_string(IntervalKind kind) {
+  switch (kind) {
+    case IntervalKind::student_t:
+      return "t";
+    case IntervalKind::normal_z:
+      return "z";
+    case IntervalKind::log_t:
+      return "log-t";
+    case IntervalKind::bootstrap:
+      return "bootstrap";
+  }
+  return "?";
+}
+
+std::optional<IntervalKind> parse_interval_kind(std::string_view word) {
+  if (word == "t" || word == "student_t") return IntervalKind::student_t;
+  if (word == "z" || word == "normal") return IntervalKind::normal_z;
+  if (word == "log-t" || word == "log_t") return IntervalKind::log_t;
+  if (word == "bootstrap" || word == "bca") return IntervalKind::bootstrap;
+  return std::nullopt;
+}
+
+std::string interval_warning(std::size_t n, IntervalKind kind) {
+  // Thresholds from the coverage simulation (bench/interval_coverage): below them the nominal
+  // 95 % interval of a log-normal ATE (sigma 0.3-0.5) covers clearly less, or means little.
+  if (n < 2) return "fewer than 2 successful runs: no interval";
+  switch (kind) {
+    case IntervalKind::student_t:
+    case IntervalKind::normal_z:
+      if (n < 10)
+        return "only " + std::to_string(n) +
+               " runs: a symmetric interval of a positive, skewed ATE can go below 0; use "
+               "interval: log-t";
+      break;
+    case IntervalKind::log_t:
+      if (n < 3) return "only 2 runs: the interval is very wide";
+      break;
+    case IntervalKind::bootstrap:
+      if (n < 10)
+        return "only " + std::to_string(n) +
+               " runs: a bootstrap interval under-covers with so few runs; use interval: log-t";
+      break;
+  }
+  return "";
 }
 
 ConfidenceInterval mean_confidence_interval(std::span<const double> values, double level,
@@ -70,6 +121,20 @@ ConfidenceInterval mean_confidence_interval(std::span<const double> values, doub
   ConfidenceInterval ci;
   ci.n = values.size();
   ci.mean = mean(values);
+  const bool positive = std::all_of(values.begin(), values.end(), [](double v) { return v > 0.0; });
+  if (values.size() >= 2 &&
+      (kind == IntervalKind::bootstrap || (kind == IntervalKind::log_t && positive))) {
+    const SkewedInterval s = kind == IntervalKind::log_t
+                                 ? log_t_interval(values, level)
+                                 : bca_bootstrap_mean_interval(values, level);
+    ci.mean = s.centre;
+    ci.lower = s.lower;
+    ci.upper = s.upper;
+    ci.half_width = 0.5 * (s.upper - s.lower);
+    return ci;
+  }
+  if (kind == IntervalKind::log_t || kind == IntervalKind::bootstrap)
+    kind = IntervalKind::student_t;
   if (values.size() >= 2) {
     ci.half_width = interval_quantile(values.size(), level, kind) * std_sample(values) /
                     std::sqrt(static_cast<double>(values.size()));

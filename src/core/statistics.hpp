@@ -3,7 +3,10 @@
 // Student-t quantiles come from Boost.Math; nothing here hand-rolls a distribution.
 
 #include <cstddef>
+#include <optional>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace slamtune {
@@ -25,7 +28,15 @@ double std_sample(std::span<const double> values);
 // Median of a copy (values are not reordered).
 double median(std::span<const double> values);
 
-enum class IntervalKind { student_t, normal_z };
+// student_t and normal_z: mean +- q s / sqrt(n) (the thesis's rule is student_t). log_t and
+// bootstrap respect that an ATE is positive and skewed (core/skewed_intervals.hpp): log_t is an
+// interval of the geometric mean, reported as the centre; bootstrap is BCa of the mean.
+enum class IntervalKind { student_t, normal_z, log_t, bootstrap };
+std::string to_string(IntervalKind kind);  // "t", "z", "log-t", "bootstrap"
+// "t", "z", "log-t" (or log_t), "bootstrap" (or bca); nullopt for anything else.
+std::optional<IntervalKind> parse_interval_kind(std::string_view word);
+// A warning when n runs are too few for the rule's interval to mean much; "" otherwise.
+std::string interval_warning(std::size_t n, IntervalKind kind);
 
 struct ConfidenceInterval {
   double mean = 0.0;
@@ -34,8 +45,10 @@ struct ConfidenceInterval {
   double upper = 0.0;
   std::size_t n = 0;
 };
-// Two-sided interval of the mean: mean +- q * s / sqrt(n), q = t(1 - (1-level)/2, n-1) or z.
-// With n < 2 the half-width is 0 (no spread can be estimated); callers report n beside it.
+// Two-sided interval: mean +- q * s / sqrt(n), q = t(1 - (1-level)/2, n-1) or z; for log_t and
+// bootstrap the interval above (mean = its centre, half_width = (upper - lower) / 2). With
+// n < 2 the half-width is 0 (no spread can be estimated); callers report n beside it. log_t
+// with a value <= 0 falls back to student_t (a log needs positive values).
 ConfidenceInterval mean_confidence_interval(std::span<const double> values, double level = 0.95,
                                             IntervalKind kind = IntervalKind::student_t);
 // The quantile q used above, for reporting.

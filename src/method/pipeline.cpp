@@ -290,13 +290,12 @@ SearchSpace Pipeline::train_space(const TrainStep& step) const {
   for (const auto& s : file_.steps) {
     if (const auto* sensitivity = std::get_if<SensitivityStep>(&s)) placebo = sensitivity->placebo;
   }
-  SearchSpace space;
+  std::vector<Parameter> chosen;
   if (names.empty()) {
     // The whole space, less the placebo: a control is never tuned.
     for (const auto& p : setup_.space.parameters()) {
-      if (p.name() != placebo) space.add(p);
+      if (p.name() != placebo) chosen.push_back(p);
     }
-    return space;
   }
   for (const auto& name : names) {
     const auto* p = setup_.space.find(name);
@@ -305,9 +304,54 @@ SearchSpace Pipeline::train_space(const TrainStep& step) const {
           file_.path.string(), step.line,
           fmt::format("train '{}': parameter '{}' is not in the study's space:", step.name, name));
     }
-    space.add(*p);
+    chosen.push_back(*p);
   }
+  SearchSpace space;
+  for (auto& p : chosen) space.add(without_failing_values(p, step));
   return space;
+}
+
+Parameter Pipeline::without_failing_values(const Parameter& parameter,
+                                           const TrainStep& step) const {
+  const SensitivityStep* sensitivity_step = nullptr;
+  for (const auto& s : file_.steps) {
+    if (const auto* p = std::get_if<SensitivityStep>(&s)) sensitivity_step = p;
+  }
+  if (!sensitivity_step || !sensitivity_step->drop_failing_values || !parameter.is_numeric())
+    return parameter;
+  const auto sensitivity = collect_sensitivity(file_, storage_, study_);
+  if (!sensitivity) return parameter;
+  for (const auto& influence : sensitivity->influences) {
+    if (influence.parameter != parameter.name() || influence.failing_values == 0) continue;
+    std::vector<ParamValue> kept;
+    std::vector<std::string> dropped;
+    for (const auto& v : influence.values) {
+      const ParamValue value = parameter.type() == ParamType::kInt
+                                   ? ParamValue{static_cast<std::int64_t>(std::llround(v.value))}
+                                   : ParamValue{v.value};
+      if (v.failures == 0) {
+        kept.push_back(value);
+      } else {
+        dropped.push_back(slamtune::to_string(value));
+      }
+    }
+    if (kept.empty()) {
+      throw InputError(file_.path.string(), step.line,
+                       fmt::format("train '{}': every swept value of '{}' failed in the "
+                                   "sensitivity step; nothing is left to tune",
+                                   step.name, parameter.name()));
+    }
+    say(
+        fmt::format("[{}] {}: dropped the values whose sensitivity runs failed ({}); tuning {} "
+                    "values that never failed\n",
+                    step.name, parameter.name(), fmt::join(dropped, ", "), kept.size()));
+    std::optional<ParamValue> default_value = parameter.default_value();
+    if (default_value && std::find(kept.begin(), kept.end(), *default_value) == kept.end())
+      default_value.reset();
+    return Parameter::values(parameter.name(), parameter.type(), kept, default_value,
+                             parameter.log());
+  }
+  return parameter;
 }
 
 void Pipeline::run_train(const TrainStep& step) {
@@ -481,6 +525,34 @@ void Pipeline::run_select(const SelectStep& step) {
   const auto selection = current_selection();
   nlohmann::json list = nlohmann::json::array();
   const bool fell_back = !selection.empty() && !selection.front().passed;
+  if (fell_back || selection.empty()) {
+    // Why nothing passed, when the reference itself is the reason: an l_d below zero can never
+    // be met, and one from a handful of runs is mostly noise.
+    const auto baseline = collect_baseline(file_, storage_, study_);
+    IntervalKind rule = IntervalKind::student_t;
+    for (const auto& s : file_.steps) {
+      if (const auto* b = std::get_if<BaselineStep>(&s)) rule = b->interval;
+    }
+    for (const auto& t : file_.steps) {
+      const auto* train = std::get_if<TrainStep>(&t);
+      if (!train) continue;
+      for (const auto& sequence : train->sequences) {
+        const auto it = baseline.sequences.find(sequence);
+        if (it == baseline.sequences.end()) continue;
+        const auto& ci = it->second.summary.interval;
+        if (ci.lower <= 0.0) {
+          say(
+              fmt::format("[select] l_d of '{}' is {:.5f} <= 0 ({} interval over {} baseline "
+                          "runs): no ATE can pass eq. 4.1 there; use 'interval: log-t' in the "
+                          "baseline step (an interval that stays positive)\n",
+                          sequence, ci.lower, to_string(rule), ci.runs));
+        } else if (const auto warning = interval_warning(ci.runs, rule); !warning.empty()) {
+          say(fmt::format("[select] l_d of '{}' is {:.5f} from {} baseline runs: {}\n", sequence,
+                          ci.lower, ci.runs, warning));
+        }
+      }
+    }
+  }
   if (fell_back) {
     say("[select] no trained config passed eq. 4.1 (training ATE <= l_d, no failure); "
         "fallback: best -> testing the best trained configs, marked as not passed\n");

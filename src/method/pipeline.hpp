@@ -82,6 +82,9 @@ class Pipeline {
   // select or test step was stored from the shorter training.
   bool continues_with_raised_budget(const TrainStep& step, std::size_t index) const;
   SearchSpace train_space(const TrainStep& step) const;
+  // `parameter` narrowed to the swept values at which no sensitivity run failed, when the
+  // sensitivity step says drop_failing_values (logged); else unchanged.
+  Parameter without_failing_values(const Parameter& parameter, const TrainStep& step) const;
   std::vector<SelectedConfig> current_selection() const;
   // What a test step tests: the survivors of the last validate step before it, else the
   // selection.

@@ -90,16 +90,17 @@ nlohmann::json rates_json(const std::vector<CandidateScore>& scores,
 std::string sensitivity_text(const std::vector<ParameterInfluence>& influences) {
   std::size_t w = 9;
   for (const auto& p : influences) w = std::max(w, p.parameter.size());
-  std::string out = fmt::format("{:>4}  {:<{}}  {:>8} {:>4} {:>9} {:>7}  {:>19}  {:>6}  {}\n",
-                                "rank", "parameter", w, "rho", "sign", "p", "method",
-                                "95% bootstrap CI", "values", "verdict");
+  std::string out = fmt::format(
+      "{:>4}  {:<{}}  {:>8} {:>4} {:>9} {:>7}  {:>19}  {:>6}  {:>8}  {}\n", "rank", "parameter", w,
+      "rho", "sign", "p", "method", "95% bootstrap CI", "values", "rho_fail", "verdict");
   for (const auto& p : influences) {
     const char* sign = p.sign() > 0 ? "+" : (p.sign() < 0 ? "-" : "0");
     out += fmt::format(
-        "{:>4}  {:<{}}  {:>8.5f} {:>4} {:>9.4g} {:>7}  [{:>8.4f}, {:>8.4f}]  {:>6}  {}{}\n", p.rank,
-        p.parameter, w, p.test.rho, sign, p.test.p_value, to_string(p.test.method),
-        p.interval.lower, p.interval.upper, p.points.size(),
-        p.significant ? "significant" : "not significant", p.selected ? "" : " (not in top k)");
+        "{:>4}  {:<{}}  {:>8.5f} {:>4} {:>9.4g} {:>7}  [{:>8.4f}, {:>8.4f}]  {:>6}  {:>8.5f}  "
+        "{}{}\n",
+        p.rank, p.parameter, w, p.test.rho, sign, p.test.p_value, to_string(p.test.method),
+        p.interval.lower, p.interval.upper, p.points.size(), p.failure_aware.rho, p.verdict(),
+        p.selected ? "" : " (not in top k)");
   }
   return out;
 }

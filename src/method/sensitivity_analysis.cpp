@@ -2,12 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
 #include "core/random.hpp"
 
 namespace slamtune::method {
+
+std::string ParameterInfluence::verdict() const {
+  if (failing_values > 0) {
+    return "fails at " + std::to_string(failing_values) + " of " + std::to_string(values.size()) +
+           " values";
+  }
+  return significant ? "significant" : "not significant";
+}
 
 std::vector<ParameterInfluence> analyse_sensitivity(const std::vector<SweepObservation>& runs,
                                                     const SensitivityOptions& options) {
@@ -19,7 +28,13 @@ std::vector<ParameterInfluence> analyse_sensitivity(const std::vector<SweepObser
     std::size_t failures = 0;
   };
   std::map<std::string, std::map<double, Accumulator>> grouped;
+  // Every run per parameter for the failure-aware rho: a failed run's ATE is +inf, which
+  // average_ranks ranks worst, all failures tied.
+  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> every_run;
   for (const auto& run : runs) {
+    auto& [run_values, run_ates] = every_run[run.parameter];
+    run_values.push_back(run.value);
+    run_ates.push_back(run.ate ? *run.ate : std::numeric_limits<double>::infinity());
     auto& acc = grouped[run.parameter][run.value];
     if (run.ate) {
       acc.sum += *run.ate;
@@ -35,6 +50,8 @@ std::vector<ParameterInfluence> analyse_sensitivity(const std::vector<SweepObser
     influence.parameter = parameter;
     std::vector<double> xs, ys;
     for (const auto& [value, acc] : values) {
+      influence.values.push_back({value, acc.runs + acc.failures, acc.failures});
+      if (acc.failures > 0) ++influence.failing_values;
       if (acc.runs == 0) continue;
       ValuePoint point{value, acc.sum / static_cast<double>(acc.runs), acc.runs, acc.failures};
       influence.points.push_back(point);
@@ -42,6 +59,8 @@ std::vector<ParameterInfluence> analyse_sensitivity(const std::vector<SweepObser
       ys.push_back(point.mean_ate);
     }
     influence.test = spearman_test(xs, ys);
+    influence.failure_aware =
+        spearman_test(every_run[parameter].first, every_run[parameter].second);
     // Each parameter gets its own bootstrap stream, so adding a parameter leaves others' CIs be.
     influence.interval =
         bootstrap_spearman_interval(xs, ys, options.bootstrap_resamples, options.interval_level,
@@ -50,7 +69,9 @@ std::vector<ParameterInfluence> analyse_sensitivity(const std::vector<SweepObser
                             influence.test.p_value < options.significance_level;
     result.push_back(std::move(influence));
   }
-  std::stable_sort(result.begin(), result.end(), [](const auto& a, const auto& b) {
+  const bool failure_aware = options.rank_by_failure_aware;
+  std::stable_sort(result.begin(), result.end(), [failure_aware](const auto& a, const auto& b) {
+    if (failure_aware) return std::fabs(a.failure_aware.rho) > std::fabs(b.failure_aware.rho);
     return std::fabs(a.test.rho) > std::fabs(b.test.rho);
   });
   for (std::size_t i = 0; i < result.size(); ++i) {

@@ -103,9 +103,10 @@ class Reader {
   }
   IntervalKind interval(const YAML::Node& node) const {
     const std::string word = text(node, "interval");
-    if (word == "t" || word == "student_t") return IntervalKind::student_t;
-    if (word == "z" || word == "normal") return IntervalKind::normal_z;
-    fail(node, fmt::format("interval '{}': use t (Student t) or z (normal)", word));
+    if (const auto kind = parse_interval_kind(word)) return *kind;
+    fail(node, fmt::format("interval '{}': use t (Student t, the thesis's rule), z (normal), "
+                           "log-t (t on log ATE, transformed back: positive) or bootstrap (BCa)",
+                           word));
   }
   // "90s", "15m", "2h", "500ms" or a bare number of seconds.
   double seconds(const YAML::Node& node, const std::string& key) const {
@@ -298,7 +299,8 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
       spec = s;
     } else if (kind == "sensitivity") {
       r.only_keys(body, what,
-                  {"sequence", "repeats", "parameters", "placebo", "top", "alpha", "resamples"});
+                  {"sequence", "repeats", "parameters", "placebo", "top", "alpha", "resamples",
+                   "rank_by", "drop_failing_values"});
       SensitivityStep s;
       if (!body["sequence"]) r.fail(at, "sensitivity needs 'sequence'");
       s.sequence = r.text(body["sequence"], "sequence");
@@ -309,6 +311,22 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
       if (body["top"]) s.top = r.count(body["top"], "top", true);
       if (body["alpha"]) s.alpha = r.probability(body["alpha"], "alpha");
       if (body["resamples"]) s.resamples = r.count(body["resamples"], "resamples", false);
+      if (body["rank_by"]) {
+        const auto rank_by = r.text(body["rank_by"], "rank_by");
+        if (rank_by != "rho" && rank_by != "failure_aware") {
+          r.fail(body["rank_by"],
+                 "rank_by: rho (the thesis's, successful runs only) or failure_aware (failed "
+                 "runs ranked worst)");
+        }
+        s.rank_by_failure_aware = rank_by == "failure_aware";
+      }
+      if (body["drop_failing_values"]) {
+        const auto flag = r.text(body["drop_failing_values"], "drop_failing_values");
+        if (flag != "true" && flag != "false") {
+          r.fail(body["drop_failing_values"], "drop_failing_values: true or false");
+        }
+        s.drop_failing_values = flag == "true";
+      }
       spec = s;
     } else if (kind == "train") {
       r.only_keys(body, what,

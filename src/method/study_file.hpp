@@ -58,6 +58,11 @@ struct SensitivityStep {
   std::size_t top = 5;                  // 0: keep all
   double alpha = 0.05;
   std::size_t resamples = 2000;
+  // Rank by the failure-aware rho (failed runs ranked worst) instead of the thesis's rho on
+  // successful runs: a parameter that crashes the SLAM at some values comes out sensitive.
+  bool rank_by_failure_aware = false;
+  // Narrow the train step's space to the swept values at which no run failed (logged).
+  bool drop_failing_values = false;
 };
 
 struct Budget {

@@ -149,6 +149,7 @@ std::optional<SensitivityResult> collect_sensitivity(const StudyFile& file, stud
   options.significance_level = step->alpha;
   options.bootstrap_resamples = step->resamples;
   options.seed = file.seed;
+  options.rank_by_failure_aware = step->rank_by_failure_aware;
   result.influences = analyse_sensitivity(observations, options);
   // Top k among the real parameters: the placebo is a control, never tuned.
   for (auto& influence : result.influences) {

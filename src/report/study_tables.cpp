@@ -1,5 +1,7 @@
 #include "report/study_tables.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -51,26 +53,32 @@ Table sensitivity_table(const method::SensitivityResult& s) {
           fmt::format("Spearman sensitivity on {} (ranked by |rho|; placebo: {})", s.sequence,
                       s.placebo.empty() ? "none" : s.placebo),
           {"rank", "parameter", "rho", "sign", "p_value", "p_method", "ci_lower", "ci_upper",
-           "significant", "selected", "values"},
+           "significant", "selected", "values", "failing_values", "rho_failure_aware",
+           "p_failure_aware", "verdict"},
           {}};
   for (const auto& p : s.influences) {
     t.add_row({count(p.rank), text(p.parameter), p.test.rho, Cell{std::int64_t{p.sign()}},
                p.test.p_value, text(to_string(p.test.method)), p.interval.lower, p.interval.upper,
                text(p.significant ? "yes" : "no"),
                text(p.parameter == s.placebo ? "placebo" : (p.selected ? "yes" : "no")),
-               count(p.points.size())});
+               count(p.points.size()), count(p.failing_values), p.failure_aware.rho,
+               p.failure_aware.p_value, text(p.verdict())});
   }
   return t;
 }
 
 Table sensitivity_points_table(const method::SensitivityResult& s) {
   Table t{"sensitivity_points",
-          "Mean ATE per swept value",
-          {"parameter", "value", "mean_ate", "runs", "failures"},
+          "Mean ATE and failure rate per swept value (mean empty: every run failed)",
+          {"parameter", "value", "mean_ate", "runs", "failures", "failure_rate"},
           {}};
   for (const auto& p : s.influences) {
-    for (const auto& v : p.points) {
-      t.add_row({text(p.parameter), v.value, v.mean_ate, count(v.runs), count(v.failures)});
+    for (const auto& v : p.values) {
+      const auto point = std::find_if(p.points.begin(), p.points.end(),
+                                      [&](const auto& q) { return q.value == v.value; });
+      t.add_row({text(p.parameter), v.value,
+                 point == p.points.end() ? Cell{std::monostate{}} : Cell{point->mean_ate},
+                 count(v.runs - v.failures), count(v.failures), v.failure_rate()});
     }
   }
   return t;

@@ -129,7 +129,7 @@ RunJobResult run_job(const RunJobOptions& options) {
         return context;
       });
   for (const RunId id : ids) result.runs.push_back(storage->run(id));
-  result.statistics = summarize_runs(result.runs);
+  result.statistics = summarize_runs(result.runs, 0.95, options.interval);
   return result;
 }
 
@@ -195,9 +195,12 @@ std::string format_summary(const RunJobResult& r) {
                      s.unfinished ? fmt::format("; {} not finished", s.unfinished) : "");
   if (s.ok > 0) {
     out += fmt::format(
-        "ATE RMSE  mean {:.6g} m, std {:.4g}, 95% CI [{:.6g}, {:.6g}] (n = {}, "
-        "Student t)\n",
-        s.ate.mean, s.ate_std, s.ate.lower, s.ate.upper, s.ate.n);
+        "ATE RMSE  mean {:.6g} m, std {:.4g}, 95% CI [{:.6g}, {:.6g}] (n = {}, interval {}{})\n",
+        s.ate_mean, s.ate_std, s.ate.lower, s.ate.upper, s.ate.n, to_string(s.interval),
+        s.interval == IntervalKind::log_t ? fmt::format(", geometric mean {:.6g}", s.ate.mean)
+                                          : std::string());
+    if (const auto warning = interval_warning(s.ate.n, s.interval); !warning.empty())
+      out += "          warning: " + warning + "\n";
     out += fmt::format("          median {:.6g}, min {:.6g}, max {:.6g}\n", s.ate_median, s.ate_min,
                        s.ate_max);
   } else {

@@ -5,9 +5,11 @@
 
 #include <cstdint>
 #include <filesystem>
+
 #include <optional>
 #include <string>
 #include <vector>
+#include "core/statistics.hpp"
 
 #include "core/parameter_listing.hpp"
 #include "study/executor.hpp"
@@ -21,6 +23,8 @@ struct RunJobOptions {
   std::string frames;                    // "A:B" (half-open), "" = all
   std::vector<std::string> assignments;  // "key=value", typed by the target's listing
   std::int64_t repeats = 1;
+  // The ATE interval: log-t by default (positive, fits few skewed runs); t is the thesis's.
+  IntervalKind interval = IntervalKind::log_t;
   std::uint64_t seed = 1;  // repeat i runs with derive_seed(seed, i)
   std::string storage = "sqlite::memory:";
   std::string study = "run";

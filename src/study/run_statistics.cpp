@@ -7,6 +7,7 @@ namespace slamtune::study {
 
 RunStatistics summarize_runs(std::span<const RunRecord> runs, double level, IntervalKind kind) {
   RunStatistics s;
+  s.interval = kind;
   std::vector<double> ates;
   for (const RunRecord& run : runs) {
     if (run.state != RunState::finished || !run.result) {
@@ -26,6 +27,7 @@ RunStatistics summarize_runs(std::span<const RunRecord> runs, double level, Inte
   }
   if (!ates.empty()) {
     s.ate = mean_confidence_interval(ates, level, kind);
+    s.ate_mean = mean(ates);
     s.ate_std = std_sample(ates);
     s.ate_median = median(ates);
     s.ate_min = *std::min_element(ates.begin(), ates.end());
@@ -49,7 +51,9 @@ nlohmann::json to_json(const RunStatistics& s) {
                    {"failure_rate", s.failure_rate()}};
   if (s.ok > 0) {
     j["ate_rmse"] = {{"n", s.ate.n},
-                     {"mean", s.ate.mean},
+                     {"mean", s.ate_mean},
+                     {"interval", to_string(s.interval)},
+                     {"ci_centre", s.ate.mean},
                      {"std", s.ate_std},
                      {"ci_half_width", s.ate.half_width},
                      {"ci_lower", s.ate.lower},

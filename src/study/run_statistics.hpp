@@ -19,8 +19,11 @@ struct RunStatistics {
   std::int64_t unscored = 0;    // ok runs without ground truth to score them
   std::int64_t unfinished = 0;  // queued, running or interrupted (not part of the statistics)
   std::map<target::Outcome, std::int64_t> by_outcome;
-  ConfidenceInterval ate;  // of ate_rmse over ok runs (n = ok); half_width 0 when n < 2
-  double ate_std = 0.0;    // sample standard deviation
+  ConfidenceInterval ate;  // of ate_rmse over ok runs (n = ok); half_width 0 when n < 2; its
+                           // centre is the geometric mean under the log-t rule
+  IntervalKind interval = IntervalKind::student_t;  // the rule behind `ate`
+  double ate_mean = 0.0;                            // arithmetic mean
+  double ate_std = 0.0;                             // sample standard deviation
   double ate_median = 0.0;
   double ate_min = 0.0;
   double ate_max = 0.0;

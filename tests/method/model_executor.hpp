@@ -2,7 +2,7 @@
 // A model of a SLAM system for pipeline tests: ATE is a smooth function of the config plus
 // seeded noise, so steps, resume and statistics can be tested in milliseconds without any
 // process. Parameter "a" matters (optimum 0.7), "b" barely, "placebo" not at all; a config
-// with a >= 1.9 "crashes".
+// with a >= 1.9 "crashes"; "c" has no effect on ATE but crashes the model at c >= 1.8.
 #include <cmath>
 #include <map>
 #include <random>
@@ -38,7 +38,7 @@ class ModelExecutor : public RunExecutor {
     result.wall_seconds = 0.5;
     const double a = number(config, "a", 1.0);
     const double b = number(config, "b", 1.0);
-    if (a >= 1.9) {
+    if (a >= 1.9 || number(config, "c", 1.0) >= 1.8) {
       result.outcome = target::Outcome::crashed;
       result.cause = "killed by SIGSEGV";
       return result;
