@@ -1,17 +1,32 @@
 #!/usr/bin/env bash
-# Installs everything slamtune needs to build, test and benchmark on Debian 12.
-# Idempotent: packages already present are skipped by apt-get; safe to re-run.
+# Installs what slamtune needs on Debian 12. Idempotent: packages already present are skipped;
+# safe to re-run.
+#   scripts/install-deps.sh             everything: build, tests (Chromium for the browser
+#                                       checks), benchmarks
+#   scripts/install-deps.sh --main-job  only what building and running the main job needs, so a
+#                                       fresh machine's first command spends its time on the job
 set -euo pipefail
 
-packages=(
-  build-essential cmake ninja-build pkg-config clang-format
+build_and_run=(
+  build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   libopencv-dev libceres-dev
-  libsqlite3-dev sqlite3 libxlsxwriter-dev libpng-dev libjpeg62-turbo-dev libdeflate-dev libcairo2-dev libboost-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libsqlite3-dev sqlite3 libxlsxwriter-dev libpng-dev libjpeg62-turbo-dev libdeflate-dev
+  libcairo2-dev libboost-dev
+  libgtest-dev libgmock-dev
+)
+tests_and_bench=(
+  clang-format libbenchmark-dev
   time hyperfine
   chromium chromium-driver
 )
+
+packages=("${build_and_run[@]}")
+case "${1:-}" in
+  --main-job) ;;
+  "") packages+=("${tests_and_bench[@]}") ;;
+  *) echo "install-deps: unknown option '$1' (use --main-job or nothing)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

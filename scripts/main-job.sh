@@ -5,7 +5,7 @@
 # Re-running continues the stored study; delete build/main-job to start afresh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
+bash scripts/install-deps.sh --main-job
 # Only the programs the main job runs (the tests and benchmarks are built by scripts/test.sh).
 bash scripts/build.sh slamtune slamtune-full stvo
 bash scripts/run-main-job-study.sh build

@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "cli/run_app.hpp"
+#include "cli/version.hpp"
 #include "core/input_error.hpp"
 
 namespace {
@@ -25,7 +26,6 @@ constexpr std::array<std::string_view, 4> kLeanVerbs = {"ape", "rpe", "drift", "
 bool runs_here(int argc, char** argv) {
   if (argc < 2) return false;  // usage: the full program lists every verb
   const std::string_view first = argv[1];
-  if (first == "--version") return argc == 2;
   bool lean_verb = false;
   for (const auto verb : kLeanVerbs) lean_verb = lean_verb || first == verb;
   if (!lean_verb) return false;
@@ -45,6 +45,12 @@ std::filesystem::path full_program() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // CLI11 answers --version by throwing; the first throw in a static program sorts every unwind
+  // table entry (19 million instructions, most of the start-up), so the answer is printed here.
+  if (argc == 2 && std::string_view(argv[1]) == "--version") {
+    std::cout << "slamtune " << slamtune::cli::kVersion << "\n";
+    return slamtune::kExitOk;
+  }
   if (runs_here(argc, argv)) return slamtune::cli::run_app(argc, argv);
   const auto full = full_program();
   execv(full.c_str(), argv);

@@ -108,6 +108,28 @@ std::optional<Figure> top_view(
   }
 }
 
+// Which interval rule a step used, in words a reader can check.
+std::string interval_rule_text(IntervalKind kind, double level) {
+  const char* what = "";
+  switch (kind) {
+    case IntervalKind::student_t:
+      what = "Student t on the mean (the thesis's rule; symmetric, can go below 0 with few runs)";
+      break;
+    case IntervalKind::normal_z:
+      what = "normal z on the mean";
+      break;
+    case IntervalKind::log_t:
+      what =
+          "log-t: Student t on log ATE, transformed back (an interval of the geometric mean, "
+          "shown as the mean column; always positive)";
+      break;
+    case IntervalKind::bootstrap:
+      what = "BCa bootstrap of the mean (2000 resamples)";
+      break;
+  }
+  return fmt::format("Interval rule: {} at {:.0f} %.", what, 100.0 * level);
+}
+
 }  // namespace
 
 std::filesystem::path write_study_report(const method::StudyFile& file,
@@ -189,6 +211,25 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
               {"Failed runs are excluded from the statistics and counted apart."},
               {baseline_table(*results.baseline)},
               {}};
+    for (const auto& step : file.steps) {
+      const auto* baseline = std::get_if<method::BaselineStep>(&step);
+      if (!baseline) continue;
+      s.paragraphs.push_back(interval_rule_text(baseline->interval, baseline->level));
+      for (const auto& name : baseline->sequences) {
+        const auto it = results.baseline->sequences.find(name);
+        if (it == results.baseline->sequences.end()) continue;
+        const auto& ci = it->second.summary.interval;
+        const auto warning = interval_warning(ci.runs, baseline->interval);
+        if (!warning.empty())
+          s.paragraphs.push_back(fmt::format("Warning, {}: {}.", name, warning));
+        if (ci.runs >= 2 && ci.lower <= 0.0) {
+          s.paragraphs.push_back(fmt::format(
+              "Warning, {}: the lower bound l_d = {:.4f} is not above 0, so no ATE can pass eq. "
+              "4.1 there; 'interval: log-t' gives an interval that stays positive.",
+              name, ci.lower));
+        }
+      }
+    }
     page.sections.push_back(std::move(s));
   }
   if (results.sensitivity && !results.sensitivity->influences.empty()) {
@@ -248,6 +289,14 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
                "its upper bound; proximal otherwise; failure counted apart."},
               {rates_table(test), error_reduction_table(test), test_runs_table(test)},
               {}};
+    for (const auto& step : file.steps) {
+      const auto* t = std::get_if<method::TestStep>(&step);
+      if (t && t->name == test.name && t->repeats > 1) {
+        s.paragraphs.push_back(interval_rule_text(t->interval, t->level));
+        const auto warning = interval_warning(t->repeats, t->interval);
+        if (!warning.empty()) s.paragraphs.push_back("Warning: " + warning + ".");
+      }
+    }
     if (!test.candidates.empty()) {
       s.figures.push_back(
           figure(figures, "test_" + test.name,

@@ -104,6 +104,9 @@ TEST_F(StudyReport, PageIsSelfContainedAndFiguresExistInBothFormats) {
   ASSERT_NE(no_recommendation, std::string::npos);
   EXPECT_LT(no_recommendation, html.find("<h2>Summary</h2>"));
   EXPECT_LT(no_recommendation, html.find("<h2>Training</h2>"));
+  // The page names the interval rule behind the default's CIs.
+  EXPECT_NE(html.find("Interval rule: Student t on the mean (the thesis's rule"),
+            std::string::npos);
   EXPECT_NE(html.find("Rates on the test set of 'full'"), std::string::npos);
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_EQ(html.find("href=\"http"), std::string::npos);
