@@ -76,6 +76,11 @@ class Reader {
     if (!node.IsScalar()) fail(node, fmt::format("'{}' must be a single value", key));
     return node.as<std::string>();
   }
+  bool flag(const YAML::Node& node, const std::string& key) const {
+    const std::string word = text(node, key);
+    if (word != "true" && word != "false") fail(node, fmt::format("'{}': true or false", key));
+    return word == "true";
+  }
   std::size_t count(const YAML::Node& node, const std::string& key, bool allow_zero) const {
     const auto value = node.IsScalar() ? parse_int64(node.as<std::string>()) : std::nullopt;
     if (!value || *value < 0 || (!allow_zero && *value == 0)) {
@@ -320,13 +325,8 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
         }
         s.rank_by_failure_aware = rank_by == "failure_aware";
       }
-      if (body["drop_failing_values"]) {
-        const auto flag = r.text(body["drop_failing_values"], "drop_failing_values");
-        if (flag != "true" && flag != "false") {
-          r.fail(body["drop_failing_values"], "drop_failing_values: true or false");
-        }
-        s.drop_failing_values = flag == "true";
-      }
+      if (body["drop_failing_values"])
+        s.drop_failing_values = r.flag(body["drop_failing_values"], "drop_failing_values");
       spec = s;
     } else if (kind == "train") {
       r.only_keys(body, what,
@@ -414,7 +414,8 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
         }
       }
       if (body["alpha"]) s.alpha = r.probability(body["alpha"], "alpha");
-      if (body["require_eq_4_1"]) s.require_eq_4_1 = body["require_eq_4_1"].as<bool>(true);
+      if (body["require_eq_4_1"])
+        s.require_eq_4_1 = r.flag(body["require_eq_4_1"], "require_eq_4_1");
       const std::size_t pairs = s.sequences.size() * s.max_repeats;
       if (pairs < 2) {
         r.fail(at, fmt::format("a race needs at least 2 sequences x seeds to pair the candidates "
