@@ -301,6 +301,9 @@ TEST(StudyFileValidate, ARaceMustBeAbleToReachSignificance) {
   EXPECT_THAT(
       file_error(with_steps("  - validate: {sequences: [val], repeats: {min: 9, max: 3}}\n")),
       HasSubstr("repeats: min 9 is above max 3"));
+  EXPECT_THAT(file_error(with_steps(
+                  "  - validate: {sequences: [val], repeats: 12, require_eq_4_1: maybe}\n")),
+              HasSubstr("/tmp/s.yaml:15: 'require_eq_4_1': true or false"));
 }
 
 TEST(StudyFileValidate, RecommendBeforeTheRaceSaysWhatToRun) {
