@@ -35,7 +35,7 @@ const slamtune::cli::VerbRegistrar reg{
         const auto results = method::load_study_results(file, args->storage);
         const auto rec = method::recommend(file, results);
         if (args->json) {
-          std::cout << method::to_json(rec).dump(2) << "\n";
+          std::cout << method::recommendation_json(rec).dump(2) << "\n";
         } else {
           for (const auto& line : method::recommendation_lines(rec)) std::cout << line << "\n";
         }

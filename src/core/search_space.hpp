@@ -161,4 +161,11 @@ class SearchSpace {
 SearchSpace search_space_from_yaml(const YAML::Node& space, const std::string& source,
                                    const ParameterListing* listing = nullptr);
 
+// A space as JSON and back (search_space_json.cpp), so a study can store the exact space a step
+// tuned (after the sensitivity step's top k and dropped values) and read it back without the
+// target: [{"name", "type", "log", "min", "max", "values" (lists only), "default",
+// "grid_points"}, ...]. The reader throws std::invalid_argument on anything it cannot rebuild.
+nlohmann::json to_json(const SearchSpace& space);
+SearchSpace search_space_from_json(const nlohmann::json& j);
+
 }  // namespace slamtune

@@ -13,6 +13,7 @@
 #include "core/input_error.hpp"
 #include "core/random.hpp"
 #include "method/objective.hpp"
+#include "method/recommendation.hpp"
 #include "method/score_output.hpp"
 #include "optim/factory.hpp"
 
@@ -201,6 +202,7 @@ void Pipeline::run(const std::string& only) {
           if constexpr (std::is_same_v<T, TrainStep>) run_train(s);
           if constexpr (std::is_same_v<T, SelectStep>) run_select(s);
           if constexpr (std::is_same_v<T, ValidateStep>) run_validate(s);
+          if constexpr (std::is_same_v<T, AblationStep>) run_ablation(s);
           if constexpr (std::is_same_v<T, TestStep>) run_test(s);
         },
         step);
@@ -360,6 +362,9 @@ void Pipeline::run_train(const TrainStep& step) {
   for (const auto& p : space.parameters()) tuned.push_back(p.name());
   say(fmt::format("[{}] tuning {} parameters: {}\n", step.name, space.size(),
                   fmt::join(tuned, ", ")));
+  // Readers of the trials (the importance analysis) need the space itself, not only the
+  // configs: its bounds, log scales and category order. Rewritten on resume (it is the same).
+  storage_.set_study_value(study_, train_space_key(step.name), to_json(space));
   auto optimizer =
       optim::make_optimizer(step.optimizer, file_.path.string(), space, derive_seed(file_.seed, 7));
   // The batch (how many trials are asked at once) shapes some optimisers' order (Hyperband
@@ -661,6 +666,78 @@ void Pipeline::run_validate(const ValidateStep& step) {
           : fmt::format("[{}] {} survived; best {}#{}\n", step.name, winners.size(),
                         winners.front().from, winners.front().optimizer_id));
   mark_done(step.name, {{"candidates", list}, {"looks", result.race.looks_done}});
+}
+
+void Pipeline::run_ablation(const AblationStep& step) {
+  // The target config is fixed when the step first starts, so a resumed path is the same one.
+  if (!storage_.study_value(study_, ablation_target_key(step.name))) {
+    Config target = step.to;
+    std::string from = "study file";
+    if (step.to_recommended) {
+      const auto rec = recommend(file_, collect_results(file_, storage_));
+      if (!rec.candidate) {
+        say(fmt::format("[{}] no candidate survived the race: nothing to ablate ({})\n", step.name,
+                        rec.reason));
+        mark_done(step.name, {{"stages", 0}});
+        return;
+      }
+      target = rec.candidate->config;
+      from =
+          fmt::format("{} {}#{}", rec.use_config ? "recommended" : "race winner (not recommended)",
+                      rec.candidate->from, rec.candidate->optimizer_id);
+    }
+    for (auto& [name, value] : target) {
+      const auto* parameter = setup_.space.find(name);
+      if (!parameter) {
+        throw InputError(
+            file_.path.string(), step.line,
+            fmt::format("ablation '{}': '{}' is not in the study's space", step.name, name));
+      }
+      // A whole number written for a float parameter is that float.
+      if (parameter->type() == ParamType::kFloat && std::holds_alternative<std::int64_t>(value))
+        value = static_cast<double>(std::get<std::int64_t>(value));
+    }
+    storage_.set_study_value(study_, ablation_target_key(step.name),
+                             {{"config", to_json(target)}, {"from", from}});
+  }
+  const auto sequences = ablation_sequences(file_, step);
+  say(fmt::format("[{}] greedy path from the default on {}, {} seeds each\n", step.name,
+                  fmt::join(sequences, ", "), step.repeats));
+  auto result = collect_ablation(file_, step, storage_, study_);
+  while (!result.path->finished) {
+    for (const auto& config : result.path->to_run) {
+      const auto trial = storage_.add_trial(study_, {step.name, config, config_key(config), {}});
+      std::vector<study::RunSpec> runs;
+      for (const auto& sequence : sequences) {
+        for (std::size_t r = 0; r < step.repeats; ++r) {
+          const auto repeat = static_cast<std::int64_t>(r);
+          runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "ablation", repeat)));
+        }
+      }
+      storage_.enqueue_runs(trial.id, runs);
+    }
+    execute(step.name);
+    result = collect_ablation(file_, step, storage_, study_);
+  }
+  const auto& path = *result.path;
+  for (std::size_t i = 0; i < path.stages.size(); ++i) {
+    const auto& stage = path.stages[i];
+    say(fmt::format(
+        "[{}] stage {}: {}={} (of {} tried), mean ATE {:.5f}, gain {:+.1f} %, Holm p "
+        "{:.3g}{}\n",
+        step.name, i + 1, stage.parameter, slamtune::to_string(stage.value), stage.candidates,
+        stage.mean_ate, stage.gain ? stage.gain->reduction_percent : 0.0, stage.p_holm,
+        stage.passenger ? "  (passenger)" : ""));
+  }
+  if (path.without_passengers_vs_target) {
+    say(
+        fmt::format("[{}] without its passengers: {} (mean ATE {:.5f}; {:+.1f} % against the "
+                    "target)\n",
+                    step.name, config_key(*path.without_passengers),
+                    path.without_passengers_mean_ate.value_or(0.0),
+                    path.without_passengers_vs_target->reduction_percent));
+  }
+  mark_done(step.name, {{"stages", path.stages.size()}});
 }
 
 void Pipeline::run_test(const TestStep& step) {

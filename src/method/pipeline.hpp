@@ -65,6 +65,7 @@ class Pipeline {
   void run_train(const TrainStep& step);
   void run_select(const SelectStep& step);
   void run_validate(const ValidateStep& step);
+  void run_ablation(const AblationStep& step);
   void run_test(const TestStep& step);
 
   void execute(const std::string& step);

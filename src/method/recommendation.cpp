@@ -155,7 +155,7 @@ Recommendation recommend(const StudyFile& file, const StudyResults& results, dou
   return rec;
 }
 
-nlohmann::ordered_json to_json(const Recommendation& rec) {
+nlohmann::ordered_json recommendation_json(const Recommendation& rec) {
   nlohmann::ordered_json out;
   out["recommendation"] = rec.use_config ? "config" : "default";
   out["config"] = rec.use_config && rec.candidate ? slamtune::to_json(rec.candidate->config)

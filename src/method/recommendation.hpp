@@ -48,7 +48,7 @@ Recommendation recommend(const StudyFile& file, const StudyResults& results, dou
 
 // {"recommendation": "config"|"default", "config": {...}, "reason": "...", "test": [{"sequence",
 //  "error_reduction_percent", "ci_percent": [lo, hi], "p_value", "verdict"}], ...}
-nlohmann::ordered_json to_json(const Recommendation& recommendation);
+nlohmann::ordered_json recommendation_json(const Recommendation& recommendation);
 // The lines a person reads first (the CLI's and the report's opening).
 std::vector<std::string> recommendation_lines(const Recommendation& recommendation);
 

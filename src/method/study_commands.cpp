@@ -19,7 +19,11 @@ std::string storage_url(const StudyFile& file, const std::string& override_url) 
 
 int run_study(const std::filesystem::path& study_file, const StudyRunOptions& options,
               std::ostream& log) {
-  auto file = load_study_file(study_file);
+  return run_study(load_study_file(study_file), options, log);
+}
+
+int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log) {
+  const std::filesystem::path study_file = file.path;
   if (options.jobs > 0) file.workers = options.jobs;
   // Every check that needs the target or the data happens here, before any run.
   const PreparedStudy prepared = prepare_study(file);

@@ -25,6 +25,8 @@ struct StudyRunOptions {
 // Returns the exit code: 0, or 1 when interrupted (resumable).
 int run_study(const std::filesystem::path& study_file, const StudyRunOptions& options,
               std::ostream& log);
+// The same on a study file already read (a verb may add or adjust a step first).
+int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log);
 
 // A table of the steps: done or not, trials, runs by state and failures by outcome.
 std::string study_status(const std::filesystem::path& study_file, const std::string& storage);

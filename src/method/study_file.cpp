@@ -16,7 +16,8 @@
 namespace slamtune::method {
 
 std::string step_kind(const StepSpec& step) {
-  static const char* kKinds[] = {"baseline", "sensitivity", "train", "select", "test", "validate"};
+  static const char* kKinds[] = {"baseline", "sensitivity", "train",   "select",
+                                 "test",     "validate",    "ablation"};
   return kKinds[step.index()];
 }
 
@@ -24,6 +25,7 @@ std::string step_name(const StepSpec& step) {
   if (const auto* t = std::get_if<TrainStep>(&step)) return t->name;
   if (const auto* t = std::get_if<TestStep>(&step)) return t->name;
   if (const auto* v = std::get_if<ValidateStep>(&step)) return v->name;
+  if (const auto* a = std::get_if<AblationStep>(&step)) return a->name;
   return step_kind(step);
 }
 
@@ -75,6 +77,14 @@ class Reader {
   std::string text(const YAML::Node& node, const std::string& key) const {
     if (!node.IsScalar()) fail(node, fmt::format("'{}' must be a single value", key));
     return node.as<std::string>();
+  }
+  // A parameter value as written: a whole number, a finite number, true/false, or text.
+  ParamValue value(const YAML::Node& node) const {
+    const std::string word = text(node, "value");
+    if (const auto i = parse_int64(word)) return *i;
+    if (const auto d = parse_finite_double(word)) return *d;
+    if (word == "true" || word == "false") return word == "true";
+    return word;
   }
   bool flag(const YAML::Node& node, const std::string& key) const {
     const std::string word = text(node, key);
@@ -437,10 +447,35 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
                                s.candidates, s.looks().size()));
       }
       spec = s;
+    } else if (kind == "ablation") {
+      r.only_keys(body, what, {"name", "sequences", "repeats", "alpha", "to"});
+      AblationStep s;
+      s.line = r.line(at);
+      if (body["name"]) s.name = r.text(body["name"], "name");
+      if (body["sequences"]) {
+        s.sequences = r.names(body["sequences"], "sequences");
+        check_sequences(body["sequences"], s.sequences, "sequences");
+      }
+      if (body["repeats"]) s.repeats = r.count(body["repeats"], "repeats", false);
+      if (body["alpha"]) s.alpha = r.probability(body["alpha"], "alpha");
+      if (const auto to = body["to"]) {
+        if (to.IsScalar() && to.as<std::string>() == "recommended") {
+          s.to_recommended = true;
+        } else if (to.IsMap() && to.size() > 0) {
+          s.to_recommended = false;
+          for (const auto& entry : to) s.to[entry.first.as<std::string>()] = r.value(entry.second);
+        } else {
+          r.fail(to, "to: recommended (the race's winner) or a config {name: value, ...}");
+        }
+      }
+      if (!s.sequences.empty() && s.sequences.size() * s.repeats < 2) {
+        r.fail(at, "an ablation needs at least 2 sequences x seeds to pair each change");
+      }
+      spec = s;
     } else {
       r.fail(item.begin()->first,
              fmt::format("unknown step '{}' (use baseline, sensitivity, train, select, validate, "
-                         "test)",
+                         "test, ablation)",
                          kind));
     }
     const std::string name = step_name(spec);
@@ -523,6 +558,16 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
             }
           }
         }
+      }
+    } else if (const auto* ablation = std::get_if<AblationStep>(&step)) {
+      if ((ablation->to_recommended || ablation->sequences.empty()) && validated.empty()) {
+        throw InputError(source, line,
+                         "ablation 'to: recommended' (and its default sequences) needs an "
+                         "earlier validate step; give 'to: {...}' and 'sequences: [...]'");
+      }
+      if (ablation->sequences.empty() && validated.size() * ablation->repeats < 2) {
+        throw InputError(source, line,
+                         "an ablation needs at least 2 sequences x seeds to pair each change");
       }
     } else if (const auto* validate = std::get_if<ValidateStep>(&step)) {
       if (!has_select) throw InputError(source, line, "validate needs an earlier select step");

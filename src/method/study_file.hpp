@@ -32,6 +32,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/config.hpp"
 #include "core/statistics.hpp"
 
 namespace slamtune::method {
@@ -130,8 +131,20 @@ struct ValidateStep {
   std::vector<std::size_t> looks() const;
 };
 
-using StepSpec =
-    std::variant<BaselineStep, SensitivityStep, TrainStep, SelectStep, TestStep, ValidateStep>;
+// Which changes from the default to a target config carry the gain (method/ablation_path.hpp):
+// the greedy ablation path on `sequences` x `repeats` seeds of the ablation family.
+struct AblationStep {
+  std::string name = "ablation";
+  std::vector<std::string> sequences;  // empty: the last validate step's sequences
+  std::size_t repeats = 5;
+  double alpha = 0.05;
+  bool to_recommended = true;  // the recommendation's candidate (the race's winner)
+  Config to;                   // otherwise this config (values typed by the study's space)
+  std::size_t line = 0;
+};
+
+using StepSpec = std::variant<BaselineStep, SensitivityStep, TrainStep, SelectStep, TestStep,
+                              ValidateStep, AblationStep>;
 std::string step_kind(const StepSpec& step);  // "baseline", "sensitivity", ...
 std::string step_name(const StepSpec& step);  // kind, or the train/test step's name
 

@@ -19,6 +19,10 @@ std::string incumbents_key(const std::string& train_step) {
   return "incumbents:" + train_step;
 }
 
+std::string train_space_key(const std::string& train_step) {
+  return "space:" + train_step;
+}
+
 std::string done_key(const std::string& step) {
   return "done:" + step;
 }
@@ -226,6 +230,13 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
                                    j.at("config_runs").get<std::int64_t>()});
     }
   }
+  if (const auto stored = storage.study_value(study, train_space_key(step.name))) {
+    try {
+      result.space = search_space_from_json(*stored);
+    } catch (const std::invalid_argument&) {
+      // A record this version cannot read: readers fall back on the trials' own values.
+    }
+  }
   if (!std::isfinite(result.started_at)) result.started_at = 0.0;
   return result;
 }
@@ -379,6 +390,8 @@ StudyResults collect_results(const StudyFile& file, study::Storage& storage) {
       candidates = survivors(results.validations.back());
     } else if (const auto* test = std::get_if<TestStep>(&step)) {
       results.tests.push_back(collect_test(file, *test, baseline, candidates, storage, info->id));
+    } else if (const auto* a = std::get_if<AblationStep>(&step)) {
+      results.ablations.push_back(collect_ablation(file, *a, storage, info->id));
     }
   }
   for (const auto& step : file.steps) {
@@ -447,6 +460,42 @@ std::vector<SelectedConfig> survivors(const ValidationResult& validation) {
   std::vector<SelectedConfig> out;
   for (const auto i : order) out.push_back(validation.candidates[i].config);
   return out;
+}
+
+std::string ablation_target_key(const std::string& step) {
+  return "ablation_target:" + step;
+}
+
+std::vector<std::string> ablation_sequences(const StudyFile& file, const AblationStep& step) {
+  if (!step.sequences.empty()) return step.sequences;
+  std::vector<std::string> sequences;
+  for (const auto& s : file.steps) {
+    if (const auto* v = std::get_if<ValidateStep>(&s)) sequences = v->sequences;
+  }
+  return sequences;
+}
+
+AblationResult collect_ablation(const StudyFile& file, const AblationStep& step,
+                                study::Storage& storage, study::StudyId study) {
+  AblationResult result;
+  result.name = step.name;
+  result.sequences = ablation_sequences(file, step);
+  result.done = step_done(storage, study, step.name);
+  const auto stored = storage.study_value(study, ablation_target_key(step.name));
+  if (!stored) return result;
+  result.target_from = stored->value("from", "");
+  const Config target = config_from_json(stored->at("config"));
+  std::map<std::string, RaceRuns> runs;
+  std::map<study::TrialId, std::string> key_of;
+  for (const auto& trial : storage.list_trials(study, step.name)) key_of[trial.id] = trial.key;
+  study::RunFilter filter;
+  filter.step = step.name;
+  for (const auto& run : storage.list_runs(study, filter)) {
+    if (run.state != study::RunState::finished || !run.result) continue;
+    runs[key_of[run.trial]][{run.spec.sequence, run.spec.repeat}] = run.result->ate_rmse();
+  }
+  result.path = decide_ablation({}, target, result.sequences, step.repeats, step.alpha, runs);
+  return result;
 }
 
 }  // namespace slamtune::method

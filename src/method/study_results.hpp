@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "core/search_space.hpp"
 #include "core/significance.hpp"
+#include "method/ablation_path.hpp"
 #include "method/default_interval.hpp"
 #include "method/rates.hpp"
 #include "method/sensitivity_analysis.hpp"
@@ -90,6 +92,9 @@ struct TrainResult {
   std::vector<std::string> sequences;
   std::vector<TrainTrialView> trials;      // in the optimiser's order
   std::vector<IncumbentPoint> incumbents;  // in order; empty if stored before it was recorded
+  // The space the step tuned (after the sensitivity step's top k and dropped values); nullopt
+  // for a step stored before the space was recorded.
+  std::optional<SearchSpace> space;
   std::size_t runs = 0;
   double run_seconds = 0.0;
   double started_at = 0.0;  // earliest run start, unix seconds
@@ -142,6 +147,14 @@ struct ValidationResult {
   bool started() const { return default_trial.has_value(); }
 };
 
+struct AblationResult {
+  std::string name;
+  std::vector<std::string> sequences;
+  std::optional<AblationPath> path;  // nullopt until the step has chosen its target config
+  std::string target_from;           // "recommended ga#12", or "study file"
+  bool done = false;
+};
+
 struct StudyResults {
   std::string name;
   std::string storage;
@@ -151,10 +164,12 @@ struct StudyResults {
   std::optional<std::vector<SelectedConfig>> selection;
   std::vector<ValidationResult> validations;
   std::vector<TestResult> tests;
+  std::vector<AblationResult> ablations;
 };
 
 // Trial keys and step names in storage.
 std::string incumbents_key(const std::string& train_step);
+std::string train_space_key(const std::string& train_step);
 // The marker of a finished step (its summary). A marker set to null is cleared: storage has no
 // delete for study values.
 std::string done_key(const std::string& step);
@@ -193,6 +208,13 @@ RunView run_view(const study::RunRecord& run);
 // The validate step's race as storage holds it (its entrants are its trials).
 ValidationResult collect_validation(const ValidateStep& step, study::Storage& storage,
                                     study::StudyId study);
+// The ablation step's path as storage holds it; the target config is what the step stored
+// when it started (ablation_target_key).
+std::string ablation_target_key(const std::string& step);
+// The sequences an ablation step runs on: its own, else the last validate step's.
+std::vector<std::string> ablation_sequences(const StudyFile& file, const AblationStep& step);
+AblationResult collect_ablation(const StudyFile& file, const AblationStep& step,
+                                study::Storage& storage, study::StudyId study);
 // The survivors of a race, the winner first, then the others by mean log ratio: what a test
 // step after the validate step tests.
 std::vector<SelectedConfig> survivors(const ValidationResult& validation);

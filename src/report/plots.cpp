@@ -167,6 +167,136 @@ void plot_sweeps(const method::SensitivityResult& sensitivity, const std::filesy
   figure.save(file);
 }
 
+void plot_importance(const method::StepImportance& importance,
+                     const method::SensitivityResult* sensitivity,
+                     const std::filesystem::path& file) {
+  // One parameter order for every panel: the ATE's main effects (or the failures'), largest
+  // first.
+  const auto& lead = importance.ate.decomposed() ? importance.ate : importance.failure;
+  std::vector<std::string> order;
+  for (const auto* e : method::largest_first(lead.main_effects)) order.push_back(e->parameter);
+  if (order.empty()) order = importance.parameters;
+  std::vector<const method::ParameterInfluence*> influences;
+  bool any_swept = false;
+  for (const auto& name : order) {
+    const method::ParameterInfluence* found = nullptr;
+    if (sensitivity) {
+      for (const auto& p : sensitivity->influences) {
+        if (p.parameter == name) found = &p;
+      }
+    }
+    influences.push_back(found);
+    any_swept = any_swept || found != nullptr;
+  }
+  struct SharePanel {
+    const method::VarianceShares* shares;
+    std::string title;
+  };
+  std::vector<SharePanel> share_panels;
+  if (importance.ate.decomposed()) {
+    share_panels.push_back({&importance.ate, "fANOVA: share of the variance of log ATE"});
+  }
+  if (importance.failure.decomposed()) {
+    share_panels.push_back({&importance.failure, "fANOVA: share of the variance of failure"});
+  }
+  const std::size_t panels = std::max<std::size_t>((any_swept ? 1 : 0) + share_panels.size(), 1);
+  plot::Figure figure(420.0 * static_cast<double>(panels) + 60.0, 480, 1, panels);
+  figure.set_title(
+      fmt::format("Importance in '{}': one at a time (Spearman) and over the trained "
+                  "configs (fANOVA, std over trees)",
+                  importance.step));
+  std::size_t column = 0;
+  if (any_swept) {
+    auto& ax = figure.axes(0, column++);
+    ax.set_title("Spearman |rho|, others at default");
+    ax.set_ylabel("|rho| (pale: not significant)");
+    ax.set_categories(order);
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      if (!influences[i]) continue;
+      const std::vector<double> x = {static_cast<double>(i)};
+      const std::vector<double> h = {std::abs(influences[i]->test.rho)};
+      ax.bars(x, h, 0.6,
+              influences[i]->significant ? plot::palette(0) : plot::palette(0).with_alpha(0.35));
+    }
+    ax.set_ylim(0.0, 1.05);
+    ax.set_xlim(-0.6, static_cast<double>(order.size()) - 0.4);
+  }
+  for (const auto& panel : share_panels) {
+    auto& ax = figure.axes(0, column++);
+    ax.set_title(panel.title);
+    ax.set_ylabel("fraction of the variance");
+    std::vector<const method::EffectShare*> shown;
+    for (const auto& name : order) {
+      if (const auto* e = panel.shares->main_effect(name)) shown.push_back(e);
+    }
+    std::size_t pairs = 0;
+    for (const auto* e : method::largest_first(panel.shares->interactions)) {
+      if (pairs == 5 || e->fraction.mean < 0.01) break;
+      shown.push_back(e);
+      ++pairs;
+    }
+    std::vector<std::string> names;
+    double top = 0.1;
+    bool labelled_main = false, labelled_pair = false;
+    for (std::size_t i = 0; i < shown.size(); ++i) {
+      const auto& f = shown[i]->fraction;
+      names.push_back(shown[i]->label());
+      const bool pair = shown[i]->is_pair();
+      const std::vector<double> x = {static_cast<double>(i)}, h = {f.mean};
+      // One legend entry per kind of bar.
+      std::string label;
+      if (pair && !labelled_pair) label = "pair (interaction)";
+      if (!pair && !labelled_main) label = "main effect";
+      if (pair) {
+        labelled_pair = true;
+      } else {
+        labelled_main = true;
+      }
+      ax.bars(x, h, 0.6, plot::palette(pair ? 1 : 0), label);
+      const std::vector<double> lo = {std::max(0.0, f.mean - f.std)};
+      const std::vector<double> hi = {std::min(1.0, f.mean + f.std)};
+      ax.error_bars(x, lo, hi, {.color = plot::kBlack, .width = 1.2});
+      top = std::max(top, hi[0]);
+    }
+    ax.set_categories(names);
+    ax.set_ylim(0.0, std::min(1.0, top) * 1.15);
+    ax.set_xlim(-0.6, static_cast<double>(std::max<std::size_t>(shown.size(), 1)) - 0.4);
+    ax.legend();
+  }
+  if (column == 0) figure.axes().text(0.0, 0.0, "nothing was decomposed");
+  figure.save(file);
+}
+
+void plot_ablation(const method::AblationResult& ablation, const std::filesystem::path& file) {
+  plot::Figure figure(760, 420);
+  auto& ax = figure.axes();
+  ax.set_title(fmt::format("{}: mean ATE along the path from the default", ablation.name));
+  ax.set_ylabel("mean ATE [m]");
+  std::vector<std::string> names = {"default"};
+  std::vector<double> xs = {0.0}, ys;
+  if (ablation.path) {
+    const auto& path = *ablation.path;
+    ys.push_back(path.source_mean_ate);
+    for (std::size_t i = 0; i < path.stages.size(); ++i) {
+      const auto& stage = path.stages[i];
+      names.push_back(fmt::format("+{}", stage.parameter));
+      xs.push_back(static_cast<double>(i + 1));
+      ys.push_back(stage.mean_ate);
+    }
+    ax.set_categories(names);
+    ax.line(xs, ys, {.color = plot::kGray, .width = 1.0});
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const bool passenger = i > 0 && path.stages[i - 1].passenger;
+      const std::vector<double> x = {xs[i]}, y = {ys[i]};
+      ax.scatter(
+          x, y,
+          {.color = passenger ? plot::kGray : plot::palette(0), .size = passenger ? 3.5 : 5.0});
+    }
+  }
+  ax.set_xlim(-0.5, static_cast<double>(names.size()) - 0.5);
+  figure.save(file);
+}
+
 void plot_top_view(const traj::Trajectory& ground_truth,
                    const std::vector<TopViewSeries>& estimates, const std::string& title,
                    const std::filesystem::path& file) {

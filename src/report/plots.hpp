@@ -2,12 +2,14 @@
 // The study's figures, drawn through the plot layer and saved as SVG or PNG (by extension):
 // the default's CI against the candidates per test sequence (thesis Figure 4.1), optimiser
 // convergence (best so far against runs and against time), Spearman's rho per parameter with
-// bootstrap CIs, and trajectory top views (ground truth against estimate).
+// bootstrap CIs, fANOVA importance with interactions next to Spearman's, and trajectory top
+// views (ground truth against estimate).
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "method/importance.hpp"
 #include "method/study_results.hpp"
 #include "traj/trajectory.hpp"
 
@@ -29,6 +31,19 @@ void plot_sensitivity(const method::SensitivityResult& sensitivity,
 
 // Mean ATE against value for each swept parameter (one panel each).
 void plot_sweeps(const method::SensitivityResult& sensitivity, const std::filesystem::path& file);
+
+// Importance with interactions, one panel each: Spearman's |rho| per tuned parameter from the
+// sensitivity step (pale: not significant; only with a sensitivity step), fANOVA's fractions
+// of the variance of log ATE, and of the failures when they were decomposed. The fANOVA
+// panels show the main effects, then the largest pairs (up to 5, those of at least 1 %), with
+// the std over trees as error bars; every panel lists the parameters in the same order, so a
+// parameter with no one-at-a-time effect that matters through a pair stands out.
+void plot_importance(const method::StepImportance& importance,
+                     const method::SensitivityResult* sensitivity,
+                     const std::filesystem::path& file);
+
+// Mean ATE along an ablation path: the default, then each kept change; passengers grey.
+void plot_ablation(const method::AblationResult& ablation, const std::filesystem::path& file);
 
 // Top view (x right, z forward: the KITTI camera frame) of ground truth and one or more
 // estimates, each already expressed in the ground truth's frame.

@@ -130,6 +130,53 @@ std::string interval_rule_text(IntervalKind kind, double level) {
   return fmt::format("Interval rule: {} at {:.0f} %.", what, 100.0 * level);
 }
 
+// The fANOVA of one train step beside Spearman's rho: what it decomposed, where the two
+// disagree, the bars and the table of main and pairwise effects.
+Section importance_section(const method::TrainResult& train, const method::StudyResults& results,
+                           const std::filesystem::path& figures, const ReportOptions& options,
+                           std::vector<std::string>& notes) {
+  Section s{fmt::format("Importance with interactions (fANOVA): '{}'", train.name), {}, {}, {}};
+  const auto importance = method::train_step_importance(train);
+  if (!importance.ate.decomposed() && !importance.failure.decomposed()) {
+    s.paragraphs.push_back(fmt::format("Not decomposed: {}.", importance.ate.unavailable));
+    return s;
+  }
+  s.paragraphs.push_back(fmt::format(
+      "Random forests fitted to the {} finished full-fidelity trials of '{}', decomposed by "
+      "fANOVA (Hutter, Hoos & Leyton-Brown 2014) over the space the step tuned: each "
+      "parameter's main effect and each pair's interaction as a fraction of the variance, mean "
+      "and std over the trees. Failures are not numbers: the ATE forest sees the successful "
+      "trials only (log objective), a second forest decomposes whether a trial failed. "
+      "Spearman's rho moves one parameter with the others at default; fANOVA averages over "
+      "every config the optimiser tried.",
+      importance.trials, train.name));
+  for (const auto* shares : {&importance.ate, &importance.failure}) {
+    const char* what = shares == &importance.ate ? "ATE" : "Failures";
+    s.paragraphs.push_back(
+        shares->decomposed()
+            ? fmt::format("{}: {}; main effects and pairs explain {:.0f} % of its variance (the "
+                          "rest: higher orders and noise).",
+                          what, shares->response, 100.0 * shares->explained())
+            : fmt::format("{}: not decomposed: {}.", what, shares->unavailable));
+  }
+  if (!importance.recorded_space) {
+    s.paragraphs.push_back(
+        "This step was stored before its space was recorded: bounds and categories come from "
+        "the trials' own values, on a linear scale.");
+  }
+  const auto* sensitivity = results.sensitivity ? &*results.sensitivity : nullptr;
+  for (const auto& verdict : method::importance_verdicts(importance, sensitivity)) {
+    s.paragraphs.push_back("Against Spearman: " + verdict);
+  }
+  s.figures.push_back(figure(
+      figures, "importance_" + train.name,
+      "Spearman's |rho| one at a time, and fANOVA's shares of the variance (main effects and "
+      "the largest pairs, std over trees)",
+      [&](const std::filesystem::path& f) { plot_importance(importance, sensitivity, f); }));
+  s.tables.push_back(cut(importance_table(importance), options.max_rows_in_page, notes));
+  return s;
+}
+
 }  // namespace
 
 std::filesystem::path write_study_report(const method::StudyFile& file,
@@ -267,6 +314,9 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
     }
     page.sections.push_back(std::move(s));
   }
+  for (const auto& train : results.trains) {
+    page.sections.push_back(importance_section(train, results, figures, options, notes));
+  }
   if (results.selection) {
     page.sections.push_back(
         {"Selection (thesis eq. 4.1)", {}, {selection_table(*results.selection)}, {}});
@@ -281,6 +331,30 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
                       fmt::join(validation.sequences, ", "))},
          {validation_table(validation)},
          {}});
+  }
+  for (const auto& ablation : results.ablations) {
+    Section s{fmt::format("Ablation '{}': which changes carry the gain", ablation.name),
+              {fmt::format("From the default to {}: at each stage every remaining single change "
+                           "is tried on the same sequences x seeds and the one that helps most is "
+                           "kept. A passenger is a change whose gain is not significant "
+                           "(Bonferroni over the stage's tries, Holm along the path).",
+                           ablation.target_from.empty() ? "the target" : ablation.target_from)},
+              {ablation_table(ablation)},
+              {}};
+    if (ablation.path && ablation.path->without_passengers_vs_target) {
+      s.paragraphs.push_back(fmt::format(
+          "Without its passengers the config is {} (mean ATE {:.4f}, {:+.1f} % against the full "
+          "target on the same runs).",
+          config_key(*ablation.path->without_passengers),
+          ablation.path->without_passengers_mean_ate.value_or(0.0),
+          ablation.path->without_passengers_vs_target->reduction_percent));
+    }
+    if (ablation.path && !ablation.path->stages.empty()) {
+      s.figures.push_back(figure(figures, "ablation_" + ablation.name,
+                                 "Mean ATE along the ablation path (grey: passengers)",
+                                 [&](const auto& f) { plot_ablation(ablation, f); }));
+    }
+    page.sections.push_back(std::move(s));
   }
   for (const auto& test : results.tests) {
     Section s{fmt::format("Test '{}' ({} run{} per sequence)", test.name, test.repeats,

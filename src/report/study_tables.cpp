@@ -115,6 +115,40 @@ Table incumbents_table(const method::TrainResult& train) {
   return t;
 }
 
+Table importance_table(const method::StepImportance& importance) {
+  const auto describe = [](const method::VarianceShares& shares) {
+    return shares.decomposed() ? shares.response : "not decomposed (" + shares.unavailable + ")";
+  };
+  Table t{
+      "importance_" + importance.step,
+      fmt::format("Importance with interactions (fANOVA) of '{}': fraction of the variance, "
+                  "mean and std over trees; ATE: {}; failures: {}",
+                  importance.step, describe(importance.ate), describe(importance.failure)),
+      {"effect", "parameter", "with", "ate_fraction", "ate_std", "failure_fraction", "failure_std"},
+      {}};
+  // Effects sit at the same positions in both shares (the step's parameter and pair order).
+  const auto cells = [](const std::vector<method::EffectShare>& effects, std::size_t at) {
+    if (at >= effects.size()) return std::pair{Cell{}, Cell{}};
+    return std::pair{Cell{effects[at].fraction.mean}, Cell{effects[at].fraction.std}};
+  };
+  const auto& lead = importance.ate.decomposed() ? importance.ate : importance.failure;
+  const auto add = [&](const char* kind, const std::vector<method::EffectShare>& lead_effects,
+                       const std::vector<method::EffectShare>& ate,
+                       const std::vector<method::EffectShare>& failure) {
+    for (const auto* e : method::largest_first(lead_effects)) {
+      const auto at = static_cast<std::size_t>(e - lead_effects.data());
+      const auto [ate_mean, ate_std] = cells(ate, at);
+      const auto [failure_mean, failure_std] = cells(failure, at);
+      t.add_row({text(kind), text(e->parameter), text(e->with), ate_mean, ate_std, failure_mean,
+                 failure_std});
+    }
+  };
+  add("main", lead.main_effects, importance.ate.main_effects, importance.failure.main_effects);
+  add("interaction", lead.interactions, importance.ate.interactions,
+      importance.failure.interactions);
+  return t;
+}
+
 Table selection_table(const std::vector<method::SelectedConfig>& selection) {
   Table t{"selection",
           "Selected configs (thesis eq. 4.1: training ATE <= l_d, no failed run)",
@@ -143,6 +177,32 @@ Table validation_table(const method::ValidationResult& validation) {
                count(race.decided_at_look), count(race.pairs), count(race.failures),
                race.test.w_plus, race.test.p_greater, race.p_holm, race.reduction_percent,
                text(c.key)});
+  }
+  return t;
+}
+
+Table ablation_table(const method::AblationResult& ablation) {
+  Table t{ablation.name,
+          fmt::format("Ablation path from the default on {} (gain: error reduction against the "
+                      "previous stage, paired runs; passenger: Holm-adjusted p >= alpha)",
+                      fmt::join(ablation.sequences, ", ")),
+          {"stage", "parameter", "value", "tried", "mean_ate", "gain_percent", "ci_lower_percent",
+           "ci_upper_percent", "p_value", "p_holm", "passenger"},
+          {}};
+  if (!ablation.path) return t;
+  const auto& path = *ablation.path;
+  t.add_row({count(0), text("(default)"), text(""), count(0), path.source_mean_ate,
+             Cell{std::monostate{}}, Cell{std::monostate{}}, Cell{std::monostate{}},
+             Cell{std::monostate{}}, Cell{std::monostate{}}, text("")});
+  for (std::size_t i = 0; i < path.stages.size(); ++i) {
+    const auto& s = path.stages[i];
+    t.add_row({count(i + 1), text(s.parameter), text(slamtune::to_string(s.value)),
+               count(s.candidates), s.mean_ate,
+               s.gain ? Cell{s.gain->reduction_percent} : Cell{std::monostate{}},
+               s.gain ? Cell{s.gain->lower_percent} : Cell{std::monostate{}},
+               s.gain ? Cell{s.gain->upper_percent} : Cell{std::monostate{}},
+               s.gain ? Cell{s.gain->p_value} : Cell{std::monostate{}}, s.p_holm,
+               text(s.passenger ? "yes" : "no")});
   }
   return t;
 }
@@ -208,9 +268,14 @@ std::vector<Table> study_tables(const method::StudyResults& results) {
   for (const auto& train : results.trains) {
     tables.push_back(train_table(train));
     tables.push_back(incumbents_table(train));
+    const auto importance = method::train_step_importance(train);
+    if (importance.ate.decomposed() || importance.failure.decomposed()) {
+      tables.push_back(importance_table(importance));
+    }
   }
   if (results.selection) tables.push_back(selection_table(*results.selection));
   for (const auto& validation : results.validations) tables.push_back(validation_table(validation));
+  for (const auto& ablation : results.ablations) tables.push_back(ablation_table(ablation));
   for (const auto& test : results.tests) {
     tables.push_back(rates_table(test));
     tables.push_back(error_reduction_table(test));

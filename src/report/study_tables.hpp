@@ -1,11 +1,13 @@
 #pragma once
 // A study's results as tables, one per step (and its detail), shared by every export format
 // and the HTML report: baseline, baseline_runs, sensitivity, sensitivity_points,
-// train_<name>, selection, <validate> (the race), <test>_rates, <test>_error_reduction,
+// train_<name>, importance_<name> (fANOVA main and pairwise effects of a train step with
+// enough trials), selection, <validate> (the race), <test>_rates, <test>_error_reduction,
 // <test>_runs.
 
 #include <vector>
 
+#include "method/importance.hpp"
 #include "method/study_results.hpp"
 #include "report/table.hpp"
 
@@ -19,8 +21,12 @@ Table sensitivity_table(const method::SensitivityResult& sensitivity);
 Table sensitivity_points_table(const method::SensitivityResult& sensitivity);
 Table train_table(const method::TrainResult& train);
 Table incumbents_table(const method::TrainResult& train);
+// Every main effect, then every pair, largest ATE share first: fraction of the variance (mean
+// and std over trees) of log ATE and of the failures; empty cells where nothing was decomposed.
+Table importance_table(const method::StepImportance& importance);
 Table selection_table(const std::vector<method::SelectedConfig>& selection);
 Table validation_table(const method::ValidationResult& validation);
+Table ablation_table(const method::AblationResult& ablation);
 Table rates_table(const method::TestResult& test);
 Table error_reduction_table(const method::TestResult& test);
 Table test_runs_table(const method::TestResult& test);

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "study/storage.hpp"
+
 namespace {
 
 const std::string kSlamtune = std::string(SLAMTUNE_BINARY_DIR) + "/bin/slamtune";
@@ -76,6 +78,39 @@ TEST_F(CliVerbs, BadCsvExitsTwoNamingFileAndLine) {
                        kData + "/thesis_generations.csv");
   EXPECT_EQ(out.exit_code, 2);
   EXPECT_NE(out.text.find("thesis_generations.csv:2:"), std::string::npos) << out.text;
+}
+
+// `importance` on a study whose train step has no trial yet, or naming a step it does not have:
+// exit 2 and a message that says what to do.
+TEST_F(CliVerbs, ImportanceWithoutEnoughTrialsOrWithAnUnknownStepExitsTwo) {
+  const auto dir =
+      std::filesystem::path(SLAMTUNE_BINARY_DIR) / "test-scratch" / "method" / "cli-importance";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "study.yaml") << R"(study: not-run
+target: {kind: stvo}
+sequences:
+  train: train
+space:
+  a: {type: float, default: 1.0, min: 0.5, max: 2.0}
+steps:
+  - train: {name: rs, sequences: [train], optimizer: {kind: random}, budget: {runs: 50}}
+)";
+  // An empty study in its storage, as `study run` leaves one before the first trial ends.
+  slamtune::study::open_storage("sqlite:" + (dir / "not-run.db").string())->open_study("not-run");
+  const std::string study = (dir / "study.yaml").string();
+  const auto unknown = run("importance " + study + " --step ga");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.text;
+  EXPECT_NE(
+      unknown.text.find("--step: 'ga' is not a train step of " + study + "; its train steps: rs"),
+      std::string::npos)
+      << unknown.text;
+  const auto empty = run("importance " + study + " --json");
+  EXPECT_EQ(empty.exit_code, 2) << empty.text;
+  EXPECT_NE(empty.text.find(study + ":8: train step 'rs' has 0 finished full-fidelity trials; "
+                                    "importance needs at least 10"),
+            std::string::npos)
+      << empty.text;
 }
 
 // The lines of `text`, and the index of the first one containing `needle` (npos if none).

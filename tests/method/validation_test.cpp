@@ -156,7 +156,7 @@ TEST(Recommendation, RecommendsAConfigThatIsTrulyBetterWhenOneParameterMatters) 
 
 TEST(Recommendation, JsonHasTheDocumentedShape) {
   const auto answer = run_pipeline(7, 2.0);
-  const auto j = to_json(answer.recommendation);
+  const auto j = recommendation_json(answer.recommendation);
   ASSERT_TRUE(j.contains("recommendation"));
   const std::string kind = j["recommendation"];
   EXPECT_TRUE(kind == "config" || kind == "default");
@@ -172,6 +172,45 @@ TEST(Recommendation, JsonHasTheDocumentedShape) {
     const std::string verdict = t["verdict"];
     EXPECT_TRUE(verdict == "better" || verdict == "same" || verdict == "worse");
   }
+}
+
+// The ablation step through the pipeline: from the default to {a: 0.7, b: 1.5}, where only a
+// matters; the path keeps a first (a real gain) and marks b a passenger, and a resumed study
+// replays the same path without a run more.
+TEST(AblationStep, FindsTheChangeThatCarriesTheGainAndResumesWithoutRunningAgain) {
+  std::string text = study_text(11);
+  text.replace(text.find("  a: {type: float"), 0,
+               "  b: {type: float, default: 1.0, min: 0.5, max: 2.0}\n");
+  text += "  - ablation: {to: {a: 0.7, b: 1.5}, repeats: 6}\n";
+  const auto file = parse_study_file(text, "/tmp/race.yaml");
+  auto storage = study::open_storage("sqlite::memory:");
+  NoisyModel model(*storage, 2.0);
+  std::ostringstream log;
+  PipelineSetup s = setup();
+  s.space.add(Parameter::range("b", ParamType::kFloat, 0.5, 2.0));
+  Pipeline(file, s, *storage, model, log, false).run();
+  const auto results = collect_results(file, *storage);
+  ASSERT_EQ(results.ablations.size(), 1u);
+  const auto& path = *results.ablations[0].path;
+  ASSERT_TRUE(path.finished);
+  ASSERT_EQ(path.stages.size(), 2u);
+  EXPECT_EQ(path.stages[0].parameter, "a");
+  EXPECT_FALSE(path.stages[0].passenger);
+  EXPECT_GT(path.stages[0].gain->reduction_percent, 10.0);  // f(1.0) = 1.18 -> f(0.7) = 1
+  EXPECT_EQ(path.stages[1].parameter, "b");
+  EXPECT_TRUE(path.stages[1].passenger);
+  EXPECT_EQ(config_key(*path.without_passengers), "a=0.7");
+  EXPECT_THAT(log.str(), HasSubstr("[ablation] stage 2: b=1.5 (of 1 tried)"));
+  // 2 sequences x 6 seeds for the default, a, b, {a, b} and... {a} again is the lean config:
+  // 4 distinct configs.
+  study::RunFilter filter;
+  filter.step = "ablation";
+  const auto runs = storage->list_runs(storage->find_study("race")->id, filter);
+  EXPECT_EQ(runs.size(), 4u * 12u);
+  std::ostringstream again;
+  Pipeline(file, s, *storage, model, again, true).run();
+  EXPECT_EQ(storage->list_runs(storage->find_study("race")->id, filter).size(), runs.size());
+  EXPECT_THAT(again.str(), HasSubstr("[ablation] done"));
 }
 
 // --- the race on hand-made runs
