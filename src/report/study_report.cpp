@@ -284,9 +284,19 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
     Section s{"Sensitivity: Spearman's rho per parameter",
               {"One-at-a-time sweep, all other parameters at default; rho between value and mean "
                "ATE, ranked by |rho|, with a p-value (exact permutation for n <= 10, else t) and "
-               "a 95% percentile bootstrap interval."},
+               "a 95% percentile bootstrap interval. Failed runs are outcomes, never numbers: "
+               "rho_failure_aware ranks every run with failures worst (tied), and a parameter "
+               "whose values make runs fail is marked 'fails at K of N values'."},
               {sensitivity_table(sens)},
               {}};
+    // The values at which runs failed, with their failure rate (every value: the exports).
+    auto failing = sensitivity_points_table(sens);
+    failing.title = "Swept values at which runs failed (failure rate per value)";
+    std::erase_if(failing.rows, [](const auto& row) {
+      const auto* failures = std::get_if<std::int64_t>(&row[4]);
+      return !failures || *failures == 0;
+    });
+    if (!failing.rows.empty()) s.tables.push_back(std::move(failing));
     s.figures.push_back(figure(figures, "sensitivity", "Spearman's rho with bootstrap CIs",
                                [&](const auto& f) { plot_sensitivity(sens, f); }));
     s.figures.push_back(figure(figures, "sweeps", "Mean ATE against each swept value",

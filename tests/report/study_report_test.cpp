@@ -104,6 +104,9 @@ TEST_F(StudyReport, PageIsSelfContainedAndFiguresExistInBothFormats) {
   ASSERT_NE(no_recommendation, std::string::npos);
   EXPECT_LT(no_recommendation, html.find("<h2>Summary</h2>"));
   EXPECT_LT(no_recommendation, html.find("<h2>Training</h2>"));
+  // The model crashes at a >= 1.9: the sensitivity section lists those values and counts them.
+  EXPECT_NE(html.find("Swept values at which runs failed"), std::string::npos);
+  EXPECT_NE(html.find("fails at 2 of 21 values"), std::string::npos);
   // The page names the interval rule behind the default's CIs.
   EXPECT_NE(html.find("Interval rule: Student t on the mean (the thesis's rule"),
             std::string::npos);
