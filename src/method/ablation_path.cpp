@@ -50,22 +50,24 @@ double mean_or_minus_infinity(const std::vector<double>& d) {
 
 AblationPath decide_ablation(const Config& source, const Config& target,
                              const std::vector<std::string>& sequences, std::size_t repeats,
-                             double alpha, const std::map<std::string, RaceRuns>& runs) {
+                             double alpha, const std::map<std::string, RaceRuns>& runs,
+                             bool racing) {
   AblationPath path;
   path.source = source;
   path.target = target;
+  path.configs_run = runs.size();
   std::vector<std::string> remaining;
   for (const auto& [name, value] : target) {
     const auto it = source.find(name);
     if (it == source.end() || it->second != value) remaining.push_back(name);
   }
   Config current = source;
-  auto current_runs = runs_of(current, sequences, repeats, runs);
-  if (!current_runs) {
-    path.to_run = {current};
+  if (!runs_of(current, sequences, repeats, runs)) {
+    path.to_run = {{current, repeats}};
     return path;
   }
-  path.source_mean_ate = mean_ate(*current_runs);
+  path.source_mean_ate = mean_ate(*runs_of(current, sequences, repeats, runs));
+  constexpr std::size_t kFirstLook = 2;  // seeds per sequence before racing may drop anyone
   while (!remaining.empty()) {
     std::vector<Config> candidates;
     for (const auto& name : remaining) {
@@ -73,43 +75,70 @@ AblationPath decide_ablation(const Config& source, const Config& target,
       next[name] = target.at(name);
       candidates.push_back(std::move(next));
     }
-    std::vector<std::vector<std::optional<double>>> candidate_runs;
-    for (const auto& c : candidates) {
-      if (auto r = runs_of(c, sequences, repeats, runs)) {
-        candidate_runs.push_back(std::move(*r));
-      } else {
-        path.to_run.push_back(c);
+    std::vector<bool> alive(candidates.size(), true);
+    std::size_t n = racing ? std::min(kFirstLook, repeats) : repeats;
+    std::vector<std::vector<std::optional<double>>> at_n(candidates.size());
+    while (true) {
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        if (!alive[i]) continue;
+        if (auto r = runs_of(candidates[i], sequences, n, runs)) {
+          at_n[i] = std::move(*r);
+        } else {
+          path.to_run.push_back({candidates[i], n});
+        }
       }
+      if (!path.to_run.empty()) return path;
+      if (n >= repeats) break;
+      // Racing: the best so far, and whoever is significantly behind it, stops.
+      const auto current_at_n = *runs_of(current, sequences, n, runs);
+      std::optional<std::size_t> best;
+      double best_score = -std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        if (!alive[i]) continue;
+        const double score = mean_or_minus_infinity(paired_log_ratios(current_at_n, at_n[i]));
+        if (!best || score > best_score) {
+          best = i;
+          best_score = score;
+        }
+      }
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        if (!alive[i] || i == *best) continue;
+        // log(ATE_best / ATE_candidate) < 0: the candidate's error is above the best's.
+        if (wilcoxon_signed_rank(paired_log_ratios(at_n[*best], at_n[i])).p_less < alpha)
+          alive[i] = false;
+      }
+      ++n;
     }
-    if (!path.to_run.empty()) return path;
-    // The change that helps most over the current config, on the same pairs.
-    std::size_t best = 0;
+    const auto current_runs = *runs_of(current, sequences, repeats, runs);
+    std::optional<std::size_t> best;
     std::vector<double> best_d;
     double best_score = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < candidates.size(); ++i) {
-      const auto d = paired_log_ratios(*current_runs, candidate_runs[i]);
+      if (!alive[i]) continue;
+      const auto d = paired_log_ratios(current_runs, at_n[i]);
       const double score = mean_or_minus_infinity(d);
-      if (i == 0 || score > best_score) {
+      if (!best || score > best_score) {
         best = i;
         best_score = score;
         best_d = d;
       }
     }
     AblationStage stage;
-    stage.parameter = remaining[best];
+    stage.parameter = remaining[*best];
     stage.value = target.at(stage.parameter);
-    stage.config = candidates[best];
+    stage.config = candidates[*best];
     stage.candidates = candidates.size();
-    stage.mean_ate = mean_ate(candidate_runs[best]);
+    stage.raced_out = static_cast<std::size_t>(std::count(alive.begin(), alive.end(), false));
+    stage.mean_ate = mean_ate(at_n[*best]);
     stage.gain = paired_reduction(best_d);
     stage.p_selected =
         stage.gain ? std::min(1.0, stage.gain->p_value * static_cast<double>(candidates.size()))
                    : 1.0;
     path.stages.push_back(stage);
-    current = candidates[best];
-    current_runs = std::move(candidate_runs[best]);
-    remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(best));
+    current = candidates[*best];
+    remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(*best));
   }
+  const auto final_runs = *runs_of(current, sequences, repeats, runs);
   std::vector<double> p;
   for (const auto& stage : path.stages) p.push_back(stage.p_selected);
   const auto adjusted = holm_adjust(p);
@@ -126,12 +155,11 @@ AblationPath decide_ablation(const Config& source, const Config& target,
   path.without_passengers = lean;
   const auto lean_runs = runs_of(lean, sequences, repeats, runs);
   if (!lean_runs) {
-    path.to_run = {lean};
+    path.to_run = {{lean, repeats}};
     return path;
   }
   path.without_passengers_mean_ate = mean_ate(*lean_runs);
-  path.without_passengers_vs_target =
-      paired_reduction(paired_log_ratios(*current_runs, *lean_runs));
+  path.without_passengers_vs_target = paired_reduction(paired_log_ratios(final_runs, *lean_runs));
   path.finished = true;
   return path;
 }

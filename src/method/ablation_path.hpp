@@ -10,9 +10,15 @@
 // change without a real effect is called significant stays <= alpha. A change whose adjusted p
 // is >= alpha (or that does not reduce the error) is a passenger.
 //
+// Racing (optional): a stage first runs its candidates on 2 seeds per sequence, then adds one
+// seed at a time; a candidate significantly worse than the stage's best so far (one-sided
+// Wilcoxon on the paired log ratios, p < alpha) stops there. Dropping can only cost a change's
+// chance to be kept, never admit one, and saves the runs of the hopeless.
+//
 // Decided from finished runs alone (like the validation race), so the pipeline, a resumed study
-// and the report replay the same path. A path of k changes costs k + (k-1) + ... + 1 candidate
-// configs plus the source and the config without passengers, each on every sequence x seed.
+// and the report replay the same path. Without racing a path of k changes costs
+// k + (k-1) + ... + 1 candidate configs plus the source and the config without passengers, each
+// on every sequence x seed.
 
 #include <cstddef>
 #include <map>
@@ -31,6 +37,7 @@ struct AblationStage {
   ParamValue value;
   Config config;                        // the current config after this stage
   std::size_t candidates = 0;           // single changes tried at this stage
+  std::size_t raced_out = 0;            // of which stopped early (racing)
   double mean_ate = 0.0;                // of `config`, over sequences x seeds
   std::optional<PairedReduction> gain;  // against the previous stage's config
   double p_selected = 1.0;  // gain->p_value x candidates (Bonferroni for keeping the best)
@@ -49,13 +56,19 @@ struct AblationPath {
   std::optional<double> without_passengers_mean_ate;
   std::optional<PairedReduction> without_passengers_vs_target;
   bool finished = false;
-  std::vector<Config> to_run;  // configs whose runs the next decision needs
+  struct RunRequest {
+    Config config;
+    std::size_t repeats = 0;  // seeds [0, repeats) on every sequence
+  };
+  std::vector<RunRequest> to_run;  // runs the next decision needs
+  std::size_t configs_run = 0;     // distinct configs with runs so far
 };
 
 // `runs` by config_key. Failed runs make a config's mean undefined: such a candidate is never
 // kept over one that ran (its pairs hold -inf).
 AblationPath decide_ablation(const Config& source, const Config& target,
                              const std::vector<std::string>& sequences, std::size_t repeats,
-                             double alpha, const std::map<std::string, RaceRuns>& runs);
+                             double alpha, const std::map<std::string, RaceRuns>& runs,
+                             bool racing = true);
 
 }  // namespace slamtune::method

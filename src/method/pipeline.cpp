@@ -705,11 +705,12 @@ void Pipeline::run_ablation(const AblationStep& step) {
                   fmt::join(sequences, ", "), step.repeats));
   auto result = collect_ablation(file_, step, storage_, study_);
   while (!result.path->finished) {
-    for (const auto& config : result.path->to_run) {
-      const auto trial = storage_.add_trial(study_, {step.name, config, config_key(config), {}});
+    for (const auto& request : result.path->to_run) {
+      const auto trial =
+          storage_.add_trial(study_, {step.name, request.config, config_key(request.config), {}});
       std::vector<study::RunSpec> runs;
       for (const auto& sequence : sequences) {
-        for (std::size_t r = 0; r < step.repeats; ++r) {
+        for (std::size_t r = 0; r < request.repeats; ++r) {
           const auto repeat = static_cast<std::int64_t>(r);
           runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "ablation", repeat)));
         }
@@ -723,11 +724,11 @@ void Pipeline::run_ablation(const AblationStep& step) {
   for (std::size_t i = 0; i < path.stages.size(); ++i) {
     const auto& stage = path.stages[i];
     say(fmt::format(
-        "[{}] stage {}: {}={} (of {} tried), mean ATE {:.5f}, gain {:+.1f} %, Holm p "
-        "{:.3g}{}\n",
+        "[{}] stage {}: {}={} (of {} tried, {} raced out), mean ATE {:.5f}, gain {:+.1f} %, "
+        "Holm p {:.3g}{}\n",
         step.name, i + 1, stage.parameter, slamtune::to_string(stage.value), stage.candidates,
-        stage.mean_ate, stage.gain ? stage.gain->reduction_percent : 0.0, stage.p_holm,
-        stage.passenger ? "  (passenger)" : ""));
+        stage.raced_out, stage.mean_ate, stage.gain ? stage.gain->reduction_percent : 0.0,
+        stage.p_holm, stage.passenger ? "  (passenger)" : ""));
   }
   if (path.without_passengers_vs_target) {
     say(

@@ -448,7 +448,7 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
       }
       spec = s;
     } else if (kind == "ablation") {
-      r.only_keys(body, what, {"name", "sequences", "repeats", "alpha", "to"});
+      r.only_keys(body, what, {"name", "sequences", "repeats", "alpha", "to", "racing"});
       AblationStep s;
       s.line = r.line(at);
       if (body["name"]) s.name = r.text(body["name"], "name");
@@ -458,6 +458,7 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
       }
       if (body["repeats"]) s.repeats = r.count(body["repeats"], "repeats", false);
       if (body["alpha"]) s.alpha = r.probability(body["alpha"], "alpha");
+      if (body["racing"]) s.racing = r.flag(body["racing"], "racing");
       if (const auto to = body["to"]) {
         if (to.IsScalar() && to.as<std::string>() == "recommended") {
           s.to_recommended = true;

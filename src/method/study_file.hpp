@@ -138,6 +138,7 @@ struct AblationStep {
   std::vector<std::string> sequences;  // empty: the last validate step's sequences
   std::size_t repeats = 5;
   double alpha = 0.05;
+  bool racing = true;          // stop a change early when it is clearly behind the stage's best
   bool to_recommended = true;  // the recommendation's candidate (the race's winner)
   Config to;                   // otherwise this config (values typed by the study's space)
   std::size_t line = 0;

@@ -494,7 +494,8 @@ AblationResult collect_ablation(const StudyFile& file, const AblationStep& step,
     if (run.state != study::RunState::finished || !run.result) continue;
     runs[key_of[run.trial]][{run.spec.sequence, run.spec.repeat}] = run.result->ate_rmse();
   }
-  result.path = decide_ablation({}, target, result.sequences, step.repeats, step.alpha, runs);
+  result.path =
+      decide_ablation({}, target, result.sequences, step.repeats, step.alpha, runs, step.racing);
   return result;
 }
 

@@ -39,40 +39,61 @@ RaceRuns model_runs(const Config& config, std::uint64_t seed) {
   return runs;
 }
 
-TEST(Ablation, FindsTheTwoChangesThatMatterAndMarksTheOthersPassengers) {
-  const Config target = {{"p1", 1.0}, {"p2", 2.0}, {"p3", 3.0}, {"p4", 4.0}, {"p5", 5.0}};
-  std::size_t right = 0;
-  constexpr std::uint64_t kTrials = 40;
-  for (std::uint64_t seed = 1; seed <= kTrials; ++seed) {
-    std::map<std::string, RaceRuns> runs;
-    AblationPath path;
-    for (int round = 0; round < 100; ++round) {
-      path = decide_ablation({}, target, kSequences, kSeeds, 0.05, runs);
-      if (path.finished) break;
-      for (const auto& c : path.to_run) runs[config_key(c)] = model_runs(c, seed);
-    }
-    ASSERT_TRUE(path.finished);
-    ASSERT_EQ(path.stages.size(), 5u);
-    // Source + 5 + 4 + 3 + 2 + 1 candidates + the config without passengers.
-    EXPECT_LE(runs.size(), 17u);
-    EXPECT_LE(runs.size(), 32u);  // never more than all subsets
-    std::set<std::string> carriers;
-    for (const auto& stage : path.stages) {
-      if (!stage.passenger) carriers.insert(stage.parameter);
-    }
-    const bool first_two =
-        std::set<std::string>{path.stages[0].parameter, path.stages[1].parameter} ==
-        std::set<std::string>{"p1", "p2"};
-    if (carriers == std::set<std::string>{"p1", "p2"} && first_two) ++right;
-    // Without its passengers the config keeps the gain: p1 and p2 are all it needs.
-    ASSERT_TRUE(path.without_passengers_vs_target);
-    if (carriers == std::set<std::string>{"p1", "p2"}) {
-      EXPECT_LT(std::fabs(path.without_passengers_vs_target->reduction_percent), 5.0);
+// Runs the path to its end on the model; `count` is the number of runs it asked for.
+AblationPath run_path(const Config& target, std::uint64_t seed, bool racing, std::size_t& count) {
+  std::map<std::string, RaceRuns> runs;
+  AblationPath path;
+  count = 0;
+  for (int round = 0; round < 200; ++round) {
+    path = decide_ablation({}, target, kSequences, kSeeds, 0.05, runs, racing);
+    if (path.finished) break;
+    for (const auto& request : path.to_run) {
+      auto& stored = runs[config_key(request.config)];
+      for (const auto& [key, ate] : model_runs(request.config, seed)) {
+        if (key.second < static_cast<std::int64_t>(request.repeats) &&
+            stored.emplace(key, ate).second)
+          ++count;
+      }
     }
   }
-  std::cout << "[ figures  ] the 2 carriers found and 3 passengers marked in " << right << " of "
-            << kTrials << "\n";
-  EXPECT_GE(right, 38u);  // >= 95 %
+  return path;
+}
+
+TEST(Ablation, FindsTheTwoChangesThatMatterAndMarksTheOthersPassengers) {
+  const Config target = {{"p1", 1.0}, {"p2", 2.0}, {"p3", 3.0}, {"p4", 4.0}, {"p5", 5.0}};
+  std::size_t right_plain = 0, right_raced = 0, runs_plain = 0, runs_raced = 0;
+  constexpr std::uint64_t kTrials = 40;
+  for (std::uint64_t seed = 1; seed <= kTrials; ++seed) {
+    for (const bool racing : {false, true}) {
+      std::size_t count = 0;
+      const AblationPath path = run_path(target, seed, racing, count);
+      ASSERT_TRUE(path.finished);
+      ASSERT_EQ(path.stages.size(), 5u);
+      // Without racing: the source, 5 + 4 + 3 + 2 + 1 candidates and the config without
+      // passengers, 3 sequences x 5 seeds each; never more than all 32 subsets would cost.
+      if (!racing) EXPECT_LE(count, 17u * 15u);
+      EXPECT_LE(count, 32u * 15u);
+      (racing ? runs_raced : runs_plain) += count;
+      std::set<std::string> carriers;
+      for (const auto& stage : path.stages) {
+        if (!stage.passenger) carriers.insert(stage.parameter);
+      }
+      const std::set<std::string> first_two = {path.stages[0].parameter, path.stages[1].parameter};
+      const std::set<std::string> truth = {"p1", "p2"};
+      if (carriers == truth && first_two == truth) ++(racing ? right_raced : right_plain);
+      // Without its passengers the config keeps the gain: p1 and p2 are all it needs.
+      ASSERT_TRUE(path.without_passengers_vs_target);
+      if (carriers == truth) {
+        EXPECT_LT(std::fabs(path.without_passengers_vs_target->reduction_percent), 5.0);
+      }
+    }
+  }
+  std::cout << "[ figures  ] carriers and passengers right in " << right_plain << " of " << kTrials
+            << " without racing (" << runs_plain / kTrials << " runs per path), " << right_raced
+            << " with racing (" << runs_raced / kTrials << " runs per path)\n";
+  EXPECT_GE(right_plain, 38u);  // >= 95 %
+  EXPECT_GE(right_raced, 38u);  // racing must not cost the answer
+  EXPECT_LT(runs_raced, runs_plain);
 }
 
 TEST(Ablation, AStageNeedsTheRunsOfEveryCandidateAndTheSourceFirst) {
@@ -80,10 +101,12 @@ TEST(Ablation, AStageNeedsTheRunsOfEveryCandidateAndTheSourceFirst) {
   std::map<std::string, RaceRuns> runs;
   auto path = decide_ablation({}, target, kSequences, kSeeds, 0.05, runs);
   ASSERT_EQ(path.to_run.size(), 1u);
-  EXPECT_TRUE(path.to_run[0].empty());  // the source (the default)
+  EXPECT_TRUE(path.to_run[0].config.empty());  // the source (the default), all seeds
+  EXPECT_EQ(path.to_run[0].repeats, kSeeds);
   runs[config_key({})] = model_runs({}, 3);
   path = decide_ablation({}, target, kSequences, kSeeds, 0.05, runs);
-  EXPECT_EQ(path.to_run.size(), 2u);  // both single changes
+  ASSERT_EQ(path.to_run.size(), 2u);  // both single changes, racing: 2 seeds first
+  EXPECT_EQ(path.to_run[0].repeats, 2u);
   EXPECT_FALSE(path.finished);
 }
 

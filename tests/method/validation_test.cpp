@@ -200,13 +200,16 @@ TEST(AblationStep, FindsTheChangeThatCarriesTheGainAndResumesWithoutRunningAgain
   EXPECT_EQ(path.stages[1].parameter, "b");
   EXPECT_TRUE(path.stages[1].passenger);
   EXPECT_EQ(config_key(*path.without_passengers), "a=0.7");
-  EXPECT_THAT(log.str(), HasSubstr("[ablation] stage 2: b=1.5 (of 1 tried)"));
-  // 2 sequences x 6 seeds for the default, a, b, {a, b} and... {a} again is the lean config:
-  // 4 distinct configs.
+  // Stage 1 tries a and b; b is clearly behind a and is raced out before its 6th seed.
+  EXPECT_THAT(log.str(), HasSubstr("[ablation] stage 1: a=0.7 (of 2 tried, 1 raced out)"));
+  EXPECT_THAT(log.str(), HasSubstr("[ablation] stage 2: b=1.5 (of 1 tried, 0 raced out)"));
+  // 2 sequences x 6 seeds for the default, a and {a, b} ({a} is also the config without
+  // passengers), and fewer for b: less than the 4 x 12 runs without racing.
   study::RunFilter filter;
   filter.step = "ablation";
   const auto runs = storage->list_runs(storage->find_study("race")->id, filter);
-  EXPECT_EQ(runs.size(), 4u * 12u);
+  EXPECT_LT(runs.size(), 4u * 12u);
+  EXPECT_GT(runs.size(), 3u * 12u);
   std::ostringstream again;
   Pipeline(file, s, *storage, model, again, true).run();
   EXPECT_EQ(storage->list_runs(storage->find_study("race")->id, filter).size(), runs.size());
