@@ -32,7 +32,8 @@ const slamtune::cli::VerbRegistrar reg{
                       "recommended (the race's winner) or a config NAME=VALUE,NAME=VALUE "
                       "(default: the study file's ablation step, else recommended)");
       sub->add_option("--sequences", args->sequences,
-                      "sequences (default: the step's, else the validation sequences)")
+                      "sequences a,b,... or 'validation' (default: the step's, else the "
+                      "validation sequences)")
           ->delimiter(',');
       sub->add_option("--repeats", args->repeats, "seeds per sequence (default: the step's, 5)");
       sub->add_option("--name", args->name, "the step's name")->capture_default_str();
@@ -57,6 +58,8 @@ const slamtune::cli::VerbRegistrar reg{
           file.step_lines.push_back(0);
           step = &std::get<method::AblationStep>(file.steps.back());
         }
+        // "validation" names the last validate step's sequences (the step's default).
+        if (args->sequences == std::vector<std::string>{"validation"}) args->sequences.clear();
         if (!args->sequences.empty()) {
           for (const auto& name : args->sequences) {
             if (!file.find_sequence(name)) {
