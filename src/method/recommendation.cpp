@@ -200,7 +200,7 @@ std::vector<std::string> recommendation_lines(const Recommendation& rec) {
     lines.push_back(fmt::format("Recommendation: use {}#{}: {}", rec.candidate->from,
                                 rec.candidate->optimizer_id, config));
   } else {
-    lines.push_back("Recommendation: keep the default: no candidate is better with evidence");
+    lines.push_back("Recommendation: keep the default.");
   }
   lines.push_back(rec.reason);
   for (const auto& t : rec.test) {

@@ -71,7 +71,9 @@ TEST(Ablation, FindsTheTwoChangesThatMatterAndMarksTheOthersPassengers) {
       ASSERT_EQ(path.stages.size(), 5u);
       // Without racing: the source, 5 + 4 + 3 + 2 + 1 candidates and the config without
       // passengers, 3 sequences x 5 seeds each; never more than all 32 subsets would cost.
-      if (!racing) EXPECT_LE(count, 17u * 15u);
+      if (!racing) {
+        EXPECT_LE(count, 17u * 15u);
+      }
       EXPECT_LE(count, 32u * 15u);
       (racing ? runs_raced : runs_plain) += count;
       std::set<std::string> carriers;
