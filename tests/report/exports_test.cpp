@@ -1,4 +1,5 @@
 #include "report/exports.hpp"
+#include "report_test_files.hpp"
 
 #include <gtest/gtest.h>
 
@@ -28,12 +29,7 @@ std::filesystem::path temp_dir(const std::string& name) {
   return dir;
 }
 
-std::string read_all(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::read_all;
 
 TEST(Table, RejectsRowsOfTheWrongLength) {
   Table t = sample_table();

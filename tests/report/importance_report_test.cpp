@@ -14,6 +14,7 @@
 #include "report/plots.hpp"
 #include "report/study_report.hpp"
 #include "report/study_tables.hpp"
+#include "report_test_files.hpp"
 
 namespace slamtune::report {
 namespace {
@@ -31,21 +32,12 @@ steps:
             parameters: space}
 )";
 
-std::string read_all(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::read_all;
 
 class ImportanceReport : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir = std::filesystem::temp_directory_path() /
-          ("slamtune_importance_report_test_" +
-           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-           std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
+    dir = testing::per_test_dir("slamtune_importance_report_test");
     file = method::parse_study_file(kStudy, dir / "study.yaml");
     storage = study::open_storage("sqlite::memory:");
     // The shared model: "a" matters, "b" barely, "c" only crashes (at c >= 1.8).

@@ -19,6 +19,7 @@
 #include "../method/model_executor.hpp"
 #include "method/pipeline.hpp"
 #include "report/study_report.hpp"
+#include "report_test_files.hpp"
 
 namespace slamtune::report {
 namespace {
@@ -88,12 +89,7 @@ addEventListener('load', () => {
 </script>
 )js";
 
-std::string read_all(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::read_all;
 
 // The verdict's lines are "key value..." ; the number after `key`, or -1.
 long number_after(const std::string& verdict, const std::string& key) {

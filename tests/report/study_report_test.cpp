@@ -2,6 +2,7 @@
 // self-contained page, the exports, and (when chromium is installed) a headless render that
 // must not be blank.
 #include "report/study_report.hpp"
+#include "report_test_files.hpp"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -39,22 +40,12 @@ steps:
   - test: {name: full, sequences: [test-a, big], repeats: 4}
 )";
 
-std::string read_all(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::read_all;
 
 class StudyReport : public ::testing::Test {
  protected:
   void SetUp() override {
-    // One folder per test and process: ctest runs the tests of this fixture in parallel.
-    dir = std::filesystem::temp_directory_path() /
-          ("slamtune_study_report_test_" +
-           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-           std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
+    dir = testing::per_test_dir("slamtune_study_report_test");
     file = method::parse_study_file(kStudy, dir / "study.yaml");
     storage = study::open_storage("sqlite::memory:");
     method::testing::ModelExecutor executor(*storage);
