@@ -9,7 +9,8 @@ endfunction()
 
 # A library of one layer: all .cpp files of its folder, include root src/, warnings on.
 function(slamtune_add_layer name)
-  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
+  # FIXTURES: ctest fixtures the folder's tests need (e.g. "postgres", a server started once).
+  cmake_parse_arguments(ARG "" "" "DEPENDS;FIXTURES" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_library(slamtune_${name} STATIC ${sources})
   target_include_directories(slamtune_${name} PUBLIC ${SLAMTUNE_SOURCE_ROOT})
@@ -19,7 +20,8 @@ endfunction()
 
 # A GoogleTest executable of one test folder: all .cpp files, discovered by ctest.
 function(slamtune_add_test_folder name)
-  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
+  # FIXTURES: ctest fixtures the folder's tests need (e.g. "postgres", a server started once).
+  cmake_parse_arguments(ARG "" "" "DEPENDS;FIXTURES" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_executable(test_${name} ${sources})
   target_link_libraries(test_${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main)
@@ -28,5 +30,9 @@ function(slamtune_add_test_folder name)
                          SLAMTUNE_BINARY_DIR="${CMAKE_BINARY_DIR}"
                          SLAMTUNE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   slamtune_set_warnings(test_${name})
-  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(properties TIMEOUT 600)
+  if(ARG_FIXTURES)
+    list(APPEND properties FIXTURES_REQUIRED "${ARG_FIXTURES}")
+  endif()
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()

@@ -2,7 +2,8 @@
 # Installs what slamtune needs on Debian 12. Idempotent: packages already present are skipped;
 # safe to re-run.
 #   scripts/install-deps.sh             everything: build, tests (Chromium for the browser
-#                                       checks), benchmarks
+#                                       checks, a PostgreSQL server and a one-node Slurm
+#                                       cluster for the storage and cluster tests), benchmarks
 #   scripts/install-deps.sh --main-job  only what building and running the main job needs, so a
 #                                       fresh machine's first command spends its time on the job
 set -euo pipefail
@@ -11,7 +12,7 @@ build_and_run=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   libopencv-dev libceres-dev
-  libsqlite3-dev sqlite3 libxlsxwriter-dev libpng-dev libjpeg62-turbo-dev libdeflate-dev
+  libsqlite3-dev sqlite3 libpqxx-dev libxlsxwriter-dev libpng-dev libjpeg62-turbo-dev libdeflate-dev
   libcairo2-dev libboost-dev
   libgtest-dev libgmock-dev
 )
@@ -19,6 +20,8 @@ tests_and_bench=(
   clang-format libbenchmark-dev
   time hyperfine
   chromium chromium-driver
+  postgresql postgresql-client
+  slurm-wlm munge
 )
 
 packages=("${build_and_run[@]}")

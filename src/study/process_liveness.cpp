@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -13,6 +14,17 @@ std::string this_host_name() {
   char name[256] = {};
   if (gethostname(name, sizeof name - 1) != 0) return "unknown";
   return name;
+}
+
+std::string this_batch_job_id() {
+  const auto get = [](const char* name) -> std::string {
+    const char* value = std::getenv(name);
+    return value ? value : "";
+  };
+  const std::string array_job = get("SLURM_ARRAY_JOB_ID");
+  const std::string array_task = get("SLURM_ARRAY_TASK_ID");
+  if (!array_job.empty() && !array_task.empty()) return array_job + "_" + array_task;
+  return get("SLURM_JOB_ID");
 }
 
 namespace {

@@ -9,6 +9,9 @@
 namespace slamtune::study {
 
 std::string this_host_name();
+// The batch job this process runs in: "JOB_TASK" for a Slurm array task, the job id for a
+// plain Slurm job, "" outside a batch system.
+std::string this_batch_job_id();
 // Start time of a process in clock ticks since boot (/proc/PID/stat field 22), "" if unknown.
 std::string process_start_token(std::int64_t pid);
 // True when a process with this pid exists and (if `start_token` is not empty) started then.

@@ -21,8 +21,8 @@ double now_unix() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-// Version 1 of the schema. Later versions add migrations in create_or_check_schema(); a file
-// written by a newer slamtune is refused rather than misread.
+// Version 1 of the schema; kMigrations take it to kSchemaVersion. A file written by a newer
+// slamtune is refused rather than misread.
 constexpr const char* kSchemaV1 = R"sql(
 CREATE TABLE studies(
   id INTEGER PRIMARY KEY,
@@ -91,6 +91,15 @@ CREATE INDEX runs_by_state ON runs(study_id, state, id);
 CREATE INDEX runs_by_trial ON runs(trial_id);
 CREATE INDEX workers_by_study ON workers(study_id);
 )sql";
+
+// kMigrations[i] takes a file from version i + 1 to i + 2.
+constexpr const char* kMigrations[] = {
+    // 2: the batch job a worker runs in, so `study status` and the Slurm executor can name it;
+    // runs by worker, so counting a worker's runs does not scan the study.
+    "ALTER TABLE workers ADD COLUMN job_id TEXT NOT NULL DEFAULT '';"
+    "CREATE INDEX runs_by_worker ON runs(worker_id, state);",
+};
+static_assert(std::size(kMigrations) + 1 == SqliteStorage::kSchemaVersion);
 
 constexpr const char* kRunColumns =
     "r.id, r.trial_id, r.study_id, r.sequence, r.sequence_path, r.first_frame, r.end_frame, "
@@ -193,13 +202,15 @@ void SqliteStorage::create_or_check_schema() {
       throw InputError(path_, 0,
                        "is an SQLite database but not a slamtune study file; use another path");
     db_.exec(kSchemaV1);
-    db_.exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
   } else if (found > kSchemaVersion) {
     throw InputError(path_, 0,
                      "was written with schema version " + std::to_string(found) +
                          ", newer than this slamtune reads (" + std::to_string(kSchemaVersion) +
                          "); use a newer slamtune");
   }
+  for (auto from = std::max<std::int64_t>(found, 1); from < kSchemaVersion; ++from)
+    db_.exec(kMigrations[from - 1]);
+  if (found != kSchemaVersion) db_.exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
   tx.commit();
 }
 
@@ -379,17 +390,19 @@ WorkerInfo SqliteStorage::register_worker(StudyId study) {
   WorkerInfo info;
   info.host = this_host_name();
   info.pid = static_cast<std::int64_t>(getpid());
+  info.job_id = this_batch_job_id();
   info.started_at = info.heartbeat_at = now_unix();
   WriteTransaction tx(db_);
   Statement insert(db_,
                    "INSERT INTO workers(study_id, host, pid, process_start, started_at, "
-                   "heartbeat_at) VALUES(?,?,?,?,?,?)");
+                   "heartbeat_at, job_id) VALUES(?,?,?,?,?,?,?)");
   insert.bind(1, study)
       .bind(2, info.host)
       .bind(3, info.pid)
       .bind(4, process_start_token(info.pid))
       .bind(5, info.started_at)
       .bind(6, info.heartbeat_at)
+      .bind(7, info.job_id)
       .run();
   info.id = db_.last_insert_rowid();
   tx.commit();
@@ -410,6 +423,28 @@ void SqliteStorage::unregister_worker(WorkerId worker) {
   Statement update(db_, "UPDATE workers SET stopped_at=? WHERE id=?");
   update.bind(1, now_unix()).bind(2, worker).run();
   tx.commit();
+}
+
+std::vector<WorkerRecord> SqliteStorage::list_workers(StudyId study) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_,
+                   "SELECT w.id, w.host, w.pid, w.job_id, w.started_at, w.heartbeat_at, "
+                   "coalesce(w.stopped_at, 0), "
+                   "(SELECT count(*) FROM runs r WHERE r.worker_id = w.id AND r.state='finished'), "
+                   "(SELECT count(*) FROM runs r WHERE r.worker_id = w.id AND r.state='running') "
+                   "FROM workers w WHERE w.study_id=? ORDER BY w.id");
+  select.bind(1, study);
+  std::vector<WorkerRecord> workers;
+  while (select.step()) {
+    WorkerRecord w;
+    w.info = WorkerInfo{select.int64(0), select.text(1), select.int64(2),
+                        select.text(3),  select.real(4), select.real(5)};
+    w.stopped_at = select.real(6);
+    w.runs_done = select.int64(7);
+    w.runs_running = select.int64(8);
+    workers.push_back(std::move(w));
+  }
+  return workers;
 }
 
 std::optional<RunRecord> SqliteStorage::claim_run(StudyId study, WorkerId worker,

@@ -17,7 +17,7 @@ class SqliteStorage final : public Storage {
   // `path` is a file (created with its schema if absent) or ":memory:".
   explicit SqliteStorage(const std::string& path);
 
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
   std::string url() const override { return "sqlite:" + path_; }
   int schema_version() const override { return kSchemaVersion; }
@@ -40,6 +40,7 @@ class SqliteStorage final : public Storage {
   WorkerInfo register_worker(StudyId study) override;
   void heartbeat(WorkerId worker) override;
   void unregister_worker(WorkerId worker) override;
+  std::vector<WorkerRecord> list_workers(StudyId study) override;
   std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
                                      std::optional<std::string> step) override;
   bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) override;

@@ -1,6 +1,7 @@
 #include "study/storage.hpp"
 
 #include "core/input_error.hpp"
+#include "study/postgres_storage.hpp"
 #include "study/sqlite_storage.hpp"
 
 namespace slamtune::study {
@@ -75,10 +76,17 @@ std::unique_ptr<Storage> open_storage(std::string_view url) {
       throw InputError(path, 0, std::string("cannot use as a study database: ") + e.what());
     }
   }
-  if (url.starts_with("postgresql:") || url.starts_with("postgres:"))
+  if (url.starts_with("postgresql://") || url.starts_with("postgres://")) {
+    return std::make_unique<PostgresStorage>(std::string(url));
+  }
+  if (url.starts_with("postgresql:") || url.starts_with("postgres:")) {
     throw InputError("--storage", 0,
-                     "PostgreSQL storage is not built into this slamtune yet; use sqlite:PATH");
-  throw InputError("--storage", 0, "unknown storage '" + std::string(url) + "'; use sqlite:PATH");
+                     "'" + std::string(url) +
+                         "' is not a PostgreSQL URL; write postgresql://USER@HOST:PORT/DATABASE");
+  }
+  throw InputError("--storage", 0,
+                   "unknown storage '" + std::string(url) +
+                       "'; use sqlite:PATH or postgresql://USER@HOST:PORT/DATABASE");
 }
 
 }  // namespace slamtune::study

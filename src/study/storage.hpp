@@ -124,8 +124,17 @@ struct WorkerInfo {
   WorkerId id = 0;
   std::string host;
   std::int64_t pid = 0;
+  std::string job_id;  // the batch job it runs in ("1234_5" for a Slurm array task), "" if none
   double started_at = 0.0;
   double heartbeat_at = 0.0;
+};
+
+// A worker as `study status` shows it: who, where, how much it did, when it last spoke.
+struct WorkerRecord {
+  WorkerInfo info;
+  double stopped_at = 0.0;        // 0 while it has not stopped (or died without saying so)
+  std::int64_t runs_done = 0;     // runs it finished (any outcome)
+  std::int64_t runs_running = 0;  // runs it holds now
 };
 
 struct RunFilter {
@@ -181,7 +190,11 @@ class Storage {
   virtual WorkerInfo register_worker(StudyId study) = 0;
   // Refreshes the worker's heartbeat (covers all runs it holds).
   virtual void heartbeat(WorkerId worker) = 0;
+  // Marks the worker stopped: its held runs count as stale at the next requeue_stale_runs().
+  // Also how a driver declares dead a worker whose batch job ended (scancel, node failure).
   virtual void unregister_worker(WorkerId worker) = 0;
+  // The study's workers in registration order, with their run counts.
+  virtual std::vector<WorkerRecord> list_workers(StudyId study) = 0;
   // Atomically moves the oldest queued run (of `step` if given) to running for `worker`.
   virtual std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
                                              std::optional<std::string> step = std::nullopt) = 0;
@@ -197,8 +210,10 @@ class Storage {
   virtual StudyCounts counts(StudyId study) = 0;
 };
 
-// Opens a storage by URL: "sqlite:PATH" (file created if absent) or "sqlite::memory:" (one
-// process only). Throws InputError for an unknown scheme or an unusable file.
+// Opens a storage by URL: "sqlite:PATH" (file created if absent), "sqlite::memory:" (one
+// process only) or "postgresql://USER@HOST:PORT/DB" (also "postgres://", any libpq URI; the
+// schema is created in an empty database). Throws InputError for an unknown scheme, an
+// unusable file, a refused connection or a database that is not a slamtune one.
 std::unique_ptr<Storage> open_storage(std::string_view url);
 
 }  // namespace slamtune::study

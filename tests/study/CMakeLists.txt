@@ -5,5 +5,6 @@ target_link_libraries(study_driver PRIVATE slamtune_study)
 slamtune_set_warnings(study_driver)
 # run_job_test writes its tiny PNGs with OpenCV (the dataset layer no longer links imgcodecs).
 find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
-slamtune_add_test_folder(study DEPENDS slamtune_study slamtune_target slamtune_core opencv_imgcodecs)
+slamtune_add_test_folder(study DEPENDS slamtune_study slamtune_target slamtune_core opencv_imgcodecs
+                         FIXTURES postgres)
 add_dependencies(test_study study_driver fake_slam fake_stvo)

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "../target/fixture.hpp"
+#include "postgres_server.hpp"
 #include "study/storage.hpp"
 
 namespace slamtune::study {
@@ -48,10 +49,18 @@ std::vector<int> processes_working_in(const std::filesystem::path& root) {
   return found;
 }
 
-TEST(KillResume, SigkillTenTimesThenResumeStoresEveryRunOnce) {
+// The driver is killed with SIGKILL ten times at random moments, on each backend.
+class KillResume : public ::testing::TestWithParam<std::string> {};
+INSTANTIATE_TEST_SUITE_P(Backend, KillResume, ::testing::Values("sqlite", "postgresql"),
+                         [](const auto& backend) { return backend.param; });
+
+TEST_P(KillResume, SigkillTenTimesThenResumeStoresEveryRunOnce) {
   TempDir dir;
   const auto sequence = make_sequence(dir.path(), 10);
-  const std::string db = (dir / "study.db").string();
+  const std::string db = GetParam() == "sqlite"
+                             ? "sqlite:" + (dir / "study.db").string()
+                             : slamtune::testing::PostgresServer::fresh_database();
+  ASSERT_FALSE(db.empty());
   const auto work_root = dir / "runs";
   std::filesystem::create_directories(work_root);
   constexpr int kRuns = 60;
@@ -78,7 +87,7 @@ TEST(KillResume, SigkillTenTimesThenResumeStoresEveryRunOnce) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     EXPECT_TRUE(processes_working_in(work_root).empty()) << "orphaned target process";
 
-    auto storage = open_storage("sqlite:" + db);
+    auto storage = open_storage(db);
     const auto study = storage->find_study("kill-test");
     if (!study) continue;  // killed before it created the study
     const auto runs = storage->list_runs(study->id);
@@ -100,7 +109,7 @@ TEST(KillResume, SigkillTenTimesThenResumeStoresEveryRunOnce) {
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
   ASSERT_EQ(WEXITSTATUS(status), 0);
-  auto storage = open_storage("sqlite:" + db);
+  auto storage = open_storage(db);
   const auto study = storage->find_study("kill-test");
   ASSERT_TRUE(study.has_value());
   const auto runs = storage->list_runs(study->id);

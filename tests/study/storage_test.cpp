@@ -7,6 +7,7 @@
 
 #include "../target/fixture.hpp"
 #include "core/input_error.hpp"
+#include "postgres_server.hpp"
 #include "study/sqlite_connection.hpp"
 #include "study/storage.hpp"
 
@@ -32,10 +33,34 @@ RunResultRecord ok_result(double ate) {
   return result;
 }
 
-TEST(SqliteStorage, StudiesTrialsAndRunsAreIdempotent) {
-  TempDir dir;
-  auto storage = open_storage("sqlite:" + (dir / "s.db").string());
-  EXPECT_EQ(storage->schema_version(), 1);
+// Every guarantee of Storage, checked on each backend: SQLite in a file, PostgreSQL on a real
+// server (a fresh database per test).
+class StorageBackends : public ::testing::TestWithParam<std::string> {
+ protected:
+  // The same storage for every call within a test, so several processes can share it.
+  const std::string& url() {
+    if (url_.empty()) {
+      url_ = GetParam() == "sqlite" ? "sqlite:" + (dir_ / "s.db").string()
+                                    : slamtune::testing::PostgresServer::fresh_database();
+    }
+    return url_;
+  }
+  std::unique_ptr<Storage> open() {
+    if (url().empty()) throw std::runtime_error("no storage for the test");
+    return open_storage(url());
+  }
+
+ private:
+  TempDir dir_;
+  std::string url_;
+};
+
+INSTANTIATE_TEST_SUITE_P(Backend, StorageBackends, ::testing::Values("sqlite", "postgresql"),
+                         [](const auto& backend) { return backend.param; });
+
+TEST_P(StorageBackends, StudiesTrialsAndRunsAreIdempotent) {
+  auto storage = open();
+  EXPECT_EQ(storage->schema_version(), 2);
   const StudyInfo study = storage->open_study("a", {{"target", "stvo"}});
   EXPECT_EQ(storage->open_study("a", {{"target", "other"}}).id, study.id);
   EXPECT_EQ(storage->find_study("a")->attributes["target"], "stvo");
@@ -61,9 +86,8 @@ TEST(SqliteStorage, StudiesTrialsAndRunsAreIdempotent) {
   EXPECT_EQ((*storage->study_value(study.id, "ga"))["generation"], 4);
 }
 
-TEST(SqliteStorage, ClaimFinishAndRefuseLateResults) {
-  TempDir dir;
-  auto storage = open_storage("sqlite:" + (dir / "s.db").string());
+TEST_P(StorageBackends, ClaimFinishAndRefuseLateResults) {
+  auto storage = open();
   const auto study = storage->open_study("a");
   const auto trial = storage->add_trial(study.id, TrialSpec{"", {}, "", {}});
   storage->enqueue_runs(trial.id, repeats(2));
@@ -93,10 +117,8 @@ TEST(SqliteStorage, ClaimFinishAndRefuseLateResults) {
   EXPECT_EQ(counts.finished_by_outcome.at(target::Outcome::crashed), 1);
 }
 
-TEST(SqliteStorage, RunOfAKilledWorkerIsRequeuedAndItsLateResultRefused) {
-  TempDir dir;
-  const std::string url = "sqlite:" + (dir / "s.db").string();
-  auto storage = open_storage(url);
+TEST_P(StorageBackends, RunOfAKilledWorkerIsRequeuedAndItsLateResultRefused) {
+  auto storage = open();
   const auto study = storage->open_study("a");
   const auto trial = storage->add_trial(study.id, TrialSpec{"", {}, "", {}});
   storage->enqueue_runs(trial.id, repeats(3));
@@ -105,7 +127,7 @@ TEST(SqliteStorage, RunOfAKilledWorkerIsRequeuedAndItsLateResultRefused) {
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    auto own = open_storage(url);
+    auto own = open_storage(url());
     const auto worker = own->register_worker(study.id);
     _exit(own->claim_run(study.id, worker.id) ? 0 : 1);
   }
@@ -134,13 +156,11 @@ TEST(SqliteStorage, RunOfAKilledWorkerIsRequeuedAndItsLateResultRefused) {
   EXPECT_EQ(storage->requeue_stale_runs(study.id, std::chrono::seconds(3600)), 1);
 }
 
-TEST(SqliteStorage, TwoProcessesWritingAtOnceNeverSeeDatabaseLocked) {
-  TempDir dir;
-  const std::string url = "sqlite:" + (dir / "s.db").string();
+TEST_P(StorageBackends, TwoProcessesWritingAtOnceNeverSeeDatabaseLocked) {
   constexpr int kRuns = 300;
   StudyId study_id = 0;
   {
-    auto storage = open_storage(url);
+    auto storage = open();
     study_id = storage->open_study("a").id;
     const auto trial = storage->add_trial(study_id, TrialSpec{"", {}, "", {}});
     storage->enqueue_runs(trial.id, repeats(kRuns));
@@ -152,7 +172,7 @@ TEST(SqliteStorage, TwoProcessesWritingAtOnceNeverSeeDatabaseLocked) {
     if (child == 0) {
       int code = 0;
       try {
-        auto own = open_storage(url);  // each process its own connection
+        auto own = open_storage(url());  // each process its own connection
         const auto worker = own->register_worker(study_id);
         while (const auto run = own->claim_run(study_id, worker.id)) {
           own->heartbeat(worker.id);
@@ -176,7 +196,7 @@ TEST(SqliteStorage, TwoProcessesWritingAtOnceNeverSeeDatabaseLocked) {
     EXPECT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 0);
   }
-  auto storage = open_storage(url);
+  auto storage = open();
   const auto runs = storage->list_runs(study_id);
   ASSERT_EQ(runs.size(), static_cast<std::size_t>(kRuns));
   for (const auto& run : runs) {
@@ -189,7 +209,7 @@ TEST(SqliteStorage, TwoProcessesWritingAtOnceNeverSeeDatabaseLocked) {
 TEST(SqliteStorage, RejectsUnknownSchemesAndForeignFiles) {
   EXPECT_THROW(open_storage("mysql://x"), InputError);
   EXPECT_THROW(open_storage("sqlite:"), InputError);
-  EXPECT_THROW(open_storage("postgresql://host/db"), InputError);
+  EXPECT_THROW(open_storage("postgresql:host/db"), InputError);
   TempDir dir;
   { auto other = open_storage("sqlite:" + (dir / "x.db").string()); }
   // A database of somebody else's is refused, not silently extended.

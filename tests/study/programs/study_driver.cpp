@@ -1,6 +1,7 @@
 // Drives a study of many short runs for the kill -9 test: queues N runs of a fake target (the
 // same every time, so a restart continues the same study) and drains them with the Executor.
-//   study_driver DB RUNS JOBS FAKE_SLAM SEQUENCE_DIR WORK_ROOT
+//   study_driver STORAGE RUNS JOBS FAKE_SLAM SEQUENCE_DIR WORK_ROOT
+// STORAGE is a storage URL, or a path (an SQLite file).
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -12,7 +13,8 @@ using namespace slamtune;
 
 int main(int argc, char** argv) {
   if (argc != 7) {
-    std::fprintf(stderr, "usage: study_driver DB RUNS JOBS FAKE_SLAM SEQUENCE_DIR WORK_ROOT\n");
+    std::fprintf(stderr,
+                 "usage: study_driver STORAGE RUNS JOBS FAKE_SLAM SEQUENCE_DIR WORK_ROOT\n");
     return 2;
   }
   try {
@@ -45,7 +47,7 @@ int main(int argc, char** argv) {
     sequence.total_frames = sequence.end_frame = 10;
     sequence.ground_truth = sequence_dir / "poses.txt";
 
-    auto storage = study::open_storage("sqlite:" + db);
+    auto storage = study::open_storage(db.find(':') == std::string::npos ? "sqlite:" + db : db);
     const auto info = storage->open_study("kill-test");
     const auto trial = storage->add_trial(
         info.id, study::TrialSpec{"run", {{"cpu_ms", std::int64_t{20}}}, "", {}});

@@ -1,0 +1,703 @@
+#include "study/postgres_storage.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <bit>
+#include <map>
+#include <pqxx/pqxx>
+#include <random>
+#include <set>
+#include <thread>
+#include <tuple>
+
+#include "core/input_error.hpp"
+#include "study/process_liveness.hpp"
+
+namespace slamtune::study {
+
+struct PostgresConnection {
+  explicit PostgresConnection(const std::string& conninfo) : connection(conninfo) {}
+  pqxx::connection connection;
+};
+
+namespace {
+
+// The database's clock, not the caller's: heartbeats written by one host and judged stale by
+// another must not depend on the two hosts' clocks agreeing.
+constexpr const char* kNow = "extract(epoch from clock_timestamp())";
+
+// Version 2 of the schema (the same tables and meaning as SQLite's version 2, plus the claim
+// token that makes a claim safe to repeat after a lost commit).
+constexpr const char* kSchema = R"sql(
+CREATE TABLE slamtune_schema(version INTEGER NOT NULL);
+CREATE TABLE studies(
+  id BIGSERIAL PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE,
+  attributes TEXT NOT NULL,
+  created_at DOUBLE PRECISION NOT NULL);
+CREATE TABLE study_values(
+  study_id BIGINT NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  key TEXT NOT NULL,
+  value TEXT NOT NULL,
+  PRIMARY KEY(study_id, key));
+CREATE TABLE trials(
+  id BIGSERIAL PRIMARY KEY,
+  study_id BIGINT NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  number BIGINT NOT NULL,
+  step TEXT NOT NULL,
+  key TEXT NOT NULL,
+  config TEXT NOT NULL,
+  state TEXT NOT NULL,
+  objective DOUBLE PRECISION,
+  attributes TEXT NOT NULL,
+  created_at DOUBLE PRECISION NOT NULL,
+  UNIQUE(study_id, step, key),
+  UNIQUE(study_id, number));
+CREATE TABLE workers(
+  id BIGSERIAL PRIMARY KEY,
+  study_id BIGINT NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  host TEXT NOT NULL,
+  pid BIGINT NOT NULL,
+  process_start TEXT NOT NULL,
+  job_id TEXT NOT NULL DEFAULT '',
+  started_at DOUBLE PRECISION NOT NULL,
+  heartbeat_at DOUBLE PRECISION NOT NULL,
+  stopped_at DOUBLE PRECISION);
+CREATE TABLE runs(
+  id BIGSERIAL PRIMARY KEY,
+  study_id BIGINT NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  trial_id BIGINT NOT NULL REFERENCES trials(id) ON DELETE CASCADE,
+  sequence TEXT NOT NULL,
+  sequence_path TEXT NOT NULL,
+  first_frame BIGINT NOT NULL,
+  end_frame BIGINT NOT NULL,
+  seed BIGINT NOT NULL,
+  fidelity DOUBLE PRECISION NOT NULL,
+  repeat BIGINT NOT NULL,
+  state TEXT NOT NULL,
+  attempts BIGINT NOT NULL DEFAULT 0,
+  worker_id BIGINT REFERENCES workers(id),
+  claim_token TEXT,
+  queued_at DOUBLE PRECISION NOT NULL,
+  started_at DOUBLE PRECISION NOT NULL DEFAULT 0,
+  finished_at DOUBLE PRECISION NOT NULL DEFAULT 0,
+  outcome TEXT,
+  cause TEXT,
+  exit_code INTEGER,
+  signal INTEGER,
+  metrics TEXT,
+  wall_seconds DOUBLE PRECISION,
+  cpu_seconds DOUBLE PRECISION,
+  peak_rss_kb BIGINT,
+  workdir TEXT,
+  stdout_log TEXT,
+  stderr_log TEXT,
+  trajectory TEXT,
+  stderr_tail TEXT,
+  UNIQUE(trial_id, sequence, first_frame, end_frame, fidelity, repeat));
+CREATE INDEX runs_queued ON runs(study_id, id) WHERE state = 'queued';
+CREATE INDEX runs_by_state ON runs(study_id, state);
+CREATE INDEX runs_by_trial ON runs(trial_id);
+CREATE INDEX runs_by_worker ON runs(worker_id, state);
+CREATE INDEX workers_by_study ON workers(study_id);
+)sql";
+
+// Any constant: the lock that serialises schema creation between processes starting at once.
+constexpr std::int64_t kSchemaLock = 0x51a3700e;
+
+constexpr const char* kRunColumns =
+    "r.id, r.trial_id, r.study_id, r.sequence, r.sequence_path, r.first_frame, r.end_frame, "
+    "r.seed, r.fidelity, r.repeat, r.state, r.attempts, r.worker_id, r.queued_at, r.started_at, "
+    "r.finished_at, r.outcome, r.cause, r.exit_code, r.signal, r.metrics, r.wall_seconds, "
+    "r.cpu_seconds, r.peak_rss_kb, r.workdir, r.stdout_log, r.stderr_log, r.trajectory, "
+    "r.stderr_tail";
+
+constexpr const char* kTrialColumns =
+    "id, study_id, number, step, key, config, state, objective, attributes";
+
+std::string text(const pqxx::field& f) {
+  return f.is_null() ? std::string() : std::string(f.c_str());
+}
+std::optional<std::int64_t> optional_int(const pqxx::field& f) {
+  if (f.is_null()) return std::nullopt;
+  return f.as<std::int64_t>();
+}
+double real(const pqxx::field& f) {
+  return f.is_null() ? 0.0 : f.as<double>();
+}
+
+nlohmann::json parse_json_column(const std::string& value) {
+  if (value.empty()) return nlohmann::json::object();
+  return nlohmann::json::parse(value);
+}
+
+RunRecord read_run(const pqxx::row& row) {
+  RunRecord r;
+  r.id = row[0].as<std::int64_t>();
+  r.trial = row[1].as<std::int64_t>();
+  r.study = row[2].as<std::int64_t>();
+  r.spec.sequence = text(row[3]);
+  r.spec.sequence_path = text(row[4]);
+  r.spec.first_frame = row[5].as<std::int64_t>();
+  r.spec.end_frame = row[6].as<std::int64_t>();
+  r.spec.seed = std::bit_cast<std::uint64_t>(row[7].as<std::int64_t>());
+  r.spec.fidelity = row[8].as<double>();
+  r.spec.repeat = row[9].as<std::int64_t>();
+  r.state = parse_run_state(text(row[10])).value_or(RunState::queued);
+  r.attempts = row[11].as<std::int64_t>();
+  r.worker = optional_int(row[12]);
+  r.queued_at = real(row[13]);
+  r.started_at = real(row[14]);
+  r.finished_at = real(row[15]);
+  if (!row[16].is_null()) {
+    RunResultRecord result;
+    result.outcome = target::parse_outcome(text(row[16])).value_or(target::Outcome::crashed);
+    result.cause = text(row[17]);
+    if (const auto code = optional_int(row[18])) result.exit_code = static_cast<int>(*code);
+    if (const auto sig = optional_int(row[19])) result.signal = static_cast<int>(*sig);
+    result.metrics = parse_json_column(text(row[20]));
+    result.wall_seconds = real(row[21]);
+    result.cpu_seconds = real(row[22]);
+    result.peak_rss_kb = optional_int(row[23]).value_or(0);
+    result.workdir = text(row[24]);
+    result.stdout_log = text(row[25]);
+    result.stderr_log = text(row[26]);
+    result.trajectory = text(row[27]);
+    result.stderr_tail = text(row[28]);
+    r.result = std::move(result);
+  }
+  return r;
+}
+
+TrialRecord read_trial(const pqxx::row& row) {
+  TrialRecord t;
+  t.id = row[0].as<std::int64_t>();
+  t.study = row[1].as<std::int64_t>();
+  t.number = row[2].as<std::int64_t>();
+  t.step = text(row[3]);
+  t.key = text(row[4]);
+  t.config = config_from_json(nlohmann::json::parse(text(row[5])));
+  t.state = parse_trial_state(text(row[6])).value_or(TrialState::pending);
+  if (!row[7].is_null()) t.objective = row[7].as<double>();
+  t.attributes = parse_json_column(text(row[8]));
+  return t;
+}
+
+StudyInfo read_study(const pqxx::row& row) {
+  return StudyInfo{row[0].as<std::int64_t>(), text(row[1]), parse_json_column(text(row[2])),
+                   real(row[3])};
+}
+
+// A connection that went away (server restart, network) rather than a statement that failed.
+// 08: connection exceptions; 57P01-57P03: the server is shutting down or starting up.
+bool is_connection_loss(const std::exception& error) {
+  if (dynamic_cast<const pqxx::broken_connection*>(&error)) return true;
+  if (dynamic_cast<const pqxx::in_doubt_error*>(&error)) return true;
+  if (dynamic_cast<const pqxx::statement_completion_unknown*>(&error)) return true;
+  if (const auto* sql = dynamic_cast<const pqxx::sql_error*>(&error)) {
+    const std::string state = sql->sqlstate();
+    return state.starts_with("08") || state.starts_with("57P");
+  }
+  return false;
+}
+
+// Deadlocks and serialization failures are retried at once: the transaction was rolled back.
+bool is_retryable_conflict(const std::exception& error) {
+  return dynamic_cast<const pqxx::deadlock_detected*>(&error) != nullptr ||
+         dynamic_cast<const pqxx::serialization_failure*>(&error) != nullptr;
+}
+
+std::string claim_token() {
+  thread_local std::mt19937_64 random{std::random_device{}() ^
+                                      (static_cast<std::uint64_t>(getpid()) << 32)};
+  return fmt::format("{:016x}{:016x}", random(), random());
+}
+
+// The URL without its password, for logs and messages.
+std::string redact(const std::string& url) {
+  const auto scheme = url.find("://");
+  const auto at = url.find('@');
+  if (scheme == std::string::npos || at == std::string::npos || at < scheme) return url;
+  const auto colon = url.find(':', scheme + 3);
+  if (colon == std::string::npos || colon > at) return url;
+  return url.substr(0, colon) + ":***" + url.substr(at);
+}
+
+// A string literal (pqxx's own quote() trips a false -Wrestrict in GCC 12's string concat).
+std::string quoted(pqxx::work& tx, const std::string& value) {
+  return fmt::format("'{}'", tx.esc(value));
+}
+
+std::string literal(double value) {
+  return fmt::format("{:.17g}::double precision", value);
+}
+
+}  // namespace
+
+PostgresStorage::PostgresStorage(const std::string& url, PostgresOptions options)
+    : conninfo_(url), url_(redact(url)), options_(options) {
+  try {
+    connection_ = std::make_unique<PostgresConnection>(conninfo_);
+  } catch (const std::exception& e) {
+    std::string why = e.what();
+    while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+    std::string hint = "check the URL (postgresql://USER@HOST:PORT/DATABASE)";
+    if (why.find("refused") != std::string::npos || why.find("timeout") != std::string::npos)
+      hint =
+          "is the server running and listening there? (scripts/postgres-private.sh up DIR "
+          "starts one)";
+    else if (why.find("does not exist") != std::string::npos)
+      hint = "create it first (createdb), or name an existing database";
+    else if (why.find("authentication") != std::string::npos)
+      hint = "check the user and password (or ~/.pgpass)";
+    throw InputError(url_, 0, fmt::format("cannot connect: {}; {}", why, hint));
+  }
+  create_or_check_schema();
+}
+
+PostgresStorage::~PostgresStorage() = default;
+
+void PostgresStorage::connect() {
+  connection_.reset();
+  connection_ = std::make_unique<PostgresConnection>(conninfo_);
+  ++reconnects_;
+}
+
+template <class Body>
+auto PostgresStorage::transact(const char* what, Body&& body) {
+  const auto give_up_at = std::chrono::steady_clock::now() + options_.retry_for;
+  auto backoff = std::chrono::milliseconds(50);
+  bool retrying = false;
+  for (;;) {
+    try {
+      if (!connection_ || !connection_->connection.is_open()) connect();
+      pqxx::work tx(connection_->connection);
+      auto result = body(tx, retrying);
+      tx.commit();
+      return result;
+    } catch (const std::exception& e) {
+      const bool lost = is_connection_loss(e);
+      if (!lost && !is_retryable_conflict(e)) throw;
+      if (lost) connection_.reset();
+      if (std::chrono::steady_clock::now() + backoff > give_up_at) {
+        throw std::runtime_error(
+            fmt::format("{}: {} failed and the connection did not come back "
+                        "within {} s: {}",
+                        url_, what, options_.retry_for.count() / 1000, e.what()));
+      }
+      // After a lost connection the previous attempt may have committed; the body checks.
+      retrying = retrying || lost;
+      if (lost) {
+        std::this_thread::sleep_for(backoff);
+        backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
+      }
+    }
+  }
+}
+
+void PostgresStorage::create_or_check_schema() {
+  transact("checking the schema", [&](pqxx::work& tx, bool) {
+    // Processes starting at once on an empty database: one creates, the others wait and see it.
+    tx.exec_params("SELECT pg_advisory_xact_lock($1)", kSchemaLock);
+    const auto found = tx.exec("SELECT to_regclass('slamtune_schema') IS NOT NULL");
+    if (!found[0][0].as<bool>()) {
+      const auto tables =
+          tx.exec("SELECT count(*) FROM pg_tables WHERE schemaname = current_schema()");
+      if (tables[0][0].as<std::int64_t>() != 0) {
+        throw InputError(url_, 0,
+                         "is a PostgreSQL database with tables of its own, not a slamtune "
+                         "one; create an empty database for slamtune (createdb slamtune)");
+      }
+      tx.exec(kSchema);
+      tx.exec_params("INSERT INTO slamtune_schema(version) VALUES($1)", kSchemaVersion);
+      return 0;
+    }
+    const auto version = tx.exec("SELECT max(version) FROM slamtune_schema");
+    const auto value = version[0][0].is_null() ? 0 : version[0][0].as<int>();
+    if (value > kSchemaVersion) {
+      throw InputError(url_, 0,
+                       fmt::format("was written with schema version {}, newer than this "
+                                   "slamtune reads ({}); use a newer slamtune",
+                                   value, kSchemaVersion));
+    }
+    if (value < kSchemaVersion) {
+      throw InputError(url_, 0,
+                       fmt::format("has schema version {}, which this slamtune does not "
+                                   "migrate (it starts PostgreSQL storage at version {})",
+                                   value, kSchemaVersion));
+    }
+    return 0;
+  });
+}
+
+StudyInfo PostgresStorage::open_study(const std::string& name, const nlohmann::json& attributes) {
+  std::lock_guard lock(mutex_);
+  return transact("opening a study", [&](pqxx::work& tx, bool) {
+    tx.exec_params(std::string("INSERT INTO studies(name, attributes, created_at) VALUES($1,$2,") +
+                       kNow + ") ON CONFLICT(name) DO NOTHING",
+                   name, attributes.dump());
+    return read_study(tx.exec_params1(
+        "SELECT id, name, attributes, created_at FROM studies WHERE name=$1", name));
+  });
+}
+
+std::optional<StudyInfo> PostgresStorage::find_study(const std::string& name) {
+  std::lock_guard lock(mutex_);
+  return transact("reading a study", [&](pqxx::work& tx, bool) -> std::optional<StudyInfo> {
+    const auto rows =
+        tx.exec_params("SELECT id, name, attributes, created_at FROM studies WHERE name=$1", name);
+    if (rows.empty()) return std::nullopt;
+    return read_study(rows[0]);
+  });
+}
+
+std::vector<StudyInfo> PostgresStorage::list_studies() {
+  std::lock_guard lock(mutex_);
+  return transact("listing studies", [&](pqxx::work& tx, bool) {
+    std::vector<StudyInfo> studies;
+    for (const auto& row : tx.exec("SELECT id, name, attributes, created_at FROM studies "
+                                   "ORDER BY id"))
+      studies.push_back(read_study(row));
+    return studies;
+  });
+}
+
+void PostgresStorage::set_study_value(StudyId study, const std::string& key,
+                                      const nlohmann::json& value) {
+  std::lock_guard lock(mutex_);
+  transact("storing a study value", [&](pqxx::work& tx, bool) {
+    tx.exec_params(
+        "INSERT INTO study_values(study_id, key, value) VALUES($1,$2,$3) "
+        "ON CONFLICT(study_id, key) DO UPDATE SET value=excluded.value",
+        study, key, value.dump());
+    return 0;
+  });
+}
+
+std::optional<nlohmann::json> PostgresStorage::study_value(StudyId study, const std::string& key) {
+  std::lock_guard lock(mutex_);
+  return transact("reading a study value", [&](pqxx::work& tx, bool) {
+    const auto rows =
+        tx.exec_params("SELECT value FROM study_values WHERE study_id=$1 AND key=$2", study, key);
+    std::optional<nlohmann::json> value;
+    if (!rows.empty()) value = nlohmann::json::parse(text(rows[0][0]));
+    return value;
+  });
+}
+
+TrialRecord PostgresStorage::add_trial(StudyId study, const TrialSpec& spec) {
+  std::lock_guard lock(mutex_);
+  const std::string key = spec.key.empty() ? config_key(spec.config) : spec.key;
+  return transact("adding a trial", [&](pqxx::work& tx, bool) {
+    // Numbers are max + 1: two drivers adding trials at once take turns on the study's lock.
+    tx.exec_params("SELECT pg_advisory_xact_lock($1)", study);
+    tx.exec_params(
+        std::string("INSERT INTO trials(study_id, number, step, key, config, state, attributes, "
+                    "created_at) SELECT $1, coalesce(max(number) + 1, 0), $2, $3, $4, $5, $6, ") +
+            kNow + " FROM trials WHERE study_id=$1 ON CONFLICT(study_id, step, key) DO NOTHING",
+        study, spec.step, key, to_json(spec.config).dump(),
+        std::string(to_string(TrialState::pending)), spec.attributes.dump());
+    return read_trial(tx.exec_params1(std::string("SELECT ") + kTrialColumns +
+                                          " FROM trials WHERE study_id=$1 AND step=$2 AND key=$3",
+                                      study, spec.step, key));
+  });
+}
+
+TrialRecord PostgresStorage::trial(TrialId id) {
+  std::lock_guard lock(mutex_);
+  return transact("reading a trial", [&](pqxx::work& tx, bool) {
+    const auto rows =
+        tx.exec_params(std::string("SELECT ") + kTrialColumns + " FROM trials WHERE id=$1", id);
+    if (rows.empty()) throw std::out_of_range("no trial " + std::to_string(id));
+    return read_trial(rows[0]);
+  });
+}
+
+std::vector<TrialRecord> PostgresStorage::list_trials(StudyId study,
+                                                      std::optional<std::string> step) {
+  std::lock_guard lock(mutex_);
+  return transact("listing trials", [&](pqxx::work& tx, bool) {
+    std::vector<TrialRecord> trials;
+    const auto rows =
+        step ? tx.exec_params(std::string("SELECT ") + kTrialColumns +
+                                  " FROM trials WHERE study_id=$1 AND step=$2 ORDER BY number",
+                              study, *step)
+             : tx.exec_params(std::string("SELECT ") + kTrialColumns +
+                                  " FROM trials WHERE study_id=$1 ORDER BY number",
+                              study);
+    trials.reserve(rows.size());
+    for (const auto& row : rows) trials.push_back(read_trial(row));
+    return trials;
+  });
+}
+
+void PostgresStorage::set_trial_state(TrialId id, TrialState state,
+                                      std::optional<double> objective) {
+  std::lock_guard lock(mutex_);
+  transact("updating a trial", [&](pqxx::work& tx, bool) {
+    tx.exec_params("UPDATE trials SET state=$1, objective=$2 WHERE id=$3",
+                   std::string(to_string(state)), objective, id);
+    return 0;
+  });
+}
+
+std::vector<RunId> PostgresStorage::enqueue_runs(TrialId trial, std::span<const RunSpec> runs) {
+  std::lock_guard lock(mutex_);
+  return transact("queueing runs", [&](pqxx::work& tx, bool) {
+    const auto owner = tx.exec_params("SELECT study_id FROM trials WHERE id=$1", trial);
+    if (owner.empty()) throw std::out_of_range("no trial " + std::to_string(trial));
+    const StudyId study = owner[0][0].as<std::int64_t>();
+    std::vector<RunId> ids(runs.size(), 0);
+    // A few hundred rows per statement: one round trip per chunk, not per run. The same
+    // literals serve the insert and the lookup, so a fidelity compares equal to itself.
+    constexpr std::size_t kChunk = 500;
+    for (std::size_t begin = 0; begin < runs.size(); begin += kChunk) {
+      const std::size_t end = std::min(runs.size(), begin + kChunk);
+      std::string values;
+      for (std::size_t i = begin; i < end; ++i) {
+        const RunSpec& spec = runs[i];
+        values += fmt::format("{}({}, {}, {}, {}::bigint, {}::bigint, {}::bigint, {}, {}::bigint)",
+                              i == begin ? "" : ",", i, quoted(tx, spec.sequence),
+                              quoted(tx, spec.sequence_path), spec.first_frame, spec.end_frame,
+                              std::bit_cast<std::int64_t>(spec.seed), literal(spec.fidelity),
+                              spec.repeat);
+      }
+      const std::string input =
+          "(VALUES " + values +
+          ") AS input(ord, sequence, sequence_path, first_frame, end_frame, seed, fidelity, "
+          "repeat)";
+      tx.exec(fmt::format(
+          "INSERT INTO runs(study_id, trial_id, sequence, sequence_path, first_frame, end_frame, "
+          "seed, fidelity, repeat, state, queued_at) SELECT {}, {}, sequence, sequence_path, "
+          "first_frame, end_frame, seed, fidelity, repeat, 'queued', {} FROM {} ORDER BY ord "
+          "ON CONFLICT DO NOTHING",
+          study, trial, kNow, input));
+      for (const auto& row :
+           tx.exec(fmt::format("SELECT input.ord, r.id FROM {} JOIN runs r ON r.trial_id={} AND "
+                               "r.sequence=input.sequence AND r.first_frame=input.first_frame AND "
+                               "r.end_frame=input.end_frame AND r.fidelity=input.fidelity AND "
+                               "r.repeat=input.repeat",
+                               input, trial)))
+        ids[row[0].as<std::size_t>()] = row[1].as<std::int64_t>();
+    }
+    if (std::find(ids.begin(), ids.end(), 0) != ids.end())
+      throw std::runtime_error("run vanished after insert");
+    return ids;
+  });
+}
+
+RunRecord PostgresStorage::run(RunId id) {
+  std::lock_guard lock(mutex_);
+  return transact("reading a run", [&](pqxx::work& tx, bool) {
+    const auto rows =
+        tx.exec_params(std::string("SELECT ") + kRunColumns + " FROM runs r WHERE r.id=$1", id);
+    if (rows.empty()) throw std::out_of_range("no run " + std::to_string(id));
+    return read_run(rows[0]);
+  });
+}
+
+std::vector<RunRecord> PostgresStorage::list_runs(StudyId study, const RunFilter& filter) {
+  std::lock_guard lock(mutex_);
+  return transact("listing runs", [&](pqxx::work& tx, bool) {
+    const std::optional<std::string> state =
+        filter.state ? std::optional<std::string>(std::string(to_string(*filter.state)))
+                     : std::nullopt;
+    const auto rows = tx.exec_params(
+        std::string("SELECT ") + kRunColumns +
+            " FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=$1 "
+            "AND ($2::bigint IS NULL OR r.trial_id=$2) AND ($3::text IS NULL OR t.step=$3) "
+            "AND ($4::text IS NULL OR r.state=$4) ORDER BY r.id",
+        study, filter.trial, filter.step, state);
+    std::vector<RunRecord> out;
+    out.reserve(rows.size());
+    for (const auto& row : rows) out.push_back(read_run(row));
+    return out;
+  });
+}
+
+WorkerInfo PostgresStorage::register_worker(StudyId study) {
+  std::lock_guard lock(mutex_);
+  WorkerInfo info;
+  info.host = this_host_name();
+  info.pid = static_cast<std::int64_t>(getpid());
+  info.job_id = this_batch_job_id();
+  const std::string start = process_start_token(info.pid);
+  // A lost commit here leaves at most a worker row that never holds a run.
+  const auto row = transact("registering a worker", [&](pqxx::work& tx, bool) {
+    return tx.exec_params1(
+        fmt::format("INSERT INTO workers(study_id, host, pid, process_start, job_id, started_at, "
+                    "heartbeat_at) VALUES($1,$2,$3,$4,$5,{0},{0}) RETURNING id, started_at",
+                    kNow),
+        study, info.host, info.pid, start, info.job_id);
+  });
+  info.id = row[0].as<std::int64_t>();
+  info.started_at = info.heartbeat_at = row[1].as<double>();
+  return info;
+}
+
+void PostgresStorage::heartbeat(WorkerId worker) {
+  std::lock_guard lock(mutex_);
+  transact("sending a heartbeat", [&](pqxx::work& tx, bool) {
+    tx.exec_params(std::string("UPDATE workers SET heartbeat_at=") + kNow + " WHERE id=$1", worker);
+    return 0;
+  });
+}
+
+void PostgresStorage::unregister_worker(WorkerId worker) {
+  std::lock_guard lock(mutex_);
+  transact("stopping a worker", [&](pqxx::work& tx, bool) {
+    tx.exec_params(
+        std::string("UPDATE workers SET stopped_at=coalesce(stopped_at, ") + kNow + ") WHERE id=$1",
+        worker);
+    return 0;
+  });
+}
+
+std::vector<WorkerRecord> PostgresStorage::list_workers(StudyId study) {
+  std::lock_guard lock(mutex_);
+  return transact("listing workers", [&](pqxx::work& tx, bool) {
+    std::vector<WorkerRecord> workers;
+    for (const auto& row : tx.exec_params(
+             "SELECT w.id, w.host, w.pid, w.job_id, w.started_at, w.heartbeat_at, "
+             "coalesce(w.stopped_at, 0), "
+             "(SELECT count(*) FROM runs r WHERE r.worker_id = w.id AND r.state='finished'), "
+             "(SELECT count(*) FROM runs r WHERE r.worker_id = w.id AND r.state='running') "
+             "FROM workers w WHERE w.study_id=$1 ORDER BY w.id",
+             study)) {
+      WorkerRecord w;
+      w.info = WorkerInfo{row[0].as<std::int64_t>(),
+                          text(row[1]),
+                          row[2].as<std::int64_t>(),
+                          text(row[3]),
+                          real(row[4]),
+                          real(row[5])};
+      w.stopped_at = real(row[6]);
+      w.runs_done = row[7].as<std::int64_t>();
+      w.runs_running = row[8].as<std::int64_t>();
+      workers.push_back(std::move(w));
+    }
+    return workers;
+  });
+}
+
+std::optional<RunRecord> PostgresStorage::claim_run(StudyId study, WorkerId worker,
+                                                    std::optional<std::string> step) {
+  std::lock_guard lock(mutex_);
+  const std::string token = claim_token();
+  return transact("claiming a run", [&](pqxx::work& tx, bool retrying) -> std::optional<RunRecord> {
+    if (retrying) {
+      // The previous attempt may have committed: that claim is ours, do not take a second run.
+      const auto mine = tx.exec_params(std::string("SELECT ") + kRunColumns +
+                                           " FROM runs r WHERE r.worker_id=$1 AND "
+                                           "r.state='running' AND r.claim_token=$2",
+                                       worker, token);
+      if (!mine.empty()) return read_run(mine[0]);
+    }
+    const std::string pick =
+        step ? "SELECT q.id FROM runs q JOIN trials t ON t.id = q.trial_id WHERE q.study_id=$1 "
+               "AND q.state='queued' AND t.step=$4 ORDER BY q.id LIMIT 1 FOR UPDATE OF q SKIP "
+               "LOCKED"
+             : "SELECT q.id FROM runs q WHERE q.study_id=$1 AND q.state='queued' ORDER BY q.id "
+               "LIMIT 1 FOR UPDATE SKIP LOCKED";
+    const std::string update = fmt::format(
+        "UPDATE runs r SET state='running', worker_id=$2, attempts=r.attempts+1, "
+        "started_at={}, claim_token=$3 WHERE r.id = ({}) RETURNING {}",
+        kNow, pick, kRunColumns);
+    const auto rows = step ? tx.exec_params(update, study, worker, token, *step)
+                           : tx.exec_params(update, study, worker, token);
+    if (rows.empty()) return std::nullopt;
+    return read_run(rows[0]);
+  });
+}
+
+bool PostgresStorage::store_result(RunId id, WorkerId worker, const RunResultRecord& result,
+                                   RunState state) {
+  const std::string state_name(to_string(state));
+  return transact("storing a result", [&](pqxx::work& tx, bool retrying) {
+    const auto updated = tx.exec_params(
+        fmt::format("UPDATE runs SET state=$1, finished_at={}, outcome=$2, cause=$3, "
+                    "exit_code=$4, signal=$5, metrics=$6, wall_seconds=$7, cpu_seconds=$8, "
+                    "peak_rss_kb=$9, workdir=$10, stdout_log=$11, stderr_log=$12, "
+                    "trajectory=$13, stderr_tail=$14 WHERE id=$15 AND state='running' AND "
+                    "worker_id=$16",
+                    state == RunState::finished ? kNow : "0"),
+        state_name, std::string(target::to_string(result.outcome)), result.cause, result.exit_code,
+        result.signal, result.metrics.dump(), result.wall_seconds, result.cpu_seconds,
+        result.peak_rss_kb, result.workdir, result.stdout_log, result.stderr_log, result.trajectory,
+        result.stderr_tail, id, worker);
+    if (updated.affected_rows() == 1) return true;
+    if (!retrying) return false;
+    // The previous attempt may have committed: then the row is already ours and final.
+    const auto row = tx.exec_params("SELECT state, worker_id FROM runs WHERE id=$1", id);
+    return !row.empty() && text(row[0][0]) == state_name && !row[0][1].is_null() &&
+           row[0][1].as<std::int64_t>() == worker;
+  });
+}
+
+bool PostgresStorage::finish_run(RunId id, WorkerId worker, const RunResultRecord& result) {
+  std::lock_guard lock(mutex_);
+  return store_result(id, worker, result, RunState::finished);
+}
+
+bool PostgresStorage::interrupt_run(RunId id, WorkerId worker, const RunResultRecord& partial) {
+  std::lock_guard lock(mutex_);
+  RunResultRecord record = partial;
+  record.outcome = target::Outcome::interrupted;
+  return store_result(id, worker, record, RunState::interrupted);
+}
+
+std::int64_t PostgresStorage::requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) {
+  std::lock_guard lock(mutex_);
+  const std::string host = this_host_name();
+  return transact("re-queueing stale runs", [&](pqxx::work& tx, bool) {
+    const auto holders = tx.exec_params(
+        fmt::format("SELECT DISTINCT w.id, w.host, w.pid, w.process_start, "
+                    "w.heartbeat_at < {} - $2, w.stopped_at IS NOT NULL FROM runs r JOIN "
+                    "workers w ON w.id = r.worker_id WHERE r.study_id=$1 AND r.state='running'",
+                    kNow),
+        study, static_cast<double>(stale_after.count()));
+    std::int64_t requeued = 0;
+    for (const auto& row : holders) {
+      const bool silent = row[4].as<bool>();
+      const bool stopped = row[5].as<bool>();
+      const bool gone =
+          text(row[1]) == host && !process_alive(row[2].as<std::int64_t>(), text(row[3]));
+      if (!(silent || stopped || gone)) continue;
+      requeued += tx.exec_params(
+                        "UPDATE runs SET state='queued', worker_id=NULL, outcome=NULL, "
+                        "claim_token=NULL WHERE study_id=$1 AND state='running' AND worker_id=$2",
+                        study, row[0].as<std::int64_t>())
+                      .affected_rows();
+    }
+    requeued += tx.exec_params(
+                      "UPDATE runs SET state='queued', worker_id=NULL, outcome=NULL, "
+                      "claim_token=NULL WHERE study_id=$1 AND state='interrupted'",
+                      study)
+                    .affected_rows();
+    return requeued;
+  });
+}
+
+StudyCounts PostgresStorage::counts(StudyId study) {
+  std::lock_guard lock(mutex_);
+  return transact("counting runs", [&](pqxx::work& tx, bool) {
+    StudyCounts counts;
+    counts.trials = tx.exec_params1("SELECT count(*) FROM trials WHERE study_id=$1", study)[0]
+                        .as<std::int64_t>();
+    for (const auto& row :
+         tx.exec_params("SELECT state, count(*) FROM runs WHERE study_id=$1 GROUP BY state", study))
+      if (const auto state = parse_run_state(text(row[0])))
+        counts.runs_by_state[*state] = row[1].as<std::int64_t>();
+    for (const auto& row : tx.exec_params(
+             "SELECT outcome, count(*) FROM runs WHERE study_id=$1 AND state='finished' GROUP BY "
+             "outcome",
+             study))
+      if (const auto outcome = target::parse_outcome(text(row[0])))
+        counts.finished_by_outcome[*outcome] = row[1].as<std::int64_t>();
+    return counts;
+  });
+}
+
+}  // namespace slamtune::study

@@ -1,0 +1,90 @@
+#pragma once
+// The PostgreSQL backend of Storage, for studies shared by many machines (a cluster's workers,
+// a driver on the login node). Same guarantees as SQLite, by other means:
+// - every call is one short transaction (READ COMMITTED), so no lock is held across a run;
+// - claim_run() is one UPDATE of the oldest queued row picked FOR UPDATE SKIP LOCKED: workers
+//   never wait on each other's claims and no run is handed out twice;
+// - a lost connection is retried with backoff (a server restart, a network blip). A statement
+//   whose commit is in doubt is made safe to repeat: a claim carries a token, so a claim that
+//   did commit is found again instead of claiming a second run, and a finish that did commit is
+//   recognised as ours instead of being reported as refused.
+// - trial numbers are handed out under a per-study advisory lock, so two drivers adding trials
+//   at once do not collide.
+
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "study/storage.hpp"
+
+namespace slamtune::study {
+
+struct PostgresConnection;  // libpqxx's connection, kept out of this header
+
+struct PostgresOptions {
+  // How long a lost connection is retried before the call fails.
+  std::chrono::milliseconds retry_for{120'000};
+};
+
+class PostgresStorage final : public Storage {
+ public:
+  // `url` is a libpq URI (postgresql://USER@HOST:PORT/DB). Connects, then creates the schema in
+  // an empty database or checks the version of an existing one.
+  explicit PostgresStorage(const std::string& url, PostgresOptions options = {});
+  ~PostgresStorage() override;
+
+  static constexpr int kSchemaVersion = 2;  // the same numbering as SQLite's
+
+  std::string url() const override { return url_; }
+  int schema_version() const override { return kSchemaVersion; }
+
+  StudyInfo open_study(const std::string& name, const nlohmann::json& attributes) override;
+  std::optional<StudyInfo> find_study(const std::string& name) override;
+  std::vector<StudyInfo> list_studies() override;
+  void set_study_value(StudyId study, const std::string& key, const nlohmann::json& value) override;
+  std::optional<nlohmann::json> study_value(StudyId study, const std::string& key) override;
+
+  TrialRecord add_trial(StudyId study, const TrialSpec& spec) override;
+  TrialRecord trial(TrialId id) override;
+  std::vector<TrialRecord> list_trials(StudyId study, std::optional<std::string> step) override;
+  void set_trial_state(TrialId id, TrialState state, std::optional<double> objective) override;
+
+  std::vector<RunId> enqueue_runs(TrialId trial, std::span<const RunSpec> runs) override;
+  RunRecord run(RunId id) override;
+  std::vector<RunRecord> list_runs(StudyId study, const RunFilter& filter) override;
+
+  WorkerInfo register_worker(StudyId study) override;
+  void heartbeat(WorkerId worker) override;
+  void unregister_worker(WorkerId worker) override;
+  std::vector<WorkerRecord> list_workers(StudyId study) override;
+  std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
+                                     std::optional<std::string> step) override;
+  bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) override;
+  bool interrupt_run(RunId id, WorkerId worker, const RunResultRecord& partial) override;
+  std::int64_t requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) override;
+
+  StudyCounts counts(StudyId study) override;
+
+  // How many times a lost connection was re-established (for tests and `study status`).
+  std::int64_t reconnects() const { return reconnects_; }
+
+ private:
+  // Runs `body(tx, retrying)` in one transaction and commits it, reconnecting and repeating
+  // when the connection is lost. `retrying` is true on every attempt after the first, when the
+  // previous one may have committed; bodies use it to find their own earlier effect.
+  template <class Body>
+  auto transact(const char* what, Body&& body);
+  void connect();
+  void create_or_check_schema();
+  bool store_result(RunId id, WorkerId worker, const RunResultRecord& result, RunState state);
+
+  std::string conninfo_;  // as given, password included
+  std::string url_;       // as shown: the password replaced by ***
+  PostgresOptions options_;
+  std::mutex mutex_;  // one connection, shared by the threads of this process
+  std::unique_ptr<PostgresConnection> connection_;
+  std::int64_t reconnects_ = 0;
+};
+
+}  // namespace slamtune::study

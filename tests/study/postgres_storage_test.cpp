@@ -1,0 +1,216 @@
+// What only the PostgreSQL backend has to get right: clear refusals (a wrong URL, no server, a
+// database of somebody else's), reconnecting after a lost connection, many concurrent claimers
+// (FOR UPDATE SKIP LOCKED), and a server restart in the middle of a study.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "../target/fixture.hpp"
+#include "core/input_error.hpp"
+#include "postgres_server.hpp"
+#include "study/postgres_storage.hpp"
+#include "study/storage.hpp"
+
+namespace slamtune::study {
+namespace {
+
+using slamtune::testing::PostgresServer;
+using slamtune::testing::TempDir;
+
+std::vector<RunSpec> specs(int n) {
+  std::vector<RunSpec> runs;
+  for (int i = 0; i < n; ++i)
+    runs.push_back(RunSpec{"seq", "/data/seq", 0, 10, static_cast<std::uint64_t>(i), 1.0, i});
+  return runs;
+}
+
+RunResultRecord ok(double ate) {
+  RunResultRecord result;
+  result.outcome = target::Outcome::ok;
+  result.metrics = {{"ate_rmse", ate}};
+  return result;
+}
+
+std::string message_of(const std::string& url) {
+  try {
+    open_storage(url);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PostgresStorage, RefusesWhatIsNotAUsableSlamtuneDatabase) {
+  const std::string base = PostgresServer::base_url();
+  ASSERT_FALSE(base.empty());
+  const std::string server = base.substr(0, base.rfind('/') + 1);
+
+  // Nobody listens on port 1.
+  const auto refused = message_of("postgresql://slamtune@127.0.0.1:1/slamtune");
+  EXPECT_NE(refused.find("cannot connect"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("is the server running"), std::string::npos) << refused;
+
+  const auto missing = message_of(server + "no_such_database");
+  EXPECT_NE(missing.find("does not exist"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("createdb"), std::string::npos) << missing;
+
+  const auto malformed = message_of("postgresql://slamtune@127.0.0.1:notaport/x");
+  EXPECT_NE(malformed.find("check the URL"), std::string::npos) << malformed;
+
+  // A database with tables of its own is not taken over.
+  const std::string foreign = PostgresServer::fresh_database();
+  ASSERT_FALSE(foreign.empty());
+  PostgresServer::psql(foreign, "CREATE TABLE photos(id integer)");
+  const auto taken = message_of(foreign);
+  EXPECT_NE(taken.find("not a slamtune one"), std::string::npos) << taken;
+
+  // One written by a newer slamtune is refused rather than misread.
+  const std::string newer = PostgresServer::fresh_database();
+  ASSERT_FALSE(newer.empty());
+  { auto storage = open_storage(newer); }
+  PostgresServer::psql(newer, "UPDATE slamtune_schema SET version = 99");
+  const auto future = message_of(newer);
+  EXPECT_NE(future.find("schema version 99"), std::string::npos) << future;
+
+  // The password never shows in the storage's name.
+  const std::string with_password = PostgresServer::fresh_database();
+  const std::string secret =
+      "postgresql://slamtune:hunter2@" + with_password.substr(with_password.find('@') + 1);
+  EXPECT_EQ(open_storage(secret)->url().find("hunter2"), std::string::npos);
+}
+
+TEST(PostgresStorage, ReconnectsWhenTheServerDropsTheConnection) {
+  const std::string url = PostgresServer::fresh_database();
+  ASSERT_FALSE(url.empty());
+  PostgresStorage storage(url);
+  const auto study = storage.open_study("a", {});
+  const auto trial = storage.add_trial(study.id, TrialSpec{"", {}, "", {}});
+  storage.enqueue_runs(trial.id, specs(3));
+  const auto worker = storage.register_worker(study.id);
+  // Every other connection to this database is cut, as a server restart or a proxy would.
+  const std::string database = url.substr(url.rfind('/') + 1);
+  PostgresServer::psql(PostgresServer::base_url(),
+                       "SELECT pg_terminate_backend(pid) FROM pg_stat_activity WHERE datname='" +
+                           database + "' AND pid <> pg_backend_pid()");
+  const auto run = storage.claim_run(study.id, worker.id, std::nullopt);
+  ASSERT_TRUE(run.has_value());
+  EXPECT_EQ(storage.reconnects(), 1);
+  EXPECT_TRUE(storage.finish_run(run->id, worker.id, ok(0.5)));
+  EXPECT_EQ(storage.counts(study.id).runs_by_state[RunState::finished], 1);
+}
+
+TEST(PostgresStorage, SixteenClaimersTakeEveryRunExactlyOnce) {
+  const std::string url = PostgresServer::fresh_database();
+  ASSERT_FALSE(url.empty());
+  constexpr int kRuns = 2000;
+  StudyId study_id = 0;
+  {
+    PostgresStorage storage(url);
+    study_id = storage.open_study("a", {}).id;
+    const auto trial = storage.add_trial(study_id, TrialSpec{"", {}, "", {}});
+    EXPECT_EQ(storage.enqueue_runs(trial.id, specs(kRuns)).size(), static_cast<size_t>(kRuns));
+  }
+  std::mutex mutex;
+  std::map<RunId, int> claims;
+  std::atomic<int> errors{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 16; ++t) {
+    threads.emplace_back([&] {
+      try {
+        PostgresStorage own(url);  // each claimer its own connection, as separate machines
+        const auto worker = own.register_worker(study_id);
+        while (const auto run = own.claim_run(study_id, worker.id, std::nullopt)) {
+          {
+            std::lock_guard lock(mutex);
+            ++claims[run->id];
+          }
+          if (!own.finish_run(run->id, worker.id, ok(0.1))) ++errors;
+        }
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << e.what();
+        ++errors;
+      }
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  EXPECT_EQ(errors.load(), 0);
+  ASSERT_EQ(claims.size(), static_cast<std::size_t>(kRuns));
+  for (const auto& [id, n] : claims) EXPECT_EQ(n, 1) << "run " << id << " claimed " << n << "x";
+  PostgresStorage storage(url);
+  EXPECT_EQ(storage.counts(study_id).runs_by_state[RunState::finished], kRuns);
+  std::int64_t done = 0;
+  for (const auto& worker : storage.list_workers(study_id)) done += worker.runs_done;
+  EXPECT_EQ(done, kRuns);
+}
+
+// A private server of its own, so restarting it does not disturb the other tests.
+TEST(PostgresStorage, AServerRestartDuringAStudyLosesAndRepeatsNothing) {
+  TempDir dir;
+  int status = 0;
+  const std::string out = slamtune::testing::run_command(
+      PostgresServer::script() + " up " + (dir / "pg").string(), &status);
+  ASSERT_EQ(status, 0) << out;
+  const std::string url = out.substr(out.rfind("postgresql://"),
+                                     out.find_last_not_of("\n ") - out.rfind("postgresql://") + 1);
+  struct Down {
+    std::string command;
+    ~Down() { slamtune::testing::run_command(command); }
+  } down{PostgresServer::script() + " down " + (dir / "pg").string()};
+
+  constexpr int kRuns = 600;
+  StudyId study_id = 0;
+  {
+    PostgresStorage storage(url);
+    study_id = storage.open_study("a", {}).id;
+    const auto trial = storage.add_trial(study_id, TrialSpec{"", {}, "", {}});
+    storage.enqueue_runs(trial.id, specs(kRuns));
+  }
+  std::mutex mutex;
+  std::map<RunId, int> finished;
+  std::atomic<int> refused{0};
+  std::atomic<std::int64_t> reconnects{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&] {
+      try {
+        PostgresStorage own(url);
+        const auto worker = own.register_worker(study_id);
+        while (const auto run = own.claim_run(study_id, worker.id, std::nullopt)) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));  // a (very short) run
+          if (own.finish_run(run->id, worker.id, ok(0.1))) {
+            std::lock_guard lock(mutex);
+            ++finished[run->id];
+          } else {
+            ++refused;
+          }
+        }
+        reconnects += own.reconnects();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << e.what();
+      }
+    });
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const std::string restart = slamtune::testing::run_command(
+      PostgresServer::script() + " restart " + (dir / "pg").string(), &status);
+  ASSERT_EQ(status, 0) << restart;
+  for (auto& thread : threads) thread.join();
+
+  EXPECT_GT(reconnects.load(), 0) << "the restart did not cut any connection";
+  EXPECT_EQ(refused.load(), 0);
+  PostgresStorage storage(url);
+  const auto runs = storage.list_runs(study_id, {});
+  ASSERT_EQ(runs.size(), static_cast<std::size_t>(kRuns));
+  for (const auto& run : runs) {
+    EXPECT_EQ(run.state, RunState::finished) << "run " << run.id;
+    EXPECT_EQ(run.attempts, 1) << "run " << run.id;
+    EXPECT_EQ(finished[run.id], 1) << "run " << run.id;
+  }
+}
+
+}  // namespace
+}  // namespace slamtune::study
