@@ -1,4 +1,5 @@
-// slamtune study run|status: the whole thesis pipeline from a study file, resumable.
+// slamtune study run|status: the whole thesis pipeline from a study file, resumable, run here,
+// by external workers or by a Slurm job array.
 #include <iostream>
 
 #include "cli/verb_registry.hpp"
@@ -30,6 +31,20 @@ const slamtune::cli::VerbRegistrar reg{
       run->add_option("--jobs,-j", args->run.jobs, "parallel runs (default: the file's workers:)");
       run->add_option("--work", args->run.work_root, "folder for run workdirs");
       run->add_option("--step", args->run.only_step, "run only this step (by name)");
+      run->add_option("--executor", args->run.executor,
+                      "who runs the runs: local (here), workers (slamtune worker processes "
+                      "started elsewhere), slurm (a job array of workers)")
+          ->check(CLI::IsMember({"local", "workers", "slurm"}))
+          ->capture_default_str();
+      run->add_option("--workers", args->run.workers, "slurm: worker tasks kept alive")
+          ->check(CLI::PositiveNumber)
+          ->capture_default_str();
+      run->add_option("--sbatch-args", args->run.sbatch_args,
+                      "slurm: more sbatch options, e.g. \"--partition=gpu --time=04:00:00\"");
+      run->add_option("--worker-idle-exit", args->run.worker_idle_exit,
+                      "slurm: seconds a worker waits for the next step's runs")
+          ->check(CLI::NonNegativeNumber)
+          ->capture_default_str();
       run->add_flag("--quiet", args->run.quiet_progress, "no progress bar");
       run->callback([args, &exit_code] {
         exit_code = slamtune::method::run_study(args->file, args->run, std::cout);

@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
+
 #include "core/input_error.hpp"
 #include "method/pipeline.hpp"
 #include "method/study_setup.hpp"
+#include "method/worker_pool_executor.hpp"
 #include "study/executor.hpp"
 
 namespace slamtune::method {
@@ -15,6 +18,45 @@ std::string storage_url(const StudyFile& file, const std::string& override_url) 
   return override_url.empty() ? file.storage : override_url;
 }
 
+// The program workers run: this one (slamtune-full when started through slamtune), by its
+// absolute path, which a cluster's nodes see through the shared file system.
+std::string self_executable() {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("slamtune") : self.string();
+}
+
+// Who worked on the study: the live workers first, then the most recent stopped ones (a long
+// study on a cluster has had hundreds).
+std::string workers_table(const std::vector<study::WorkerRecord>& workers) {
+  if (workers.empty()) return "";
+  const double now =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  std::vector<const study::WorkerRecord*> shown;
+  for (const auto& w : workers)
+    if (w.stopped_at == 0.0) shown.push_back(&w);
+  constexpr std::size_t kStoppedShown = 10;
+  std::size_t stopped = 0;
+  for (auto it = workers.rbegin(); it != workers.rend(); ++it) {
+    if (it->stopped_at == 0.0) continue;
+    if (++stopped <= kStoppedShown) shown.push_back(&*it);
+  }
+  std::string out = fmt::format(
+      "\nworkers ({} in all)\n{:>6} {:<20} {:>8} {:<12} {:>9} {:>7} "
+      "{:>14}  {}\n",
+      workers.size(), "id", "host", "pid", "job", "runs done", "running", "last heartbeat",
+      "state");
+  for (const auto* w : shown) {
+    out += fmt::format("{:>6} {:<20} {:>8} {:<12} {:>9} {:>7} {:>12.0f} s  {}\n", w->info.id,
+                       w->info.host, w->info.pid, w->info.job_id.empty() ? "-" : w->info.job_id,
+                       w->runs_done, w->runs_running, std::max(0.0, now - w->info.heartbeat_at),
+                       w->stopped_at == 0.0 ? "working" : "stopped");
+  }
+  if (stopped > kStoppedShown)
+    out += fmt::format("... and {} more stopped workers\n", stopped - kStoppedShown);
+  return out;
+}
+
 }  // namespace
 
 int run_study(const std::filesystem::path& study_file, const StudyRunOptions& options,
@@ -23,27 +65,61 @@ int run_study(const std::filesystem::path& study_file, const StudyRunOptions& op
 }
 
 int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log) {
-  const std::filesystem::path study_file = file.path;
   if (options.jobs > 0) file.workers = options.jobs;
   // Every check that needs the target or the data happens here, before any run.
   const PreparedStudy prepared = prepare_study(file);
   auto storage = study::open_storage(storage_url(file, options.storage));
   study::ExecutorOptions executor_options;
   executor_options.jobs = file.workers;
-  executor_options.work_root =
-      options.work_root.empty()
-          ? std::filesystem::absolute(study_file).parent_path() / (file.name + "-runs")
-          : std::filesystem::path(options.work_root);
+  executor_options.work_root = options.work_root.empty()
+                                   ? default_work_root(file)
+                                   : std::filesystem::absolute(options.work_root);
   executor_options.progress =
       options.quiet_progress ? study::ProgressMode::none : study::ProgressMode::automatic;
   executor_options.score.alignment =
       file.align == "sim3" ? traj::AlignmentType::sim3 : traj::AlignmentType::se3;
-  ProcessRunExecutor executor(*storage, prepared, executor_options);
+  std::unique_ptr<RunExecutor> executor;
+  std::string who_runs;
+  if (options.executor == "local") {
+    executor = std::make_unique<ProcessRunExecutor>(*storage, prepared, executor_options);
+    who_runs = fmt::format("{} parallel runs", file.workers);
+  } else if (options.executor == "workers" || options.executor == "slurm") {
+    WorkerPoolOptions pool;
+    if (options.executor == "slurm") {
+      if (options.workers < 1) throw InputError("--workers", 0, "must be at least 1");
+      if (storage->url().starts_with("sqlite:")) {
+        log << "warning: SQLite storage is safe only when every worker runs on this machine; "
+               "on a cluster use postgresql://USER@HOST:PORT/DB\n";
+      }
+      study::SlurmArrayOptions slurm;
+      slurm.job_name = "slamtune-" + file.name;
+      slurm.log_dir = executor_options.work_root / "slurm";
+      slurm.sbatch_args = study::split_arguments(options.sbatch_args);
+      pool.slurm = slurm;
+      pool.workers = options.workers;
+      pool.command = {self_executable(), "worker",
+                      "--storage",       storage_url(file, options.storage),
+                      "--study",         file.name,
+                      "--work",          executor_options.work_root.string(),
+                      "--idle-exit",     fmt::format("{}", options.worker_idle_exit),
+                      "--quiet"};
+      who_runs =
+          fmt::format("{} Slurm workers (output in {})", options.workers, slurm.log_dir.string());
+    } else {
+      who_runs = "external workers";
+    }
+    executor = std::make_unique<WorkerPoolExecutor>(*storage, pool, log);
+  } else {
+    throw InputError(
+        "--executor", 0,
+        fmt::format("unknown executor '{}'; use local, workers or slurm", options.executor));
+  }
   const bool resume = options.resume || !options.only_step.empty();
   study::InterruptGuard interrupt_guard;
-  Pipeline pipeline(file, prepared.setup, *storage, executor, log, resume);
-  log << fmt::format("study '{}': storage {}, {} parallel runs, workdirs in {}\n", file.name,
-                     storage->url(), file.workers, executor_options.work_root.string())
+  Pipeline pipeline(file, prepared.setup, *storage, *executor, log, resume);
+  // The driver's workdir root is recorded, so workers started by hand put runs in the same place.
+  log << fmt::format("study '{}': storage {}, {}, workdirs in {}\n", file.name, storage->url(),
+                     who_runs, executor_options.work_root.string())
       << std::flush;
   try {
     pipeline.run(options.only_step);
@@ -103,6 +179,7 @@ std::string study_status(const std::filesystem::path& study_file, const std::str
     out += fmt::format("{:<14} {:<8} {:>7} {:>8} {:>8} {:>8}  {}\n", name, state, trials.size(),
                        finished, queued, running, failure_text.empty() ? "-" : failure_text);
   }
+  out += workers_table(opened->list_workers(info->id));
   return out;
 }
 

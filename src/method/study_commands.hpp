@@ -19,6 +19,13 @@ struct StudyRunOptions {
   std::string work_root;  // run workdirs; default <study file dir>/<study>-runs
   std::string only_step;  // run only this step (by name); earlier steps must be stored
   bool quiet_progress = false;
+  // Who runs the runs: "local" (this process, `jobs` at once), "workers" (external
+  // `slamtune worker` processes; this one only drives) or "slurm" (workers submitted as a job
+  // array of `workers` tasks with sbatch, `sbatch_args` passed on).
+  std::string executor = "local";
+  int workers = 2;
+  std::string sbatch_args;
+  double worker_idle_exit = 300.0;  // seconds a Slurm worker waits for the next step's runs
 };
 
 // Reads the file, prepares target/space/sequences (all checks before any run), runs the steps.

@@ -80,9 +80,15 @@ ParameterListing stvo_listing(const std::string& executable) {
 
 }  // namespace
 
-PreparedStudy prepare_study(const StudyFile& file) {
+PreparedStudy prepare_study(const StudyFile& file, const PathMap& paths) {
   PreparedStudy prepared;
   auto spec = load_target(file);
+  if (!paths.empty()) {
+    if (spec.executable.find('/') != std::string::npos)
+      spec.executable = paths.apply(spec.executable).string();
+    if (spec.settings_template) spec.settings_template = paths.apply(*spec.settings_template);
+    if (spec.vocabulary) spec.vocabulary = paths.apply(*spec.vocabulary);
+  }
   if (!spec.parameters && spec.kind == target::TargetKind::stvo) {
     // stvo lists its own parameters; asking it once makes "a tuned parameter the target does
     // not have" an error before any run.
@@ -142,7 +148,7 @@ PreparedStudy prepare_study(const StudyFile& file) {
         dataset::parse_frame_range(entry.frames, "sequences." + entry.name + ".frames");
     dataset::StereoSequence sequence;
     try {
-      sequence = dataset::open_stereo_sequence(entry.path, range);
+      sequence = dataset::open_stereo_sequence(paths.apply(entry.path), range);
     } catch (const InputError& e) {
       throw InputError(file.path.string(), entry.line,
                        fmt::format("sequence '{}': {}", entry.name, e.what()));
@@ -154,12 +160,45 @@ PreparedStudy prepare_study(const StudyFile& file) {
                                    entry.name, entry.path.string()));
     }
     auto ref = target::sequence_ref(sequence, entry.name);
-    prepared.setup.sequences[entry.name] = {entry.name, entry.path, ref.first_frame, ref.end_frame,
-                                            ref.total_frames};
+    prepared.setup.sequences[entry.name] = {entry.name, paths.apply(entry.path), ref.first_frame,
+                                            ref.end_frame, ref.total_frames};
     prepared.sequences.emplace(entry.name, std::move(ref));
   }
   prepared.target = target::make_target(std::move(spec));
   return prepared;
+}
+
+study::RunContext resolve_run(const PreparedStudy& prepared, const study::RunRecord& run,
+                              const study::TrialRecord& trial) {
+  const auto it = prepared.sequences.find(run.spec.sequence);
+  if (it == prepared.sequences.end()) {
+    throw InputError(
+        fmt::format("run {} names sequence '{}', which the study file no longer "
+                    "defines",
+                    run.id, run.spec.sequence));
+  }
+  study::RunContext context;
+  context.target = prepared.target.get();
+  context.sequence = it->second;
+  // A multi-fidelity run uses a prefix of the range.
+  const auto first = static_cast<std::size_t>(run.spec.first_frame);
+  const auto end = static_cast<std::size_t>(run.spec.end_frame);
+  if (first != context.sequence.first_frame || end != context.sequence.end_frame) {
+    const std::size_t offset = first - context.sequence.first_frame;
+    if (!context.sequence.times.empty()) {
+      context.sequence.times = std::vector<double>(
+          context.sequence.times.begin() + static_cast<std::ptrdiff_t>(offset),
+          context.sequence.times.begin() + static_cast<std::ptrdiff_t>(offset + end - first));
+    }
+    context.sequence.first_frame = first;
+    context.sequence.end_frame = end;
+  }
+  context.config = trial.config;
+  return context;
+}
+
+std::filesystem::path default_work_root(const StudyFile& file) {
+  return std::filesystem::absolute(file.path).parent_path() / (file.name + "-runs");
 }
 
 ProcessRunExecutor::ProcessRunExecutor(study::Storage& storage, const PreparedStudy& prepared,
@@ -172,31 +211,7 @@ bool ProcessRunExecutor::execute(study::StudyId study, const std::string& step) 
   study::Executor executor(storage_, options);
   const auto report =
       executor.drain(study, [this](const study::RunRecord& run, const study::TrialRecord& trial) {
-        const auto it = prepared_.sequences.find(run.spec.sequence);
-        if (it == prepared_.sequences.end()) {
-          throw InputError(
-              fmt::format("run {} names sequence '{}', which the study file no longer "
-                          "defines",
-                          run.id, run.spec.sequence));
-        }
-        study::RunContext context;
-        context.target = prepared_.target.get();
-        context.sequence = it->second;
-        // A multi-fidelity run uses a prefix of the range.
-        const auto first = static_cast<std::size_t>(run.spec.first_frame);
-        const auto end = static_cast<std::size_t>(run.spec.end_frame);
-        if (first != context.sequence.first_frame || end != context.sequence.end_frame) {
-          const std::size_t offset = first - context.sequence.first_frame;
-          if (!context.sequence.times.empty()) {
-            context.sequence.times = std::vector<double>(
-                context.sequence.times.begin() + static_cast<std::ptrdiff_t>(offset),
-                context.sequence.times.begin() + static_cast<std::ptrdiff_t>(offset + end - first));
-          }
-          context.sequence.first_frame = first;
-          context.sequence.end_frame = end;
-        }
-        context.config = trial.config;
-        return context;
+        return resolve_run(prepared_, run, trial);
       });
   return !report.cancelled;
 }

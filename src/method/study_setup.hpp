@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 
+#include "method/path_map.hpp"
 #include "method/pipeline.hpp"
 #include "method/study_file.hpp"
 #include "study/executor.hpp"
@@ -20,7 +21,17 @@ struct PreparedStudy {
   std::map<std::string, target::SequenceRef> sequences;  // the full frame range of each
 };
 
-PreparedStudy prepare_study(const StudyFile& file);
+// `paths` rewrites every path the study names, for a worker that mounts them elsewhere.
+PreparedStudy prepare_study(const StudyFile& file, const PathMap& paths = {});
+
+// What the executor needs to run a stored run of a prepared study: its target, its sequence
+// (a multi-fidelity run uses a prefix of the range) and its trial's config. Throws InputError
+// when the run names a sequence the study file no longer defines.
+study::RunContext resolve_run(const PreparedStudy& prepared, const study::RunRecord& run,
+                              const study::TrialRecord& trial);
+
+// Where a study's runs keep their workdirs unless told otherwise: <study file dir>/<study>-runs.
+std::filesystem::path default_work_root(const StudyFile& file);
 
 // The study layer's Executor behind the pipeline's RunExecutor: runs of a step in parallel,
 // each in its own workdir under `work_root`, scored against the sequence's ground truth.

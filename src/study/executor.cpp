@@ -117,18 +117,39 @@ ExecutorReport Executor::drain(StudyId study, const RunResolver& resolve) {
   std::mutex report_mutex;
   std::exception_ptr first_error;
 
+  // For idle_exit: the last time any thread claimed or finished a run, and how many are busy.
+  std::atomic<std::int64_t> busy{0};
+  std::atomic<std::chrono::steady_clock::rep> last_activity{start.time_since_epoch().count()};
+  const auto touch = [&] {
+    last_activity = std::chrono::steady_clock::now().time_since_epoch().count();
+  };
+  const auto idle_for = [&] {
+    const auto since = std::chrono::steady_clock::time_point(
+        std::chrono::steady_clock::duration(last_activity.load()));
+    return std::chrono::steady_clock::now() - since;
+  };
+
   auto work = [&] {
     while (!stop.load() && !cancel.load() && !abort.load()) {
       std::optional<RunRecord> claimed;
       try {
+        ++busy;
         claimed = storage_.claim_run(study, worker.id, options_.step);
+        if (!claimed) --busy;
       } catch (...) {
+        --busy;
         std::lock_guard lock(report_mutex);
         if (!first_error) first_error = std::current_exception();
         abort = true;
         return;
       }
-      if (!claimed) return;
+      if (!claimed) {
+        if (!options_.idle_exit) return;
+        if (busy.load() == 0 && idle_for() >= *options_.idle_exit) return;
+        std::this_thread::sleep_for(options_.poll_interval);
+        continue;
+      }
+      touch();
       const RunRecord& run = *claimed;
       RunResultRecord record;
       try {
@@ -174,6 +195,8 @@ ExecutorReport Executor::drain(StudyId study, const RunResolver& resolve) {
         }
       }
       if (progress && stored) progress->run_finished(run, record);
+      touch();
+      --busy;
     }
   };
 

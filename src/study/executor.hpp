@@ -30,6 +30,10 @@ struct ExecutorOptions {
   ProgressMode progress = ProgressMode::automatic;
   target::ScoreOptions score;
   const std::atomic<bool>* cancel = nullptr;  // default: the InterruptGuard flag
+  // A worker waits for work instead of returning when the queue is empty: it returns once no
+  // run has been claimed or running for this long. Unset: return at the first empty queue.
+  std::optional<std::chrono::milliseconds> idle_exit;
+  std::chrono::milliseconds poll_interval{250};  // how often an idle worker looks again
 };
 
 struct ExecutorReport {

@@ -387,6 +387,17 @@ std::optional<nlohmann::json> PostgresStorage::study_value(StudyId study, const 
   });
 }
 
+std::map<std::string, nlohmann::json> PostgresStorage::study_values(StudyId study) {
+  std::lock_guard lock(mutex_);
+  return transact("reading study values", [&](pqxx::work& tx, bool) {
+    std::map<std::string, nlohmann::json> values;
+    for (const auto& row : tx.exec_params(
+             "SELECT key, value FROM study_values WHERE study_id=$1 ORDER BY key", study))
+      values[text(row[0])] = nlohmann::json::parse(text(row[1]));
+    return values;
+  });
+}
+
 TrialRecord PostgresStorage::add_trial(StudyId study, const TrialSpec& spec) {
   std::lock_guard lock(mutex_);
   const std::string key = spec.key.empty() ? config_key(spec.config) : spec.key;
@@ -495,6 +506,51 @@ RunRecord PostgresStorage::run(RunId id) {
         tx.exec_params(std::string("SELECT ") + kRunColumns + " FROM runs r WHERE r.id=$1", id);
     if (rows.empty()) throw std::out_of_range("no run " + std::to_string(id));
     return read_run(rows[0]);
+  });
+}
+
+RunId PostgresStorage::import_run(TrialId trial, const RunRecord& run) {
+  std::lock_guard lock(mutex_);
+  const bool finished = run.state == RunState::finished && run.result.has_value();
+  const RunResultRecord empty;
+  const RunResultRecord& r = finished ? *run.result : empty;
+  const auto opt_text = [&](const std::string& value) {
+    return finished ? std::optional<std::string>(value) : std::nullopt;
+  };
+  return transact("importing a run", [&](pqxx::work& tx, bool retrying) {
+    const auto owner = tx.exec_params("SELECT study_id FROM trials WHERE id=$1", trial);
+    if (owner.empty()) throw std::out_of_range("no trial " + std::to_string(trial));
+    const auto rows = tx.exec_params(
+        "INSERT INTO runs(study_id, trial_id, sequence, sequence_path, first_frame, end_frame, "
+        "seed, fidelity, repeat, state, attempts, queued_at, started_at, finished_at, outcome, "
+        "cause, exit_code, signal, metrics, wall_seconds, cpu_seconds, peak_rss_kb, workdir, "
+        "stdout_log, stderr_log, trajectory, stderr_tail) VALUES($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,"
+        "$11,$12,$13,$14,$15,$16,$17,$18,$19,$20,$21,$22,$23,$24,$25,$26,$27) "
+        "ON CONFLICT DO NOTHING RETURNING id",
+        owner[0][0].as<std::int64_t>(), trial, run.spec.sequence, run.spec.sequence_path,
+        run.spec.first_frame, run.spec.end_frame, std::bit_cast<std::int64_t>(run.spec.seed),
+        run.spec.fidelity, run.spec.repeat,
+        std::string(to_string(finished ? RunState::finished : RunState::queued)), run.attempts,
+        run.queued_at, finished ? run.started_at : 0.0, finished ? run.finished_at : 0.0,
+        opt_text(std::string(target::to_string(r.outcome))), opt_text(r.cause),
+        finished ? r.exit_code : std::nullopt, finished ? r.signal : std::nullopt,
+        opt_text(r.metrics.dump()), finished ? std::optional<double>(r.wall_seconds) : std::nullopt,
+        finished ? std::optional<double>(r.cpu_seconds) : std::nullopt,
+        finished ? std::optional<std::int64_t>(r.peak_rss_kb) : std::nullopt, opt_text(r.workdir),
+        opt_text(r.stdout_log), opt_text(r.stderr_log), opt_text(r.trajectory),
+        opt_text(r.stderr_tail));
+    if (!rows.empty()) return rows[0][0].as<std::int64_t>();
+    // After a lost commit the row may be our own; otherwise the trial already had it.
+    const auto existing = tx.exec_params(
+        fmt::format("SELECT id FROM runs WHERE trial_id=$1 AND sequence=$2 AND first_frame=$3 "
+                    "AND end_frame=$4 AND fidelity={} AND repeat=$5",
+                    literal(run.spec.fidelity)),
+        trial, run.spec.sequence, run.spec.first_frame, run.spec.end_frame, run.spec.repeat);
+    if (retrying && !existing.empty()) return existing[0][0].as<std::int64_t>();
+    throw std::invalid_argument(
+        fmt::format("trial {} already has the run of sequence '{}' "
+                    "repeat {}",
+                    trial, run.spec.sequence, run.spec.repeat));
   });
 }
 

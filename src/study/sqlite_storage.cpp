@@ -8,6 +8,8 @@
 #include <set>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "core/input_error.hpp"
 #include "study/process_liveness.hpp"
 
@@ -264,6 +266,15 @@ std::optional<nlohmann::json> SqliteStorage::study_value(StudyId study, const st
   return nlohmann::json::parse(select.text(0));
 }
 
+std::map<std::string, nlohmann::json> SqliteStorage::study_values(StudyId study) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, "SELECT key, value FROM study_values WHERE study_id=? ORDER BY key");
+  select.bind(1, study);
+  std::map<std::string, nlohmann::json> values;
+  while (select.step()) values[select.text(0)] = nlohmann::json::parse(select.text(1));
+  return values;
+}
+
 TrialRecord SqliteStorage::add_trial(StudyId study, const TrialSpec& spec) {
   std::lock_guard lock(mutex_);
   const std::string key = spec.key.empty() ? config_key(spec.config) : spec.key;
@@ -367,6 +378,65 @@ RunRecord SqliteStorage::run(RunId id) {
   select.bind(1, id);
   if (!select.step()) throw std::out_of_range("no run " + std::to_string(id));
   return read_run(select);
+}
+
+RunId SqliteStorage::import_run(TrialId trial, const RunRecord& run) {
+  std::lock_guard lock(mutex_);
+  WriteTransaction tx(db_);
+  Statement study_of(db_, "SELECT study_id FROM trials WHERE id=?");
+  study_of.bind(1, trial);
+  if (!study_of.step()) throw std::out_of_range("no trial " + std::to_string(trial));
+  const StudyId study = study_of.int64(0);
+  const bool finished = run.state == RunState::finished && run.result.has_value();
+  const RunResultRecord empty;
+  const RunResultRecord& r = finished ? *run.result : empty;
+  Statement insert(db_,
+                   "INSERT INTO runs(study_id, trial_id, sequence, sequence_path, first_frame, "
+                   "end_frame, seed, fidelity, repeat, state, attempts, queued_at, started_at, "
+                   "finished_at, outcome, cause, exit_code, signal, metrics, wall_seconds, "
+                   "cpu_seconds, peak_rss_kb, workdir, stdout_log, stderr_log, trajectory, "
+                   "stderr_tail) VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16,"
+                   "?17,?18,?19,?20,?21,?22,?23,?24,?25,?26,?27) ON CONFLICT DO NOTHING");
+  insert.bind(1, study)
+      .bind(2, trial)
+      .bind(3, run.spec.sequence)
+      .bind(4, run.spec.sequence_path)
+      .bind(5, run.spec.first_frame)
+      .bind(6, run.spec.end_frame)
+      .bind(7, std::bit_cast<std::int64_t>(run.spec.seed))
+      .bind(8, run.spec.fidelity)
+      .bind(9, run.spec.repeat)
+      .bind(10, std::string(to_string(finished ? RunState::finished : RunState::queued)))
+      .bind(11, run.attempts)
+      .bind(12, run.queued_at)
+      .bind(13, finished ? run.started_at : 0.0)
+      .bind(14, finished ? run.finished_at : 0.0);
+  if (finished) {
+    insert.bind(15, std::string(target::to_string(r.outcome)))
+        .bind(16, r.cause)
+        .bind(17, r.exit_code)
+        .bind(18, r.signal)
+        .bind(19, r.metrics.dump())
+        .bind(20, r.wall_seconds)
+        .bind(21, r.cpu_seconds)
+        .bind(22, r.peak_rss_kb)
+        .bind(23, r.workdir)
+        .bind(24, r.stdout_log)
+        .bind(25, r.stderr_log)
+        .bind(26, r.trajectory)
+        .bind(27, r.stderr_tail);
+  } else {
+    for (int i = 15; i <= 27; ++i) insert.bind_null(i);
+  }
+  insert.run();
+  if (db_.changes() != 1)
+    throw std::invalid_argument(
+        fmt::format("trial {} already has the run of sequence '{}' "
+                    "repeat {}",
+                    trial, run.spec.sequence, run.spec.repeat));
+  const RunId id = db_.last_insert_rowid();
+  tx.commit();
+  return id;
 }
 
 std::vector<RunRecord> SqliteStorage::list_runs(StudyId study, const RunFilter& filter) {

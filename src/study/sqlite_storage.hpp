@@ -27,6 +27,7 @@ class SqliteStorage final : public Storage {
   std::vector<StudyInfo> list_studies() override;
   void set_study_value(StudyId study, const std::string& key, const nlohmann::json& value) override;
   std::optional<nlohmann::json> study_value(StudyId study, const std::string& key) override;
+  std::map<std::string, nlohmann::json> study_values(StudyId study) override;
 
   TrialRecord add_trial(StudyId study, const TrialSpec& spec) override;
   TrialRecord trial(TrialId id) override;
@@ -35,6 +36,7 @@ class SqliteStorage final : public Storage {
 
   std::vector<RunId> enqueue_runs(TrialId trial, std::span<const RunSpec> runs) override;
   RunRecord run(RunId id) override;
+  RunId import_run(TrialId trial, const RunRecord& run) override;
   std::vector<RunRecord> list_runs(StudyId study, const RunFilter& filter) override;
 
   WorkerInfo register_worker(StudyId study) override;

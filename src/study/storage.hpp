@@ -169,6 +169,8 @@ class Storage {
   virtual void set_study_value(StudyId study, const std::string& key,
                                const nlohmann::json& value) = 0;
   virtual std::optional<nlohmann::json> study_value(StudyId study, const std::string& key) = 0;
+  // Every key -> value of the study (storage copy).
+  virtual std::map<std::string, nlohmann::json> study_values(StudyId study) = 0;
 
   // --- trials
   virtual TrialRecord add_trial(StudyId study, const TrialSpec& spec) = 0;
@@ -184,6 +186,10 @@ class Storage {
   // were already there, whatever their state).
   virtual std::vector<RunId> enqueue_runs(TrialId trial, std::span<const RunSpec> runs) = 0;
   virtual RunRecord run(RunId id) = 0;
+  // Stores a run as it stood in another storage (storage copy): a finished run with its result
+  // and times; a run that was running or interrupted there comes back queued, since its claim
+  // does not travel. Throws std::invalid_argument when the trial already has that run.
+  virtual RunId import_run(TrialId trial, const RunRecord& run) = 0;
   virtual std::vector<RunRecord> list_runs(StudyId study, const RunFilter& filter = {}) = 0;
 
   // --- work distribution

@@ -1,0 +1,98 @@
+#include "method/worker_pool_executor.hpp"
+
+#include <fmt/format.h>
+
+#include <thread>
+
+#include "study/executor.hpp"
+
+namespace slamtune::method {
+
+WorkerPoolExecutor::WorkerPoolExecutor(study::Storage& storage, WorkerPoolOptions options,
+                                       std::ostream& log)
+    : storage_(storage), options_(std::move(options)), log_(log) {
+  if (options_.slurm) slurm_ = std::make_unique<study::SlurmArray>(*options_.slurm);
+  if (options_.max_resubmits == 0) options_.max_resubmits = 10 * options_.workers;
+}
+
+WorkerPoolExecutor::~WorkerPoolExecutor() {
+  if (slurm_ && !slurm_->jobs().empty()) {
+    std::string jobs;
+    for (const auto& job : slurm_->jobs()) jobs += (jobs.empty() ? "" : ", ") + job;
+    log_ << fmt::format("slurm: cancelling job {}\n", jobs) << std::flush;
+  }
+}
+
+void WorkerPoolExecutor::keep_slurm_workers(study::StudyId study, std::int64_t queued) {
+  const auto live = slurm_->live();
+  // A task that left the queue holds nothing any more: its worker rows are marked stopped, so
+  // the requeue below gives its runs to the others at once instead of after the stale limit.
+  const auto ended = slurm_->ended();
+  if (!ended.empty()) {
+    const auto workers = storage_.list_workers(study);
+    for (const auto& task : ended) {
+      for (const auto& worker : workers) {
+        if (worker.info.job_id == task.task && worker.stopped_at == 0.0) {
+          storage_.unregister_worker(worker.info.id);
+          if (worker.runs_running > 0)
+            log_ << fmt::format("slurm: task {} ended{} holding {} run(s); re-queued\n", task.task,
+                                task.state.empty() ? "" : " (" + task.state + ")",
+                                worker.runs_running)
+                 << std::flush;
+        }
+      }
+    }
+  }
+  const int alive = static_cast<int>(live.size());
+  const int wanted = static_cast<int>(std::min<std::int64_t>(options_.workers, queued));
+  if (alive >= wanted) return;
+  if (slurm_->submitted_tasks() + (wanted - alive) > options_.max_resubmits + options_.workers) {
+    throw std::runtime_error(fmt::format(
+        "slurm: {} worker tasks were submitted and they keep ending while runs remain; see "
+        "their output in {}",
+        slurm_->submitted_tasks(), options_.slurm->log_dir.string()));
+  }
+  const auto job = slurm_->submit(wanted - alive, options_.command);
+  log_ << fmt::format("slurm: submitted job {} ({} worker{}; output in {})\n", job, wanted - alive,
+                      wanted - alive == 1 ? "" : "s", options_.slurm->log_dir.string())
+       << std::flush;
+}
+
+bool WorkerPoolExecutor::execute(study::StudyId study, const std::string& step) {
+  const auto& cancel = study::interrupt_flag();
+  auto next_status = std::chrono::steady_clock::now();
+  for (;;) {
+    if (cancel.load()) {
+      if (slurm_) slurm_->cancel_all();
+      return false;
+    }
+    storage_.requeue_stale_runs(study, options_.stale_after);
+    const auto counts = storage_.counts(study);
+    const auto count = [&](study::RunState state) {
+      const auto it = counts.runs_by_state.find(state);
+      return it == counts.runs_by_state.end() ? std::int64_t{0} : it->second;
+    };
+    const auto queued = count(study::RunState::queued) + count(study::RunState::interrupted);
+    const auto running = count(study::RunState::running);
+    if (queued == 0 && running == 0) return true;
+    if (slurm_) {
+      keep_slurm_workers(study, queued);
+    } else if (!told_how_to_start_ && running == 0) {
+      told_how_to_start_ = true;
+      log_ << fmt::format(
+                  "[{}] {} runs wait for workers: start some with 'slamtune worker "
+                  "--storage {} --study NAME' on machines that see the sequences\n",
+                  step, queued, storage_.url())
+           << std::flush;
+    }
+    if (std::chrono::steady_clock::now() >= next_status) {
+      log_ << fmt::format("[{}] {} finished, {} running, {} queued\n", step,
+                          count(study::RunState::finished), running, queued)
+           << std::flush;
+      next_status = std::chrono::steady_clock::now() + options_.status_every;
+    }
+    std::this_thread::sleep_for(options_.poll);
+  }
+}
+
+}  // namespace slamtune::method

@@ -1,0 +1,50 @@
+#pragma once
+// `study run --executor workers|slurm`: the driver asks and tells, other processes run. The
+// pipeline queues a step's runs as always; this executor only waits until workers (started by
+// hand, or submitted to Slurm by it) have finished them. While it waits it re-queues the runs of
+// workers that died: silent past the stale limit, gone from this host, or (with Slurm) whose
+// array task left the queue (scancel, node failure, preemption, time limit). With Slurm it keeps
+// the array at the asked number of workers, resubmitting when tasks end while runs remain, and
+// cancels its jobs at the end or on Ctrl-C.
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "method/pipeline.hpp"
+#include "study/slurm_array.hpp"
+#include "study/storage.hpp"
+
+namespace slamtune::method {
+
+struct WorkerPoolOptions {
+  std::chrono::milliseconds poll{500};
+  std::chrono::seconds stale_after{60};
+  std::chrono::seconds status_every{10};  // a progress line this often
+  // Slurm only (none: external workers started by the user).
+  std::optional<study::SlurmArrayOptions> slurm;
+  int workers = 2;                   // array tasks kept alive while runs remain
+  std::vector<std::string> command;  // the worker's argv (slamtune worker --storage ...)
+  int max_resubmits = 0;             // 0: 10 x workers tasks in all, then fail
+};
+
+class WorkerPoolExecutor : public RunExecutor {
+ public:
+  WorkerPoolExecutor(study::Storage& storage, WorkerPoolOptions options, std::ostream& log);
+  ~WorkerPoolExecutor() override;
+  bool execute(study::StudyId study, const std::string& step) override;
+
+ private:
+  void keep_slurm_workers(study::StudyId study, std::int64_t queued);
+
+  study::Storage& storage_;
+  WorkerPoolOptions options_;
+  std::ostream& log_;
+  std::unique_ptr<study::SlurmArray> slurm_;
+  bool told_how_to_start_ = false;
+};
+
+}  // namespace slamtune::method
