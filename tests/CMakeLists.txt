@@ -14,3 +14,13 @@ add_test(NAME postgres_down COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/postgres-pr
                                     ${SLAMTUNE_TEST_POSTGRES})
 set_tests_properties(postgres_up PROPERTIES FIXTURES_SETUP postgres)
 set_tests_properties(postgres_down PROPERTIES FIXTURES_CLEANUP postgres)
+
+# A one-node Slurm cluster of this machine (scripts/slurm-single-node.sh, root only) for the
+# cluster tests; the tests bring it up themselves too (idempotent), the cleanup stops it.
+set(SLAMTUNE_TEST_SLURM ${CMAKE_BINARY_DIR}/test-slurm)
+add_test(NAME slurm_up COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/slurm-single-node.sh up
+                               ${SLAMTUNE_TEST_SLURM})
+add_test(NAME slurm_down COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/slurm-single-node.sh down
+                                 ${SLAMTUNE_TEST_SLURM})
+set_tests_properties(slurm_up PROPERTIES FIXTURES_SETUP slurm)
+set_tests_properties(slurm_down PROPERTIES FIXTURES_CLEANUP slurm)

@@ -71,14 +71,21 @@ int run_worker(const WorkerOptions& options, std::ostream& log) {
   PathMap paths;
   for (const auto& mapping : options.path_map) paths.add(mapping);
   auto storage = study::open_storage(options.storage);
-  if (options.study && !storage->find_study(*options.study)) {
-    throw InputError(storage->url(), 0,
-                     fmt::format("holds no study '{}' (start it with 'slamtune study run FILE "
-                                 "--executor workers')",
-                                 *options.study));
-  }
   const auto idle_limit = std::chrono::duration_cast<std::chrono::milliseconds>(
       std::chrono::duration<double>(options.idle_exit_seconds));
+  // A worker may start before its driver has created the study: it waits up to its idle limit.
+  if (options.study) {
+    const auto give_up = std::chrono::steady_clock::now() + idle_limit;
+    while (!storage->find_study(*options.study)) {
+      if (std::chrono::steady_clock::now() >= give_up) {
+        throw InputError(storage->url(), 0,
+                         fmt::format("holds no study '{}' (start it with 'slamtune study run "
+                                     "FILE --executor workers')",
+                                     *options.study));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    }
+  }
   const std::string job = study::this_batch_job_id();
   log << fmt::format("worker on {} pid {}{}: storage {}, {} run{} at once, exits after {} s idle\n",
                      study::this_host_name(), ::getpid(), job.empty() ? "" : " (job " + job + ")",

@@ -1,0 +1,320 @@
+// Studies run by workers, end to end through the slamtune executable and real servers: a
+// private PostgreSQL (the 'postgres' ctest fixture) and a one-node Slurm cluster
+// (scripts/slurm-single-node.sh). Faults are real too: kill -9 of workers and of the driver,
+// scancel of one task and of the whole array. After each, every run is stored exactly once:
+// none lost, none stored twice (a finished run never changes again), none left running.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "../study/postgres_server.hpp"
+#include "study/storage.hpp"
+
+namespace {
+
+using slamtune::testing::PostgresServer;
+using slamtune::testing::run_command;
+namespace study = slamtune::study;
+
+const std::string kSlamtune = std::string(SLAMTUNE_BINARY_DIR) + "/bin/slamtune";
+
+// A background slamtune: `exec` so the pid is slamtune's own (kill -9 hits it, not a shell).
+pid_t start(const std::string& arguments, const std::filesystem::path& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    const std::string command = "exec " + kSlamtune + " " + arguments + " > " + log.string() +
+                                " 2>&1";
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid, std::chrono::seconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < until) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return -2;  // timed out
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Watches a study's runs while faults happen: a finished run must never change again.
+class ExactlyOnce {
+ public:
+  ExactlyOnce(std::string url, std::string name) : url_(std::move(url)), name_(std::move(name)) {}
+  void observe() {
+    auto storage = study::open_storage(url_);
+    const auto info = storage->find_study(name_);
+    if (!info) return;
+    for (const auto& run : storage->list_runs(info->id)) {
+      if (run.state != study::RunState::finished) continue;
+      const auto [it, inserted] = finished_at_.emplace(run.id, run.finished_at);
+      if (!inserted) {
+        EXPECT_EQ(it->second, run.finished_at) << "finished run " << run.id << " stored again";
+      }
+    }
+  }
+  // After the study: every run finished (once), no run or trial left running.
+  void check_final(std::size_t expected_runs_at_least) {
+    observe();
+    auto storage = study::open_storage(url_);
+    const auto info = storage->find_study(name_);
+    ASSERT_TRUE(info.has_value());
+    const auto runs = storage->list_runs(info->id);
+    EXPECT_GE(runs.size(), expected_runs_at_least);
+    for (const auto& run : runs) {
+      EXPECT_EQ(run.state, study::RunState::finished) << "run " << run.id << " lost";
+      ASSERT_TRUE(run.result.has_value());
+      EXPECT_EQ(run.result->outcome, slamtune::target::Outcome::ok) << run.result->cause;
+    }
+    for (const auto& trial : storage->list_trials(info->id))
+      EXPECT_NE(trial.state, study::TrialState::running) << "trial " << trial.number;
+    runs_ = runs.size();
+  }
+  std::size_t runs() const { return runs_; }
+
+ private:
+  std::string url_;
+  std::string name_;
+  std::map<study::RunId, double> finished_at_;
+  std::size_t runs_ = 0;
+};
+
+class Cluster : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(kSlamtune)) GTEST_SKIP() << "no " << kSlamtune;
+    const std::string fake = std::string(SLAMTUNE_BINARY_DIR) + "/bin/fake_slam";
+    if (!std::filesystem::exists(fake)) GTEST_SKIP() << "no " << fake;
+    // The study (and its Slurm job name) is the test's own, so tests running at once on the
+    // same cluster never touch each other's jobs.
+    name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir = std::filesystem::path(SLAMTUNE_BINARY_DIR) / "test-scratch" / "method" / name;
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    url = PostgresServer::fresh_database();
+    ASSERT_FALSE(url.empty());
+    int seed = 31;
+    for (const char* sequence : {"train", "test-a"}) {
+      int status = 0;
+      const auto out = run_command(kSlamtune + " synth --preset small --frames 10 --quiet --seed " +
+                                       std::to_string(seed++) + " --out " + (dir / sequence).string(),
+                                   &status);
+      ASSERT_EQ(status, 0) << out;
+    }
+    // Each run spins for a while, so faults land while runs are in flight.
+    std::ofstream(dir / "study.yaml") << "study: " << name << "\nseed: 4\nworkers: 2\nstorage: "
+                                      << url
+                                      << "\ntarget:\n  kind: command\n  executable: " << fake
+                                      << R"(
+  command: ["{executable}", --mode, spin, --cpu-ms, "{param:cpu_ms}", --truth,
+            "{sequence}/poses.txt", --first, "{first_frame}", --frames, "10",
+            --output, "{output}", --seed, "{seed}", --noise, "{param:noise}"]
+  timeout: 30s
+  parameters:
+    - {name: noise, type: float, default: 0.2, min: 0}
+    - {name: cpu_ms, type: int, default: 150, min: 0}
+sequences:
+  train: train
+  test-a: test-a
+space:
+  noise: {type: float, min: 0.001, max: 0.25, log: true}
+steps:
+  - baseline: {sequences: [train, test-a], repeats: 6}
+  - train: {name: rs, sequences: [train], optimizer: {kind: random}, budget: {runs: 8},
+            parameters: space}
+  - select: {top: 1, fallback: best}
+  - test: {name: test-full, sequences: [test-a], repeats: 4}
+)";
+    study_file = (dir / "study.yaml").string();
+  }
+
+  std::string worker_args(double idle_exit = 4) const {
+    return "worker --storage " + url + " --study " + name + " --jobs 2 --idle-exit " +
+           std::to_string(idle_exit) + " --work " + (dir / "runs").string();
+  }
+
+  std::filesystem::path dir;
+  std::string name;
+  std::string url;
+  std::string study_file;
+};
+
+// 6 x 2 baseline + 8 training + 4 test runs of one candidate.
+constexpr std::size_t kStudyRuns = 24;
+
+TEST_F(Cluster, TwoWorkersRunAStudyTheDriverOnlyDrives) {
+  const pid_t driver = start("study run " + study_file + " --executor workers --quiet --work " +
+                                 (dir / "runs").string(),
+                             dir / "driver.log");
+  const pid_t a = start(worker_args(), dir / "worker-a.log");
+  const pid_t b = start(worker_args(), dir / "worker-b.log");
+  ASSERT_EQ(wait_exit(driver, std::chrono::seconds(240)), 0) << read_file(dir / "driver.log");
+  EXPECT_EQ(wait_exit(a, std::chrono::seconds(60)), 0) << read_file(dir / "worker-a.log");
+  EXPECT_EQ(wait_exit(b, std::chrono::seconds(60)), 0) << read_file(dir / "worker-b.log");
+  ExactlyOnce check(url, name);
+  check.check_final(kStudyRuns);
+  EXPECT_EQ(check.runs(), kStudyRuns);
+
+  // Both workers did runs, and status names them.
+  int status = 0;
+  const auto shown = run_command(kSlamtune + " study status " + study_file, &status);
+  ASSERT_EQ(status, 0) << shown;
+  EXPECT_NE(shown.find("workers (2 in all)"), std::string::npos) << shown;
+  auto storage = study::open_storage(url);
+  const auto workers = storage->list_workers(storage->find_study(name)->id);
+  ASSERT_EQ(workers.size(), 2u);
+  EXPECT_EQ(workers[0].runs_done + workers[1].runs_done, static_cast<std::int64_t>(kStudyRuns));
+  for (const auto& w : workers) EXPECT_NE(w.stopped_at, 0.0) << "worker " << w.info.id;
+}
+
+TEST_F(Cluster, AWorkerKilledTenTimesLosesAndRepeatsNothing) {
+  const pid_t driver = start("study run " + study_file + " --executor workers --quiet --work " +
+                                 (dir / "runs").string(),
+                             dir / "driver.log");
+  ExactlyOnce check(url, name);
+  std::mt19937 random(99);
+  std::uniform_int_distribution<int> delay_ms(150, 900);
+  int kills = 0;
+  for (int round = 0; round < 10; ++round) {
+    const pid_t worker = start(worker_args(), dir / "worker.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(random)));
+    if (kill(worker, SIGKILL) == 0) ++kills;
+    waitpid(worker, nullptr, 0);
+    check.observe();
+  }
+  EXPECT_EQ(kills, 10);
+  // A worker that is left alone finishes the study.
+  const pid_t last = start(worker_args(), dir / "worker-last.log");
+  ASSERT_EQ(wait_exit(driver, std::chrono::seconds(240)), 0) << read_file(dir / "driver.log");
+  EXPECT_EQ(wait_exit(last, std::chrono::seconds(60)), 0) << read_file(dir / "worker-last.log");
+  check.check_final(kStudyRuns);
+  EXPECT_EQ(check.runs(), kStudyRuns);
+  // The kills cut runs off: some were claimed again.
+  auto storage = study::open_storage(url);
+  std::int64_t extra_attempts = 0;
+  for (const auto& run : storage->list_runs(storage->find_study(name)->id))
+    extra_attempts += run.attempts - 1;
+  EXPECT_GT(extra_attempts, 0);
+}
+
+TEST_F(Cluster, TheDriverKilledAndResumedLosesAndRepeatsNothing) {
+  const pid_t worker = start(worker_args(20), dir / "worker.log");
+  ExactlyOnce check(url, name);
+  const std::string driver_args =
+      "study run " + study_file + " --executor workers --quiet --work " + (dir / "runs").string();
+  const pid_t first = start(driver_args, dir / "driver-1.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  ASSERT_EQ(kill(first, SIGKILL), 0);
+  waitpid(first, nullptr, 0);
+  check.observe();
+  const pid_t second = start(driver_args + " --resume", dir / "driver-2.log");
+  ASSERT_EQ(wait_exit(second, std::chrono::seconds(240)), 0) << read_file(dir / "driver-2.log");
+  kill(worker, SIGTERM);
+  EXPECT_EQ(wait_exit(worker, std::chrono::seconds(60)), 1) << read_file(dir / "worker.log");
+  check.check_final(kStudyRuns);
+  EXPECT_EQ(check.runs(), kStudyRuns);
+}
+
+// Slurm: a one-node cluster of this machine's own (needs root, as slurmd does).
+class SlurmCluster : public Cluster {
+ protected:
+  void SetUp() override {
+    Cluster::SetUp();
+    if (IsSkipped() || HasFailure()) return;
+    state = std::filesystem::path(SLAMTUNE_BINARY_DIR) / "test-slurm";
+    int status = 0;
+    const auto out = run_command(std::string("bash ") + SLAMTUNE_SOURCE_DIR +
+                                     "/scripts/slurm-single-node.sh up " + state.string(),
+                                 &status);
+    ASSERT_EQ(status, 0) << "the one-node Slurm cluster did not start: " << out;
+    setenv("SLURM_CONF", (state / "slurm.conf").c_str(), 1);
+  }
+  // Array tasks of our study in the queue, as "JOB_TASK".
+  std::vector<std::string> tasks() const {
+    const auto out = run_command("squeue -h -r -n slamtune-" + name + " -o %i");
+    std::vector<std::string> found;
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);)
+      if (line.find('_') != std::string::npos) found.push_back(line);
+    return found;
+  }
+  bool wait_for_running_tasks(std::size_t n) const {
+    for (int i = 0; i < 200; ++i) {
+      if (tasks().size() >= n &&
+          !run_command("squeue -h -n slamtune-" + name + " -t RUNNING -o %i").empty())
+        return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  }
+  std::filesystem::path state;
+};
+
+TEST_F(SlurmCluster, ScancelOfOneWorkerMidRunLosesAndRepeatsNothing) {
+  const pid_t driver =
+      start("study run " + study_file + " --executor slurm --workers 2 --worker-idle-exit 30 "
+            "--quiet --work " + (dir / "runs").string(),
+            dir / "driver.log");
+  ExactlyOnce check(url, name);
+  ASSERT_TRUE(wait_for_running_tasks(2)) << read_file(dir / "driver.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // runs in flight
+  const auto running = tasks();
+  ASSERT_FALSE(running.empty());
+  run_command("scancel " + running.front());
+  check.observe();
+  ASSERT_EQ(wait_exit(driver, std::chrono::seconds(300)), 0) << read_file(dir / "driver.log");
+  check.check_final(kStudyRuns);
+  EXPECT_EQ(check.runs(), kStudyRuns);
+  const std::string log = read_file(dir / "driver.log");
+  EXPECT_NE(log.find("slurm: submitted job"), std::string::npos) << log;
+  // The driver cancels its jobs at the end: nothing of the study is left in the queue.
+  for (int i = 0; i < 50 && !tasks().empty(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_TRUE(tasks().empty());
+}
+
+TEST_F(SlurmCluster, ScancelOfTheWholeArrayIsResubmittedAndLosesNothing) {
+  const pid_t driver =
+      start("study run " + study_file + " --executor slurm --workers 2 --worker-idle-exit 30 "
+            "--quiet --work " + (dir / "runs").string(),
+            dir / "driver.log");
+  ExactlyOnce check(url, name);
+  ASSERT_TRUE(wait_for_running_tasks(2)) << read_file(dir / "driver.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  run_command("scancel -n slamtune-" + name);
+  check.observe();
+  ASSERT_EQ(wait_exit(driver, std::chrono::seconds(300)), 0) << read_file(dir / "driver.log");
+  check.check_final(kStudyRuns);
+  EXPECT_EQ(check.runs(), kStudyRuns);
+  // A second array replaced the cancelled one.
+  const std::string log = read_file(dir / "driver.log");
+  const auto first = log.find("slurm: submitted job");
+  ASSERT_NE(first, std::string::npos) << log;
+  EXPECT_NE(log.find("slurm: submitted job", first + 1), std::string::npos) << log;
+}
+
+}  // namespace
