@@ -12,15 +12,16 @@ add_test(NAME postgres_up COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/postgres-priv
                                   ${SLAMTUNE_TEST_POSTGRES})
 add_test(NAME postgres_down COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/postgres-private.sh down
                                     ${SLAMTUNE_TEST_POSTGRES})
-set_tests_properties(postgres_up PROPERTIES FIXTURES_SETUP postgres)
-set_tests_properties(postgres_down PROPERTIES FIXTURES_CLEANUP postgres)
+set_tests_properties(postgres_up PROPERTIES FIXTURES_SETUP "postgres;cluster")
+set_tests_properties(postgres_down PROPERTIES FIXTURES_CLEANUP "postgres;cluster")
 
 # A one-node Slurm cluster of this machine (scripts/slurm-single-node.sh, root only) for the
 # cluster tests; the tests bring it up themselves too (idempotent), the cleanup stops it.
+# The 'cluster' fixture is both servers (one name: gtest_discover_tests cannot pass a list).
 set(SLAMTUNE_TEST_SLURM ${CMAKE_BINARY_DIR}/test-slurm)
 add_test(NAME slurm_up COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/slurm-single-node.sh up
                                ${SLAMTUNE_TEST_SLURM})
 add_test(NAME slurm_down COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/slurm-single-node.sh down
                                  ${SLAMTUNE_TEST_SLURM})
-set_tests_properties(slurm_up PROPERTIES FIXTURES_SETUP slurm)
-set_tests_properties(slurm_down PROPERTIES FIXTURES_CLEANUP slurm)
+set_tests_properties(slurm_up PROPERTIES FIXTURES_SETUP cluster)
+set_tests_properties(slurm_down PROPERTIES FIXTURES_CLEANUP cluster)
