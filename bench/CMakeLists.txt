@@ -12,6 +12,7 @@ foreach(source IN LISTS bench_sources)
     endif()
   endforeach()
   target_compile_definitions(${name} PRIVATE SLAMTUNE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
-                                             SLAMTUNE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+                                             SLAMTUNE_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                                             SLAMTUNE_SOURCE_ROOT_DIR="${CMAKE_SOURCE_DIR}")
   slamtune_set_warnings(${name})
 endforeach()

@@ -29,7 +29,9 @@ namespace {
 constexpr const char* kNow = "extract(epoch from clock_timestamp())";
 
 // Version 2 of the schema (the same tables and meaning as SQLite's version 2, plus the claim
-// token that makes a claim safe to repeat after a lost commit).
+// token that makes a claim safe to repeat after a lost commit). The claim reads the queue
+// through runs_queued, a partial index of queued runs by id: with the primary key instead, the
+// planner walks every run already claimed, and a claim slows down as the study grows.
 constexpr const char* kSchema = R"sql(
 CREATE TABLE slamtune_schema(version INTEGER NOT NULL);
 CREATE TABLE studies(
@@ -97,7 +99,7 @@ CREATE TABLE runs(
   trajectory TEXT,
   stderr_tail TEXT,
   UNIQUE(trial_id, sequence, first_frame, end_frame, fidelity, repeat));
-CREATE INDEX runs_queued ON runs(study_id, id) WHERE state = 'queued';
+CREATE INDEX runs_queued ON runs(id) WHERE state = 'queued';  -- the claim's only index
 CREATE INDEX runs_by_state ON runs(study_id, state);
 CREATE INDEX runs_by_trial ON runs(trial_id);
 CREATE INDEX runs_by_worker ON runs(worker_id, state);
@@ -226,7 +228,7 @@ std::string redact(const std::string& url) {
 }
 
 // A string literal (pqxx's own quote() trips a false -Wrestrict in GCC 12's string concat).
-std::string quoted(pqxx::work& tx, const std::string& value) {
+std::string quoted(pqxx::transaction_base& tx, const std::string& value) {
   return fmt::format("'{}'", tx.esc(value));
 }
 
@@ -265,7 +267,7 @@ void PostgresStorage::connect() {
   ++reconnects_;
 }
 
-template <class Body>
+template <class Transaction, class Body>
 auto PostgresStorage::transact(const char* what, Body&& body) {
   const auto give_up_at = std::chrono::steady_clock::now() + options_.retry_for;
   auto backoff = std::chrono::milliseconds(50);
@@ -273,7 +275,7 @@ auto PostgresStorage::transact(const char* what, Body&& body) {
   for (;;) {
     try {
       if (!connection_ || !connection_->connection.is_open()) connect();
-      pqxx::work tx(connection_->connection);
+      Transaction tx(connection_->connection);
       auto result = body(tx, retrying);
       tx.commit();
       return result;
@@ -298,7 +300,7 @@ auto PostgresStorage::transact(const char* what, Body&& body) {
 }
 
 void PostgresStorage::create_or_check_schema() {
-  transact("checking the schema", [&](pqxx::work& tx, bool) {
+  transact<pqxx::work>("checking the schema", [&](pqxx::transaction_base& tx, bool) {
     // Processes starting at once on an empty database: one creates, the others wait and see it.
     tx.exec_params("SELECT pg_advisory_xact_lock($1)", kSchemaLock);
     const auto found = tx.exec("SELECT to_regclass('slamtune_schema') IS NOT NULL");
@@ -334,7 +336,7 @@ void PostgresStorage::create_or_check_schema() {
 
 StudyInfo PostgresStorage::open_study(const std::string& name, const nlohmann::json& attributes) {
   std::lock_guard lock(mutex_);
-  return transact("opening a study", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("opening a study", [&](pqxx::transaction_base& tx, bool) {
     tx.exec_params(std::string("INSERT INTO studies(name, attributes, created_at) VALUES($1,$2,") +
                        kNow + ") ON CONFLICT(name) DO NOTHING",
                    name, attributes.dump());
@@ -345,17 +347,18 @@ StudyInfo PostgresStorage::open_study(const std::string& name, const nlohmann::j
 
 std::optional<StudyInfo> PostgresStorage::find_study(const std::string& name) {
   std::lock_guard lock(mutex_);
-  return transact("reading a study", [&](pqxx::work& tx, bool) -> std::optional<StudyInfo> {
-    const auto rows =
-        tx.exec_params("SELECT id, name, attributes, created_at FROM studies WHERE name=$1", name);
-    if (rows.empty()) return std::nullopt;
-    return read_study(rows[0]);
-  });
+  return transact<pqxx::work>(
+      "reading a study", [&](pqxx::transaction_base& tx, bool) -> std::optional<StudyInfo> {
+        const auto rows = tx.exec_params(
+            "SELECT id, name, attributes, created_at FROM studies WHERE name=$1", name);
+        if (rows.empty()) return std::nullopt;
+        return read_study(rows[0]);
+      });
 }
 
 std::vector<StudyInfo> PostgresStorage::list_studies() {
   std::lock_guard lock(mutex_);
-  return transact("listing studies", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("listing studies", [&](pqxx::transaction_base& tx, bool) {
     std::vector<StudyInfo> studies;
     for (const auto& row : tx.exec("SELECT id, name, attributes, created_at FROM studies "
                                    "ORDER BY id"))
@@ -367,7 +370,7 @@ std::vector<StudyInfo> PostgresStorage::list_studies() {
 void PostgresStorage::set_study_value(StudyId study, const std::string& key,
                                       const nlohmann::json& value) {
   std::lock_guard lock(mutex_);
-  transact("storing a study value", [&](pqxx::work& tx, bool) {
+  transact<pqxx::work>("storing a study value", [&](pqxx::transaction_base& tx, bool) {
     tx.exec_params(
         "INSERT INTO study_values(study_id, key, value) VALUES($1,$2,$3) "
         "ON CONFLICT(study_id, key) DO UPDATE SET value=excluded.value",
@@ -378,7 +381,7 @@ void PostgresStorage::set_study_value(StudyId study, const std::string& key,
 
 std::optional<nlohmann::json> PostgresStorage::study_value(StudyId study, const std::string& key) {
   std::lock_guard lock(mutex_);
-  return transact("reading a study value", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("reading a study value", [&](pqxx::transaction_base& tx, bool) {
     const auto rows =
         tx.exec_params("SELECT value FROM study_values WHERE study_id=$1 AND key=$2", study, key);
     std::optional<nlohmann::json> value;
@@ -389,7 +392,7 @@ std::optional<nlohmann::json> PostgresStorage::study_value(StudyId study, const 
 
 std::map<std::string, nlohmann::json> PostgresStorage::study_values(StudyId study) {
   std::lock_guard lock(mutex_);
-  return transact("reading study values", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("reading study values", [&](pqxx::transaction_base& tx, bool) {
     std::map<std::string, nlohmann::json> values;
     for (const auto& row : tx.exec_params(
              "SELECT key, value FROM study_values WHERE study_id=$1 ORDER BY key", study))
@@ -401,7 +404,7 @@ std::map<std::string, nlohmann::json> PostgresStorage::study_values(StudyId stud
 TrialRecord PostgresStorage::add_trial(StudyId study, const TrialSpec& spec) {
   std::lock_guard lock(mutex_);
   const std::string key = spec.key.empty() ? config_key(spec.config) : spec.key;
-  return transact("adding a trial", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("adding a trial", [&](pqxx::transaction_base& tx, bool) {
     // Numbers are max + 1: two drivers adding trials at once take turns on the study's lock.
     tx.exec_params("SELECT pg_advisory_xact_lock($1)", study);
     tx.exec_params(
@@ -418,7 +421,7 @@ TrialRecord PostgresStorage::add_trial(StudyId study, const TrialSpec& spec) {
 
 TrialRecord PostgresStorage::trial(TrialId id) {
   std::lock_guard lock(mutex_);
-  return transact("reading a trial", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("reading a trial", [&](pqxx::transaction_base& tx, bool) {
     const auto rows =
         tx.exec_params(std::string("SELECT ") + kTrialColumns + " FROM trials WHERE id=$1", id);
     if (rows.empty()) throw std::out_of_range("no trial " + std::to_string(id));
@@ -429,7 +432,7 @@ TrialRecord PostgresStorage::trial(TrialId id) {
 std::vector<TrialRecord> PostgresStorage::list_trials(StudyId study,
                                                       std::optional<std::string> step) {
   std::lock_guard lock(mutex_);
-  return transact("listing trials", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("listing trials", [&](pqxx::transaction_base& tx, bool) {
     std::vector<TrialRecord> trials;
     const auto rows =
         step ? tx.exec_params(std::string("SELECT ") + kTrialColumns +
@@ -447,7 +450,7 @@ std::vector<TrialRecord> PostgresStorage::list_trials(StudyId study,
 void PostgresStorage::set_trial_state(TrialId id, TrialState state,
                                       std::optional<double> objective) {
   std::lock_guard lock(mutex_);
-  transact("updating a trial", [&](pqxx::work& tx, bool) {
+  transact<pqxx::work>("updating a trial", [&](pqxx::transaction_base& tx, bool) {
     tx.exec_params("UPDATE trials SET state=$1, objective=$2 WHERE id=$3",
                    std::string(to_string(state)), objective, id);
     return 0;
@@ -456,7 +459,7 @@ void PostgresStorage::set_trial_state(TrialId id, TrialState state,
 
 std::vector<RunId> PostgresStorage::enqueue_runs(TrialId trial, std::span<const RunSpec> runs) {
   std::lock_guard lock(mutex_);
-  return transact("queueing runs", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("queueing runs", [&](pqxx::transaction_base& tx, bool) {
     const auto owner = tx.exec_params("SELECT study_id FROM trials WHERE id=$1", trial);
     if (owner.empty()) throw std::out_of_range("no trial " + std::to_string(trial));
     const StudyId study = owner[0][0].as<std::int64_t>();
@@ -501,7 +504,7 @@ std::vector<RunId> PostgresStorage::enqueue_runs(TrialId trial, std::span<const 
 
 RunRecord PostgresStorage::run(RunId id) {
   std::lock_guard lock(mutex_);
-  return transact("reading a run", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("reading a run", [&](pqxx::transaction_base& tx, bool) {
     const auto rows =
         tx.exec_params(std::string("SELECT ") + kRunColumns + " FROM runs r WHERE r.id=$1", id);
     if (rows.empty()) throw std::out_of_range("no run " + std::to_string(id));
@@ -517,7 +520,7 @@ RunId PostgresStorage::import_run(TrialId trial, const RunRecord& run) {
   const auto opt_text = [&](const std::string& value) {
     return finished ? std::optional<std::string>(value) : std::nullopt;
   };
-  return transact("importing a run", [&](pqxx::work& tx, bool retrying) {
+  return transact<pqxx::work>("importing a run", [&](pqxx::transaction_base& tx, bool retrying) {
     const auto owner = tx.exec_params("SELECT study_id FROM trials WHERE id=$1", trial);
     if (owner.empty()) throw std::out_of_range("no trial " + std::to_string(trial));
     const auto rows = tx.exec_params(
@@ -556,7 +559,7 @@ RunId PostgresStorage::import_run(TrialId trial, const RunRecord& run) {
 
 std::vector<RunRecord> PostgresStorage::list_runs(StudyId study, const RunFilter& filter) {
   std::lock_guard lock(mutex_);
-  return transact("listing runs", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("listing runs", [&](pqxx::transaction_base& tx, bool) {
     const std::optional<std::string> state =
         filter.state ? std::optional<std::string>(std::string(to_string(*filter.state)))
                      : std::nullopt;
@@ -581,7 +584,8 @@ WorkerInfo PostgresStorage::register_worker(StudyId study) {
   info.job_id = this_batch_job_id();
   const std::string start = process_start_token(info.pid);
   // A lost commit here leaves at most a worker row that never holds a run.
-  const auto row = transact("registering a worker", [&](pqxx::work& tx, bool) {
+  const auto row = transact<pqxx::work>("registering a worker", [&](pqxx::transaction_base& tx,
+                                                                    bool) {
     return tx.exec_params1(
         fmt::format("INSERT INTO workers(study_id, host, pid, process_start, job_id, started_at, "
                     "heartbeat_at) VALUES($1,$2,$3,$4,$5,{0},{0}) RETURNING id, started_at",
@@ -595,7 +599,7 @@ WorkerInfo PostgresStorage::register_worker(StudyId study) {
 
 void PostgresStorage::heartbeat(WorkerId worker) {
   std::lock_guard lock(mutex_);
-  transact("sending a heartbeat", [&](pqxx::work& tx, bool) {
+  transact<pqxx::nontransaction>("sending a heartbeat", [&](pqxx::transaction_base& tx, bool) {
     tx.exec_params(std::string("UPDATE workers SET heartbeat_at=") + kNow + " WHERE id=$1", worker);
     return 0;
   });
@@ -603,7 +607,7 @@ void PostgresStorage::heartbeat(WorkerId worker) {
 
 void PostgresStorage::unregister_worker(WorkerId worker) {
   std::lock_guard lock(mutex_);
-  transact("stopping a worker", [&](pqxx::work& tx, bool) {
+  transact<pqxx::work>("stopping a worker", [&](pqxx::transaction_base& tx, bool) {
     tx.exec_params(
         std::string("UPDATE workers SET stopped_at=coalesce(stopped_at, ") + kNow + ") WHERE id=$1",
         worker);
@@ -613,7 +617,7 @@ void PostgresStorage::unregister_worker(WorkerId worker) {
 
 std::vector<WorkerRecord> PostgresStorage::list_workers(StudyId study) {
   std::lock_guard lock(mutex_);
-  return transact("listing workers", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("listing workers", [&](pqxx::transaction_base& tx, bool) {
     std::vector<WorkerRecord> workers;
     for (const auto& row : tx.exec_params(
              "SELECT w.id, w.host, w.pid, w.job_id, w.started_at, w.heartbeat_at, "
@@ -642,54 +646,58 @@ std::optional<RunRecord> PostgresStorage::claim_run(StudyId study, WorkerId work
                                                     std::optional<std::string> step) {
   std::lock_guard lock(mutex_);
   const std::string token = claim_token();
-  return transact("claiming a run", [&](pqxx::work& tx, bool retrying) -> std::optional<RunRecord> {
-    if (retrying) {
-      // The previous attempt may have committed: that claim is ours, do not take a second run.
-      const auto mine = tx.exec_params(std::string("SELECT ") + kRunColumns +
-                                           " FROM runs r WHERE r.worker_id=$1 AND "
-                                           "r.state='running' AND r.claim_token=$2",
-                                       worker, token);
-      if (!mine.empty()) return read_run(mine[0]);
-    }
-    const std::string pick =
-        step ? "SELECT q.id FROM runs q JOIN trials t ON t.id = q.trial_id WHERE q.study_id=$1 "
-               "AND q.state='queued' AND t.step=$4 ORDER BY q.id LIMIT 1 FOR UPDATE OF q SKIP "
-               "LOCKED"
-             : "SELECT q.id FROM runs q WHERE q.study_id=$1 AND q.state='queued' ORDER BY q.id "
-               "LIMIT 1 FOR UPDATE SKIP LOCKED";
-    const std::string update = fmt::format(
-        "UPDATE runs r SET state='running', worker_id=$2, attempts=r.attempts+1, "
-        "started_at={}, claim_token=$3 WHERE r.id = ({}) RETURNING {}",
-        kNow, pick, kRunColumns);
-    const auto rows = step ? tx.exec_params(update, study, worker, token, *step)
-                           : tx.exec_params(update, study, worker, token);
-    if (rows.empty()) return std::nullopt;
-    return read_run(rows[0]);
-  });
+  // One statement, committed on its own: a round trip per claim, not four (BEGIN ... COMMIT).
+  return transact<pqxx::nontransaction>(
+      "claiming a run", [&](pqxx::transaction_base& tx, bool retrying) -> std::optional<RunRecord> {
+        if (retrying) {
+          // The previous attempt may have committed: that claim is ours, do not take a second run.
+          const auto mine = tx.exec_params(std::string("SELECT ") + kRunColumns +
+                                               " FROM runs r WHERE r.worker_id=$1 AND "
+                                               "r.state='running' AND r.claim_token=$2",
+                                           worker, token);
+          if (!mine.empty()) return read_run(mine[0]);
+        }
+        const std::string pick =
+            step ? "SELECT q.id FROM runs q JOIN trials t ON t.id = q.trial_id WHERE q.study_id=$1 "
+                   "AND q.state='queued' AND t.step=$4 ORDER BY q.id LIMIT 1 FOR UPDATE OF q SKIP "
+                   "LOCKED"
+                 : "SELECT q.id FROM runs q WHERE q.study_id=$1 AND q.state='queued' ORDER BY q.id "
+                   "LIMIT 1 FOR UPDATE SKIP LOCKED";
+        const std::string update = fmt::format(
+            "UPDATE runs r SET state='running', worker_id=$2, attempts=r.attempts+1, "
+            "started_at={}, claim_token=$3 WHERE r.id = ({}) RETURNING {}",
+            kNow, pick, kRunColumns);
+        const auto rows = step ? tx.exec_params(update, study, worker, token, *step)
+                               : tx.exec_params(update, study, worker, token);
+        if (rows.empty()) return std::nullopt;
+        return read_run(rows[0]);
+      });
 }
 
 bool PostgresStorage::store_result(RunId id, WorkerId worker, const RunResultRecord& result,
                                    RunState state) {
   const std::string state_name(to_string(state));
-  return transact("storing a result", [&](pqxx::work& tx, bool retrying) {
-    const auto updated = tx.exec_params(
-        fmt::format("UPDATE runs SET state=$1, finished_at={}, outcome=$2, cause=$3, "
-                    "exit_code=$4, signal=$5, metrics=$6, wall_seconds=$7, cpu_seconds=$8, "
-                    "peak_rss_kb=$9, workdir=$10, stdout_log=$11, stderr_log=$12, "
-                    "trajectory=$13, stderr_tail=$14 WHERE id=$15 AND state='running' AND "
-                    "worker_id=$16",
-                    state == RunState::finished ? kNow : "0"),
-        state_name, std::string(target::to_string(result.outcome)), result.cause, result.exit_code,
-        result.signal, result.metrics.dump(), result.wall_seconds, result.cpu_seconds,
-        result.peak_rss_kb, result.workdir, result.stdout_log, result.stderr_log, result.trajectory,
-        result.stderr_tail, id, worker);
-    if (updated.affected_rows() == 1) return true;
-    if (!retrying) return false;
-    // The previous attempt may have committed: then the row is already ours and final.
-    const auto row = tx.exec_params("SELECT state, worker_id FROM runs WHERE id=$1", id);
-    return !row.empty() && text(row[0][0]) == state_name && !row[0][1].is_null() &&
-           row[0][1].as<std::int64_t>() == worker;
-  });
+  // One UPDATE, committed on its own (the lookup after a lost connection only reads).
+  return transact<pqxx::nontransaction>(
+      "storing a result", [&](pqxx::transaction_base& tx, bool retrying) {
+        const auto updated = tx.exec_params(
+            fmt::format("UPDATE runs SET state=$1, finished_at={}, outcome=$2, cause=$3, "
+                        "exit_code=$4, signal=$5, metrics=$6, wall_seconds=$7, cpu_seconds=$8, "
+                        "peak_rss_kb=$9, workdir=$10, stdout_log=$11, stderr_log=$12, "
+                        "trajectory=$13, stderr_tail=$14 WHERE id=$15 AND state='running' AND "
+                        "worker_id=$16",
+                        state == RunState::finished ? kNow : "0"),
+            state_name, std::string(target::to_string(result.outcome)), result.cause,
+            result.exit_code, result.signal, result.metrics.dump(), result.wall_seconds,
+            result.cpu_seconds, result.peak_rss_kb, result.workdir, result.stdout_log,
+            result.stderr_log, result.trajectory, result.stderr_tail, id, worker);
+        if (updated.affected_rows() == 1) return true;
+        if (!retrying) return false;
+        // The previous attempt may have committed: then the row is already ours and final.
+        const auto row = tx.exec_params("SELECT state, worker_id FROM runs WHERE id=$1", id);
+        return !row.empty() && text(row[0][0]) == state_name && !row[0][1].is_null() &&
+               row[0][1].as<std::int64_t>() == worker;
+      });
 }
 
 bool PostgresStorage::finish_run(RunId id, WorkerId worker, const RunResultRecord& result) {
@@ -707,7 +715,7 @@ bool PostgresStorage::interrupt_run(RunId id, WorkerId worker, const RunResultRe
 std::int64_t PostgresStorage::requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) {
   std::lock_guard lock(mutex_);
   const std::string host = this_host_name();
-  return transact("re-queueing stale runs", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("re-queueing stale runs", [&](pqxx::transaction_base& tx, bool) {
     const auto holders = tx.exec_params(
         fmt::format("SELECT DISTINCT w.id, w.host, w.pid, w.process_start, "
                     "w.heartbeat_at < {} - $2, w.stopped_at IS NOT NULL FROM runs r JOIN "
@@ -738,7 +746,7 @@ std::int64_t PostgresStorage::requeue_stale_runs(StudyId study, std::chrono::sec
 
 StudyCounts PostgresStorage::counts(StudyId study) {
   std::lock_guard lock(mutex_);
-  return transact("counting runs", [&](pqxx::work& tx, bool) {
+  return transact<pqxx::work>("counting runs", [&](pqxx::transaction_base& tx, bool) {
     StudyCounts counts;
     counts.trials = tx.exec_params1("SELECT count(*) FROM trials WHERE study_id=$1", study)[0]
                         .as<std::int64_t>();

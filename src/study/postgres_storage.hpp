@@ -75,7 +75,8 @@ class PostgresStorage final : public Storage {
   // Runs `body(tx, retrying)` in one transaction and commits it, reconnecting and repeating
   // when the connection is lost. `retrying` is true on every attempt after the first, when the
   // previous one may have committed; bodies use it to find their own earlier effect.
-  template <class Body>
+  // Transaction: pqxx::work, or pqxx::nontransaction for one statement that commits alone.
+  template <class Transaction, class Body>
   auto transact(const char* what, Body&& body);
   void connect();
   void create_or_check_schema();

@@ -1,0 +1,40 @@
+#pragma once
+// For the storage benchmarks: the URL given with --storage, or a private PostgreSQL server
+// started with scripts/postgres-private.sh in a temporary folder and stopped at exit.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace slamtune::bench {
+
+class PrivatePostgres {
+ public:
+  PrivatePostgres() {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("slamtune-bench-pg-" + std::to_string(::getpid()));
+    const std::string command = std::string("bash ") + SLAMTUNE_SOURCE_ROOT_DIR +
+                                "/scripts/postgres-private.sh up " + dir_.string();
+    std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(command.c_str(), "r"), ::pclose);
+    char line[512] = {};
+    while (pipe && std::fgets(line, sizeof line, pipe.get())) url_ = line;
+    while (!url_.empty() && (url_.back() == '\n' || url_.back() == ' ')) url_.pop_back();
+    if (url_.rfind("postgresql://", 0) != 0)
+      throw std::runtime_error("could not start a private PostgreSQL server in " + dir_.string());
+  }
+  ~PrivatePostgres() {
+    const std::string command = std::string("bash ") + SLAMTUNE_SOURCE_ROOT_DIR +
+                                "/scripts/postgres-private.sh down " + dir_.string() +
+                                " && rm -rf " + dir_.string();
+    [[maybe_unused]] const int rc = std::system(command.c_str());
+  }
+  const std::string& url() const { return url_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::string url_;
+};
+
+}  // namespace slamtune::bench
