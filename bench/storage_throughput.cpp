@@ -48,10 +48,10 @@ int main(int argc, char** argv) {
                                        1.0, i - first});
       storage->enqueue_runs(trial.id, specs);
     }
-    fmt::print("queued {} runs in {:.1f} s ({})\n", runs,
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - enqueue_start)
-                   .count(),
-               storage->url());
+    fmt::print(
+        "queued {} runs in {:.1f} s ({})\n", runs,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - enqueue_start).count(),
+        storage->url());
   }
 
   // claims[id - first_id]: how many times each run was handed out.
@@ -59,7 +59,9 @@ int main(int argc, char** argv) {
   std::atomic<std::int64_t> first_id{-1}, pairs{0}, errors{0}, refused{0};
   {
     auto storage = study::open_storage(url);
-    first_id = storage->list_runs(study_id, {.trial = storage->list_trials(study_id).front().id})
+    first_id = storage
+                   ->list_runs(study_id, study::RunFilter{storage->list_trials(study_id).front().id,
+                                                          std::nullopt, std::nullopt})
                    .front()
                    .id;
   }
@@ -89,16 +91,20 @@ int main(int argc, char** argv) {
   std::atomic<bool> done{false};
   std::thread reporter([&] {
     while (!done) {
-      for (int i = 0; i < 100 && !done; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      for (int i = 0; i < 100 && !done; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
       if (done) break;
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      fmt::print("  {:>8} pairs after {:.0f} s ({:.0f}/s)\n", pairs.load(), s, pairs.load() / s);
+      const double s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      fmt::print("  {:>8} pairs after {:.0f} s ({:.0f}/s)\n", pairs.load(), s,
+                 static_cast<double>(pairs.load()) / s);
     }
   });
   for (auto& thread : threads) thread.join();
   done = true;
   reporter.join();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   long twice = 0, never = 0;
   for (std::size_t i = 0; i < static_cast<std::size_t>(runs); ++i) {
     if (claims[i] > 1) ++twice;
@@ -110,9 +116,10 @@ int main(int argc, char** argv) {
                             ? counts.runs_by_state.at(study::RunState::finished)
                             : 0;
   fmt::print("{} workers, {} claim+finish pairs in {:.1f} s: {:.0f} pairs/s\n", workers,
-             pairs.load(), seconds, pairs.load() / seconds);
-  fmt::print("claimed twice: {}, never claimed: {}, refused finishes: {}, worker errors "
-             "(deadlocks included): {}, finished in storage: {}\n",
-             twice, never, refused.load(), errors.load(), finished);
+             pairs.load(), seconds, static_cast<double>(pairs.load()) / seconds);
+  fmt::print(
+      "claimed twice: {}, never claimed: {}, refused finishes: {}, worker errors "
+      "(deadlocks included): {}, finished in storage: {}\n",
+      twice, never, refused.load(), errors.load(), finished);
   return twice == 0 && never == 0 && errors == 0 && finished == runs ? 0 : 1;
 }

@@ -61,16 +61,24 @@ void WorkerPoolExecutor::keep_slurm_workers(study::StudyId study, std::int64_t q
 bool WorkerPoolExecutor::execute(study::StudyId study, const std::string& step) {
   const auto& cancel = study::interrupt_flag();
   auto next_status = std::chrono::steady_clock::now();
+  auto poll = options_.poll_min;
+  std::int64_t last_unfinished = -1;
+  auto next_requeue = std::chrono::steady_clock::now();
   for (;;) {
     if (cancel.load()) {
       if (slurm_) slurm_->cancel_all();
       return false;
     }
-    storage_.requeue_stale_runs(study, options_.stale_after);
-    const auto counts = storage_.counts(study);
+    // Dead workers are looked for once a second, not at every poll: it reads /proc for each
+    // worker of this host.
+    if (std::chrono::steady_clock::now() >= next_requeue) {
+      storage_.requeue_stale_runs(study, options_.stale_after);
+      next_requeue = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    }
+    const auto unfinished = storage_.unfinished_runs(study);
     const auto count = [&](study::RunState state) {
-      const auto it = counts.runs_by_state.find(state);
-      return it == counts.runs_by_state.end() ? std::int64_t{0} : it->second;
+      const auto it = unfinished.find(state);
+      return it == unfinished.end() ? std::int64_t{0} : it->second;
     };
     const auto queued = count(study::RunState::queued) + count(study::RunState::interrupted);
     const auto running = count(study::RunState::running);
@@ -86,12 +94,14 @@ bool WorkerPoolExecutor::execute(study::StudyId study, const std::string& step) 
            << std::flush;
     }
     if (std::chrono::steady_clock::now() >= next_status) {
-      log_ << fmt::format("[{}] {} finished, {} running, {} queued\n", step,
-                          count(study::RunState::finished), running, queued)
-           << std::flush;
+      log_ << fmt::format("[{}] {} running, {} queued\n", step, running, queued) << std::flush;
       next_status = std::chrono::steady_clock::now() + options_.status_every;
     }
-    std::this_thread::sleep_for(options_.poll);
+    // Fast while runs are finishing, slower while nothing changes.
+    poll = queued + running != last_unfinished ? options_.poll_min
+                                               : std::min(poll * 2, options_.poll_max);
+    last_unfinished = queued + running;
+    std::this_thread::sleep_for(poll);
   }
 }
 

@@ -21,7 +21,10 @@
 namespace slamtune::method {
 
 struct WorkerPoolOptions {
-  std::chrono::milliseconds poll{500};
+  // The wait between looks at storage: short while runs are finishing, doubling up to
+  // `poll_max` while nothing changes (the driver of an idle study costs the server nothing).
+  std::chrono::milliseconds poll_min{5};
+  std::chrono::milliseconds poll_max{500};
   std::chrono::seconds stale_after{60};
   std::chrono::seconds status_every{10};  // a progress line this often
   // Slurm only (none: external workers started by the user).

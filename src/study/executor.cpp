@@ -164,6 +164,19 @@ ExecutorReport Executor::drain(StudyId study, const RunResolver& resolve) {
             context.target->run(context.config, context.sequence, run_options);
         target::score_run(result, context.sequence, truths, options_.score);
         record = to_record(result);
+        // A batch system stops a job by signalling every process in it at once (scancel,
+        // preemption, time limit): the SLAM process can die of that SIGTERM a moment before
+        // this worker's own handler runs. Such a run was stopped, not failed; storing it as a
+        // crash would score the config with the scheduler's decision.
+        if (record.signal &&
+            (*record.signal == SIGTERM || *record.signal == SIGINT || *record.signal == SIGHUP)) {
+          for (int i = 0; i < 50 && !cancel.load(); ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+          if (cancel.load()) {
+            record.outcome = target::Outcome::interrupted;
+            record.cause = "stopped with this worker (" + record.cause + ")";
+          }
+        }
       } catch (...) {
         {
           std::lock_guard lock(report_mutex);

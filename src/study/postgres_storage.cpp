@@ -242,6 +242,7 @@ PostgresStorage::PostgresStorage(const std::string& url, PostgresOptions options
     : conninfo_(url), url_(redact(url)), options_(options) {
   try {
     connection_ = std::make_unique<PostgresConnection>(conninfo_);
+    use_asynchronous_commits();
   } catch (const std::exception& e) {
     std::string why = e.what();
     while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
@@ -264,9 +265,25 @@ PostgresStorage::~PostgresStorage() = default;
 void PostgresStorage::connect() {
   connection_.reset();
   connection_ = std::make_unique<PostgresConnection>(conninfo_);
+  use_asynchronous_commits();
   ++reconnects_;
 }
 
+// Only results must survive a server crash the moment they are stored; finish_run() asks for
+// that itself (durable_result). Everything else commits without waiting for the disk:
+// PostgreSQL then loses at most the last fraction of a second of such commits, always a suffix
+// of the history, never a hole. A lost claim puts its run back in the queue (the worker's
+// finish is then refused and someone runs it again); lost trials, queued runs and step state
+// are re-created by the driver's --resume, which replays the same asks. Without this each of
+// the driver's writes waited for an fsync (3 ms here), and the driver, not the workers, set
+// the pace of a study.
+void PostgresStorage::use_asynchronous_commits() {
+  pqxx::nontransaction tx(connection_->connection);
+  tx.exec("SET synchronous_commit TO OFF");
+}
+
+// Reads and single-statement writes use pqxx::nontransaction: one round trip instead of three
+// (BEGIN, the statement, COMMIT), which is most of what the driver does per trial.
 template <class Transaction, class Body>
 auto PostgresStorage::transact(const char* what, Body&& body) {
   const auto give_up_at = std::chrono::steady_clock::now() + options_.retry_for;
@@ -358,7 +375,7 @@ std::optional<StudyInfo> PostgresStorage::find_study(const std::string& name) {
 
 std::vector<StudyInfo> PostgresStorage::list_studies() {
   std::lock_guard lock(mutex_);
-  return transact<pqxx::work>("listing studies", [&](pqxx::transaction_base& tx, bool) {
+  return transact<pqxx::nontransaction>("listing studies", [&](pqxx::transaction_base& tx, bool) {
     std::vector<StudyInfo> studies;
     for (const auto& row : tx.exec("SELECT id, name, attributes, created_at FROM studies "
                                    "ORDER BY id"))
@@ -370,7 +387,7 @@ std::vector<StudyInfo> PostgresStorage::list_studies() {
 void PostgresStorage::set_study_value(StudyId study, const std::string& key,
                                       const nlohmann::json& value) {
   std::lock_guard lock(mutex_);
-  transact<pqxx::work>("storing a study value", [&](pqxx::transaction_base& tx, bool) {
+  transact<pqxx::nontransaction>("storing a study value", [&](pqxx::transaction_base& tx, bool) {
     tx.exec_params(
         "INSERT INTO study_values(study_id, key, value) VALUES($1,$2,$3) "
         "ON CONFLICT(study_id, key) DO UPDATE SET value=excluded.value",
@@ -381,24 +398,26 @@ void PostgresStorage::set_study_value(StudyId study, const std::string& key,
 
 std::optional<nlohmann::json> PostgresStorage::study_value(StudyId study, const std::string& key) {
   std::lock_guard lock(mutex_);
-  return transact<pqxx::work>("reading a study value", [&](pqxx::transaction_base& tx, bool) {
-    const auto rows =
-        tx.exec_params("SELECT value FROM study_values WHERE study_id=$1 AND key=$2", study, key);
-    std::optional<nlohmann::json> value;
-    if (!rows.empty()) value = nlohmann::json::parse(text(rows[0][0]));
-    return value;
-  });
+  return transact<pqxx::nontransaction>(
+      "reading a study value", [&](pqxx::transaction_base& tx, bool) {
+        const auto rows = tx.exec_params(
+            "SELECT value FROM study_values WHERE study_id=$1 AND key=$2", study, key);
+        std::optional<nlohmann::json> value;
+        if (!rows.empty()) value = nlohmann::json::parse(text(rows[0][0]));
+        return value;
+      });
 }
 
 std::map<std::string, nlohmann::json> PostgresStorage::study_values(StudyId study) {
   std::lock_guard lock(mutex_);
-  return transact<pqxx::work>("reading study values", [&](pqxx::transaction_base& tx, bool) {
-    std::map<std::string, nlohmann::json> values;
-    for (const auto& row : tx.exec_params(
-             "SELECT key, value FROM study_values WHERE study_id=$1 ORDER BY key", study))
-      values[text(row[0])] = nlohmann::json::parse(text(row[1]));
-    return values;
-  });
+  return transact<pqxx::nontransaction>(
+      "reading study values", [&](pqxx::transaction_base& tx, bool) {
+        std::map<std::string, nlohmann::json> values;
+        for (const auto& row : tx.exec_params(
+                 "SELECT key, value FROM study_values WHERE study_id=$1 ORDER BY key", study))
+          values[text(row[0])] = nlohmann::json::parse(text(row[1]));
+        return values;
+      });
 }
 
 TrialRecord PostgresStorage::add_trial(StudyId study, const TrialSpec& spec) {
@@ -421,7 +440,7 @@ TrialRecord PostgresStorage::add_trial(StudyId study, const TrialSpec& spec) {
 
 TrialRecord PostgresStorage::trial(TrialId id) {
   std::lock_guard lock(mutex_);
-  return transact<pqxx::work>("reading a trial", [&](pqxx::transaction_base& tx, bool) {
+  return transact<pqxx::nontransaction>("reading a trial", [&](pqxx::transaction_base& tx, bool) {
     const auto rows =
         tx.exec_params(std::string("SELECT ") + kTrialColumns + " FROM trials WHERE id=$1", id);
     if (rows.empty()) throw std::out_of_range("no trial " + std::to_string(id));
@@ -432,7 +451,7 @@ TrialRecord PostgresStorage::trial(TrialId id) {
 std::vector<TrialRecord> PostgresStorage::list_trials(StudyId study,
                                                       std::optional<std::string> step) {
   std::lock_guard lock(mutex_);
-  return transact<pqxx::work>("listing trials", [&](pqxx::transaction_base& tx, bool) {
+  return transact<pqxx::nontransaction>("listing trials", [&](pqxx::transaction_base& tx, bool) {
     std::vector<TrialRecord> trials;
     const auto rows =
         step ? tx.exec_params(std::string("SELECT ") + kTrialColumns +
@@ -450,7 +469,7 @@ std::vector<TrialRecord> PostgresStorage::list_trials(StudyId study,
 void PostgresStorage::set_trial_state(TrialId id, TrialState state,
                                       std::optional<double> objective) {
   std::lock_guard lock(mutex_);
-  transact<pqxx::work>("updating a trial", [&](pqxx::transaction_base& tx, bool) {
+  transact<pqxx::nontransaction>("updating a trial", [&](pqxx::transaction_base& tx, bool) {
     tx.exec_params("UPDATE trials SET state=$1, objective=$2 WHERE id=$3",
                    std::string(to_string(state)), objective, id);
     return 0;
@@ -504,7 +523,7 @@ std::vector<RunId> PostgresStorage::enqueue_runs(TrialId trial, std::span<const 
 
 RunRecord PostgresStorage::run(RunId id) {
   std::lock_guard lock(mutex_);
-  return transact<pqxx::work>("reading a run", [&](pqxx::transaction_base& tx, bool) {
+  return transact<pqxx::nontransaction>("reading a run", [&](pqxx::transaction_base& tx, bool) {
     const auto rows =
         tx.exec_params(std::string("SELECT ") + kRunColumns + " FROM runs r WHERE r.id=$1", id);
     if (rows.empty()) throw std::out_of_range("no run " + std::to_string(id));
@@ -521,6 +540,7 @@ RunId PostgresStorage::import_run(TrialId trial, const RunRecord& run) {
     return finished ? std::optional<std::string>(value) : std::nullopt;
   };
   return transact<pqxx::work>("importing a run", [&](pqxx::transaction_base& tx, bool retrying) {
+    tx.exec("SET LOCAL synchronous_commit TO ON");
     const auto owner = tx.exec_params("SELECT study_id FROM trials WHERE id=$1", trial);
     if (owner.empty()) throw std::out_of_range("no trial " + std::to_string(trial));
     const auto rows = tx.exec_params(
@@ -559,7 +579,7 @@ RunId PostgresStorage::import_run(TrialId trial, const RunRecord& run) {
 
 std::vector<RunRecord> PostgresStorage::list_runs(StudyId study, const RunFilter& filter) {
   std::lock_guard lock(mutex_);
-  return transact<pqxx::work>("listing runs", [&](pqxx::transaction_base& tx, bool) {
+  return transact<pqxx::nontransaction>("listing runs", [&](pqxx::transaction_base& tx, bool) {
     const std::optional<std::string> state =
         filter.state ? std::optional<std::string>(std::string(to_string(*filter.state)))
                      : std::nullopt;
@@ -607,7 +627,7 @@ void PostgresStorage::heartbeat(WorkerId worker) {
 
 void PostgresStorage::unregister_worker(WorkerId worker) {
   std::lock_guard lock(mutex_);
-  transact<pqxx::work>("stopping a worker", [&](pqxx::transaction_base& tx, bool) {
+  transact<pqxx::nontransaction>("stopping a worker", [&](pqxx::transaction_base& tx, bool) {
     tx.exec_params(
         std::string("UPDATE workers SET stopped_at=coalesce(stopped_at, ") + kNow + ") WHERE id=$1",
         worker);
@@ -617,7 +637,7 @@ void PostgresStorage::unregister_worker(WorkerId worker) {
 
 std::vector<WorkerRecord> PostgresStorage::list_workers(StudyId study) {
   std::lock_guard lock(mutex_);
-  return transact<pqxx::work>("listing workers", [&](pqxx::transaction_base& tx, bool) {
+  return transact<pqxx::nontransaction>("listing workers", [&](pqxx::transaction_base& tx, bool) {
     std::vector<WorkerRecord> workers;
     for (const auto& row : tx.exec_params(
              "SELECT w.id, w.host, w.pid, w.job_id, w.started_at, w.heartbeat_at, "
@@ -746,7 +766,7 @@ std::int64_t PostgresStorage::requeue_stale_runs(StudyId study, std::chrono::sec
 
 StudyCounts PostgresStorage::counts(StudyId study) {
   std::lock_guard lock(mutex_);
-  return transact<pqxx::work>("counting runs", [&](pqxx::transaction_base& tx, bool) {
+  return transact<pqxx::nontransaction>("counting runs", [&](pqxx::transaction_base& tx, bool) {
     StudyCounts counts;
     counts.trials = tx.exec_params1("SELECT count(*) FROM trials WHERE study_id=$1", study)[0]
                         .as<std::int64_t>();
@@ -762,6 +782,21 @@ StudyCounts PostgresStorage::counts(StudyId study) {
         counts.finished_by_outcome[*outcome] = row[1].as<std::int64_t>();
     return counts;
   });
+}
+
+std::map<RunState, std::int64_t> PostgresStorage::unfinished_runs(StudyId study) {
+  std::lock_guard lock(mutex_);
+  return transact<pqxx::nontransaction>(
+      "counting unfinished runs", [&](pqxx::transaction_base& tx, bool) {
+        std::map<RunState, std::int64_t> out;
+        for (const auto& row :
+             tx.exec_params("SELECT state, count(*) FROM runs WHERE study_id=$1 AND state IN "
+                            "('queued', 'running', 'interrupted') GROUP BY state",
+                            study))
+          if (const auto state = parse_run_state(text(row[0])))
+            out[*state] = row[1].as<std::int64_t>();
+        return out;
+      });
 }
 
 }  // namespace slamtune::study

@@ -4,6 +4,8 @@
 // - every call is one short transaction (READ COMMITTED), so no lock is held across a run;
 // - claim_run() is one UPDATE of the oldest queued row picked FOR UPDATE SKIP LOCKED: workers
 //   never wait on each other's claims and no run is handed out twice;
+// - a result is durable when finish_run() returns; other writes commit asynchronously (see
+//   use_asynchronous_commits() for why that loses nothing);
 // - a lost connection is retried with backoff (a server restart, a network blip). A statement
 //   whose commit is in doubt is made safe to repeat: a claim carries a token, so a claim that
 //   did commit is found again instead of claiming a second run, and a finish that did commit is
@@ -67,6 +69,7 @@ class PostgresStorage final : public Storage {
   std::int64_t requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) override;
 
   StudyCounts counts(StudyId study) override;
+  std::map<RunState, std::int64_t> unfinished_runs(StudyId study) override;
 
   // How many times a lost connection was re-established (for tests and `study status`).
   std::int64_t reconnects() const { return reconnects_; }
@@ -79,6 +82,7 @@ class PostgresStorage final : public Storage {
   template <class Transaction, class Body>
   auto transact(const char* what, Body&& body);
   void connect();
+  void use_asynchronous_commits();
   void create_or_check_schema();
   bool store_result(RunId id, WorkerId worker, const RunResultRecord& result, RunState state);
 

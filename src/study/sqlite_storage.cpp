@@ -643,4 +643,17 @@ StudyCounts SqliteStorage::counts(StudyId study) {
   return counts;
 }
 
+std::map<RunState, std::int64_t> SqliteStorage::unfinished_runs(StudyId study) {
+  std::lock_guard lock(mutex_);
+  // runs_by_state (study_id, state, id) finds the few unfinished rows directly.
+  Statement select(db_,
+                   "SELECT state, count(*) FROM runs WHERE study_id=? AND state IN "
+                   "('queued', 'running', 'interrupted') GROUP BY state");
+  select.bind(1, study);
+  std::map<RunState, std::int64_t> out;
+  while (select.step())
+    if (const auto state = parse_run_state(select.text(0))) out[*state] = select.int64(1);
+  return out;
+}
+
 }  // namespace slamtune::study

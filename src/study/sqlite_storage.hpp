@@ -50,6 +50,7 @@ class SqliteStorage final : public Storage {
   std::int64_t requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) override;
 
   StudyCounts counts(StudyId study) override;
+  std::map<RunState, std::int64_t> unfinished_runs(StudyId study) override;
 
  private:
   void create_or_check_schema();

@@ -214,6 +214,9 @@ class Storage {
   virtual std::int64_t requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) = 0;
 
   virtual StudyCounts counts(StudyId study) = 0;
+  // Runs by state, unfinished states only (queued, running, interrupted): what a driver
+  // polls while it waits, at a cost that does not grow with the runs already finished.
+  virtual std::map<RunState, std::int64_t> unfinished_runs(StudyId study) = 0;
 };
 
 // Opens a storage by URL: "sqlite:PATH" (file created if absent), "sqlite::memory:" (one
