@@ -47,6 +47,11 @@ case "$action" in
     mkdir -p "$dir"
     if [ ! -d "$dir/data" ]; then
       [ ${#as_owner[@]} -gt 0 ] && chown "$owner" "$dir"
+      if [ ${#as_owner[@]} -gt 0 ] && ! runuser -u "$owner" -- test -x "$dir"; then
+        echo "postgres-private: the '$owner' user cannot enter $dir (a parent folder is" \
+          "private); use a folder it can reach, e.g. under /tmp" >&2
+        exit 1
+      fi
       "${as_owner[@]}" "$bin/initdb" -D "$dir/data" -U slamtune --auth=trust -E UTF8 \
         --locale=C.UTF-8 >"$dir/initdb.log" 2>&1 || {
         echo "postgres-private: initdb failed, see $dir/initdb.log:" >&2

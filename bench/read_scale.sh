@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Reads of a study of 1,000,000 runs (issue 17: `study status`, `export` and `report` < 2 s each
+# on SQLite and PostgreSQL, with a bounded number of queries). A small study is run for real
+# (fake_slam, 24 runs), then its training step is cloned in SQL to RUNS runs, and the three
+# verbs are timed with hyperfine on each backend.
+#   bash bench/read_scale.sh [RUNS]        (default 1000000; needs build/bin and hyperfine)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+runs=${1:-1000000}
+work=$(mktemp -d /tmp/slamtune-read-scale-XXXXXX)
+chmod 755 "$work"  # the server runs as the postgres user
+pg_dir=$work/pg
+url=$(bash scripts/postgres-private.sh up "$pg_dir")
+trap 'bash scripts/postgres-private.sh down "$pg_dir"; rm -rf "$work"' EXIT
+bin=build/bin
+for s in train test-a; do "$bin/slamtune" synth --preset small --frames 10 --quiet --out "$work/$s"; done
+write_study() {  # $1: storage URL
+  cat >"$work/study.yaml" <<YAML
+study: scale
+seed: 4
+workers: 2
+storage: $1
+target:
+  kind: command
+  executable: $PWD/$bin/fake_slam
+  command: ["{executable}", --truth, "{sequence}/poses.txt", --first, "{first_frame}",
+            --frames, "10", --output, "{output}", --seed, "{seed}", --noise, "{param:noise}"]
+  parameters:
+    - {name: noise, type: float, default: 0.2, min: 0}
+sequences: {train: train, test-a: test-a}
+space:
+  noise: {type: float, min: 0.001, max: 0.25, log: true}
+steps:
+  - baseline: {sequences: [train, test-a], repeats: 6}
+  - train: {name: rs, sequences: [train], optimizer: {kind: random}, budget: {runs: 8}}
+  - select: {top: 1, fallback: best}
+  - test: {name: test-full, sequences: [test-a], repeats: 4}
+YAML
+}
+# Clone the training trials (with their runs) until the study holds $runs runs. Plain SQL that
+# both databases take: new trials numbered after the last, runs copied from trial 'rs' #0.
+clone_sql() {
+  cat <<SQL
+INSERT INTO trials(study_id, number, step, key, config, state, objective, attributes, created_at)
+SELECT t.study_id, 100000 + g, t.step, 'clone-' || g, t.config, t.state, t.objective, t.attributes, t.created_at
+FROM trials t, generate_series(1, $((runs - 24))) g
+WHERE t.id = (SELECT min(id) FROM trials WHERE step = 'rs');
+INSERT INTO runs(study_id, trial_id, sequence, sequence_path, first_frame, end_frame, seed, fidelity,
+  repeat, state, attempts, queued_at, started_at, finished_at, outcome, cause, exit_code, signal,
+  metrics, wall_seconds, cpu_seconds, peak_rss_kb, workdir, stdout_log, stderr_log, trajectory, stderr_tail)
+SELECT r.study_id, c.id, r.sequence, r.sequence_path, r.first_frame, r.end_frame, r.seed, r.fidelity,
+  r.repeat, r.state, r.attempts, r.queued_at, r.started_at, r.finished_at, r.outcome, r.cause,
+  r.exit_code, r.signal, r.metrics, r.wall_seconds, r.cpu_seconds, r.peak_rss_kb, r.workdir,
+  r.stdout_log, r.stderr_log, r.trajectory, r.stderr_tail
+FROM trials c JOIN runs r ON r.trial_id = (SELECT min(id) FROM trials WHERE step = 'rs')
+WHERE c.key LIKE 'clone-%';
+SQL
+}
+measure() {  # $1: label
+  echo "== $1: $("$bin/slamtune" study status "$work/study.yaml" | head -1)"
+  hyperfine -N -w 1 -r 3 \
+    "$bin/slamtune study status $work/study.yaml" \
+    "$bin/slamtune export $work/study.yaml --format csv --out $work/export" \
+    "$bin/slamtune report $work/study.yaml --out $work/report" 2>&1 | grep -E "Benchmark|Time"
+}
+# SQLite
+write_study "sqlite:$work/scale.db"
+"$bin/slamtune" study run "$work/study.yaml" --quiet --work "$work/runs" >/dev/null
+sed 's/generate_series(1, \([0-9]*\)) g/(WITH RECURSIVE s(g) AS (SELECT 1 UNION ALL SELECT g + 1 FROM s WHERE g < \1) SELECT g FROM s) AS s/' <(clone_sql) |
+  sqlite3 "$work/scale.db"
+measure "SQLite, $runs runs"
+# PostgreSQL
+write_study "$url"
+"$bin/slamtune" study run "$work/study.yaml" --quiet --work "$work/runs-pg" >/dev/null
+clone_sql | psql "$url" -q
+measure "PostgreSQL, $runs runs"
