@@ -244,8 +244,16 @@ PostgresStorage::PostgresStorage(const std::string& url, PostgresOptions options
     connection_ = std::make_unique<PostgresConnection>(conninfo_);
     use_asynchronous_commits();
   } catch (const std::exception& e) {
-    std::string why = e.what();
-    while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+    // libpq's message spans lines ("...failed: Connection refused\n\tIs the server running...").
+    std::string why;
+    for (const char c : std::string(e.what())) {
+      if (c == '\n' || c == '\t') {
+        if (!why.empty() && why.back() != ' ') why += ' ';
+      } else {
+        why += c;
+      }
+    }
+    while (!why.empty() && why.back() == ' ') why.pop_back();
     std::string hint = "check the URL (postgresql://USER@HOST:PORT/DATABASE)";
     if (why.find("refused") != std::string::npos || why.find("timeout") != std::string::npos)
       hint =
