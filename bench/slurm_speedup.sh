@@ -23,9 +23,12 @@ target:
   kind: command
   executable: $bin/fake_slam
   command: ["{executable}", --mode, spin, --cpu-ms, "1000", --truth, "{sequence}/poses.txt",
-            --frames, "10", --output, "{output}", --seed, "{seed}"]
+            --frames, "10", --output, "{output}", --seed, "{seed}", --noise, "{param:noise}"]
+  parameters:
+    - {name: noise, type: float, default: 0.05, min: 0}
 sequences: {a: a, b: b}
-space: {}
+space:
+  noise: {type: float, min: 0.01, max: 0.1}
 steps:
   - baseline: {sequences: [a, b], repeats: $((runs / 2))}
 YAML
