@@ -13,9 +13,12 @@
 #include <tuple>
 
 #include "core/input_error.hpp"
+#include "study/postgres_rows.hpp"
 #include "study/process_liveness.hpp"
 
 namespace slamtune::study {
+
+using namespace postgres_rows;
 
 struct PostgresConnection {
   explicit PostgresConnection(const std::string& conninfo) : connection(conninfo) {}
@@ -108,89 +111,6 @@ CREATE INDEX workers_by_study ON workers(study_id);
 
 // Any constant: the lock that serialises schema creation between processes starting at once.
 constexpr std::int64_t kSchemaLock = 0x51a3700e;
-
-constexpr const char* kRunColumns =
-    "r.id, r.trial_id, r.study_id, r.sequence, r.sequence_path, r.first_frame, r.end_frame, "
-    "r.seed, r.fidelity, r.repeat, r.state, r.attempts, r.worker_id, r.queued_at, r.started_at, "
-    "r.finished_at, r.outcome, r.cause, r.exit_code, r.signal, r.metrics, r.wall_seconds, "
-    "r.cpu_seconds, r.peak_rss_kb, r.workdir, r.stdout_log, r.stderr_log, r.trajectory, "
-    "r.stderr_tail";
-
-constexpr const char* kTrialColumns =
-    "id, study_id, number, step, key, config, state, objective, attributes";
-
-std::string text(const pqxx::field& f) {
-  return f.is_null() ? std::string() : std::string(f.c_str());
-}
-std::optional<std::int64_t> optional_int(const pqxx::field& f) {
-  if (f.is_null()) return std::nullopt;
-  return f.as<std::int64_t>();
-}
-double real(const pqxx::field& f) {
-  return f.is_null() ? 0.0 : f.as<double>();
-}
-
-nlohmann::json parse_json_column(const std::string& value) {
-  if (value.empty()) return nlohmann::json::object();
-  return nlohmann::json::parse(value);
-}
-
-RunRecord read_run(const pqxx::row& row) {
-  RunRecord r;
-  r.id = row[0].as<std::int64_t>();
-  r.trial = row[1].as<std::int64_t>();
-  r.study = row[2].as<std::int64_t>();
-  r.spec.sequence = text(row[3]);
-  r.spec.sequence_path = text(row[4]);
-  r.spec.first_frame = row[5].as<std::int64_t>();
-  r.spec.end_frame = row[6].as<std::int64_t>();
-  r.spec.seed = std::bit_cast<std::uint64_t>(row[7].as<std::int64_t>());
-  r.spec.fidelity = row[8].as<double>();
-  r.spec.repeat = row[9].as<std::int64_t>();
-  r.state = parse_run_state(text(row[10])).value_or(RunState::queued);
-  r.attempts = row[11].as<std::int64_t>();
-  r.worker = optional_int(row[12]);
-  r.queued_at = real(row[13]);
-  r.started_at = real(row[14]);
-  r.finished_at = real(row[15]);
-  if (!row[16].is_null()) {
-    RunResultRecord result;
-    result.outcome = target::parse_outcome(text(row[16])).value_or(target::Outcome::crashed);
-    result.cause = text(row[17]);
-    if (const auto code = optional_int(row[18])) result.exit_code = static_cast<int>(*code);
-    if (const auto sig = optional_int(row[19])) result.signal = static_cast<int>(*sig);
-    result.metrics = parse_json_column(text(row[20]));
-    result.wall_seconds = real(row[21]);
-    result.cpu_seconds = real(row[22]);
-    result.peak_rss_kb = optional_int(row[23]).value_or(0);
-    result.workdir = text(row[24]);
-    result.stdout_log = text(row[25]);
-    result.stderr_log = text(row[26]);
-    result.trajectory = text(row[27]);
-    result.stderr_tail = text(row[28]);
-    r.result = std::move(result);
-  }
-  return r;
-}
-
-TrialRecord read_trial(const pqxx::row& row) {
-  TrialRecord t;
-  t.id = row[0].as<std::int64_t>();
-  t.study = row[1].as<std::int64_t>();
-  t.number = row[2].as<std::int64_t>();
-  t.step = text(row[3]);
-  t.key = text(row[4]);
-  t.config = config_from_json(nlohmann::json::parse(text(row[5])));
-  t.state = parse_trial_state(text(row[6])).value_or(TrialState::pending);
-  if (!row[7].is_null()) t.objective = row[7].as<double>();
-  t.attributes = parse_json_column(text(row[8]));
-  return t;
-}
-
-StudyInfo read_study(const pqxx::row& row) {
-  return StudyInfo{row[0].as<std::int64_t>(), text(row[1]), parse_json_column(text(row[2])),
-                   real(row[3])};
-}
 
 // A connection that went away (server restart, network) rather than a statement that failed.
 // 08: connection exceptions; 57P01-57P03: the server is shutting down or starting up.

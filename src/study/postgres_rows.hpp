@@ -1,0 +1,23 @@
+#pragma once
+// Rows of the PostgreSQL backend's tables as Storage's records: the column lists every query of
+// runs and trials selects, and their readers (shared by postgres_storage.cpp and the dashboard
+// reads).
+
+#include <pqxx/pqxx>
+#include <string>
+
+#include "study/storage.hpp"
+
+namespace slamtune::study::postgres_rows {
+
+extern const char* const kRunColumns;    // of "runs r", in read_run's order
+extern const char* const kTrialColumns;  // of "trials", in read_trial's order
+
+std::string text(const pqxx::field& f);  // "" for NULL
+std::optional<std::int64_t> optional_int(const pqxx::field& f);
+double real(const pqxx::field& f);  // 0 for NULL
+RunRecord read_run(const pqxx::row& row);
+TrialRecord read_trial(const pqxx::row& row);
+StudyInfo read_study(const pqxx::row& row);
+
+}  // namespace slamtune::study::postgres_rows
