@@ -127,6 +127,8 @@ std::string render_cell(const Cell& cell) {
   return out + "</td>";
 }
 
+}  // namespace
+
 // Each table in a box that scrolls sideways: a table that still does not fit (many columns of
 // numbers, which never wrap) scrolls on its own instead of widening the page.
 std::string render_table(const Table& table) {
@@ -143,7 +145,34 @@ std::string render_table(const Table& table) {
   return out + "</tbody></table></div>\n";
 }
 
-}  // namespace
+std::string inline_svg(const std::string& svg, const std::string& id_prefix) {
+  return prefix_svg_ids(strip_xml_declaration(svg), id_prefix);
+}
+
+std::string render_section_body(const Section& section, std::size_t& figure_count) {
+  std::string out;
+  for (const auto& p : section.paragraphs) out += "<p>" + html_escape(p) + "</p>\n";
+  for (const auto& figure : section.figures) {
+    out += "<figure>";
+    if (!figure.svg.empty()) {
+      out += inline_svg(figure.svg, fmt::format("f{}-", figure_count));
+      ++figure_count;
+    } else if (!figure.png.empty()) {
+      out += "<img alt=\"" + html_escape(figure.caption) + "\" src=\"data:image/png;base64," +
+             base64_encode(figure.png) + "\">";
+    }
+    if (!figure.caption.empty()) {
+      out += "<figcaption>" + html_escape(figure.caption) + "</figcaption>";
+    }
+    out += "</figure>\n";
+  }
+  for (const auto& table : section.tables) out += render_table(table);
+  return out;
+}
+
+std::string page_style() {
+  return kStyle;
+}
 
 std::string render_html(const HtmlPage& page) {
   std::string out = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">";
@@ -163,22 +192,7 @@ std::string render_html(const HtmlPage& page) {
   for (std::size_t i = 0; i < page.sections.size(); ++i) {
     const auto& section = page.sections[i];
     out += fmt::format("<section id=\"s{}\"><h2>{}</h2>\n", i, html_escape(section.heading));
-    for (const auto& p : section.paragraphs) out += "<p>" + html_escape(p) + "</p>\n";
-    for (const auto& figure : section.figures) {
-      out += "<figure>";
-      if (!figure.svg.empty()) {
-        out += prefix_svg_ids(strip_xml_declaration(figure.svg), fmt::format("f{}-", figure_count));
-        ++figure_count;
-      } else if (!figure.png.empty()) {
-        out += "<img alt=\"" + html_escape(figure.caption) + "\" src=\"data:image/png;base64," +
-               base64_encode(figure.png) + "\">";
-      }
-      if (!figure.caption.empty()) {
-        out += "<figcaption>" + html_escape(figure.caption) + "</figcaption>";
-      }
-      out += "</figure>\n";
-    }
-    for (const auto& table : section.tables) out += render_table(table);
+    out += render_section_body(section, figure_count);
     out += "</section>\n";
   }
   return out + "</body></html>\n";

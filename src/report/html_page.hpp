@@ -30,6 +30,15 @@ struct HtmlPage {
 };
 
 std::string render_html(const HtmlPage& page);
+// Pieces of render_html, for other pages built of the same parts (the live dashboard):
+// a section's paragraphs, figures and tables (not its heading); `figure_count` numbers the
+// inline SVGs of one page so their ids stay apart.
+std::string render_section_body(const Section& section, std::size_t& figure_count);
+std::string render_table(const Table& table);
+// An SVG document as an inline element: the XML declaration dropped, its ids prefixed.
+std::string inline_svg(const std::string& svg, const std::string& id_prefix);
+// The page's style sheet (no <style> tags).
+std::string page_style();
 std::string html_escape(const std::string& text);
 std::string base64_encode(const std::vector<std::uint8_t>& bytes);
 

@@ -13,6 +13,7 @@
 #include "report/exports.hpp"
 #include "report/html_page.hpp"
 #include "report/plots.hpp"
+#include "report/study_sections.hpp"
 #include "report/study_tables.hpp"
 #include "target/pose_frames.hpp"
 #include "traj/ape.hpp"
@@ -29,13 +30,9 @@ std::string read_text(const std::filesystem::path& path) {
   return s.str();
 }
 
-// Saves the figure both ways and returns the SVG for inlining.
-template <class Draw>
 Figure figure(const std::filesystem::path& dir, const std::string& name, const std::string& caption,
-              Draw draw) {
-  draw(dir / (name + ".svg"));
-  draw(dir / (name + ".png"));
-  return {caption, read_text(dir / (name + ".svg")), {}};
+              const std::function<void(const std::filesystem::path&)>& draw) {
+  return draw_figure({dir, true}, name, caption, draw);
 }
 
 Table cut(Table table, std::size_t max_rows, std::vector<std::string>& notes) {
@@ -47,18 +44,29 @@ Table cut(Table table, std::size_t max_rows, std::vector<std::string>& notes) {
   return table;
 }
 
+}  // namespace
+
+Figure draw_figure(const FigureFiles& files, const std::string& name, const std::string& caption,
+                   const std::function<void(const std::filesystem::path&)>& draw) {
+  draw(files.dir / (name + ".svg"));
+  if (files.png) draw(files.dir / (name + ".png"));
+  return {caption, read_text(files.dir / (name + ".svg")), {}};
+}
+
 // Each run's estimate against the ground truth of the frames it tracked, paired the way the
 // run's ATE was (target::frames_of_poses: by stamp, or the first frames for KITTI output), then
 // SE(3)-aligned; everything re-anchored at the range's first ground-truth pose.
-std::optional<Figure> top_view(
-    const method::StudyFile& file, const std::string& sequence,
-    const std::vector<std::pair<std::string, const method::RunView*>>& runs,
-    const std::filesystem::path& dir) {
+std::variant<Figure, std::string> top_view_figure(const method::StudyFile& file,
+                                                  const std::string& sequence,
+                                                  const std::vector<TopViewRun>& runs,
+                                                  const FigureFiles& files) {
   const auto* entry = file.find_sequence(sequence);
-  if (!entry) return std::nullopt;
+  if (!entry) return fmt::format("the study file names no sequence '{}'", sequence);
+  std::vector<std::string> skipped;
   try {
     const auto whole = dataset::open_stereo_sequence(entry->path);
-    if (!whole.ground_truth) return std::nullopt;
+    if (!whole.ground_truth)
+      return fmt::format("sequence {} ({}) has no ground truth", sequence, entry->path.string());
     const auto gt_all = traj::read_trajectory(*whole.ground_truth, traj::TrajectoryFormat::kitti,
                                               {}, [](const std::string&) {});
     std::vector<TopViewSeries> series;
@@ -66,10 +74,20 @@ std::optional<Figure> top_view(
     // Runs mostly share a frame range: open the sequence once per range.
     std::map<std::pair<std::size_t, std::size_t>, target::SequenceRef> ranges;
     for (const auto& [label, run] : runs) {
-      if (!run || run->trajectory.empty() || !std::filesystem::exists(run->trajectory)) continue;
+      if (!run || run->trajectory.empty()) {
+        skipped.push_back(label + ": the run stored no trajectory");
+        continue;
+      }
+      if (!std::filesystem::exists(run->trajectory)) {
+        skipped.push_back(label + ": its trajectory " + run->trajectory + " is gone");
+        continue;
+      }
       const auto first = static_cast<std::size_t>(run->first_frame);
       const auto end = static_cast<std::size_t>(run->end_frame);
-      if (end <= first || end > gt_all.size()) continue;
+      if (end <= first || end > gt_all.size()) {
+        skipped.push_back(label + ": its frame range is outside the ground truth");
+        continue;
+      }
       auto [at, added] = ranges.try_emplace({first, end});
       if (added) {
         at->second = target::sequence_ref(dataset::open_stereo_sequence(entry->path, {first, end}),
@@ -79,7 +97,10 @@ std::optional<Figure> top_view(
       auto estimate = target::read_run_estimate(run->trajectory, traj::TrajectoryFormat::automatic);
       const auto paired = target::frames_of_poses(estimate, range);
       const auto* frame_of = std::get_if<std::vector<std::size_t>>(&paired);
-      if (!frame_of || frame_of->size() < 3) continue;
+      if (!frame_of || frame_of->size() < 3) {
+        skipped.push_back(label + ": fewer than 3 of its poses pair with ground-truth frames");
+        continue;
+      }
       auto reference = target::ground_truth_of_frames(gt_all, range, *frame_of);
       estimate.stamps.clear();
       const Eigen::Isometry3d anchor = gt_all.pose(first).inverse();
@@ -95,18 +116,24 @@ std::optional<Figure> top_view(
       series.push_back(
           {fmt::format("{} (ATE {:.3f} m)", label, result.stats.rmse), std::move(estimate)});
     }
-    if (series.empty()) return std::nullopt;
+    if (series.empty()) {
+      return skipped.empty() ? std::string("no run to draw")
+                             : fmt::format("{}", fmt::join(skipped, "; "));
+    }
     const std::string name = "top_view_" + sequence;
-    return figure(
-        dir, name,
+    return draw_figure(
+        files, name,
         fmt::format("Top view of {}: ground truth against the estimates (SE(3)-aligned)", sequence),
         [&](const std::filesystem::path& f) {
           plot_top_view(truth, series, fmt::format("{}: top view", sequence), f);
         });
-  } catch (const std::exception&) {
-    return std::nullopt;  // a run's files may have been cleaned up; the tables still stand
+  } catch (const std::exception& e) {
+    // A run's files may have been cleaned up; the tables still stand.
+    return fmt::format("cannot read the files: {}", e.what());
   }
 }
+
+namespace {
 
 // Which interval rule a step used, in words a reader can check.
 std::string interval_rule_text(IntervalKind kind, double level) {
@@ -179,6 +206,80 @@ Section importance_section(const method::TrainResult& train, const method::Study
 
 }  // namespace
 
+Section recommendation_section(const method::StudyFile& file, const method::StudyResults& results) {
+  Section answer{"Recommendation", {}, {}, {}};
+  try {
+    const auto rec = method::recommend(file, results);
+    answer.paragraphs = method::recommendation_lines(rec);
+  } catch (const InputError& e) {
+    answer.paragraphs.push_back(
+        "No recommendation: no config has been shown to be better than the default on "
+        "sequences the tuning never saw. The trained configs below are the best on training "
+        "only; do not use one on that basis.");
+    answer.paragraphs.push_back(e.what());
+  }
+  return answer;
+}
+
+std::optional<Section> sensitivity_section(const method::StudyResults& results,
+                                           const FigureFiles& files) {
+  if (!results.sensitivity || results.sensitivity->influences.empty()) return std::nullopt;
+  const auto& sens = *results.sensitivity;
+  Section s{"Sensitivity: Spearman's rho per parameter",
+            {"One-at-a-time sweep, all other parameters at default; rho between value and mean "
+             "ATE, ranked by |rho|, with a p-value (exact permutation for n <= 10, else t) and "
+             "a 95% percentile bootstrap interval. Failed runs are outcomes, never numbers: "
+             "rho_failure_aware ranks every run with failures worst (tied), and a parameter "
+             "whose values make runs fail is marked 'fails at K of N values'."},
+            {sensitivity_table(sens)},
+            {}};
+  // The values at which runs failed, with their failure rate (every value: the exports).
+  auto failing = sensitivity_points_table(sens);
+  failing.title = "Swept values at which runs failed (failure rate per value)";
+  std::erase_if(failing.rows, [](const auto& row) {
+    const auto* failures = std::get_if<std::int64_t>(&row[4]);
+    return !failures || *failures == 0;
+  });
+  if (!failing.rows.empty()) s.tables.push_back(std::move(failing));
+  s.figures.push_back(draw_figure(files, "sensitivity", "Spearman's rho with bootstrap CIs",
+                                  [&](const auto& f) { plot_sensitivity(sens, f); }));
+  s.figures.push_back(draw_figure(files, "sweeps", "Mean ATE against each swept value",
+                                  [&](const auto& f) { plot_sweeps(sens, f); }));
+  return s;
+}
+
+Figure convergence_figure(const method::StudyFile& file, const method::StudyResults& results,
+                          const FigureFiles& files) {
+  return draw_figure(files, "convergence",
+                     "Best objective so far against runs and against run time",
+                     [&](const auto& f) { plot_convergence(results.trains, file.workers, f); });
+}
+
+Section test_section(const method::StudyFile& file, const method::TestResult& test,
+                     const FigureFiles& files) {
+  Section s{fmt::format("Test '{}' ({} run{} per sequence)", test.name, test.repeats,
+                        test.repeats == 1 ? "" : "s"),
+            {"optimal: candidate (CI) below the default's lower bound; under-performing: above "
+             "its upper bound; proximal otherwise; failure counted apart."},
+            {rates_table(test), error_reduction_table(test), test_runs_table(test)},
+            {}};
+  for (const auto& step : file.steps) {
+    const auto* t = std::get_if<method::TestStep>(&step);
+    if (t && t->name == test.name && t->repeats > 1) {
+      s.paragraphs.push_back(interval_rule_text(t->interval, t->level));
+      const auto warning = interval_warning(t->repeats, t->interval);
+      if (!warning.empty()) s.paragraphs.push_back("Warning: " + warning + ".");
+    }
+  }
+  if (!test.candidates.empty()) {
+    s.figures.push_back(
+        draw_figure(files, "test_" + test.name,
+                    "Candidates against the default's CI per sequence (thesis Fig. 4.1)",
+                    [&](const auto& f) { plot_test_intervals(test, f); }));
+  }
+  return s;
+}
+
 std::filesystem::path write_study_report(const method::StudyFile& file,
                                          const method::StudyResults& results,
                                          const std::filesystem::path& out,
@@ -195,18 +296,7 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
   // The study's answer comes first: one config, or keep the default, with the held-out
   // evidence. Without a race nothing has been shown to beat the default, and the page says so
   // before any trained config appears.
-  Section answer{"Recommendation", {}, {}, {}};
-  try {
-    const auto rec = method::recommend(file, results);
-    answer.paragraphs = method::recommendation_lines(rec);
-  } catch (const InputError& e) {
-    answer.paragraphs.push_back(
-        "No recommendation: no config has been shown to be better than the default on "
-        "sequences the tuning never saw. The trained configs below are the best on training "
-        "only; do not use one on that basis.");
-    answer.paragraphs.push_back(e.what());
-  }
-  page.sections.push_back(std::move(answer));
+  page.sections.push_back(recommendation_section(file, results));
 
   Section summary{"Summary", {}, {}, {}};
   if (results.sensitivity && results.sensitivity->placebo_significant) {
@@ -279,35 +369,12 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
     }
     page.sections.push_back(std::move(s));
   }
-  if (results.sensitivity && !results.sensitivity->influences.empty()) {
-    const auto& sens = *results.sensitivity;
-    Section s{"Sensitivity: Spearman's rho per parameter",
-              {"One-at-a-time sweep, all other parameters at default; rho between value and mean "
-               "ATE, ranked by |rho|, with a p-value (exact permutation for n <= 10, else t) and "
-               "a 95% percentile bootstrap interval. Failed runs are outcomes, never numbers: "
-               "rho_failure_aware ranks every run with failures worst (tied), and a parameter "
-               "whose values make runs fail is marked 'fails at K of N values'."},
-              {sensitivity_table(sens)},
-              {}};
-    // The values at which runs failed, with their failure rate (every value: the exports).
-    auto failing = sensitivity_points_table(sens);
-    failing.title = "Swept values at which runs failed (failure rate per value)";
-    std::erase_if(failing.rows, [](const auto& row) {
-      const auto* failures = std::get_if<std::int64_t>(&row[4]);
-      return !failures || *failures == 0;
-    });
-    if (!failing.rows.empty()) s.tables.push_back(std::move(failing));
-    s.figures.push_back(figure(figures, "sensitivity", "Spearman's rho with bootstrap CIs",
-                               [&](const auto& f) { plot_sensitivity(sens, f); }));
-    s.figures.push_back(figure(figures, "sweeps", "Mean ATE against each swept value",
-                               [&](const auto& f) { plot_sweeps(sens, f); }));
-    page.sections.push_back(std::move(s));
+  if (auto sensitivity = sensitivity_section(results, {figures, true})) {
+    page.sections.push_back(std::move(*sensitivity));
   }
   if (!results.trains.empty()) {
     Section s{"Training", {}, {}, {}};
-    s.figures.push_back(
-        figure(figures, "convergence", "Best objective so far against runs and against run time",
-               [&](const auto& f) { plot_convergence(results.trains, file.workers, f); }));
+    s.figures.push_back(convergence_figure(file, results, {figures, true}));
     for (const auto& train : results.trains) {
       s.paragraphs.push_back(fmt::format(
           "{} ({}): {} trials, {} runs, {:.0f} s of run time{}.", train.name, train.optimizer,
@@ -367,34 +434,14 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
     page.sections.push_back(std::move(s));
   }
   for (const auto& test : results.tests) {
-    Section s{fmt::format("Test '{}' ({} run{} per sequence)", test.name, test.repeats,
-                          test.repeats == 1 ? "" : "s"),
-              {"optimal: candidate (CI) below the default's lower bound; under-performing: above "
-               "its upper bound; proximal otherwise; failure counted apart."},
-              {rates_table(test), error_reduction_table(test), test_runs_table(test)},
-              {}};
-    for (const auto& step : file.steps) {
-      const auto* t = std::get_if<method::TestStep>(&step);
-      if (t && t->name == test.name && t->repeats > 1) {
-        s.paragraphs.push_back(interval_rule_text(t->interval, t->level));
-        const auto warning = interval_warning(t->repeats, t->interval);
-        if (!warning.empty()) s.paragraphs.push_back("Warning: " + warning + ".");
-      }
-    }
-    if (!test.candidates.empty()) {
-      s.figures.push_back(
-          figure(figures, "test_" + test.name,
-                 "Candidates against the default's CI per sequence (thesis Fig. 4.1)",
-                 [&](const auto& f) { plot_test_intervals(test, f); }));
-    }
-    page.sections.push_back(std::move(s));
+    page.sections.push_back(test_section(file, test, {figures, true}));
   }
   if (options.trajectories && !results.tests.empty() && results.baseline) {
     Section s{"Trajectories", {}, {}, {}};
     const auto& test = results.tests.front();
     for (std::size_t i = 0; i < test.references.size(); ++i) {
       const auto& sequence = test.references[i].sequence;
-      std::vector<std::pair<std::string, const method::RunView*>> runs;
+      std::vector<TopViewRun> runs;
       const auto b = results.baseline->sequences.find(sequence);
       if (b != results.baseline->sequences.end() && !b->second.runs.empty()) {
         runs.push_back({"default", &b->second.runs.front()});
@@ -403,7 +450,8 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
         runs.push_back(
             {test.candidates.front().score.name, &test.candidates.front().run_views[i].front()});
       }
-      if (auto f = top_view(file, sequence, runs, figures)) s.figures.push_back(std::move(*f));
+      auto drawn = top_view_figure(file, sequence, runs, {figures, true});
+      if (auto* f = std::get_if<Figure>(&drawn)) s.figures.push_back(std::move(*f));
     }
     if (!s.figures.empty()) page.sections.push_back(std::move(s));
   }

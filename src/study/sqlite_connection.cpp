@@ -23,10 +23,10 @@ bool is_busy(int rc) {
 
 }  // namespace
 
-Connection::Connection(const std::string& path) {
-  const int rc =
-      sqlite3_open_v2(path.c_str(), &db_,
-                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
+Connection::Connection(const std::string& path, Access access) {
+  const int mode = access == Access::read_only ? SQLITE_OPEN_READONLY
+                                               : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  const int rc = sqlite3_open_v2(path.c_str(), &db_, mode | SQLITE_OPEN_NOMUTEX, nullptr);
   if (rc != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
@@ -154,6 +154,17 @@ WriteTransaction::~WriteTransaction() {
 void WriteTransaction::commit() {
   connection_.exec("COMMIT");
   open_ = false;
+}
+
+ReadTransaction::ReadTransaction(Connection& connection) : connection_(connection) {
+  connection_.exec("BEGIN");
+}
+
+ReadTransaction::~ReadTransaction() {
+  try {
+    connection_.exec("COMMIT");  // nothing was written: ends the snapshot
+  } catch (...) {  // the connection closes the transaction when it closes; nothing to add
+  }
 }
 
 }  // namespace slamtune::study::sqlite

@@ -14,10 +14,13 @@ struct sqlite3_stmt;
 
 namespace slamtune::study::sqlite {
 
+enum class Access { read_write, read_only };
+
 class Connection {
  public:
-  // Opens (creating) the database file; ":memory:" for an in-memory database.
-  explicit Connection(const std::string& path);
+  // Opens (creating, unless read-only) the database file; ":memory:" for an in-memory database.
+  // Read-only: SQLITE_OPEN_READONLY, the file must exist; every write fails.
+  explicit Connection(const std::string& path, Access access = Access::read_write);
   ~Connection();
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;
@@ -81,6 +84,19 @@ class WriteTransaction {
  private:
   Connection& connection_;
   bool open_ = true;
+};
+
+// BEGIN (deferred) ... COMMIT around several reads, so they see one snapshot; a reader in WAL
+// mode never blocks the writer, nor is blocked by it.
+class ReadTransaction {
+ public:
+  explicit ReadTransaction(Connection& connection);
+  ~ReadTransaction();
+  ReadTransaction(const ReadTransaction&) = delete;
+  ReadTransaction& operator=(const ReadTransaction&) = delete;
+
+ private:
+  Connection& connection_;
 };
 
 }  // namespace slamtune::study::sqlite

@@ -10,6 +10,7 @@
 
 #include "core/input_error.hpp"
 #include "study/process_liveness.hpp"
+#include "study/sqlite_rows.hpp"
 
 namespace slamtune::study {
 namespace {
@@ -92,14 +93,29 @@ CREATE INDEX runs_by_trial ON runs(trial_id);
 CREATE INDEX workers_by_study ON workers(study_id);
 )sql";
 
-constexpr const char* kRunColumns =
+// For the dashboard reads (sqlite_dashboard_reads.cpp): per-trial run counts and the latest
+// activity without touching the runs' wide rows, trials of a step in number order, and the
+// latest finish in O(log n).
+constexpr const char* kDashboardIndexes = R"sql(
+CREATE INDEX IF NOT EXISTS runs_by_study_trial ON runs(study_id, trial_id, state, outcome,
+  queued_at, started_at, finished_at);
+CREATE INDEX IF NOT EXISTS runs_by_finish ON runs(study_id, finished_at);
+CREATE INDEX IF NOT EXISTS runs_by_start ON runs(study_id, started_at);
+CREATE INDEX IF NOT EXISTS trials_by_step ON trials(study_id, step, number);
+)sql";
+
+}  // namespace
+
+namespace sqlite_rows {
+
+const char* const kRunColumns =
     "r.id, r.trial_id, r.study_id, r.sequence, r.sequence_path, r.first_frame, r.end_frame, "
     "r.seed, r.fidelity, r.repeat, r.state, r.attempts, r.worker_id, r.queued_at, r.started_at, "
     "r.finished_at, r.outcome, r.cause, r.exit_code, r.signal, r.metrics, r.wall_seconds, "
     "r.cpu_seconds, r.peak_rss_kb, r.workdir, r.stdout_log, r.stderr_log, r.trajectory, "
     "r.stderr_tail";
 
-constexpr const char* kTrialColumns =
+const char* const kTrialColumns =
     "id, study_id, number, step, key, config, state, objective, attributes";
 
 nlohmann::json parse_json_column(const std::string& text) {
@@ -163,17 +179,27 @@ StudyInfo read_study(const Statement& s) {
   return StudyInfo{s.int64(0), s.text(1), parse_json_column(s.text(2)), s.real(3)};
 }
 
-}  // namespace
+}  // namespace sqlite_rows
 
-SqliteStorage::SqliteStorage(const std::string& path)
-    : path_(path), db_([&] {
-        if (path != ":memory:") {
-          const auto parent = std::filesystem::path(path).parent_path();
-          std::error_code ec;
-          if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-        }
-        return path;
-      }()) {
+using namespace sqlite_rows;
+
+SqliteStorage::SqliteStorage(const std::string& path, sqlite::Access access)
+    : path_(path),
+      access_(access),
+      db_(
+          [&] {
+            if (path != ":memory:" && access == sqlite::Access::read_write) {
+              const auto parent = std::filesystem::path(path).parent_path();
+              std::error_code ec;
+              if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+            }
+            return path;
+          }(),
+          access) {
+  if (access == sqlite::Access::read_only) {
+    check_schema_read_only();
+    return;
+  }
   // WAL: readers do not block the writer and a commit is one append. synchronous=NORMAL keeps
   // every commit safe against a killed process (only an OS crash could lose the last ones).
   if (path != ":memory:") db_.exec("PRAGMA journal_mode=WAL");
@@ -194,13 +220,40 @@ void SqliteStorage::create_or_check_schema() {
                        "is an SQLite database but not a slamtune study file; use another path");
     db_.exec(kSchemaV1);
     db_.exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
-  } else if (found > kSchemaVersion) {
+  }
+  if (found > kSchemaVersion) {
     throw InputError(path_, 0,
                      "was written with schema version " + std::to_string(found) +
                          ", newer than this slamtune reads (" + std::to_string(kSchemaVersion) +
                          "); use a newer slamtune");
   }
+  // Indexes for the dashboard reads, added to files of any version 1 (IF NOT EXISTS): a file
+  // written before they existed gets them the next time a writer opens it.
+  db_.exec(kDashboardIndexes);
   tx.commit();
+}
+
+void SqliteStorage::check_schema_read_only() {
+  Statement version(db_, "PRAGMA user_version");
+  version.step();
+  const auto found = version.int64(0);
+  if (found == 0) {
+    throw InputError(path_, 0,
+                     "is not a slamtune study file (no schema version); give the file that "
+                     "'slamtune study run' writes");
+  }
+  if (found > kSchemaVersion) {
+    throw InputError(path_, 0,
+                     "was written with schema version " + std::to_string(found) +
+                         ", newer than this slamtune reads (" + std::to_string(kSchemaVersion) +
+                         "); use a newer slamtune");
+  }
+  Statement tables(db_,
+                   "SELECT count(*) FROM sqlite_master WHERE type='table' AND name IN "
+                   "('studies','study_values','trials','workers','runs')");
+  tables.step();
+  if (tables.int64(0) != 5)
+    throw InputError(path_, 0, "is not a slamtune study file (tables missing)");
 }
 
 StudyInfo SqliteStorage::open_study(const std::string& name, const nlohmann::json& attributes) {

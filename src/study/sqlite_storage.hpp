@@ -14,8 +14,10 @@ namespace slamtune::study {
 
 class SqliteStorage final : public Storage {
  public:
-  // `path` is a file (created with its schema if absent) or ":memory:".
-  explicit SqliteStorage(const std::string& path);
+  // `path` is a file (created with its schema if absent) or ":memory:". Read-only: the file
+  // must exist and hold a slamtune schema; nothing is created and every write throws.
+  explicit SqliteStorage(const std::string& path,
+                         sqlite::Access access = sqlite::Access::read_write);
 
   static constexpr int kSchemaVersion = 1;
 
@@ -48,11 +50,22 @@ class SqliteStorage final : public Storage {
 
   StudyCounts counts(StudyId study) override;
 
+  // --- reads for dashboards (sqlite_dashboard_reads.cpp)
+  std::vector<StepSummary> step_summaries(StudyId study) override;
+  std::vector<FailureCause> failure_causes(StudyId study, std::optional<std::string> step,
+                                           std::int64_t limit) override;
+  TrialPage trial_page(StudyId study, const TrialQuery& query) override;
+  std::optional<TrialRecord> trial_by_number(StudyId study, std::int64_t number) override;
+  std::vector<WorkerRow> list_workers(StudyId study, std::int64_t limit) override;
+  std::string change_token(StudyId study) override;
+
  private:
   void create_or_check_schema();
+  void check_schema_read_only();
   bool store_result(RunId id, WorkerId worker, const RunResultRecord& result, RunState state);
 
   std::string path_;
+  sqlite::Access access_ = sqlite::Access::read_write;
   std::mutex mutex_;  // one connection, shared by the threads of this process
   sqlite::Connection db_;
 };

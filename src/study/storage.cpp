@@ -1,5 +1,7 @@
 #include "study/storage.hpp"
 
+#include <filesystem>
+
 #include "core/input_error.hpp"
 #include "study/sqlite_storage.hpp"
 
@@ -17,6 +19,12 @@ constexpr std::pair<RunState, std::string_view> kRunStates[] = {
     {RunState::running, "running"},
     {RunState::finished, "finished"},
     {RunState::interrupted, "interrupted"}};
+
+constexpr std::pair<TrialSort, std::string_view> kTrialSorts[] = {
+    {TrialSort::number, "number"},
+    {TrialSort::objective, "objective"},
+    {TrialSort::state, "state"},
+    {TrialSort::finished_at, "finished_at"}};
 
 template <class Enum, std::size_t N>
 std::string_view name_of(const std::pair<Enum, std::string_view> (&table)[N], Enum value) {
@@ -46,6 +54,13 @@ std::optional<TrialState> parse_trial_state(std::string_view word) {
 }
 std::optional<RunState> parse_run_state(std::string_view word) {
   return value_of(kRunStates, word);
+}
+
+std::string_view to_string(TrialSort sort) {
+  return name_of(kTrialSorts, sort);
+}
+std::optional<TrialSort> parse_trial_sort(std::string_view word) {
+  return value_of(kTrialSorts, word);
 }
 
 std::optional<double> RunResultRecord::ate_rmse() const {
@@ -79,6 +94,27 @@ std::unique_ptr<Storage> open_storage(std::string_view url) {
     throw InputError("--storage", 0,
                      "PostgreSQL storage is not built into this slamtune yet; use sqlite:PATH");
   throw InputError("--storage", 0, "unknown storage '" + std::string(url) + "'; use sqlite:PATH");
+}
+
+std::unique_ptr<Storage> open_storage_read_only(std::string_view url) {
+  constexpr std::string_view sqlite_scheme = "sqlite:";
+  if (url.starts_with(sqlite_scheme)) {
+    const std::string path(url.substr(sqlite_scheme.size()));
+    if (path.empty() || path == ":memory:")
+      throw InputError("--storage", 0, "'sqlite:' needs the path of an existing study file");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+      throw InputError(path, 0, "no such study file (a read-only open creates nothing)");
+    try {
+      return std::make_unique<SqliteStorage>(path, sqlite::Access::read_only);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw InputError(path, 0, std::string("cannot read as a study database: ") + e.what());
+    }
+  }
+  // Every other scheme is refused with the same words as a writable open.
+  return open_storage(url);
 }
 
 }  // namespace slamtune::study

@@ -141,6 +141,69 @@ struct StudyCounts {
   std::int64_t runs() const;
 };
 
+// --- values of the dashboard reads (see the block at the end of Storage)
+
+// One pipeline step of a study (trials grouped by TrialRecord::step) at a glance.
+struct StepSummary {
+  std::string step;
+  std::int64_t trials = 0;
+  std::int64_t queued = 0;    // runs in state queued or interrupted (both wait for a worker)
+  std::int64_t running = 0;   // runs in state running
+  std::int64_t finished = 0;  // runs in state finished, whatever their outcome
+  std::int64_t failed = 0;    // finished runs whose outcome is_failure()
+  std::optional<double> best_objective;  // lowest TrialRecord::objective of the step's trials
+  double first_started_at = 0.0;         // earliest run started_at > 0 (0: no run ever started)
+  double last_finished_at = 0.0;         // latest run finished_at (0: none finished)
+  // Latest of: run queued_at, started_at, finished_at and trial creation (0: nothing yet).
+  double last_activity_at = 0.0;
+};
+
+// Finished runs that failed, grouped by (outcome, cause).
+struct FailureCause {
+  target::Outcome outcome = target::Outcome::crashed;
+  std::string cause;
+  std::int64_t runs = 0;
+  double last_finished_at = 0.0;
+};
+
+enum class TrialSort { number, objective, state, finished_at };
+std::string_view to_string(TrialSort sort);
+std::optional<TrialSort> parse_trial_sort(std::string_view word);
+
+// Which trials, in which order, which slice.
+struct TrialQuery {
+  std::optional<std::string> step;  // only the trials of this step
+  std::optional<TrialState> state;  // only trials in this state
+  std::string config_contains;      // only trials whose config_key(config) contains it ("": all)
+  TrialSort sort = TrialSort::number;
+  bool descending = false;
+  std::int64_t offset = 0;  // rows skipped after filtering and sorting (>= 0)
+  std::int64_t limit = 50;  // rows returned at most (1..1000)
+};
+
+// A trial with its runs counted.
+struct TrialRow {
+  TrialRecord trial;
+  std::int64_t runs = 0;    // all runs of the trial
+  std::int64_t queued = 0;  // queued or interrupted
+  std::int64_t running = 0;
+  std::int64_t finished = 0;      // whatever the outcome
+  std::int64_t failed = 0;        // finished with a failure outcome
+  double last_finished_at = 0.0;  // 0 when none finished
+};
+
+struct TrialPage {
+  std::int64_t total = 0;  // trials matching the filter (not only this page)
+  std::vector<TrialRow> rows;
+};
+
+struct WorkerRow {
+  WorkerInfo worker;
+  std::optional<double> stopped_at;  // set by unregister_worker()
+  std::int64_t running = 0;          // runs it holds now (state running)
+  std::int64_t finished = 0;         // runs it finished
+};
+
 class Storage {
  public:
   virtual ~Storage() = default;
@@ -195,10 +258,52 @@ class Storage {
   virtual std::int64_t requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) = 0;
 
   virtual StudyCounts counts(StudyId study) = 0;
+
+  // --- reads for dashboards
+  // Small, bounded answers for `slamtune serve`, so that no page needs every run of a study.
+  // All are read-only and run in one consistent snapshot each. A backend implements them with
+  // aggregate queries; each must cost at most a scan of the study's trials and an index range
+  // of its runs, never a transfer of all runs to the client.
+
+  // One row per distinct TrialRecord::step of the study that has at least one trial, ordered
+  // by the step's first trial number (pipeline order). Run counts cover the runs of the step's
+  // trials; see StepSummary for each field.
+  virtual std::vector<StepSummary> step_summaries(StudyId study) = 0;
+
+  // Finished runs with a failure outcome (target::is_failure: not ok, not interrupted) of the
+  // study, or of the trials of `step` when given, grouped by (outcome, cause text exactly as
+  // stored), the most runs first, ties by latest finished_at first; at most `limit` groups.
+  virtual std::vector<FailureCause> failure_causes(StudyId study, std::optional<std::string> step,
+                                                   std::int64_t limit) = 0;
+
+  // One page of the study's trials: filtered by query.step / state / config_contains (a plain,
+  // case-sensitive substring of the stored config key, no wildcards), sorted by query.sort and
+  // ordered ties by number ascending; objective: trials without an objective come last in
+  // both directions; finished_at: by the trial's latest run finished_at (0 when none); state:
+  // by the state word alphabetically. Then query.offset rows skipped, query.limit returned
+  // (an offset past the end gives no rows, the total still counts every match).
+  virtual TrialPage trial_page(StudyId study, const TrialQuery& query) = 0;
+
+  // The trial of the study with that TrialRecord::number, if any.
+  virtual std::optional<TrialRecord> trial_by_number(StudyId study, std::int64_t number) = 0;
+
+  // The study's workers, latest registered first, at most `limit`.
+  virtual std::vector<WorkerRow> list_workers(StudyId study, std::int64_t limit) = 0;
+
+  // A cheap fingerprint of everything a dashboard shows of the study: it changes whenever a
+  // trial is added or changes state or objective, a run is queued, claimed, finished,
+  // interrupted or re-queued, or a study value is set. Equal tokens: nothing changed. Opaque
+  // text; only compared for equality, never parsed.
+  virtual std::string change_token(StudyId study) = 0;
 };
 
 // Opens a storage by URL: "sqlite:PATH" (file created if absent) or "sqlite::memory:" (one
 // process only). Throws InputError for an unknown scheme or an unusable file.
 std::unique_ptr<Storage> open_storage(std::string_view url);
+
+// Opens an existing storage for reading only (dashboards): SQLite opens the file with
+// SQLITE_OPEN_READONLY and creates nothing (no file, no schema, no index, no WAL switch); every
+// write method then throws. InputError when the file does not exist or is not a slamtune study.
+std::unique_ptr<Storage> open_storage_read_only(std::string_view url);
 
 }  // namespace slamtune::study

@@ -1,0 +1,241 @@
+// The SQLite side of Storage's "reads for dashboards": aggregate queries over the indexes of
+// kDashboardIndexes (sqlite_storage.cpp), so a page of a study of 300,000 runs reads a few
+// index ranges and at most a page of wide rows.
+#include <fmt/format.h>
+
+#include "study/sqlite_rows.hpp"
+#include "study/sqlite_storage.hpp"
+
+namespace slamtune::study {
+namespace {
+
+using sqlite::ReadTransaction;
+using sqlite::Statement;
+
+// A failure is every outcome but ok and interrupted (target::is_failure); `r` names the runs
+// table ("" or "r.").
+std::string failed(std::string_view r) {
+  return fmt::format("({0}state='finished' AND {0}outcome NOT IN ('ok','interrupted'))", r);
+}
+
+constexpr const char* kTrialColumnsT =
+    "t.id, t.study_id, t.number, t.step, t.key, t.config, t.state, t.objective, t.attributes";
+
+// The WHERE clause of a trial query; ?1 study, ?2 step, ?3 state, ?4 config text.
+constexpr const char* kTrialFilter =
+    " WHERE t.study_id=?1 AND (?2 IS NULL OR t.step=?2) AND (?3 IS NULL OR t.state=?3) AND "
+    "(?4 = '' OR instr(t.config, ?4) > 0 OR instr(t.key, ?4) > 0)";
+
+void bind_trial_filter(Statement& s, StudyId study, const TrialQuery& query) {
+  s.bind(1, study).bind(2, query.step);
+  if (query.state) {
+    s.bind(3, to_string(*query.state));
+  } else {
+    s.bind_null(3);
+  }
+  s.bind(4, query.config_contains);
+}
+
+std::string order_by(const TrialQuery& query) {
+  const char* direction = query.descending ? "DESC" : "ASC";
+  switch (query.sort) {
+    case TrialSort::number:
+      return fmt::format("t.number {}", direction);
+    case TrialSort::objective:
+      return fmt::format("t.objective IS NULL, t.objective {}, t.number", direction);
+    case TrialSort::state:
+      return fmt::format("t.state {}, t.number", direction);
+    case TrialSort::finished_at:
+      return fmt::format("coalesce(p.last_finished, 0) {}, t.number", direction);
+  }
+  return "t.number";
+}
+
+}  // namespace
+
+std::vector<StepSummary> SqliteStorage::step_summaries(StudyId study) {
+  std::lock_guard lock(mutex_);
+  // Runs are grouped per trial first (one pass over runs_by_study_trial, in index order), then
+  // per step through the trials.
+  Statement select(db_, fmt::format(R"sql(
+WITH per_trial AS (
+  SELECT trial_id,
+         sum(state IN ('queued','interrupted')) AS queued,
+         sum(state='running') AS running,
+         sum(state='finished') AS finished,
+         sum({0}) AS failed,
+         min(CASE WHEN started_at > 0 THEN started_at END) AS first_started,
+         max(finished_at) AS last_finished,
+         max(max(queued_at, started_at, finished_at)) AS last_activity
+  FROM runs WHERE study_id=?1 GROUP BY trial_id)
+SELECT t.step, count(*), total(p.queued), total(p.running), total(p.finished), total(p.failed),
+       min(t.objective), coalesce(min(p.first_started), 0), coalesce(max(p.last_finished), 0),
+       max(max(coalesce(p.last_activity, 0), t.created_at)), min(t.number)
+FROM trials t LEFT JOIN per_trial p ON p.trial_id = t.id
+WHERE t.study_id=?1 GROUP BY t.step ORDER BY min(t.number))sql",
+                                    failed("")));
+  select.bind(1, study);
+  std::vector<StepSummary> steps;
+  while (select.step()) {
+    StepSummary s;
+    s.step = select.text(0);
+    s.trials = select.int64(1);
+    s.queued = static_cast<std::int64_t>(select.real(2));
+    s.running = static_cast<std::int64_t>(select.real(3));
+    s.finished = static_cast<std::int64_t>(select.real(4));
+    s.failed = static_cast<std::int64_t>(select.real(5));
+    s.best_objective = select.optional_real(6);
+    s.first_started_at = select.real(7);
+    s.last_finished_at = select.real(8);
+    s.last_activity_at = select.real(9);
+    steps.push_back(std::move(s));
+  }
+  return steps;
+}
+
+std::vector<FailureCause> SqliteStorage::failure_causes(StudyId study,
+                                                        std::optional<std::string> step,
+                                                        std::int64_t limit) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, fmt::format(R"sql(
+SELECT r.outcome, coalesce(r.cause, ''), count(*), max(r.finished_at)
+FROM runs r JOIN trials t ON t.id = r.trial_id
+WHERE r.study_id=?1 AND (?2 IS NULL OR t.step=?2) AND {0}
+GROUP BY r.outcome, coalesce(r.cause, '') ORDER BY count(*) DESC, max(r.finished_at) DESC
+LIMIT ?3)sql",
+                                    failed("r.")));
+  select.bind(1, study).bind(2, step).bind(3, limit);
+  std::vector<FailureCause> causes;
+  while (select.step()) {
+    FailureCause c;
+    c.outcome = target::parse_outcome(select.text(0)).value_or(target::Outcome::crashed);
+    c.cause = select.text(1);
+    c.runs = select.int64(2);
+    c.last_finished_at = select.real(3);
+    causes.push_back(std::move(c));
+  }
+  return causes;
+}
+
+TrialPage SqliteStorage::trial_page(StudyId study, const TrialQuery& query) {
+  std::lock_guard lock(mutex_);
+  ReadTransaction snapshot(db_);
+  TrialPage page;
+  Statement total(db_, std::string("SELECT count(*) FROM trials t") + kTrialFilter);
+  bind_trial_filter(total, study, query);
+  total.step();
+  page.total = total.int64(0);
+
+  // The page's ids first: the sort carries two columns per trial, not its config text. Only
+  // the finished_at order needs every trial's latest run, grouped from the index.
+  const bool by_finish = query.sort == TrialSort::finished_at;
+  const std::string ids_sql = fmt::format(
+      "{}SELECT t.id FROM trials t{}{} ORDER BY {} LIMIT ?5 OFFSET ?6",
+      by_finish ? "WITH p AS (SELECT trial_id, max(finished_at) AS last_finished FROM runs "
+                  "WHERE study_id=?1 GROUP BY trial_id) "
+                : "",
+      by_finish ? " LEFT JOIN p ON p.trial_id = t.id" : "", kTrialFilter, order_by(query));
+  Statement ids(db_, ids_sql);
+  bind_trial_filter(ids, study, query);
+  ids.bind(5, query.limit).bind(6, query.offset);
+  std::vector<TrialId> page_ids;
+  while (ids.step()) page_ids.push_back(ids.int64(0));
+
+  Statement row(db_, fmt::format(R"sql(
+SELECT {0},
+       (SELECT count(*) FROM runs r WHERE r.study_id=t.study_id AND r.trial_id=t.id),
+       (SELECT count(*) FROM runs r WHERE r.study_id=t.study_id AND r.trial_id=t.id
+          AND r.state IN ('queued','interrupted')),
+       (SELECT count(*) FROM runs r WHERE r.study_id=t.study_id AND r.trial_id=t.id
+          AND r.state='running'),
+       (SELECT count(*) FROM runs r WHERE r.study_id=t.study_id AND r.trial_id=t.id
+          AND r.state='finished'),
+       (SELECT count(*) FROM runs r WHERE r.study_id=t.study_id AND r.trial_id=t.id
+          AND {1}),
+       (SELECT coalesce(max(finished_at), 0) FROM runs r WHERE r.study_id=t.study_id
+          AND r.trial_id=t.id)
+FROM trials t WHERE t.id=?)sql",
+                                 kTrialColumnsT, failed("r.")));
+  for (const TrialId id : page_ids) {
+    row.reset();
+    row.bind(1, id);
+    if (!row.step()) continue;
+    TrialRow r;
+    r.trial = sqlite_rows::read_trial(row);
+    r.runs = row.int64(9);
+    r.queued = row.int64(10);
+    r.running = row.int64(11);
+    r.finished = row.int64(12);
+    r.failed = row.int64(13);
+    r.last_finished_at = row.real(14);
+    page.rows.push_back(std::move(r));
+  }
+  return page;
+}
+
+std::optional<TrialRecord> SqliteStorage::trial_by_number(StudyId study, std::int64_t number) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, std::string("SELECT ") + kTrialColumnsT +
+                            " FROM trials t WHERE t.study_id=? AND t.number=?");
+  select.bind(1, study).bind(2, number);
+  if (!select.step()) return std::nullopt;
+  return sqlite_rows::read_trial(select);
+}
+
+std::vector<WorkerRow> SqliteStorage::list_workers(StudyId study, std::int64_t limit) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, R"sql(
+SELECT w.id, w.host, w.pid, w.started_at, w.heartbeat_at, w.stopped_at,
+       (SELECT count(*) FROM runs r WHERE r.study_id=w.study_id AND r.worker_id=w.id
+          AND r.state='running'),
+       (SELECT count(*) FROM runs r WHERE r.study_id=w.study_id AND r.worker_id=w.id
+          AND r.state='finished')
+FROM workers w WHERE w.study_id=? ORDER BY w.id DESC LIMIT ?)sql");
+  select.bind(1, study).bind(2, limit);
+  std::vector<WorkerRow> workers;
+  while (select.step()) {
+    WorkerRow w;
+    w.worker = WorkerInfo{select.int64(0), select.text(1), select.int64(2), select.real(3),
+                          select.real(4)};
+    w.stopped_at = select.optional_real(5);
+    w.running = select.int64(6);
+    w.finished = select.int64(7);
+    workers.push_back(std::move(w));
+  }
+  return workers;
+}
+
+std::string SqliteStorage::change_token(StudyId study) {
+  std::lock_guard lock(mutex_);
+  ReadTransaction snapshot(db_);
+  std::string token;
+  // Trials: a new one raises count/max(id); a state or objective change moves the sums.
+  Statement trials(db_,
+                   "SELECT count(*), coalesce(max(id), 0), sum(state='complete'), "
+                   "sum(state='failed'), sum(state='running'), sum(state='pruned'), "
+                   "count(objective), total(objective) FROM trials WHERE study_id=?");
+  trials.bind(1, study);
+  trials.step();
+  token += fmt::format("t{}:{}:{}:{}:{}:{}:{}:{:.17g}", trials.int64(0), trials.int64(1),
+                       trials.int64(2), trials.int64(3), trials.int64(4), trials.int64(5),
+                       trials.int64(6), trials.real(7));
+  // Runs: counts per state (runs_by_state), the latest start and finish (their indexes) and
+  // the attempts of re-queued runs (a run claimed again after a requeue has a later start).
+  Statement by_state(db_,
+                     "SELECT state, count(*) FROM runs WHERE study_id=? GROUP BY state "
+                     "ORDER BY state");
+  by_state.bind(1, study);
+  while (by_state.step()) token += fmt::format("|{}={}", by_state.text(0), by_state.int64(1));
+  Statement latest(db_,
+                   "SELECT (SELECT coalesce(max(started_at), 0) FROM runs WHERE study_id=?1), "
+                   "(SELECT coalesce(max(finished_at), 0) FROM runs WHERE study_id=?1), "
+                   "(SELECT count(*) FROM study_values WHERE study_id=?1), "
+                   "(SELECT total(length(value)) FROM study_values WHERE study_id=?1)");
+  latest.bind(1, study);
+  latest.step();
+  token += fmt::format("|s{:.6f}|f{:.6f}|v{}:{:.0f}", latest.real(0), latest.real(1),
+                       latest.int64(2), latest.real(3));
+  return token;
+}
+
+}  // namespace slamtune::study

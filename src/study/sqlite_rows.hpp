@@ -1,0 +1,21 @@
+#pragma once
+// Reading trial and run rows of the SQLite schema (sqlite_storage.cpp), shared by the writer's
+// methods and the dashboard reads so both decode a row the same way.
+
+#include <string>
+
+#include "study/sqlite_connection.hpp"
+#include "study/storage.hpp"
+
+namespace slamtune::study::sqlite_rows {
+
+// Column lists, in the order read_run() / read_trial() read them (runs aliased as r).
+extern const char* const kRunColumns;
+extern const char* const kTrialColumns;
+
+nlohmann::json parse_json_column(const std::string& text);
+RunRecord read_run(const sqlite::Statement& s);
+TrialRecord read_trial(const sqlite::Statement& s);
+StudyInfo read_study(const sqlite::Statement& s);
+
+}  // namespace slamtune::study::sqlite_rows
