@@ -1,0 +1,238 @@
+#include "serve/dashboard_json.hpp"
+
+#include <chrono>
+#include <set>
+
+#include "method/study_results.hpp"
+#include "serve/run_files.hpp"
+
+namespace slamtune::serve {
+namespace {
+
+Json optional_number(const std::optional<double>& value) {
+  return value ? Json(*value) : Json(nullptr);
+}
+
+Json config_json(const Config& config) {
+  return Json::parse(to_json(config).dump());
+}
+
+}  // namespace
+
+double now_unix() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+Json step_json(const study::StepSummary& step, double now) {
+  const std::int64_t runs = step.queued + step.running + step.finished;
+  Json eta = nullptr;
+  const std::int64_t left = step.queued + step.running;
+  if (left == 0 && runs > 0) {
+    eta = 0.0;
+  } else if (step.finished > 0 && step.first_started_at > 0.0) {
+    // The rate so far, measured up to now: a stalled step's ETA grows instead of freezing.
+    const double elapsed = std::max(now, step.last_finished_at) - step.first_started_at;
+    if (elapsed > 0.0)
+      eta = static_cast<double>(left) * elapsed / static_cast<double>(step.finished);
+  }
+  return Json{{"step", step.step},
+              {"trials", step.trials},
+              {"runs", runs},
+              {"queued", step.queued},
+              {"running", step.running},
+              {"finished", step.finished},
+              {"failed", step.failed},
+              {"progress", runs > 0 ? static_cast<double>(step.finished) / runs : 0.0},
+              {"eta_seconds", eta},
+              {"best_objective", optional_number(step.best_objective)},
+              {"first_started_at", step.first_started_at},
+              {"last_finished_at", step.last_finished_at},
+              {"last_activity_at", step.last_activity_at}};
+}
+
+std::vector<study::StepSummary> ordered_steps(study::Storage& storage, const study::StudyInfo& info,
+                                              const method::StudyFile* file) {
+  auto stored = storage.step_summaries(info.id);
+  if (!file) return stored;
+  std::vector<study::StepSummary> steps;
+  std::set<std::string> named;
+  for (const auto& spec : file->steps) {
+    const auto name = method::step_name(spec);
+    named.insert(name);
+    const auto it =
+        std::find_if(stored.begin(), stored.end(), [&](const auto& s) { return s.step == name; });
+    if (it != stored.end()) {
+      steps.push_back(*it);
+    } else {
+      study::StepSummary empty;
+      empty.step = name;
+      steps.push_back(empty);
+    }
+  }
+  for (const auto& s : stored) {
+    if (!named.contains(s.step)) steps.push_back(s);
+  }
+  return steps;
+}
+
+Json study_summary_json(study::Storage& storage, const study::StudyInfo& info,
+                        const method::StudyFile* file, double now) {
+  Json steps = Json::array();
+  std::int64_t queued = 0, running = 0, finished = 0, failed = 0, trials = 0;
+  std::optional<double> best;
+  double last = info.created_at;
+  for (const auto& step : ordered_steps(storage, info, file)) {
+    steps.push_back(step_json(step, now));
+    queued += step.queued;
+    running += step.running;
+    finished += step.finished;
+    failed += step.failed;
+    trials += step.trials;
+    last = std::max(last, step.last_activity_at);
+    // The study's best is the training's: a baseline or test objective is not a tuned result,
+    // but a study without a train step shows its best trial all the same.
+    if (step.best_objective && (!best || *step.best_objective < *best)) best = step.best_objective;
+  }
+  const auto file_attribute = info.attributes.find("study_file");
+  return Json{
+      {"name", info.name},
+      {"id", info.id},
+      {"created_at", info.created_at},
+      {"study_file", file_attribute != info.attributes.end() && file_attribute->is_string()
+                         ? Json(file_attribute->get<std::string>())
+                         : Json(nullptr)},
+      {"trials", trials},
+      {"runs",
+       {{"queued", queued}, {"running", running}, {"finished", finished}, {"failed", failed}}},
+      {"best_objective", optional_number(best)},
+      {"last_activity_at", last},
+      {"steps", std::move(steps)}};
+}
+
+Json study_detail_json(study::Storage& storage, const study::StudyInfo& info,
+                       const method::StudyFile* file, double now) {
+  Json out = study_summary_json(storage, info, file, now);
+  const auto counts = storage.counts(info.id);
+  Json outcomes = Json::object();
+  for (const auto& [outcome, n] : counts.finished_by_outcome) {
+    outcomes[std::string(target::to_string(outcome))] = n;
+  }
+  out["outcomes"] = std::move(outcomes);
+  Json causes = Json::array();
+  for (const auto& c : storage.failure_causes(info.id, std::nullopt, 20)) {
+    causes.push_back(Json{{"outcome", target::to_string(c.outcome)},
+                          {"cause", c.cause},
+                          {"runs", c.runs},
+                          {"last_finished_at", c.last_finished_at}});
+  }
+  out["failure_causes"] = std::move(causes);
+  Json workers = Json::array();
+  for (const auto& w : storage.list_workers(info.id, 20)) {
+    workers.push_back(Json{{"id", w.worker.id},
+                           {"host", w.worker.host},
+                           {"pid", w.worker.pid},
+                           {"started_at", w.worker.started_at},
+                           {"heartbeat_at", w.worker.heartbeat_at},
+                           {"stopped_at", optional_number(w.stopped_at)},
+                           {"running", w.running},
+                           {"finished", w.finished}});
+  }
+  out["workers"] = std::move(workers);
+  return out;
+}
+
+Json trial_row_json(const study::TrialRow& row) {
+  const auto& t = row.trial;
+  return Json{{"number", t.number},
+              {"id", t.id},
+              {"step", t.step},
+              {"key", t.key},
+              {"state", study::to_string(t.state)},
+              {"objective", optional_number(t.objective)},
+              {"config", config_json(t.config)},
+              {"runs", row.runs},
+              {"queued", row.queued},
+              {"running", row.running},
+              {"finished", row.finished},
+              {"failed", row.failed},
+              {"last_finished_at", row.last_finished_at}};
+}
+
+Json trials_json(study::Storage& storage, const study::StudyInfo& info,
+                 const study::TrialQuery& query) {
+  const auto page = storage.trial_page(info.id, query);
+  Json rows = Json::array();
+  for (const auto& row : page.rows) rows.push_back(trial_row_json(row));
+  return Json{{"study", info.name},
+              {"total", page.total},
+              {"offset", query.offset},
+              {"limit", query.limit},
+              {"step", query.step ? Json(*query.step) : Json(nullptr)},
+              {"state", query.state ? Json(study::to_string(*query.state)) : Json(nullptr)},
+              {"q", query.config_contains},
+              {"sort", study::to_string(query.sort)},
+              {"order", query.descending ? "desc" : "asc"},
+              {"rows", std::move(rows)}};
+}
+
+Json run_json(const study::RunRecord& run) {
+  Json out{{"id", run.id},
+           {"trial_id", run.trial},
+           {"sequence", run.spec.sequence},
+           {"sequence_path", run.spec.sequence_path},
+           {"first_frame", run.spec.first_frame},
+           {"end_frame", run.spec.end_frame},
+           {"seed", run.spec.seed},
+           {"fidelity", run.spec.fidelity},
+           {"repeat", run.spec.repeat},
+           {"state", study::to_string(run.state)},
+           {"attempts", run.attempts},
+           {"worker", run.worker ? Json(*run.worker) : Json(nullptr)},
+           {"queued_at", run.queued_at},
+           {"started_at", run.started_at},
+           {"finished_at", run.finished_at},
+           {"result", nullptr},
+           {"files", Json::array()}};
+  if (run.result) {
+    const auto& r = *run.result;
+    out["result"] = Json{{"outcome", target::to_string(r.outcome)},
+                         {"cause", r.cause},
+                         {"exit_code", r.exit_code ? Json(*r.exit_code) : Json(nullptr)},
+                         {"signal", r.signal ? Json(*r.signal) : Json(nullptr)},
+                         {"ate_rmse", optional_number(r.ate_rmse())},
+                         {"metrics", Json::parse(r.metrics.dump())},
+                         {"wall_seconds", r.wall_seconds},
+                         {"cpu_seconds", r.cpu_seconds},
+                         {"peak_rss_kb", r.peak_rss_kb},
+                         {"workdir", r.workdir},
+                         {"stdout_log", r.stdout_log},
+                         {"stderr_log", r.stderr_log},
+                         {"trajectory", r.trajectory},
+                         {"stderr_tail", r.stderr_tail}};
+    for (const auto& file : run_files(run)) {
+      out["files"].push_back(
+          Json{{"role", file.role},
+               {"path", file.relative},
+               {"url", "/runs/" + std::to_string(run.id) + "/files/" + file.relative}});
+    }
+  }
+  return out;
+}
+
+Json trial_json(study::Storage& storage, const study::TrialRecord& trial) {
+  study::RunFilter filter;
+  filter.trial = trial.id;
+  Json runs = Json::array();
+  for (const auto& run : storage.list_runs(trial.study, filter)) runs.push_back(run_json(run));
+  return Json{{"number", trial.number},
+              {"id", trial.id},
+              {"step", trial.step},
+              {"key", trial.key},
+              {"state", study::to_string(trial.state)},
+              {"objective", optional_number(trial.objective)},
+              {"config", config_json(trial.config)},
+              {"attributes", Json::parse(trial.attributes.dump())},
+              {"runs", std::move(runs)}};
+}
+
+}  // namespace slamtune::serve

@@ -1,0 +1,45 @@
+#pragma once
+// The dashboard's data, as the JSON of /api/ (docs/usage/serve.md): every HTML page is drawn
+// from the same objects, so a page never shows what the API would not say.
+
+#include <nlohmann/json.hpp>
+
+#include "method/study_file.hpp"
+#include "study/storage.hpp"
+
+namespace slamtune::serve {
+
+using Json = nlohmann::ordered_json;
+
+// A step's counts with progress (finished / all runs) and an ETA in seconds from its rate so
+// far (finished runs over the time since its first start); null while it cannot be told.
+Json step_json(const study::StepSummary& step, double now);
+
+// Steps of the study in pipeline order: those of the study file (if known) first, with zeros
+// until they have trials, then any other step storage holds.
+std::vector<study::StepSummary> ordered_steps(study::Storage& storage, const study::StudyInfo& info,
+                                              const method::StudyFile* file);
+
+// {name, id, created_at, study_file, steps: [...], runs: {queued, running, finished, failed},
+//  trials, best_objective, last_activity_at}
+Json study_summary_json(study::Storage& storage, const study::StudyInfo& info,
+                        const method::StudyFile* file, double now);
+
+// The summary plus outcome counts, failure causes (top 20) and workers (latest 20).
+Json study_detail_json(study::Storage& storage, const study::StudyInfo& info,
+                       const method::StudyFile* file, double now);
+
+// {total, offset, limit, sort, order, rows: [{number, step, key, state, objective, config, runs,
+//  queued, running, finished, failed, last_finished_at}]}
+Json trial_row_json(const study::TrialRow& row);
+Json trials_json(study::Storage& storage, const study::StudyInfo& info,
+                 const study::TrialQuery& query);
+
+// One run, every stored field, and the files that may be fetched (run_files).
+Json run_json(const study::RunRecord& run);
+// A trial with its config and its runs.
+Json trial_json(study::Storage& storage, const study::TrialRecord& trial);
+
+double now_unix();
+
+}  // namespace slamtune::serve

@@ -1,0 +1,485 @@
+#include "serve/dashboard_server.hpp"
+
+#include <fmt/format.h>
+#include <httplib.h>
+
+#include <unistd.h>
+
+#include <fstream>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "core/input_error.hpp"
+#include "method/study_results.hpp"
+#include "report/html_page.hpp"
+#include "report/study_sections.hpp"
+#include "serve/access_token.hpp"
+#include "serve/dashboard_json.hpp"
+#include "serve/html_views.hpp"
+#include "serve/request_parsing.hpp"
+#include "serve/run_files.hpp"
+#include "serve/static_assets.hpp"
+#include "serve/study_figures.hpp"
+
+namespace slamtune::serve {
+namespace {
+
+struct NotFound : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// How long the first request for a study's figures waits for them before the page is sent
+// with "being drawn" (the live update brings them).
+constexpr std::chrono::milliseconds kFirstFigureWait{1500};
+constexpr std::size_t kMaxFileBytes = 16u << 20;
+
+std::string status_text(int status) {
+  switch (status) {
+    case 400:
+      return "Bad Request";
+    case 401:
+      return "Unauthorized";
+    case 404:
+      return "Not Found";
+    default:
+      return "Error";
+  }
+}
+
+std::multimap<std::string, std::string> params_of(const httplib::Request& req) {
+  return {req.params.begin(), req.params.end()};
+}
+
+}  // namespace
+
+struct DashboardServer::Impl {
+  ServeOptions options;
+  std::string storage_url;
+  std::unique_ptr<study::Storage> storage;
+  std::shared_ptr<const method::StudyFile> given_file;
+  std::mutex files_mutex;
+  std::map<std::string, std::shared_ptr<const method::StudyFile>> files_by_path;
+  std::unique_ptr<StudyFigures> figures;
+  std::mutex cache_mutex;
+  std::map<study::StudyId, std::pair<std::string, Json>> summaries, details;
+  std::mutex views_mutex;
+  std::map<study::RunId, std::string> top_views;
+  std::filesystem::path scratch;
+  httplib::Server server;
+  int port = 0;
+
+  explicit Impl(const ServeOptions& given) : options(given) {
+    check_serve_options(options);
+    if (!options.study_file.empty()) {
+      given_file = std::make_shared<method::StudyFile>(method::load_study_file(options.study_file));
+    }
+    storage_url = options.storage.empty() ? given_file->storage : options.storage;
+    storage = study::open_storage_read_only(storage_url);
+    if (given_file && !storage->find_study(given_file->name)) {
+      throw InputError(options.study_file, 1,
+                       fmt::format("storage {} holds no study '{}' yet (start it with 'slamtune "
+                                   "study run {}', or pass --storage)",
+                                   storage_url, given_file->name, options.study_file));
+    }
+    const std::string url = storage_url;
+    figures = std::make_unique<StudyFigures>([url] { return study::open_storage_read_only(url); });
+    scratch = std::filesystem::temp_directory_path() /
+              fmt::format("slamtune-serve-views-{}-{}", ::getpid(), static_cast<void*>(this));
+    routes();
+  }
+
+  ~Impl() {
+    std::error_code ec;
+    std::filesystem::remove_all(scratch, ec);
+  }
+
+  // --- lookups
+
+  study::StudyInfo study_named(const std::string& name) {
+    const auto info = storage->find_study(name);
+    if (!info) throw NotFound(fmt::format("no study '{}' in {}", name, storage_url));
+    return *info;
+  }
+
+  std::shared_ptr<const method::StudyFile> file_for(const study::StudyInfo& info) {
+    if (given_file && given_file->name == info.name) return given_file;
+    const auto it = info.attributes.find("study_file");
+    if (it == info.attributes.end() || !it->is_string()) return nullptr;
+    const auto path = it->get<std::string>();
+    std::lock_guard lock(files_mutex);
+    const auto cached = files_by_path.find(path);
+    if (cached != files_by_path.end()) return cached->second;
+    std::shared_ptr<const method::StudyFile> file;
+    try {
+      auto loaded = method::load_study_file(path);
+      if (loaded.name == info.name) file = std::make_shared<method::StudyFile>(std::move(loaded));
+    } catch (const std::exception&) {
+      // Moved or edited into something unreadable: the pages say there are no figures.
+    }
+    files_by_path[path] = file;
+    return file;
+  }
+
+  Json cached(std::map<study::StudyId, std::pair<std::string, Json>>& cache,
+              const study::StudyInfo& info, const std::string& token,
+              const std::function<Json()>& make) {
+    {
+      std::lock_guard lock(cache_mutex);
+      const auto it = cache.find(info.id);
+      if (it != cache.end() && it->second.first == token) return it->second.second;
+    }
+    Json made = make();
+    std::lock_guard lock(cache_mutex);
+    cache[info.id] = {token, made};
+    return made;
+  }
+
+  Json summary(const study::StudyInfo& info, const std::string& token) {
+    return cached(summaries, info, token, [&] {
+      return study_summary_json(*storage, info, file_for(info).get(), now_unix());
+    });
+  }
+
+  Json detail(const study::StudyInfo& info, const std::string& token) {
+    return cached(details, info, token, [&] {
+      return study_detail_json(*storage, info, file_for(info).get(), now_unix());
+    });
+  }
+
+  std::string all_studies_token() {
+    std::string token;
+    for (const auto& info : storage->list_studies()) {
+      token += std::to_string(info.id) + ":" + storage->change_token(info.id) + ";";
+    }
+    return token;
+  }
+
+  Json studies() {
+    Json out = Json::array();
+    for (const auto& info : storage->list_studies()) {
+      out.push_back(summary(info, storage->change_token(info.id)));
+    }
+    return out;
+  }
+
+  FigureSnapshot figures_of(const study::StudyInfo& info, const std::string& token) {
+    return figures->get(info, file_for(info), token, kFirstFigureWait);
+  }
+
+  static std::string figures_html(const FigureSnapshot& snapshot) {
+    if (!snapshot.error.empty()) {
+      return "<section><h2>Figures</h2><p class=\"muted\">" + report::html_escape(snapshot.error) +
+             "</p></section>";
+    }
+    if (snapshot.token.empty()) {
+      return "<section><h2>Figures</h2><p class=\"muted\">The figures are being drawn; they "
+             "appear here when ready.</p></section>";
+    }
+    std::string note = fmt::format(
+        "<p class=\"muted\">Figures drawn in {:.2f} s{}.</p>", snapshot.seconds,
+        snapshot.computing ? "; a newer drawing follows (large studies are redrawn every few "
+                             "seconds at most)"
+                           : "");
+    return note + snapshot.html;
+  }
+
+  std::string top_view_html(const study::RunRecord& run, const method::StudyFile* file) {
+    const bool final = run.state == study::RunState::finished;
+    if (final) {
+      std::lock_guard lock(views_mutex);
+      const auto it = top_views.find(run.id);
+      if (it != top_views.end()) return it->second;
+    }
+    std::string html;
+    if (!file) {
+      html =
+          "<p class=\"muted\">No top view: the study file is not known or not readable, so "
+          "the sequence's ground truth cannot be found.</p>";
+    } else {
+      const auto view = method::run_view(run);
+      const auto dir = scratch / std::to_string(run.id);
+      std::error_code ec;
+      std::filesystem::create_directories(dir, ec);
+      auto drawn = report::top_view_figure(
+          *file, run.spec.sequence, {{"run " + std::to_string(run.id), &view}}, {dir, false});
+      if (const auto* figure = std::get_if<report::Figure>(&drawn)) {
+        html = "<figure class=\"top-view\">" +
+               report::inline_svg(figure->svg, fmt::format("run{}-", run.id)) + "<figcaption>" +
+               report::html_escape(figure->caption) + "</figcaption></figure>";
+      } else {
+        html =
+            "<p class=\"muted\">No top view: " + report::html_escape(std::get<std::string>(drawn)) +
+            ".</p>";
+      }
+    }
+    if (final) {
+      std::lock_guard lock(views_mutex);
+      top_views[run.id] = html;
+    }
+    return html;
+  }
+
+  study::TrialRecord trial_of(const study::StudyInfo& info, const std::string& number_text) {
+    const auto number = parse_whole_number(number_text, "trial number", 0, 1'000'000'000'000);
+    const auto trial = storage->trial_by_number(info.id, number);
+    if (!trial) throw NotFound(fmt::format("study '{}' has no trial {}", info.name, number));
+    return *trial;
+  }
+
+  study::RunRecord run_of(const std::string& id_text) {
+    const auto id =
+        parse_whole_number(id_text, "run id", 1, std::numeric_limits<std::int64_t>::max());
+    try {
+      return storage->run(id);
+    } catch (const std::out_of_range&) {
+      throw NotFound(fmt::format("no run {}", id));
+    }
+  }
+
+  // --- responses
+
+  using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
+
+  // Every handler's failure becomes a status with its reason, as JSON under /api/ and as a page
+  // elsewhere; nothing escapes to end the server.
+  static Handler guarded(bool api, Handler handler) {
+    return [api, handler](const httplib::Request& req, httplib::Response& res) {
+      int status = 500;
+      std::string message;
+      try {
+        handler(req, res);
+        return;
+      } catch (const BadRequest& e) {
+        status = 400;
+        message = e.what();
+      } catch (const NotFound& e) {
+        status = 404;
+        message = e.what();
+      } catch (const InputError& e) {
+        status = 400;
+        message = e.what();
+      } catch (const std::exception& e) {
+        message = std::string("internal error: ") + e.what();
+      }
+      send_error(res, status, message, api);
+    };
+  }
+
+  static void send_error(httplib::Response& res, int status, const std::string& message, bool api) {
+    res.status = status;
+    if (api) {
+      res.set_content(Json{{"error", message}, {"status", status}}.dump(), "application/json");
+    } else {
+      res.set_content(page_html(fmt::format("{} {}", status, status_text(status)),
+                                "<p>" + report::html_escape(message) + "</p>", ""),
+                      "text/html; charset=utf-8");
+    }
+  }
+
+  static void send_json(httplib::Response& res, const Json& json) {
+    res.set_content(json.dump(), "application/json");
+  }
+
+  static void send_html(httplib::Response& res, const std::string& html) {
+    res.set_content(html, "text/html; charset=utf-8");
+  }
+
+  void routes() {
+    server.set_payload_max_length(64 * 1024);
+    server.set_read_timeout(5, 0);
+    server.set_write_timeout(5, 0);
+    server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      if (options.token.empty()) return httplib::Server::HandlerResponse::Unhandled;
+      TokenSources sources{req.get_header_value("Authorization"),
+                           req.get_header_value("X-Slamtune-Token"), req.get_header_value("Cookie"),
+                           req.has_param("token") ? req.get_param_value("token") : ""};
+      if (request_has_token(sources, options.token)) {
+        // A browser opened with ?token=T keeps it as a cookie for the pages it loads next.
+        if (!sources.query_token.empty()) {
+          res.set_header("Set-Cookie", std::string(kTokenCookie) + "=" + options.token +
+                                           "; Path=/; HttpOnly; SameSite=Strict");
+        }
+        return httplib::Server::HandlerResponse::Unhandled;
+      }
+      res.set_header("WWW-Authenticate", "Bearer");
+      send_error(res, 401,
+                 "this server needs its token: header 'Authorization: Bearer T', header "
+                 "X-Slamtune-Token, cookie slamtune_token, or ?token=T once in a browser",
+                 req.path.starts_with("/api/"));
+      return httplib::Server::HandlerResponse::Handled;
+    });
+    server.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
+      // Even if something slipped through escaping, no script but ours would run.
+      res.set_header("Content-Security-Policy",
+                     "default-src 'none'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
+                     "img-src 'self' data:; connect-src 'self'; form-action 'self'; "
+                     "frame-ancestors 'none'; base-uri 'none'");
+      res.set_header("X-Content-Type-Options", "nosniff");
+      res.set_header("Referrer-Policy", "no-referrer");
+      res.set_header("Cache-Control", "no-store");
+    });
+    server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+      if (!res.body.empty()) return;  // a handler's own error page
+      send_error(res, res.status,
+                 res.status == 404 ? "no such page: " + req.path : "the request cannot be served",
+                 req.path.starts_with("/api/"));
+    });
+    server.set_exception_handler(
+        [](const httplib::Request& req, httplib::Response& res, std::exception_ptr) {
+          send_error(res, 500, "internal error", req.path.starts_with("/api/"));
+        });
+
+    server.Get("/static/live.js", [](const httplib::Request&, httplib::Response& res) {
+      res.set_content(std::string(kLiveScript), "text/javascript; charset=utf-8");
+    });
+    server.Get("/static/dashboard.css", [](const httplib::Request&, httplib::Response& res) {
+      res.set_content(report::page_style() + std::string(kDashboardStyle),
+                      "text/css; charset=utf-8");
+    });
+
+    // --- JSON
+    server.Get("/api/studies",
+               guarded(true, [this](const auto&, auto& res) { send_json(res, studies()); }));
+    server.Get("/api/token", guarded(true, [this](const auto&, auto& res) {
+                 send_json(res, Json{{"token", all_studies_token()}});
+               }));
+    server.Get(
+        R"(/api/studies/([^/]+))", guarded(true, [this](const auto& req, auto& res) {
+          const auto info = study_named(req.matches[1]);
+          const auto token = storage->change_token(info.id);
+          Json out = detail(info, token);
+          const auto figures = figures_of(info, token);
+          out["figures"] = figures.error.empty() ? figures.json : Json{{"error", figures.error}};
+          out["token"] = token;
+          send_json(res, out);
+        }));
+    server.Get(R"(/api/studies/([^/]+)/token)", guarded(true, [this](const auto& req, auto& res) {
+                 const auto info = study_named(req.matches[1]);
+                 send_json(res, Json{{"token", storage->change_token(info.id)}});
+               }));
+    server.Get(R"(/api/studies/([^/]+)/trials)", guarded(true, [this](const auto& req, auto& res) {
+                 const auto info = study_named(req.matches[1]);
+                 send_json(res, trials_json(*storage, info, parse_trial_query(params_of(req))));
+               }));
+    server.Get(R"(/api/studies/([^/]+)/trials/([^/]+))",
+               guarded(true, [this](const auto& req, auto& res) {
+                 const auto info = study_named(req.matches[1]);
+                 send_json(res, trial_json(*storage, trial_of(info, req.matches[2])));
+               }));
+    server.Get(R"(/api/runs/([^/]+))", guarded(true, [this](const auto& req, auto& res) {
+                 send_json(res, run_json(run_of(req.matches[1])));
+               }));
+
+    // --- pages
+    server.Get("/", guarded(false, [this](const auto&, auto& res) {
+                 send_html(res,
+                           page_html("slamtune studies", studies_body(studies()), "/api/token"));
+               }));
+    server.Get(R"(/studies/([^/]+))", guarded(false, [this](const auto& req, auto& res) {
+                 const auto info = study_named(req.matches[1]);
+                 const auto query = parse_trial_query(params_of(req));
+                 const auto token = storage->change_token(info.id);
+                 const auto body =
+                     study_body(detail(info, token), figures_html(figures_of(info, token)),
+                                trials_json(*storage, info, query));
+                 send_html(res, page_html("study " + info.name, body,
+                                          "/api/studies/" + url_encode(info.name) + "/token"));
+               }));
+    server.Get(R"(/studies/([^/]+)/trials)", guarded(false, [this](const auto& req, auto& res) {
+                 // The jump form: ?number=N goes to that trial's page.
+                 const auto info = study_named(req.matches[1]);
+                 if (!req.has_param("number")) throw BadRequest("give ?number=N, a trial number");
+                 const auto trial = trial_of(info, req.get_param_value("number"));
+                 res.set_redirect(
+                     fmt::format("/studies/{}/trials/{}", url_encode(info.name), trial.number));
+               }));
+    server.Get(
+        R"(/studies/([^/]+)/trials/([^/]+))", guarded(false, [this](const auto& req, auto& res) {
+          const auto info = study_named(req.matches[1]);
+          const auto trial = trial_of(info, req.matches[2]);
+          const auto json = trial_json(*storage, trial);
+          const auto file = file_for(info);
+          std::map<std::int64_t, std::string> views;
+          study::RunFilter filter;
+          filter.trial = trial.id;
+          for (const auto& run : storage->list_runs(info.id, filter)) {
+            if (run.result) views[run.id] = top_view_html(run, file.get());
+          }
+          send_html(res, page_html(fmt::format("study {}: trial {}", info.name, trial.number),
+                                   trial_body(info.name, json, views),
+                                   "/api/studies/" + url_encode(info.name) + "/token"));
+        }));
+    server.Get(R"(/runs/([^/]+))", guarded(false, [this](const auto& req, auto& res) {
+                 const auto run = run_of(req.matches[1]);
+                 const auto trial = storage->trial(run.trial);
+                 std::string name;
+                 for (const auto& info : storage->list_studies()) {
+                   if (info.id == run.study) name = info.name;
+                 }
+                 res.set_redirect(fmt::format("/studies/{}/trials/{}#run-{}", url_encode(name),
+                                              trial.number, run.id));
+               }));
+    server.Get(R"(/runs/([^/]+)/files/(.+))", guarded(false, [this](const auto& req, auto& res) {
+                 const auto run = run_of(req.matches[1]);
+                 const auto file = find_run_file(run, req.matches[2]);
+                 if (!file) {
+                   throw NotFound("run " + std::to_string(run.id) + " has no file " +
+                                  std::string(req.matches[2]));
+                 }
+                 std::ifstream in(file->canonical, std::ios::binary);
+                 std::string bytes(kMaxFileBytes, '\0');
+                 in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+                 bytes.resize(static_cast<std::size_t>(in.gcount()));
+                 // Always plain text: a log that holds HTML is shown, never rendered.
+                 res.set_content(bytes, "text/plain; charset=utf-8");
+               }));
+  }
+};
+
+DashboardServer::DashboardServer(const ServeOptions& options)
+    : impl_(std::make_unique<Impl>(options)) {}
+
+DashboardServer::~DashboardServer() {
+  stop();
+}
+
+int DashboardServer::bind() {
+  auto& s = impl_->server;
+  const auto& o = impl_->options;
+  const std::string host = o.host == "[::1]" ? "::1" : o.host;
+  if (o.port == 0) {
+    impl_->port = s.bind_to_any_port(host);
+    if (impl_->port <= 0) throw InputError("--host", 0, fmt::format("cannot listen on {}", o.host));
+  } else {
+    if (!s.bind_to_port(host, o.port)) {
+      throw InputError("--port", 0,
+                       fmt::format("cannot listen on {}:{} (in use, or not an address of this "
+                                   "machine)",
+                                   o.host, o.port));
+    }
+    impl_->port = o.port;
+  }
+  return impl_->port;
+}
+
+void DashboardServer::run() {
+  impl_->server.listen_after_bind();
+}
+
+void DashboardServer::stop() {
+  if (impl_) impl_->server.stop();
+}
+
+std::string DashboardServer::url() const {
+  const auto& host = impl_->options.host;
+  const bool v6 = host.find(':') != std::string::npos && !host.starts_with("[");
+  return fmt::format("http://{}:{}", v6 ? "[" + host + "]" : host, impl_->port);
+}
+
+std::string DashboardServer::storage_url() const {
+  return impl_->storage_url;
+}
+
+}  // namespace slamtune::serve

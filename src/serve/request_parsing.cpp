@@ -1,0 +1,70 @@
+#include "serve/request_parsing.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+
+namespace slamtune::serve {
+namespace {
+
+// The one value of a parameter; BadRequest when it is given twice (which one would count?).
+const std::string* single(const std::multimap<std::string, std::string>& params,
+                          const std::string& name) {
+  const auto [first, last] = params.equal_range(name);
+  if (first == last) return nullptr;
+  if (std::next(first) != last) throw BadRequest(fmt::format("'{}' is given twice", name));
+  return &first->second;
+}
+
+}  // namespace
+
+std::int64_t parse_whole_number(const std::string& text, const std::string& what, std::int64_t low,
+                                std::int64_t high) {
+  std::int64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, value);
+  if (text.empty() || error != std::errc{} || stop != end || value < low || value > high) {
+    throw BadRequest(
+        fmt::format("{} '{}' is not a whole number from {} to {}", what, text, low, high));
+  }
+  return value;
+}
+
+study::TrialQuery parse_trial_query(const std::multimap<std::string, std::string>& params) {
+  study::TrialQuery query;
+  if (const auto* step = single(params, "step"); step && !step->empty()) query.step = *step;
+  if (const auto* state = single(params, "state"); state && !state->empty()) {
+    query.state = study::parse_trial_state(*state);
+    if (!query.state) {
+      throw BadRequest(fmt::format(
+          "state '{}' is not one of pending, running, complete, failed, pruned", *state));
+    }
+  }
+  if (const auto* text = single(params, "q")) {
+    if (text->size() > 200) throw BadRequest("q is longer than 200 characters");
+    query.config_contains = *text;
+  }
+  if (const auto* sort = single(params, "sort"); sort && !sort->empty()) {
+    const auto parsed = study::parse_trial_sort(*sort);
+    if (!parsed) {
+      throw BadRequest(
+          fmt::format("sort '{}' is not one of number, objective, state, finished_at", *sort));
+    }
+    query.sort = *parsed;
+  }
+  if (const auto* order = single(params, "order"); order && !order->empty()) {
+    if (*order != "asc" && *order != "desc") {
+      throw BadRequest(fmt::format("order '{}' is not asc or desc", *order));
+    }
+    query.descending = *order == "desc";
+  }
+  if (const auto* offset = single(params, "offset"); offset && !offset->empty()) {
+    query.offset = parse_whole_number(*offset, "offset", 0, 1'000'000'000'000);
+  }
+  if (const auto* limit = single(params, "limit"); limit && !limit->empty()) {
+    query.limit = parse_whole_number(*limit, "limit", 1, kMaxTrialPageRows);
+  }
+  return query;
+}
+
+}  // namespace slamtune::serve
