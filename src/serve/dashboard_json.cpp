@@ -35,19 +35,20 @@ Json step_json(const study::StepSummary& step, double now) {
     if (elapsed > 0.0)
       eta = static_cast<double>(left) * elapsed / static_cast<double>(step.finished);
   }
-  return Json{{"step", step.step},
-              {"trials", step.trials},
-              {"runs", runs},
-              {"queued", step.queued},
-              {"running", step.running},
-              {"finished", step.finished},
-              {"failed", step.failed},
-              {"progress", runs > 0 ? static_cast<double>(step.finished) / runs : 0.0},
-              {"eta_seconds", eta},
-              {"best_objective", optional_number(step.best_objective)},
-              {"first_started_at", step.first_started_at},
-              {"last_finished_at", step.last_finished_at},
-              {"last_activity_at", step.last_activity_at}};
+  return Json{
+      {"step", step.step},
+      {"trials", step.trials},
+      {"runs", runs},
+      {"queued", step.queued},
+      {"running", step.running},
+      {"finished", step.finished},
+      {"failed", step.failed},
+      {"progress", runs > 0 ? static_cast<double>(step.finished) / static_cast<double>(runs) : 0.0},
+      {"eta_seconds", eta},
+      {"best_objective", optional_number(step.best_objective)},
+      {"first_started_at", step.first_started_at},
+      {"last_finished_at", step.last_finished_at},
+      {"last_activity_at", step.last_activity_at}};
 }
 
 std::vector<study::StepSummary> ordered_steps(study::Storage& storage, const study::StudyInfo& info,

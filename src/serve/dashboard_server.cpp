@@ -345,16 +345,15 @@ struct DashboardServer::Impl {
     server.Get("/api/token", guarded(true, [this](const auto&, auto& res) {
                  send_json(res, Json{{"token", all_studies_token()}});
                }));
-    server.Get(
-        R"(/api/studies/([^/]+))", guarded(true, [this](const auto& req, auto& res) {
-          const auto info = study_named(req.matches[1]);
-          const auto token = storage->change_token(info.id);
-          Json out = detail(info, token);
-          const auto figures = figures_of(info, token);
-          out["figures"] = figures.error.empty() ? figures.json : Json{{"error", figures.error}};
-          out["token"] = token;
-          send_json(res, out);
-        }));
+    server.Get(R"(/api/studies/([^/]+))", guarded(true, [this](const auto& req, auto& res) {
+                 const auto info = study_named(req.matches[1]);
+                 const auto token = storage->change_token(info.id);
+                 Json out = detail(info, token);
+                 const auto drawn = figures_of(info, token);
+                 out["figures"] = drawn.error.empty() ? drawn.json : Json{{"error", drawn.error}};
+                 out["token"] = token;
+                 send_json(res, out);
+               }));
     server.Get(R"(/api/studies/([^/]+)/token)", guarded(true, [this](const auto& req, auto& res) {
                  const auto info = study_named(req.matches[1]);
                  send_json(res, Json{{"token", storage->change_token(info.id)}});

@@ -62,6 +62,7 @@ pre.tail{background:#f7f7f7;border:1px solid #ddd;padding:.5em;max-height:20em;o
 td.text{text-align:left}
 .muted{color:#777}
 .run{border-top:1px solid #ccc;margin-top:1em}
+figure.top-view svg{max-width:560px;height:auto}
 )css";
 
 }  // namespace slamtune::serve
