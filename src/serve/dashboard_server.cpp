@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "core/input_error.hpp"
 #include "method/study_results.hpp"
@@ -34,6 +35,10 @@ struct NotFound : std::runtime_error {
 // with "being drawn" (the live update brings them).
 constexpr std::chrono::milliseconds kFirstFigureWait{1500};
 constexpr std::size_t kMaxFileBytes = 16u << 20;
+// A token request may wait (long polling) up to this long for a change; the pool has a thread
+// for each open page beyond the requests being served.
+constexpr std::int64_t kMaxTokenWaitMs = 25'000;
+constexpr std::size_t kServerThreads = 32;
 
 std::string status_text(int status) {
   switch (status) {
@@ -146,6 +151,25 @@ struct DashboardServer::Impl {
     return cached(details, info, token, [&] {
       return study_detail_json(*storage, info, file_for(info).get(), now_unix());
     });
+  }
+
+  // The token now, or (with ?since=T&wait=MS) once it differs from T, checked every 100 ms, or
+  // when MS have passed: a page learns of a finished run within ~0.1 s without asking again.
+  Json token_answer(const httplib::Request& req, const std::function<std::string()>& token_now) {
+    std::string since;
+    std::int64_t wait_ms = 0;
+    if (req.has_param("wait")) {
+      wait_ms = parse_whole_number(req.get_param_value("wait"), "wait", 0, kMaxTokenWaitMs);
+    }
+    if (req.has_param("since")) since = req.get_param_value("since");
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(wait_ms);
+    std::string token = token_now();
+    while (!since.empty() && token == since && std::chrono::steady_clock::now() < until &&
+           server.is_running()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      token = token_now();
+    }
+    return Json{{"token", token}};
   }
 
   std::string all_studies_token() {
@@ -287,6 +311,7 @@ struct DashboardServer::Impl {
   }
 
   void routes() {
+    server.new_task_queue = [] { return new httplib::ThreadPool(kServerThreads); };
     server.set_payload_max_length(64 * 1024);
     server.set_read_timeout(5, 0);
     server.set_write_timeout(5, 0);
@@ -342,8 +367,8 @@ struct DashboardServer::Impl {
     // --- JSON
     server.Get("/api/studies",
                guarded(true, [this](const auto&, auto& res) { send_json(res, studies()); }));
-    server.Get("/api/token", guarded(true, [this](const auto&, auto& res) {
-                 send_json(res, Json{{"token", all_studies_token()}});
+    server.Get("/api/token", guarded(true, [this](const auto& req, auto& res) {
+                 send_json(res, token_answer(req, [this] { return all_studies_token(); }));
                }));
     server.Get(R"(/api/studies/([^/]+))", guarded(true, [this](const auto& req, auto& res) {
                  const auto info = study_named(req.matches[1]);
@@ -356,7 +381,7 @@ struct DashboardServer::Impl {
                }));
     server.Get(R"(/api/studies/([^/]+)/token)", guarded(true, [this](const auto& req, auto& res) {
                  const auto info = study_named(req.matches[1]);
-                 send_json(res, Json{{"token", storage->change_token(info.id)}});
+                 send_json(res, token_answer(req, [&] { return storage->change_token(info.id); }));
                }));
     server.Get(R"(/api/studies/([^/]+)/trials)", guarded(true, [this](const auto& req, auto& res) {
                  const auto info = study_named(req.matches[1]);

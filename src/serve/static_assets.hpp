@@ -2,8 +2,10 @@
 // The dashboard's only script and style sheet, served by the binary at /static/ (nothing is
 // loaded from elsewhere: the dashboard works offline).
 //
-// live.js: every page names a token URL in <body data-live-token>. The script polls it every
-// second; when the token changes it fetches the page's own URL again and copies the inner HTML
+// live.js: every page names a token URL in <body data-live-token>. The script long-polls it
+// (?since=TOKEN&wait=10000: the server answers as soon as the study changes, or after 10 s),
+// pausing half a second between polls; when the token changes it fetches the page's own URL
+// again and copies the inner HTML
 // of each element marked data-live (matched by id) into the page. Only those elements change:
 // the scroll position, the filter form and anything typed in it stay as they are. Without the
 // script the pages are complete, they just do not update.
@@ -18,6 +20,7 @@ inline constexpr std::string_view kLiveScript = R"js('use strict';
   if (!url) return;
   const status = document.getElementById('live-status');
   let token = null;
+  let refreshes = 0;
   const say = (text) => { if (status) status.textContent = text; };
   async function refresh() {
     const response = await fetch(location.href, {cache: 'no-store', credentials: 'same-origin'});
@@ -27,11 +30,14 @@ inline constexpr std::string_view kLiveScript = R"js('use strict';
       const next = fresh.getElementById(el.id);
       if (next && next.innerHTML !== el.innerHTML) el.innerHTML = next.innerHTML;
     }
+    // How many live updates this page took in (tests read it, people can ignore it).
+    document.body.dataset.liveRefreshes = String(++refreshes);
     return true;
   }
   async function poll() {
     try {
-      const response = await fetch(url, {cache: 'no-store', credentials: 'same-origin'});
+      const wait = token === null ? '' : '?since=' + encodeURIComponent(token) + '&wait=10000';
+      const response = await fetch(url + wait, {cache: 'no-store', credentials: 'same-origin'});
       if (response.ok) {
         const next = (await response.json()).token;
         if (token !== null && next !== token) await refresh();
@@ -43,7 +49,7 @@ inline constexpr std::string_view kLiveScript = R"js('use strict';
     } catch (error) {
       say('not updating: the server cannot be reached');
     }
-    setTimeout(poll, 1000);
+    setTimeout(poll, 500);
   }
   poll();
 })();
