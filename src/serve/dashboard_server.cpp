@@ -364,13 +364,27 @@ struct DashboardServer::Impl {
                       "text/css; charset=utf-8");
     });
 
-    // --- JSON
+    // --- JSON. A study name may hold a slash, so it is matched greedily and the longer
+    // routes come first (httplib tries them in order, each against the whole path).
     server.Get("/api/studies",
                guarded(true, [this](const auto&, auto& res) { send_json(res, studies()); }));
     server.Get("/api/token", guarded(true, [this](const auto& req, auto& res) {
                  send_json(res, token_answer(req, [this] { return all_studies_token(); }));
                }));
-    server.Get(R"(/api/studies/([^/]+))", guarded(true, [this](const auto& req, auto& res) {
+    server.Get(R"(/api/studies/(.+)/token)", guarded(true, [this](const auto& req, auto& res) {
+                 const auto info = study_named(req.matches[1]);
+                 send_json(res, token_answer(req, [&] { return storage->change_token(info.id); }));
+               }));
+    server.Get(R"(/api/studies/(.+)/trials/([^/]+))",
+               guarded(true, [this](const auto& req, auto& res) {
+                 const auto info = study_named(req.matches[1]);
+                 send_json(res, trial_json(*storage, trial_of(info, req.matches[2])));
+               }));
+    server.Get(R"(/api/studies/(.+)/trials)", guarded(true, [this](const auto& req, auto& res) {
+                 const auto info = study_named(req.matches[1]);
+                 send_json(res, trials_json(*storage, info, parse_trial_query(params_of(req))));
+               }));
+    server.Get(R"(/api/studies/(.+))", guarded(true, [this](const auto& req, auto& res) {
                  const auto info = study_named(req.matches[1]);
                  const auto token = storage->change_token(info.id);
                  Json out = detail(info, token);
@@ -378,19 +392,6 @@ struct DashboardServer::Impl {
                  out["figures"] = drawn.error.empty() ? drawn.json : Json{{"error", drawn.error}};
                  out["token"] = token;
                  send_json(res, out);
-               }));
-    server.Get(R"(/api/studies/([^/]+)/token)", guarded(true, [this](const auto& req, auto& res) {
-                 const auto info = study_named(req.matches[1]);
-                 send_json(res, token_answer(req, [&] { return storage->change_token(info.id); }));
-               }));
-    server.Get(R"(/api/studies/([^/]+)/trials)", guarded(true, [this](const auto& req, auto& res) {
-                 const auto info = study_named(req.matches[1]);
-                 send_json(res, trials_json(*storage, info, parse_trial_query(params_of(req))));
-               }));
-    server.Get(R"(/api/studies/([^/]+)/trials/([^/]+))",
-               guarded(true, [this](const auto& req, auto& res) {
-                 const auto info = study_named(req.matches[1]);
-                 send_json(res, trial_json(*storage, trial_of(info, req.matches[2])));
                }));
     server.Get(R"(/api/runs/([^/]+))", guarded(true, [this](const auto& req, auto& res) {
                  send_json(res, run_json(run_of(req.matches[1])));
@@ -401,26 +402,8 @@ struct DashboardServer::Impl {
                  send_html(res,
                            page_html("slamtune studies", studies_body(studies()), "/api/token"));
                }));
-    server.Get(R"(/studies/([^/]+))", guarded(false, [this](const auto& req, auto& res) {
-                 const auto info = study_named(req.matches[1]);
-                 const auto query = parse_trial_query(params_of(req));
-                 const auto token = storage->change_token(info.id);
-                 const auto body =
-                     study_body(detail(info, token), figures_html(figures_of(info, token)),
-                                trials_json(*storage, info, query));
-                 send_html(res, page_html("study " + info.name, body,
-                                          "/api/studies/" + url_encode(info.name) + "/token"));
-               }));
-    server.Get(R"(/studies/([^/]+)/trials)", guarded(false, [this](const auto& req, auto& res) {
-                 // The jump form: ?number=N goes to that trial's page.
-                 const auto info = study_named(req.matches[1]);
-                 if (!req.has_param("number")) throw BadRequest("give ?number=N, a trial number");
-                 const auto trial = trial_of(info, req.get_param_value("number"));
-                 res.set_redirect(
-                     fmt::format("/studies/{}/trials/{}", url_encode(info.name), trial.number));
-               }));
     server.Get(
-        R"(/studies/([^/]+)/trials/([^/]+))", guarded(false, [this](const auto& req, auto& res) {
+        R"(/studies/(.+)/trials/([^/]+))", guarded(false, [this](const auto& req, auto& res) {
           const auto info = study_named(req.matches[1]);
           const auto trial = trial_of(info, req.matches[2]);
           const auto json = trial_json(*storage, trial);
@@ -435,15 +418,23 @@ struct DashboardServer::Impl {
                                    trial_body(info.name, json, views),
                                    "/api/studies/" + url_encode(info.name) + "/token"));
         }));
-    server.Get(R"(/runs/([^/]+))", guarded(false, [this](const auto& req, auto& res) {
-                 const auto run = run_of(req.matches[1]);
-                 const auto trial = storage->trial(run.trial);
-                 std::string name;
-                 for (const auto& info : storage->list_studies()) {
-                   if (info.id == run.study) name = info.name;
-                 }
-                 res.set_redirect(fmt::format("/studies/{}/trials/{}#run-{}", url_encode(name),
-                                              trial.number, run.id));
+    server.Get(R"(/studies/(.+)/trials)", guarded(false, [this](const auto& req, auto& res) {
+                 // The jump form: ?number=N goes to that trial's page.
+                 const auto info = study_named(req.matches[1]);
+                 if (!req.has_param("number")) throw BadRequest("give ?number=N, a trial number");
+                 const auto trial = trial_of(info, req.get_param_value("number"));
+                 res.set_redirect(
+                     fmt::format("/studies/{}/trials/{}", url_encode(info.name), trial.number));
+               }));
+    server.Get(R"(/studies/(.+))", guarded(false, [this](const auto& req, auto& res) {
+                 const auto info = study_named(req.matches[1]);
+                 const auto query = parse_trial_query(params_of(req));
+                 const auto token = storage->change_token(info.id);
+                 const auto body =
+                     study_body(detail(info, token), figures_html(figures_of(info, token)),
+                                trials_json(*storage, info, query));
+                 send_html(res, page_html("study " + info.name, body,
+                                          "/api/studies/" + url_encode(info.name) + "/token"));
                }));
     server.Get(R"(/runs/([^/]+)/files/(.+))", guarded(false, [this](const auto& req, auto& res) {
                  const auto run = run_of(req.matches[1]);
@@ -458,6 +449,17 @@ struct DashboardServer::Impl {
                  bytes.resize(static_cast<std::size_t>(in.gcount()));
                  // Always plain text: a log that holds HTML is shown, never rendered.
                  res.set_content(bytes, "text/plain; charset=utf-8");
+               }));
+
+    server.Get(R"(/runs/([^/]+))", guarded(false, [this](const auto& req, auto& res) {
+                 const auto run = run_of(req.matches[1]);
+                 const auto trial = storage->trial(run.trial);
+                 std::string name;
+                 for (const auto& info : storage->list_studies()) {
+                   if (info.id == run.study) name = info.name;
+                 }
+                 res.set_redirect(fmt::format("/studies/{}/trials/{}#run-{}", url_encode(name),
+                                              trial.number, run.id));
                }));
   }
 };

@@ -187,8 +187,7 @@ TEST_F(ServeApi, OnlyTheFilesStorageNamesInsideTheWorkdirAreServed) {
   const auto log = server->get(run + "stderr.log");
   ASSERT_EQ(log.status, 200);
   EXPECT_EQ(log.body, std::string("line one\n") + kScript + "\n");
-  EXPECT_EQ(httplib::get_header_value(log.headers, "Content-Type", 0, ""),
-            "text/plain; charset=utf-8");
+  EXPECT_EQ(testing::header(log.headers, "Content-Type"), "text/plain; charset=utf-8");
   EXPECT_EQ(server->get(run + "trajectory.txt").status, 200);
   for (const std::string path :
        {"../../etc/passwd", "..%2F..%2F..%2F..%2Fetc%2Fpasswd", "%2e%2e/%2e%2e/etc/passwd",
@@ -209,8 +208,7 @@ TEST_F(ServeApi, StoredTextShowsAsTextOnEveryPage) {
     EXPECT_EQ(answer.body.find("<script>document"), std::string::npos) << path;
     EXPECT_EQ(answer.body.find("<i>odd"), std::string::npos) << path;
     // Our own script is the only one, and the policy forbids any inline one.
-    EXPECT_NE(httplib::get_header_value(answer.headers, "Content-Security-Policy", 0, "")
-                  .find("script-src 'self'"),
+    EXPECT_NE(testing::header(answer.headers, "Content-Security-Policy").find("script-src 'self'"),
               std::string::npos);
   }
   EXPECT_NE(server->get("/studies/api").body.find("exit 3 &lt;script&gt;document.title="),
@@ -282,8 +280,7 @@ TEST(ServeToken, EveryRequestNeedsTheTokenWhenOneIsSet) {
   EXPECT_EQ(server.get("/api/studies", {{"Cookie", "slamtune_token=s3cret-tokeN"}}).status, 401);
   const auto first_visit = server.get("/?token=s3cret-token");
   EXPECT_EQ(first_visit.status, 200);
-  EXPECT_NE(httplib::get_header_value(first_visit.headers, "Set-Cookie", 0, "")
-                .find("slamtune_token=s3cret-token"),
+  EXPECT_NE(testing::header(first_visit.headers, "Set-Cookie").find("slamtune_token=s3cret-token"),
             std::string::npos);
 }
 

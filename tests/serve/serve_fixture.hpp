@@ -33,6 +33,12 @@ inline std::filesystem::path per_test_dir(const std::string& prefix) {
   return dir;
 }
 
+// A response header's value, or "".
+inline std::string header(const httplib::Headers& headers, const std::string& name) {
+  const auto it = headers.find(name);
+  return it == headers.end() ? std::string() : it->second;
+}
+
 // A DashboardServer on 127.0.0.1 and a free port, serving from a thread until destroyed.
 class RunningServer {
  public:
