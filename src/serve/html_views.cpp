@@ -224,7 +224,8 @@ std::string page_html(const std::string& title, const std::string& body,
   out += "<title>" + esc(title) + "</title>";
   out += "<link rel=\"stylesheet\" href=\"/static/dashboard.css\">";
   out += "<script src=\"/static/live.js\" defer></script></head>\n";
-  out += "<body" + (token_url.empty() ? "" : " data-live-token=\"" + esc(token_url) + "\"") + ">";
+  out += "<body id=\"page\"" +
+         (token_url.empty() ? "" : " data-live-token=\"" + esc(token_url) + "\"") + ">";
   out += "<header class=\"top\"><h1>" + esc(title) +
          "</h1><a href=\"/\">all studies</a><span id=\"live-status\">" +
          (token_url.empty() ? "" : "live updates need JavaScript") + "</span></header>\n";
