@@ -53,6 +53,11 @@ std::string status_text(int status) {
   }
 }
 
+// When the request being handled on this thread arrived (httplib runs a request's pre- and
+// post-routing handlers on the thread that serves it): the Server-Timing header of every answer
+// says how long the server spent, which bench/serve_speed.cpp reads.
+thread_local std::chrono::steady_clock::time_point request_start;
+
 std::multimap<std::string, std::string> params_of(const httplib::Request& req) {
   return {req.params.begin(), req.params.end()};
 }
@@ -66,6 +71,7 @@ struct DashboardServer::Impl {
   std::shared_ptr<const method::StudyFile> given_file;
   std::mutex files_mutex;
   std::map<std::string, std::shared_ptr<const method::StudyFile>> files_by_path;
+  std::map<std::string, std::string> file_errors;  // why a study file could not be read
   std::unique_ptr<StudyFigures> figures;
   std::mutex cache_mutex;
   std::map<study::StudyId, std::pair<std::string, Json>> summaries, details;
@@ -120,8 +126,9 @@ struct DashboardServer::Impl {
     try {
       auto loaded = method::load_study_file(path);
       if (loaded.name == info.name) file = std::make_shared<method::StudyFile>(std::move(loaded));
-    } catch (const std::exception&) {
-      // Moved or edited into something unreadable: the pages say there are no figures.
+    } catch (const std::exception& e) {
+      // Moved or edited into something unreadable: the pages say there are no figures, and why.
+      file_errors[path] = e.what();
     }
     files_by_path[path] = file;
     return file;
@@ -189,7 +196,14 @@ struct DashboardServer::Impl {
   }
 
   FigureSnapshot figures_of(const study::StudyInfo& info, const std::string& token) {
-    return figures->get(info, file_for(info), token, kFirstFigureWait);
+    auto snapshot = figures->get(info, file_for(info), token, kFirstFigureWait);
+    const auto it = info.attributes.find("study_file");
+    if (!snapshot.error.empty() && it != info.attributes.end() && it->is_string()) {
+      std::lock_guard lock(files_mutex);
+      const auto error = file_errors.find(it->get<std::string>());
+      if (error != file_errors.end()) snapshot.error += " (" + error->second + ")";
+    }
+    return snapshot;
   }
 
   static std::string figures_html(const FigureSnapshot& snapshot) {
@@ -316,6 +330,7 @@ struct DashboardServer::Impl {
     server.set_read_timeout(5, 0);
     server.set_write_timeout(5, 0);
     server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      request_start = std::chrono::steady_clock::now();
       if (options.token.empty()) return httplib::Server::HandlerResponse::Unhandled;
       TokenSources sources{req.get_header_value("Authorization"),
                            req.get_header_value("X-Slamtune-Token"), req.get_header_value("Cookie"),
@@ -344,6 +359,10 @@ struct DashboardServer::Impl {
       res.set_header("X-Content-Type-Options", "nosniff");
       res.set_header("Referrer-Policy", "no-referrer");
       res.set_header("Cache-Control", "no-store");
+      const auto spent = std::chrono::steady_clock::now() - request_start;
+      res.set_header(
+          "Server-Timing",
+          fmt::format("app;dur={:.3f}", std::chrono::duration<double, std::milli>(spent).count()));
     });
     server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
       if (!res.body.empty()) return;  // a handler's own error page

@@ -67,13 +67,13 @@ WITH per_trial AS (
          min(CASE WHEN started_at > 0 THEN started_at END) AS first_started,
          max(finished_at) AS last_finished,
          max(max(queued_at, started_at, finished_at)) AS last_activity
-  FROM runs WHERE study_id=?1 GROUP BY trial_id)
+  FROM runs{1} WHERE study_id=?1 GROUP BY trial_id)
 SELECT t.step, count(*), total(p.queued), total(p.running), total(p.finished), total(p.failed),
        min(t.objective), coalesce(min(p.first_started), 0), coalesce(max(p.last_finished), 0),
        max(max(coalesce(p.last_activity, 0), t.created_at)), min(t.number)
 FROM trials t LEFT JOIN per_trial p ON p.trial_id = t.id
 WHERE t.study_id=?1 GROUP BY t.step ORDER BY min(t.number))sql",
-                                    failed("")));
+                                    failed(""), indexed_by("runs_by_study_trial")));
   select.bind(1, study);
   std::vector<StepSummary> steps;
   while (select.step()) {
@@ -131,9 +131,9 @@ TrialPage SqliteStorage::trial_page(StudyId study, const TrialQuery& query) {
   const bool by_finish = query.sort == TrialSort::finished_at;
   const std::string ids_sql = fmt::format(
       "{}SELECT t.id FROM trials t{}{} ORDER BY {} LIMIT ?5 OFFSET ?6",
-      by_finish ? "WITH p AS (SELECT trial_id, max(finished_at) AS last_finished FROM runs "
-                  "WHERE study_id=?1 GROUP BY trial_id) "
-                : "",
+      by_finish ? "WITH p AS (SELECT trial_id, max(finished_at) AS last_finished FROM runs" +
+                      indexed_by("runs_by_study_trial") + " WHERE study_id=?1 GROUP BY trial_id) "
+                : std::string(),
       by_finish ? " LEFT JOIN p ON p.trial_id = t.id" : "", kTrialFilter, order_by(query));
   Statement ids(db_, ids_sql);
   bind_trial_filter(ids, study, query);
@@ -141,33 +141,30 @@ TrialPage SqliteStorage::trial_page(StudyId study, const TrialQuery& query) {
   std::vector<TrialId> page_ids;
   while (ids.step()) page_ids.push_back(ids.int64(0));
 
-  Statement row(db_, fmt::format(R"sql(
-SELECT {0},
-       (SELECT count(*) FROM runs r WHERE r.study_id=t.study_id AND r.trial_id=t.id),
-       (SELECT count(*) FROM runs r WHERE r.study_id=t.study_id AND r.trial_id=t.id
-          AND r.state IN ('queued','interrupted')),
-       (SELECT count(*) FROM runs r WHERE r.study_id=t.study_id AND r.trial_id=t.id
-          AND r.state='running'),
-       (SELECT count(*) FROM runs r WHERE r.study_id=t.study_id AND r.trial_id=t.id
-          AND r.state='finished'),
-       (SELECT count(*) FROM runs r WHERE r.study_id=t.study_id AND r.trial_id=t.id
-          AND {1}),
-       (SELECT coalesce(max(finished_at), 0) FROM runs r WHERE r.study_id=t.study_id
-          AND r.trial_id=t.id)
-FROM trials t WHERE t.id=?)sql",
-                                 kTrialColumnsT, failed("r.")));
+  Statement row(db_, std::string("SELECT ") + kTrialColumnsT + " FROM trials t WHERE t.id=?");
+  // Not by study_id: left to itself the planner may walk runs_by_finish from the latest run
+  // down to the trial's (all runs of the study for an early trial).
+  // Trial ids are unique across studies: trial_id alone picks runs_by_trial (schema v1).
+  Statement counts(db_, fmt::format(R"sql(
+SELECT count(*), total(state IN ('queued','interrupted')), total(state='running'),
+       total(state='finished'), total({0}), coalesce(max(finished_at), 0)
+FROM runs WHERE trial_id=?)sql",
+                                    failed("")));
   for (const TrialId id : page_ids) {
     row.reset();
     row.bind(1, id);
     if (!row.step()) continue;
     TrialRow r;
     r.trial = sqlite_rows::read_trial(row);
-    r.runs = row.int64(9);
-    r.queued = row.int64(10);
-    r.running = row.int64(11);
-    r.finished = row.int64(12);
-    r.failed = row.int64(13);
-    r.last_finished_at = row.real(14);
+    counts.reset();
+    counts.bind(1, id);
+    counts.step();
+    r.runs = counts.int64(0);
+    r.queued = static_cast<std::int64_t>(counts.real(1));
+    r.running = static_cast<std::int64_t>(counts.real(2));
+    r.finished = static_cast<std::int64_t>(counts.real(3));
+    r.failed = static_cast<std::int64_t>(counts.real(4));
+    r.last_finished_at = counts.real(5);
     page.rows.push_back(std::move(r));
   }
   return page;
@@ -184,13 +181,12 @@ std::optional<TrialRecord> SqliteStorage::trial_by_number(StudyId study, std::in
 
 std::vector<WorkerRow> SqliteStorage::list_workers(StudyId study, std::int64_t limit) {
   std::lock_guard lock(mutex_);
-  Statement select(db_, R"sql(
+  Statement select(db_, fmt::format(R"sql(
 SELECT w.id, w.host, w.pid, w.started_at, w.heartbeat_at, w.stopped_at,
-       (SELECT count(*) FROM runs r WHERE r.study_id=w.study_id AND r.worker_id=w.id
-          AND r.state='running'),
-       (SELECT count(*) FROM runs r WHERE r.study_id=w.study_id AND r.worker_id=w.id
-          AND r.state='finished')
-FROM workers w WHERE w.study_id=? ORDER BY w.id DESC LIMIT ?)sql");
+       (SELECT count(*) FROM runs r{0} WHERE r.worker_id=w.id AND r.state='running'),
+       (SELECT count(*) FROM runs r{0} WHERE r.worker_id=w.id AND r.state='finished')
+FROM workers w WHERE w.study_id=? ORDER BY w.id DESC LIMIT ?)sql",
+                                    indexed_by("runs_by_worker")));
   select.bind(1, study).bind(2, limit);
   std::vector<WorkerRow> workers;
   while (select.step()) {

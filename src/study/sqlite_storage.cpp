@@ -94,14 +94,15 @@ CREATE INDEX workers_by_study ON workers(study_id);
 )sql";
 
 // For the dashboard reads (sqlite_dashboard_reads.cpp): per-trial run counts and the latest
-// activity without touching the runs' wide rows, trials of a step in number order, and the
-// latest finish in O(log n).
+// activity without touching the runs' wide rows, trials of a step in number order, a worker's
+// runs, and the latest start and finish in O(log n).
 constexpr const char* kDashboardIndexes = R"sql(
 CREATE INDEX IF NOT EXISTS runs_by_study_trial ON runs(study_id, trial_id, state, outcome,
   queued_at, started_at, finished_at);
 CREATE INDEX IF NOT EXISTS runs_by_finish ON runs(study_id, finished_at);
 CREATE INDEX IF NOT EXISTS runs_by_start ON runs(study_id, started_at);
 CREATE INDEX IF NOT EXISTS trials_by_step ON trials(study_id, step, number);
+CREATE INDEX IF NOT EXISTS runs_by_worker ON runs(worker_id, state);
 )sql";
 
 }  // namespace
@@ -198,6 +199,7 @@ SqliteStorage::SqliteStorage(const std::string& path, sqlite::Access access)
           access) {
   if (access == sqlite::Access::read_only) {
     check_schema_read_only();
+    find_dashboard_indexes();
     return;
   }
   // WAL: readers do not block the writer and a commit is one append. synchronous=NORMAL keeps
@@ -205,6 +207,20 @@ SqliteStorage::SqliteStorage(const std::string& path, sqlite::Access access)
   if (path != ":memory:") db_.exec("PRAGMA journal_mode=WAL");
   db_.exec("PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
   create_or_check_schema();
+  find_dashboard_indexes();
+}
+
+void SqliteStorage::find_dashboard_indexes() {
+  Statement found(db_,
+                  "SELECT count(*) FROM sqlite_master WHERE type='index' AND name IN "
+                  "('runs_by_study_trial','runs_by_finish','runs_by_start','trials_by_step',"
+                  "'runs_by_worker')");
+  found.step();
+  dashboard_indexes_ = found.int64(0) == 5;
+}
+
+std::string SqliteStorage::indexed_by(const char* index) const {
+  return dashboard_indexes_ ? std::string(" INDEXED BY ") + index : std::string();
 }
 
 void SqliteStorage::create_or_check_schema() {

@@ -62,10 +62,15 @@ class SqliteStorage final : public Storage {
  private:
   void create_or_check_schema();
   void check_schema_read_only();
+  // " INDEXED BY name" when the file has the dashboard indexes, else "" (a file written before
+  // them and opened read-only since: the reads are slower, never wrong).
+  std::string indexed_by(const char* index) const;
+  void find_dashboard_indexes();
   bool store_result(RunId id, WorkerId worker, const RunResultRecord& result, RunState state);
 
   std::string path_;
   sqlite::Access access_ = sqlite::Access::read_write;
+  bool dashboard_indexes_ = false;
   std::mutex mutex_;  // one connection, shared by the threads of this process
   sqlite::Connection db_;
 };
