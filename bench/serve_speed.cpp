@@ -188,6 +188,8 @@ int main(int argc, char** argv) {
                 (long long)trials, runs_per_trial, seconds_since(start),
                 static_cast<double>(std::filesystem::file_size(db)) / 1e6);
   }
+  // A writer's open adds the dashboard indexes to a file built before them (--reuse).
+  study::open_storage("sqlite:" + db).reset();
   const long rss_before = rss_kb("VmRSS:");
 
   serve::ServeOptions options;
@@ -257,7 +259,7 @@ int main(int argc, char** argv) {
   auto writer = study::open_storage("sqlite:" + db);
   const auto info = writer->find_study("bench");
   const auto worker = writer->register_worker(info->id).id;
-  std::vector<double> appear;
+  std::vector<double> appear, after_change;
   for (int k = 0; k < 5; ++k) {
     const auto token = nlohmann::json::parse(client.Get("/api/studies/bench/token")->body)["token"]
                            .get<std::string>();
@@ -279,11 +281,15 @@ int main(int argc, char** argv) {
     poller.Get("/api/studies/bench/token?since=" + serve::url_encode(token) + "&wait=20000");
     const auto after = client.Get("/api/studies/bench");
     const auto seen = Clock::now();
+    // The study page right after a change: its summaries are computed again (not cached).
+    const auto page = client.Get("/studies/bench");
+    after_change.push_back(server_ms(page));
     store.join();
     const auto finished = nlohmann::json::parse(after->body)["runs"]["finished"];
-    appear.push_back(std::chrono::duration<double>(seen - stored_at).count());
-    std::printf("  run %d: %.3f s (finished %lld -> %lld)\n", k, appear.back(),
-                before.get<long long>(), finished.get<long long>());
+    appear.push_back(std::max(0.0, std::chrono::duration<double>(seen - stored_at).count()));
+    std::printf("  run %d: %.3f s (finished %lld -> %lld); study page then: %.1f ms\n", k,
+                appear.back(), before.get<long long>(), finished.get<long long>(),
+                after_change.back());
   }
   std::printf(
       "\nserver process: resident %ld MB before serving, peak %ld MB; worst p95 %.1f ms; "

@@ -176,11 +176,18 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   result.optimizer = step.optimizer["kind"] ? step.optimizer["kind"].as<std::string>() : "";
   result.sequences = step.sequences;
   result.started_at = std::numeric_limits<double>::infinity();
-  const auto runs = runs_by_trial(storage, study, step.name);
-  for (const auto& trial : storage.list_trials(study, step.name)) {
+  // A train step can hold 100,000 trials and 300,000 runs: its runs are streamed into the
+  // trials' views (visit_runs) rather than held, so reading it costs the views, not the runs.
+  std::map<study::TrialId, std::size_t> view_of;
+  struct Accumulated {
+    std::map<std::string, std::vector<double>> sums;
+    std::map<std::string, bool> failed;
+  };
+  std::vector<Accumulated> accumulated;
+  for (auto& trial : storage.list_trials(study, step.name)) {
     TrainTrialView view;
     view.optimizer_id = trial.attributes.value("optimizer_id", std::int64_t{-1});
-    view.config = trial.config;
+    view.config = std::move(trial.config);
     view.frames_fraction = number_or(trial.attributes, "frames_fraction", 1.0);
     view.repeats = trial.attributes.value("repeats", std::int64_t{1});
     view.group = trial.attributes.value("group", -1);
@@ -189,36 +196,45 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
     view.finished =
         trial.state == study::TrialState::complete || trial.state == study::TrialState::failed;
     view.objective = trial.state == study::TrialState::complete ? trial.objective : std::nullopt;
-    std::map<std::string, std::vector<double>> sums;
-    std::map<std::string, bool> failed;
-    if (const auto it = runs.find(trial.id); it != runs.end()) {
-      for (const auto& run : it->second) {
-        if (run.started_at > 0) result.started_at = std::min(result.started_at, run.started_at);
-        if (!finished(run)) continue;
-        ++view.runs;
-        view.run_seconds += run.result->wall_seconds;
-        view.finished_at = std::max(view.finished_at, run.finished_at);
-        if (const auto ate = run.result->ate_rmse()) {
-          sums[run.spec.sequence].push_back(*ate);
-        } else {
-          failed[run.spec.sequence] = true;
-          if (view.failure.empty()) {
-            view.failure = fmt::format("{} on {}: {}", target::to_string(run.result->outcome),
-                                       run.spec.sequence, run.result->cause);
-          }
-        }
+    view_of[trial.id] = result.trials.size();
+    result.trials.push_back(std::move(view));
+  }
+  accumulated.resize(result.trials.size());
+  study::RunFilter filter;
+  filter.step = step.name;
+  storage.visit_runs(study, filter, [&](study::RunRecord&& run) {
+    const auto at = view_of.find(run.trial);
+    if (at == view_of.end()) return;  // a trial added after list_trials: the next read has it
+    auto& view = result.trials[at->second];
+    auto& acc = accumulated[at->second];
+    if (run.started_at > 0) result.started_at = std::min(result.started_at, run.started_at);
+    if (!finished(run)) return;
+    ++view.runs;
+    view.run_seconds += run.result->wall_seconds;
+    view.finished_at = std::max(view.finished_at, run.finished_at);
+    if (const auto ate = run.result->ate_rmse()) {
+      acc.sums[run.spec.sequence].push_back(*ate);
+    } else {
+      acc.failed[run.spec.sequence] = true;
+      if (view.failure.empty()) {
+        view.failure = fmt::format("{} on {}: {}", target::to_string(run.result->outcome),
+                                   run.spec.sequence, run.result->cause);
       }
     }
+  });
+  for (std::size_t i = 0; i < result.trials.size(); ++i) {
+    auto& view = result.trials[i];
+    auto& acc = accumulated[i];
     for (const auto& sequence : step.sequences) {
-      if (failed[sequence] || sums[sequence].empty()) {
+      if (acc.failed[sequence] || acc.sums[sequence].empty()) {
         view.sequence_means[sequence] = std::nullopt;
       } else {
-        view.sequence_means[sequence] = mean(sums[sequence]);
+        view.sequence_means[sequence] = mean(acc.sums[sequence]);
       }
     }
     result.runs += view.runs;
     result.run_seconds += view.run_seconds;
-    result.trials.push_back(std::move(view));
+    acc = {};
   }
   std::stable_sort(result.trials.begin(), result.trials.end(),
                    [](const auto& a, const auto& b) { return a.optimizer_id < b.optimizer_id; });

@@ -23,22 +23,26 @@ double now_unix() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-Json step_json(const study::StepSummary& step, double now) {
-  const std::int64_t runs = step.queued + step.running + step.finished;
+Json step_json(const StepProgress& progress, double now) {
+  const auto& step = progress.summary;
+  const std::int64_t stored = step.queued + step.running + step.finished;
+  const std::int64_t runs = std::max(stored, progress.planned_runs.value_or(0));
+  const std::int64_t left = runs - step.finished;
   Json eta = nullptr;
-  const std::int64_t left = step.queued + step.running;
   if (left == 0 && runs > 0) {
     eta = 0.0;
   } else if (step.finished > 0 && step.first_started_at > 0.0) {
     // The rate so far, measured up to now: a stalled step's ETA grows instead of freezing.
     const double elapsed = std::max(now, step.last_finished_at) - step.first_started_at;
-    if (elapsed > 0.0)
+    if (elapsed > 0.0) {
       eta = static_cast<double>(left) * elapsed / static_cast<double>(step.finished);
+    }
   }
   return Json{
       {"step", step.step},
       {"trials", step.trials},
-      {"runs", runs},
+      {"runs", stored},
+      {"planned_runs", progress.planned_runs ? Json(*progress.planned_runs) : Json(nullptr)},
       {"queued", step.queued},
       {"running", step.running},
       {"finished", step.finished},
@@ -51,27 +55,41 @@ Json step_json(const study::StepSummary& step, double now) {
       {"last_activity_at", step.last_activity_at}};
 }
 
-std::vector<study::StepSummary> ordered_steps(study::Storage& storage, const study::StudyInfo& info,
-                                              const method::StudyFile* file) {
+namespace {
+
+std::optional<std::int64_t> planned_runs(const method::StepSpec& spec) {
+  if (const auto* baseline = std::get_if<method::BaselineStep>(&spec)) {
+    return static_cast<std::int64_t>(baseline->sequences.size() * baseline->repeats);
+  }
+  if (const auto* train = std::get_if<method::TrainStep>(&spec)) {
+    if (train->budget.runs) return static_cast<std::int64_t>(*train->budget.runs);
+  }
+  return std::nullopt;  // the others run as many as their results ask for
+}
+
+}  // namespace
+
+std::vector<StepProgress> ordered_steps(study::Storage& storage, const study::StudyInfo& info,
+                                        const method::StudyFile* file) {
   auto stored = storage.step_summaries(info.id);
-  if (!file) return stored;
-  std::vector<study::StepSummary> steps;
+  std::vector<StepProgress> steps;
+  if (!file) {
+    for (auto& s : stored) steps.push_back({std::move(s), std::nullopt});
+    return steps;
+  }
   std::set<std::string> named;
   for (const auto& spec : file->steps) {
     const auto name = method::step_name(spec);
     named.insert(name);
     const auto it =
         std::find_if(stored.begin(), stored.end(), [&](const auto& s) { return s.step == name; });
-    if (it != stored.end()) {
-      steps.push_back(*it);
-    } else {
-      study::StepSummary empty;
-      empty.step = name;
-      steps.push_back(empty);
-    }
+    study::StepSummary summary;
+    summary.step = name;
+    if (it != stored.end()) summary = *it;
+    steps.push_back({std::move(summary), planned_runs(spec)});
   }
   for (const auto& s : stored) {
-    if (!named.contains(s.step)) steps.push_back(s);
+    if (!named.contains(s.step)) steps.push_back({s, std::nullopt});
   }
   return steps;
 }
@@ -82,8 +100,9 @@ Json study_summary_json(study::Storage& storage, const study::StudyInfo& info,
   std::int64_t queued = 0, running = 0, finished = 0, failed = 0, trials = 0;
   std::optional<double> best;
   double last = info.created_at;
-  for (const auto& step : ordered_steps(storage, info, file)) {
-    steps.push_back(step_json(step, now));
+  for (const auto& progress : ordered_steps(storage, info, file)) {
+    const auto& step = progress.summary;
+    steps.push_back(step_json(progress, now));
     queued += step.queued;
     running += step.running;
     finished += step.finished;

@@ -11,14 +11,22 @@ namespace slamtune::serve {
 
 using Json = nlohmann::ordered_json;
 
-// A step's counts with progress (finished / all runs) and an ETA in seconds from its rate so
-// far (finished runs over the time since its first start); null while it cannot be told.
-Json step_json(const study::StepSummary& step, double now);
+// A step as the pages show it: its stored counts and, when the study file tells, how many runs
+// it plans (baseline: sequences x repeats; train: its budget of runs).
+struct StepProgress {
+  study::StepSummary summary;
+  std::optional<std::int64_t> planned_runs;
+};
+
+// A step's counts with progress (finished / the larger of planned and stored runs) and an ETA
+// in seconds from its rate so far (finished runs over the time since its first start) for the
+// runs left; null while it cannot be told.
+Json step_json(const StepProgress& step, double now);
 
 // Steps of the study in pipeline order: those of the study file (if known) first, with zeros
 // until they have trials, then any other step storage holds.
-std::vector<study::StepSummary> ordered_steps(study::Storage& storage, const study::StudyInfo& info,
-                                              const method::StudyFile* file);
+std::vector<StepProgress> ordered_steps(study::Storage& storage, const study::StudyInfo& info,
+                                        const method::StudyFile* file);
 
 // {name, id, created_at, study_file, steps: [...], runs: {queued, running, finished, failed},
 //  trials, best_objective, last_activity_at}

@@ -64,14 +64,17 @@ std::string study_link(const std::string& name) {
 
 std::string steps_table(const Json& steps, bool with_bars) {
   std::string out =
-      "<div class=\"table-scroll\"><table><thead><tr><th>step</th><th>trials</th><th>runs</th>"
+      "<div class=\"table-scroll\"><table><thead><tr><th>step</th><th>trials</th>"
+      "<th>runs (of planned)</th>"
       "<th>finished</th><th>queued</th><th>running</th><th>failed</th>";
   if (with_bars) out += "<th>progress</th><th>ETA</th>";
   out += "<th>best objective</th><th>last activity</th></tr></thead><tbody>";
   for (const auto& s : steps) {
     const double runs = s["runs"].get<double>();
-    out += "<tr>" + cell(s["step"]) + cell(s["trials"]) + cell(s["runs"]) + cell(s["finished"]) +
-           cell(s["queued"]) + cell(s["running"]) + cell(s["failed"]);
+    std::string runs_text = text_of(s["runs"]);
+    if (s["planned_runs"].is_number()) runs_text += " of " + text_of(s["planned_runs"]);
+    out += "<tr>" + cell(s["step"]) + cell(s["trials"]) + "<td>" + esc(runs_text) + "</td>" +
+           cell(s["finished"]) + cell(s["queued"]) + cell(s["running"]) + cell(s["failed"]);
     if (with_bars) {
       out += "<td class=\"text\">" +
              bar(s["progress"].get<double>(), runs > 0 ? s["failed"].get<double>() / runs : 0.0) +

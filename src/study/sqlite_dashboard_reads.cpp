@@ -21,10 +21,16 @@ std::string failed(std::string_view r) {
 constexpr const char* kTrialColumnsT =
     "t.id, t.study_id, t.number, t.step, t.key, t.config, t.state, t.objective, t.attributes";
 
-// The WHERE clause of a trial query; ?1 study, ?2 step, ?3 state, ?4 config text.
-constexpr const char* kTrialFilter =
-    " WHERE t.study_id=?1 AND (?2 IS NULL OR t.step=?2) AND (?3 IS NULL OR t.state=?3) AND "
-    "(?4 = '' OR instr(t.config, ?4) > 0 OR instr(t.key, ?4) > 0)";
+// The WHERE clause of a trial query; ?1 study, ?2 step, ?3 state, ?4 config text. A filter
+// that is not asked for becomes "?N IS NULL" (always true, and every parameter is still there
+// to bind) rather than "(?N IS NULL OR column=?N)", which would keep SQLite off the indexes.
+std::string trial_filter(const TrialQuery& query) {
+  return fmt::format(
+      " WHERE t.study_id=?1 AND {} AND {} AND {}", query.step ? "t.step=?2" : "?2 IS NULL",
+      query.state ? "t.state=?3" : "?3 IS NULL",
+      query.config_contains.empty() ? "?4 = ''"
+                                    : "(instr(t.config, ?4) > 0 OR instr(t.key, ?4) > 0)");
+}
 
 void bind_trial_filter(Statement& s, StudyId study, const TrialQuery& query) {
   s.bind(1, study).bind(2, query.step);
@@ -36,17 +42,19 @@ void bind_trial_filter(Statement& s, StudyId study, const TrialQuery& query) {
   s.bind(4, query.config_contains);
 }
 
+// Ties always go by number in the sort's direction, so that the indexes
+// (study_id, [step,] objective, number) and (study_id, state, number) give the order as they are.
 std::string order_by(const TrialQuery& query) {
-  const char* direction = query.descending ? "DESC" : "ASC";
+  const char* d = query.descending ? "DESC" : "ASC";
   switch (query.sort) {
     case TrialSort::number:
-      return fmt::format("t.number {}", direction);
+      return fmt::format("t.number {}", d);
     case TrialSort::objective:
-      return fmt::format("t.objective IS NULL, t.objective {}, t.number", direction);
+      return fmt::format("t.objective {0}, t.number {0}", d);
     case TrialSort::state:
-      return fmt::format("t.state {}, t.number", direction);
+      return fmt::format("t.state {0}, t.number {0}", d);
     case TrialSort::finished_at:
-      return fmt::format("coalesce(p.last_finished, 0) {}, t.number", direction);
+      return fmt::format("coalesce(p.last_finished, 0) {0}, t.number {0}", d);
   }
   return "t.number";
 }
@@ -100,10 +108,10 @@ std::vector<FailureCause> SqliteStorage::failure_causes(StudyId study,
   Statement select(db_, fmt::format(R"sql(
 SELECT r.outcome, coalesce(r.cause, ''), count(*), max(r.finished_at)
 FROM runs r JOIN trials t ON t.id = r.trial_id
-WHERE r.study_id=?1 AND (?2 IS NULL OR t.step=?2) AND {0}
+WHERE r.study_id=?1 AND {1} AND {0}
 GROUP BY r.outcome, coalesce(r.cause, '') ORDER BY count(*) DESC, max(r.finished_at) DESC
 LIMIT ?3)sql",
-                                    failed("r.")));
+                                    failed("r."), step ? "t.step=?2" : "?2 IS NULL"));
   select.bind(1, study).bind(2, step).bind(3, limit);
   std::vector<FailureCause> causes;
   while (select.step()) {
@@ -121,7 +129,7 @@ TrialPage SqliteStorage::trial_page(StudyId study, const TrialQuery& query) {
   std::lock_guard lock(mutex_);
   ReadTransaction snapshot(db_);
   TrialPage page;
-  Statement total(db_, std::string("SELECT count(*) FROM trials t") + kTrialFilter);
+  Statement total(db_, "SELECT count(*) FROM trials t" + trial_filter(query));
   bind_trial_filter(total, study, query);
   total.step();
   page.total = total.int64(0);
@@ -129,17 +137,40 @@ TrialPage SqliteStorage::trial_page(StudyId study, const TrialQuery& query) {
   // The page's ids first: the sort carries two columns per trial, not its config text. Only
   // the finished_at order needs every trial's latest run, grouped from the index.
   const bool by_finish = query.sort == TrialSort::finished_at;
-  const std::string ids_sql = fmt::format(
-      "{}SELECT t.id FROM trials t{}{} ORDER BY {} LIMIT ?5 OFFSET ?6",
-      by_finish ? "WITH p AS (SELECT trial_id, max(finished_at) AS last_finished FROM runs" +
-                      indexed_by("runs_by_study_trial") + " WHERE study_id=?1 GROUP BY trial_id) "
-                : std::string(),
-      by_finish ? " LEFT JOIN p ON p.trial_id = t.id" : "", kTrialFilter, order_by(query));
-  Statement ids(db_, ids_sql);
-  bind_trial_filter(ids, study, query);
-  ids.bind(5, query.limit).bind(6, query.offset);
+  const auto select_ids = [&](const std::string& extra, std::int64_t limit, std::int64_t offset,
+                              std::vector<TrialId>& out) {
+    const std::string sql = fmt::format(
+        "{}SELECT t.id FROM trials t{}{}{} ORDER BY {} LIMIT ?5 OFFSET ?6",
+        by_finish ? "WITH p AS (SELECT trial_id, max(finished_at) AS last_finished FROM runs" +
+                        indexed_by("runs_by_study_trial") + " WHERE study_id=?1 GROUP BY trial_id) "
+                  : std::string(),
+        by_finish ? " LEFT JOIN p ON p.trial_id = t.id" : "", trial_filter(query), extra,
+        order_by(query));
+    Statement ids(db_, sql);
+    bind_trial_filter(ids, study, query);
+    ids.bind(5, limit).bind(6, offset);
+    while (ids.step()) out.push_back(ids.int64(0));
+  };
   std::vector<TrialId> page_ids;
-  while (ids.step()) page_ids.push_back(ids.int64(0));
+  if (query.sort != TrialSort::objective) {
+    select_ids("", query.limit, query.offset, page_ids);
+  } else {
+    // Trials without an objective come last in both directions: the ones with an objective in
+    // index order, then the others by number (two index ranges instead of a sort of them all).
+    Statement with_objective(
+        db_, "SELECT count(*) FROM trials t" + trial_filter(query) + " AND t.objective NOT NULL");
+    bind_trial_filter(with_objective, study, query);
+    with_objective.step();
+    const std::int64_t ranked = with_objective.int64(0);
+    if (query.offset < ranked) {
+      select_ids(" AND t.objective NOT NULL", query.limit, query.offset, page_ids);
+    }
+    const auto left = query.limit - static_cast<std::int64_t>(page_ids.size());
+    if (left > 0) {
+      select_ids(" AND t.objective IS NULL", left, std::max<std::int64_t>(0, query.offset - ranked),
+                 page_ids);
+    }
+  }
 
   Statement row(db_, std::string("SELECT ") + kTrialColumnsT + " FROM trials t WHERE t.id=?");
   // Not by study_id: left to itself the planner may walk runs_by_finish from the latest run
@@ -205,32 +236,35 @@ std::string SqliteStorage::change_token(StudyId study) {
   std::lock_guard lock(mutex_);
   ReadTransaction snapshot(db_);
   std::string token;
-  // Trials: a new one raises count/max(id); a state or objective change moves the sums.
-  Statement trials(db_,
-                   "SELECT count(*), coalesce(max(id), 0), sum(state='complete'), "
-                   "sum(state='failed'), sum(state='running'), sum(state='pruned'), "
-                   "count(objective), total(objective) FROM trials WHERE study_id=?");
+  // Trials: a new one raises max(id); a state or objective change moves its state's count or
+  // objective sum (one pass over the covering index trials_by_state, no table rows).
+  Statement trials(db_, "SELECT state, count(*), count(objective), total(objective) FROM trials" +
+                            indexed_by("trials_by_state") +
+                            " WHERE study_id=?1 GROUP BY state ORDER BY state");
   trials.bind(1, study);
-  trials.step();
-  token += fmt::format("t{}:{}:{}:{}:{}:{}:{}:{:.17g}", trials.int64(0), trials.int64(1),
-                       trials.int64(2), trials.int64(3), trials.int64(4), trials.int64(5),
-                       trials.int64(6), trials.real(7));
-  // Runs: counts per state (runs_by_state), the latest start and finish (their indexes) and
-  // the attempts of re-queued runs (a run claimed again after a requeue has a later start).
-  Statement by_state(db_,
-                     "SELECT state, count(*) FROM runs WHERE study_id=? GROUP BY state "
-                     "ORDER BY state");
-  by_state.bind(1, study);
-  while (by_state.step()) token += fmt::format("|{}={}", by_state.text(0), by_state.int64(1));
-  Statement latest(db_,
-                   "SELECT (SELECT coalesce(max(started_at), 0) FROM runs WHERE study_id=?1), "
-                   "(SELECT coalesce(max(finished_at), 0) FROM runs WHERE study_id=?1), "
-                   "(SELECT count(*) FROM study_values WHERE study_id=?1), "
-                   "(SELECT total(length(value)) FROM study_values WHERE study_id=?1)");
-  latest.bind(1, study);
-  latest.step();
-  token += fmt::format("|s{:.6f}|f{:.6f}|v{}:{:.0f}", latest.real(0), latest.real(1),
-                       latest.int64(2), latest.real(3));
+  while (trials.step()) {
+    token += fmt::format("{}={}:{}:{:.17g}|", trials.text(0), trials.int64(1), trials.int64(2),
+                         trials.real(3));
+  }
+  // Runs, each from an index in O(log n) or over the runs waiting or running only: a queued run
+  // raises max(id), a claim max(started_at), a finish max(finished_at); a re-queue or an
+  // interrupt moves the counts of queued, running and interrupted runs. Finished runs are never
+  // counted (they are most of a large study's runs).
+  Statement runs(db_, R"sql(
+SELECT (SELECT coalesce(max(id), 0) FROM runs WHERE study_id=?1),
+       (SELECT coalesce(max(started_at), 0) FROM runs WHERE study_id=?1),
+       (SELECT coalesce(max(finished_at), 0) FROM runs WHERE study_id=?1),
+       (SELECT count(*) FROM runs WHERE study_id=?1 AND state='queued'),
+       (SELECT count(*) FROM runs WHERE study_id=?1 AND state='running'),
+       (SELECT count(*) FROM runs WHERE study_id=?1 AND state='interrupted'),
+       (SELECT coalesce(max(id), 0) FROM trials WHERE study_id=?1),
+       (SELECT count(*) FROM study_values WHERE study_id=?1),
+       (SELECT total(length(value)) FROM study_values WHERE study_id=?1))sql");
+  runs.bind(1, study);
+  runs.step();
+  token += fmt::format("r{}|s{:.6f}|f{:.6f}|q{}|u{}|i{}|t{}|v{}:{:.0f}", runs.int64(0),
+                       runs.real(1), runs.real(2), runs.int64(3), runs.int64(4), runs.int64(5),
+                       runs.int64(6), runs.int64(7), runs.real(8));
   return token;
 }
 

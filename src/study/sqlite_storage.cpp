@@ -103,6 +103,9 @@ CREATE INDEX IF NOT EXISTS runs_by_finish ON runs(study_id, finished_at);
 CREATE INDEX IF NOT EXISTS runs_by_start ON runs(study_id, started_at);
 CREATE INDEX IF NOT EXISTS trials_by_step ON trials(study_id, step, number);
 CREATE INDEX IF NOT EXISTS runs_by_worker ON runs(worker_id, state);
+CREATE INDEX IF NOT EXISTS trials_by_state ON trials(study_id, state, number, objective);
+CREATE INDEX IF NOT EXISTS trials_by_objective ON trials(study_id, objective, number);
+CREATE INDEX IF NOT EXISTS trials_by_step_objective ON trials(study_id, step, objective, number);
 )sql";
 
 }  // namespace
@@ -211,12 +214,13 @@ SqliteStorage::SqliteStorage(const std::string& path, sqlite::Access access)
 }
 
 void SqliteStorage::find_dashboard_indexes() {
-  Statement found(db_,
-                  "SELECT count(*) FROM sqlite_master WHERE type='index' AND name IN "
-                  "('runs_by_study_trial','runs_by_finish','runs_by_start','trials_by_step',"
-                  "'runs_by_worker')");
+  Statement found(
+      db_,
+      "SELECT count(*) FROM sqlite_master WHERE type='index' AND name IN "
+      "('runs_by_study_trial','runs_by_finish','runs_by_start','trials_by_step',"
+      "'runs_by_worker','trials_by_state','trials_by_objective','trials_by_step_objective')");
   found.step();
-  dashboard_indexes_ = found.int64(0) == 5;
+  dashboard_indexes_ = found.int64(0) == 8;
 }
 
 std::string SqliteStorage::indexed_by(const char* index) const {
@@ -428,19 +432,28 @@ RunRecord SqliteStorage::run(RunId id) {
 }
 
 std::vector<RunRecord> SqliteStorage::list_runs(StudyId study, const RunFilter& filter) {
+  std::vector<RunRecord> runs;
+  visit_runs(study, filter, [&](RunRecord&& run) { runs.push_back(std::move(run)); });
+  return runs;
+}
+
+void SqliteStorage::visit_runs(StudyId study, const RunFilter& filter,
+                               const std::function<void(RunRecord&&)>& visit) {
   std::lock_guard lock(mutex_);
+  // A filter not asked for is "?N IS NULL" (true), not "(?N IS NULL OR ...)": an OR keeps
+  // SQLite from the index of the filter that is asked for (a trial's runs: runs_by_trial).
   Statement select(db_, std::string("SELECT ") + kRunColumns +
-                            " FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=?1 "
-                            "AND (?2 IS NULL OR r.trial_id=?2) AND (?3 IS NULL OR t.step=?3) "
-                            "AND (?4 IS NULL OR r.state=?4) ORDER BY r.id");
+                            " FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=?1 " +
+                            (filter.trial ? "AND r.trial_id=?2 " : "AND ?2 IS NULL ") +
+                            (filter.step ? "AND t.step=?3 " : "AND ?3 IS NULL ") +
+                            (filter.state ? "AND r.state=?4 " : "AND ?4 IS NULL ") +
+                            "ORDER BY r.id");
   select.bind(1, study).bind(2, filter.trial).bind(3, filter.step);
   if (filter.state)
     select.bind(4, to_string(*filter.state));
   else
     select.bind_null(4);
-  std::vector<RunRecord> runs;
-  while (select.step()) runs.push_back(read_run(select));
-  return runs;
+  while (select.step()) visit(read_run(select));
 }
 
 WorkerInfo SqliteStorage::register_worker(StudyId study) {

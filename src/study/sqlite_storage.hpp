@@ -58,6 +58,8 @@ class SqliteStorage final : public Storage {
   std::optional<TrialRecord> trial_by_number(StudyId study, std::int64_t number) override;
   std::vector<WorkerRow> list_workers(StudyId study, std::int64_t limit) override;
   std::string change_token(StudyId study) override;
+  void visit_runs(StudyId study, const RunFilter& filter,
+                  const std::function<void(RunRecord&&)>& visit) override;
 
  private:
   void create_or_check_schema();

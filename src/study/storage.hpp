@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -277,11 +278,13 @@ class Storage {
                                                    std::int64_t limit) = 0;
 
   // One page of the study's trials: filtered by query.step / state / config_contains (a plain,
-  // case-sensitive substring of the stored config key, no wildcards), sorted by query.sort and
-  // ordered ties by number ascending; objective: trials without an objective come last in
-  // both directions; finished_at: by the trial's latest run finished_at (0 when none); state:
-  // by the state word alphabetically. Then query.offset rows skipped, query.limit returned
-  // (an offset past the end gives no rows, the total still counts every match).
+  // case-sensitive substring of the trial's key or of its config as stored, i.e. the JSON text
+  // of to_json(config) such as {"noise":0.1}; no wildcards), sorted by query.sort in the
+  // direction asked, ties by number in the same direction: number; objective: the trials with
+  // an objective by objective, then those without one by number (last in both directions);
+  // state: by the state word alphabetically; finished_at: by the trial's latest run
+  // finished_at (0 when none). Then query.offset rows skipped, query.limit returned (an offset
+  // past the end gives no rows; total still counts every match).
   virtual TrialPage trial_page(StudyId study, const TrialQuery& query) = 0;
 
   // The trial of the study with that TrialRecord::number, if any.
@@ -295,6 +298,13 @@ class Storage {
   // interrupted or re-queued, or a study value is set. Equal tokens: nothing changed. Opaque
   // text; only compared for equality, never parsed.
   virtual std::string change_token(StudyId study) = 0;
+
+  // Every run list_runs(study, filter) returns, in the same order, handed to `visit` one at a
+  // time instead of as one vector: what a reader of a large step keeps is up to it (the
+  // dashboard's figures read 300,000 runs in the memory of their aggregates). `visit` must not
+  // call this storage (a backend may hold its lock and a cursor meanwhile).
+  virtual void visit_runs(StudyId study, const RunFilter& filter,
+                          const std::function<void(RunRecord&&)>& visit) = 0;
 };
 
 // Opens a storage by URL: "sqlite:PATH" (file created if absent) or "sqlite::memory:" (one

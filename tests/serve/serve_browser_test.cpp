@@ -140,7 +140,7 @@ TEST_F(ServeBrowser, PagesShowARunningStudyAndFollowItWithoutAReload) {
                       " --out " + (dir / name).string()),
               0);
   }
-  // Each run spins 250 ms: the study would last about 30 s, longer than it is watched (it is
+  // Each run spins 250 ms: the study would last about 2 min, longer than it is watched (it is
   // stopped at the end of the test, as Ctrl-C would).
   const auto db = dir / "live.db";
   std::ofstream(dir / "study.yaml")
@@ -161,7 +161,7 @@ space:
   noise: {type: float, min: 0.001, max: 0.25, log: true}
 steps:
   - baseline: {sequences: [train], repeats: 3}
-  - train: {name: rs, sequences: [train], optimizer: {kind: random}, budget: {runs: 100},
+  - train: {name: rs, sequences: [train], optimizer: {kind: random}, budget: {runs: 400},
             parameters: space}
 )";
   const std::string study_file = (dir / "study.yaml").string();
