@@ -4,6 +4,7 @@
 #include <set>
 
 #include "method/study_results.hpp"
+#include "serve/html_views.hpp"
 #include "serve/run_files.hpp"
 
 namespace slamtune::serve {
@@ -11,6 +12,19 @@ namespace {
 
 Json optional_number(const std::optional<double>& value) {
   return value ? Json(*value) : Json(nullptr);
+}
+
+// A relative path for a URL: each segment percent-encoded, the slashes kept.
+std::string url_path(const std::string& relative) {
+  std::string out;
+  std::size_t at = 0;
+  while (true) {
+    const auto slash = relative.find('/', at);
+    out += url_encode(relative.substr(at, slash == std::string::npos ? slash : slash - at));
+    if (slash == std::string::npos) return out;
+    out += '/';
+    at = slash + 1;
+  }
 }
 
 Json config_json(const Config& config) {
@@ -233,7 +247,7 @@ Json run_json(const study::RunRecord& run) {
       out["files"].push_back(
           Json{{"role", file.role},
                {"path", file.relative},
-               {"url", "/runs/" + std::to_string(run.id) + "/files/" + file.relative}});
+               {"url", "/runs/" + std::to_string(run.id) + "/files/" + url_path(file.relative)}});
     }
   }
   return out;

@@ -2,8 +2,8 @@
 // fake_slam through the CLI, `slamtune serve` reads it, and the pages are loaded as a person
 // would: the study's name and counts are in the DOM, the counts grow while the page is open
 // without a reload (live.js), the screenshot is not blank, a run's page has its top view; and
-// a <script> stored in a failure cause shows as text and does not run. Screenshots stay in the
-// build's test-scratch/serve for a person to look at.
+// a <script> stored in a failure cause shows as text and does not run. The screenshot stays in
+// the test's folder (printed) for a person to look at.
 #include <cairo.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>

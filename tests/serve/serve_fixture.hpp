@@ -1,6 +1,6 @@
 #pragma once
-// For the serve tests: a scratch folder per test, a dashboard server running in this process
-// on a free port, and HTTP requests to it (cpp-httplib's client).
+// For the serve tests: a scratch folder per test (the report tests' one), a dashboard server
+// running in this process on a free port, and HTTP requests to it (cpp-httplib's client).
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <unistd.h>
@@ -12,23 +12,16 @@
 #include <string>
 #include <thread>
 
+#include "../report/report_test_files.hpp"
 #include "serve/dashboard_server.hpp"
 
 namespace slamtune::serve::testing {
 
-inline std::string read_all(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using report::testing::read_all;
 
-// Under the build folder (screenshots stay for people to look at), one per test and process.
+// report_test_files.hpp's per-test folder (one per test and process), made.
 inline std::filesystem::path per_test_dir(const std::string& prefix) {
-  const auto dir = std::filesystem::path(SLAMTUNE_BINARY_DIR) / "test-scratch" / "serve" /
-                   (prefix + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-                    "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  auto dir = report::testing::per_test_dir(prefix);
   std::filesystem::create_directories(dir);
   return dir;
 }
