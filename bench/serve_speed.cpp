@@ -207,13 +207,18 @@ int main(int argc, char** argv) {
   const double first_seconds = seconds_since(start);
   std::smatch drawn;
   double draw_seconds = -1.0;
-  for (int i = 0; i < 600 && draw_seconds < 0; ++i) {
+  for (int i = 0; i < 300 && draw_seconds < 0; ++i) {
     const auto page = client.Get("/studies/bench");
     if (page && std::regex_search(page->body, drawn, std::regex("Figures drawn in ([0-9.]+) s"))) {
       draw_seconds = std::stod(drawn[1].str());
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
+  }
+  if (draw_seconds < 0) {
+    const auto why = client.Get("/api/studies/bench");
+    std::printf("figures not drawn: %s\n",
+                why ? nlohmann::json::parse(why->body)["figures"].dump().c_str() : "no answer");
   }
   std::printf("first study page: %.3f s (status %d); figures drawn in the background in %.2f s\n",
               first_seconds, first ? first->status : -1, draw_seconds);
@@ -268,8 +273,10 @@ int main(int argc, char** argv) {
     Clock::time_point stored_at;
     std::thread store([&] {
       std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      // A key of its own each time (a --reuse'd file holds the late trials of earlier runs).
+      const auto key = "late-" + std::to_string(::getpid()) + "-" + std::to_string(k);
       const auto trial = writer->add_trial(
-          info->id, {"rs", Config{{"noise", 0.3 + k}}, "late-" + std::to_string(k), {}});
+          info->id, {"rs", Config{{"noise", 0.3 + k}}, key, nlohmann::json::object()});
       const study::RunSpec spec{"seq-a", "/data/seq-a", 0, 1200, 0, 1.0, 0};  // a new trial
       writer->enqueue_runs(trial.id, std::span(&spec, 1));
       const auto run = writer->claim_run(info->id, worker);
