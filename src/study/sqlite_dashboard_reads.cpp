@@ -3,6 +3,8 @@
 // index ranges and at most a page of wide rows.
 #include <fmt/format.h>
 
+#include <map>
+
 #include "study/sqlite_rows.hpp"
 #include "study/sqlite_storage.hpp"
 
@@ -63,40 +65,44 @@ std::string order_by(const TrialQuery& query) {
 
 std::vector<StepSummary> SqliteStorage::step_summaries(StudyId study) {
   std::lock_guard lock(mutex_);
-  // Runs are grouped per trial first (one pass over runs_by_study_trial, in index order), then
-  // per step through the trials.
-  Statement select(db_, fmt::format(R"sql(
-WITH per_trial AS (
-  SELECT trial_id,
-         sum(state IN ('queued','interrupted')) AS queued,
-         sum(state='running') AS running,
-         sum(state='finished') AS finished,
-         sum({0}) AS failed,
-         min(CASE WHEN started_at > 0 THEN started_at END) AS first_started,
-         max(finished_at) AS last_finished,
-         max(max(queued_at, started_at, finished_at)) AS last_activity
-  FROM runs{1} WHERE study_id=?1 GROUP BY trial_id)
-SELECT t.step, count(*), total(p.queued), total(p.running), total(p.finished), total(p.failed),
-       min(t.objective), coalesce(min(p.first_started), 0), coalesce(max(p.last_finished), 0),
-       max(max(coalesce(p.last_activity, 0), t.created_at)), min(t.number)
-FROM trials t LEFT JOIN per_trial p ON p.trial_id = t.id
-WHERE t.study_id=?1 GROUP BY t.step ORDER BY min(t.number))sql",
-                                    failed(""), indexed_by("runs_by_study_trial")));
-  select.bind(1, study);
+  ReadTransaction snapshot(db_);
+  // Two passes, each grouped by step straight away: the trials, then the runs joined to their
+  // trial (runs_by_study_trial holds every run column read). Grouping the runs per trial first
+  // and joining that to the trials costs three times as much at 300,000 runs.
+  Statement trials(db_,
+                   "SELECT step, count(*), min(objective), max(created_at), min(number) FROM "
+                   "trials WHERE study_id=?1 GROUP BY step ORDER BY min(number)");
+  trials.bind(1, study);
   std::vector<StepSummary> steps;
-  while (select.step()) {
+  std::map<std::string, std::size_t> index;
+  while (trials.step()) {
     StepSummary s;
-    s.step = select.text(0);
-    s.trials = select.int64(1);
-    s.queued = static_cast<std::int64_t>(select.real(2));
-    s.running = static_cast<std::int64_t>(select.real(3));
-    s.finished = static_cast<std::int64_t>(select.real(4));
-    s.failed = static_cast<std::int64_t>(select.real(5));
-    s.best_objective = select.optional_real(6);
-    s.first_started_at = select.real(7);
-    s.last_finished_at = select.real(8);
-    s.last_activity_at = select.real(9);
+    s.step = trials.text(0);
+    s.trials = trials.int64(1);
+    s.best_objective = trials.optional_real(2);
+    s.last_activity_at = trials.real(3);
+    index[s.step] = steps.size();
     steps.push_back(std::move(s));
+  }
+  Statement runs(db_, fmt::format(R"sql(
+SELECT t.step, total(r.state IN ('queued','interrupted')), total(r.state='running'),
+       total(r.state='finished'), total({0}),
+       coalesce(min(CASE WHEN r.started_at > 0 THEN r.started_at END), 0),
+       coalesce(max(r.finished_at), 0), coalesce(max(max(r.queued_at, r.started_at, r.finished_at)), 0)
+FROM runs r{1} JOIN trials t ON t.id = r.trial_id WHERE r.study_id=?1 GROUP BY t.step)sql",
+                                  failed("r."), indexed_by("runs_by_study_trial")));
+  runs.bind(1, study);
+  while (runs.step()) {
+    const auto it = index.find(runs.text(0));
+    if (it == index.end()) continue;
+    auto& s = steps[it->second];
+    s.queued = static_cast<std::int64_t>(runs.real(1));
+    s.running = static_cast<std::int64_t>(runs.real(2));
+    s.finished = static_cast<std::int64_t>(runs.real(3));
+    s.failed = static_cast<std::int64_t>(runs.real(4));
+    s.first_started_at = runs.real(5);
+    s.last_finished_at = runs.real(6);
+    s.last_activity_at = std::max(s.last_activity_at, runs.real(7));
   }
   return steps;
 }
@@ -107,11 +113,13 @@ std::vector<FailureCause> SqliteStorage::failure_causes(StudyId study,
   std::lock_guard lock(mutex_);
   Statement select(db_, fmt::format(R"sql(
 SELECT r.outcome, coalesce(r.cause, ''), count(*), max(r.finished_at)
-FROM runs r JOIN trials t ON t.id = r.trial_id
+FROM runs r{2}
 WHERE r.study_id=?1 AND {1} AND {0}
 GROUP BY r.outcome, coalesce(r.cause, '') ORDER BY count(*) DESC, max(r.finished_at) DESC
 LIMIT ?3)sql",
-                                    failed("r."), step ? "t.step=?2" : "?2 IS NULL"));
+                                    failed("r."), step ? "t.step=?2" : "?2 IS NULL",
+                                    // The join only when a step is asked for.
+                                    step ? " JOIN trials t ON t.id = r.trial_id" : ""));
   select.bind(1, study).bind(2, step).bind(3, limit);
   std::vector<FailureCause> causes;
   while (select.step()) {
