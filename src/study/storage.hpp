@@ -295,8 +295,12 @@ class Storage {
 
   // A cheap fingerprint of everything a dashboard shows of the study: it changes whenever a
   // trial is added or changes state or objective, a run is queued, claimed, finished,
-  // interrupted or re-queued, or a study value is set. Equal tokens: nothing changed. Opaque
-  // text; only compared for equality, never parsed.
+  // interrupted or re-queued, or a study value is added or changes its length (a value
+  // rewritten with the same length may be missed). Equal tokens: nothing the dashboard shows
+  // changed. Opaque text; only compared for equality, never parsed. Called every 100 ms by
+  // each page that waits for a change, so it must cost no scan of the finished runs (SQLite:
+  // per-state counts of the trials from a covering index; max run id, started_at and
+  // finished_at from indexes; counts of the queued, running and interrupted runs only).
   virtual std::string change_token(StudyId study) = 0;
 
   // Every run list_runs(study, filter) returns, in the same order, handed to `visit` one at a
