@@ -29,7 +29,8 @@ const slamtune::cli::VerbRegistrar reg{
       copy->add_option("to", args->to, "destination storage URL")->required();
       copy->add_option("--study", args->study, "only this study (default: all)");
       copy->callback([args, &exit_code] {
-        auto from = slamtune::study::open_storage(args->from);
+        // The source is only read: a mistyped sqlite: path is an error, not a new empty file.
+        auto from = slamtune::study::open_storage_read_only(args->from);
         auto to = slamtune::study::open_storage(args->to);
         const auto report = slamtune::study::copy_studies(
             *from, *to,

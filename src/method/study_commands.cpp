@@ -28,17 +28,18 @@ std::string self_executable() {
 
 // Who worked on the study: the live workers first, then the most recent stopped ones (a long
 // study on a cluster has had hundreds).
-std::string workers_table(const std::vector<study::WorkerRecord>& workers) {
+std::string workers_table(std::vector<study::WorkerRow> workers) {
   if (workers.empty()) return "";
+  std::reverse(workers.begin(), workers.end());  // registration order
   const double now =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  std::vector<const study::WorkerRecord*> shown;
+  std::vector<const study::WorkerRow*> shown;
   for (const auto& w : workers)
-    if (w.stopped_at == 0.0) shown.push_back(&w);
+    if (!w.stopped_at) shown.push_back(&w);
   constexpr std::size_t kStoppedShown = 10;
   std::size_t stopped = 0;
   for (auto it = workers.rbegin(); it != workers.rend(); ++it) {
-    if (it->stopped_at == 0.0) continue;
+    if (!it->stopped_at) continue;
     if (++stopped <= kStoppedShown) shown.push_back(&*it);
   }
   std::string out = fmt::format(
@@ -47,10 +48,10 @@ std::string workers_table(const std::vector<study::WorkerRecord>& workers) {
       workers.size(), "id", "host", "pid", "job", "runs done", "running", "last heartbeat",
       "state");
   for (const auto* w : shown) {
-    out += fmt::format("{:>6} {:<20} {:>8} {:<12} {:>9} {:>7} {:>12.0f} s  {}\n", w->info.id,
-                       w->info.host, w->info.pid, w->info.job_id.empty() ? "-" : w->info.job_id,
-                       w->runs_done, w->runs_running, std::max(0.0, now - w->info.heartbeat_at),
-                       w->stopped_at == 0.0 ? "working" : "stopped");
+    out += fmt::format(
+        "{:>6} {:<20} {:>8} {:<12} {:>9} {:>7} {:>12.0f} s  {}\n", w->worker.id, w->worker.host,
+        w->worker.pid, w->worker.job_id.empty() ? "-" : w->worker.job_id, w->finished, w->running,
+        std::max(0.0, now - w->worker.heartbeat_at), w->stopped_at ? "stopped" : "working");
   }
   if (stopped > kStoppedShown)
     out += fmt::format("... and {} more stopped workers\n", stopped - kStoppedShown);
@@ -149,37 +150,33 @@ std::string study_status(const std::filesystem::path& study_file, const std::str
   if (!info) return out + "not started\n";
   out += fmt::format("{:<14} {:<8} {:>7} {:>8} {:>8} {:>8}  {}\n", "step", "state", "trials",
                      "finished", "queued", "running", "failures");
+  // Aggregates from storage, not the runs themselves: a study of a million runs answers as
+  // fast as a small one (Optuna #760).
+  std::map<std::string, study::StepSummary> summaries;
+  for (auto& summary : opened->step_summaries(info->id)) summaries[summary.step] = summary;
   for (const auto& step : file.steps) {
     const std::string name = step_name(step);
     const bool done = step_done(*opened, info->id, name);
-    const auto trials = opened->list_trials(info->id, name);
-    study::RunFilter filter;
-    filter.step = name;
-    const auto runs = opened->list_runs(info->id, filter);
-    std::size_t finished = 0, queued = 0, running = 0;
-    std::map<std::string, std::size_t> failures;
-    for (const auto& run : runs) {
-      if (run.state == study::RunState::finished) {
-        ++finished;
-        if (run.result && target::is_failure(run.result->outcome)) {
-          ++failures[std::string(target::to_string(run.result->outcome))];
-        }
-      } else if (run.state == study::RunState::running) {
-        ++running;
-      } else {
-        ++queued;
-      }
+    const auto it = summaries.find(name);
+    const study::StepSummary summary = it == summaries.end() ? study::StepSummary{} : it->second;
+    std::map<std::string, std::int64_t> failures;
+    if (summary.failed > 0) {
+      for (const auto& cause : opened->failure_causes(info->id, name, 1000))
+        failures[std::string(target::to_string(cause.outcome))] += cause.runs;
     }
     std::string failure_text;
     for (const auto& [outcome, n] : failures) {
       failure_text += fmt::format("{}{} {}", failure_text.empty() ? "" : ", ", n, outcome);
     }
+    const auto runs = summary.queued + summary.running + summary.finished;
     const std::string state =
-        done ? "done" : (runs.empty() && trials.empty() ? "pending" : "partial");
-    out += fmt::format("{:<14} {:<8} {:>7} {:>8} {:>8} {:>8}  {}\n", name, state, trials.size(),
-                       finished, queued, running, failure_text.empty() ? "-" : failure_text);
+        done ? "done" : (runs == 0 && summary.trials == 0 ? "pending" : "partial");
+    out += fmt::format("{:<14} {:<8} {:>7} {:>8} {:>8} {:>8}  {}\n", name, state, summary.trials,
+                       summary.finished, summary.queued, summary.running,
+                       failure_text.empty() ? "-" : failure_text);
   }
-  out += workers_table(opened->list_workers(info->id));
+  // Bounded: a long cluster study has had thousands of workers.
+  out += workers_table(opened->list_workers(info->id, 1000));
   return out;
 }
 

@@ -29,15 +29,16 @@ void WorkerPoolExecutor::keep_slurm_workers(study::StudyId study, std::int64_t q
   // the requeue below gives its runs to the others at once instead of after the stale limit.
   const auto ended = slurm_->ended();
   if (!ended.empty()) {
-    const auto workers = storage_.list_workers(study);
+    // The latest workers are enough: an ended task's worker registered after it started.
+    const auto workers = storage_.list_workers(study, 10 * options_.workers + 100);
     for (const auto& task : ended) {
       for (const auto& worker : workers) {
-        if (worker.info.job_id == task.task && worker.stopped_at == 0.0) {
-          storage_.unregister_worker(worker.info.id);
-          if (worker.runs_running > 0)
+        if (worker.worker.job_id == task.task && !worker.stopped_at) {
+          storage_.unregister_worker(worker.worker.id);
+          if (worker.running > 0)
             log_ << fmt::format("slurm: task {} ended{} holding {} run(s); re-queued\n", task.task,
                                 task.state.empty() ? "" : " (" + task.state + ")",
-                                worker.runs_running)
+                                worker.running)
                  << std::flush;
         }
       }

@@ -14,16 +14,12 @@
 
 #include "core/input_error.hpp"
 #include "study/postgres_rows.hpp"
+#include "study/postgres_transact.hpp"
 #include "study/process_liveness.hpp"
 
 namespace slamtune::study {
 
 using namespace postgres_rows;
-
-struct PostgresConnection {
-  explicit PostgresConnection(const std::string& conninfo) : connection(conninfo) {}
-  pqxx::connection connection;
-};
 
 namespace {
 
@@ -112,25 +108,6 @@ CREATE INDEX workers_by_study ON workers(study_id);
 // Any constant: the lock that serialises schema creation between processes starting at once.
 constexpr std::int64_t kSchemaLock = 0x51a3700e;
 
-// A connection that went away (server restart, network) rather than a statement that failed.
-// 08: connection exceptions; 57P01-57P03: the server is shutting down or starting up.
-bool is_connection_loss(const std::exception& error) {
-  if (dynamic_cast<const pqxx::broken_connection*>(&error)) return true;
-  if (dynamic_cast<const pqxx::in_doubt_error*>(&error)) return true;
-  if (dynamic_cast<const pqxx::statement_completion_unknown*>(&error)) return true;
-  if (const auto* sql = dynamic_cast<const pqxx::sql_error*>(&error)) {
-    const std::string state = sql->sqlstate();
-    return state.starts_with("08") || state.starts_with("57P");
-  }
-  return false;
-}
-
-// Deadlocks and serialization failures are retried at once: the transaction was rolled back.
-bool is_retryable_conflict(const std::exception& error) {
-  return dynamic_cast<const pqxx::deadlock_detected*>(&error) != nullptr ||
-         dynamic_cast<const pqxx::serialization_failure*>(&error) != nullptr;
-}
-
 std::string claim_token() {
   thread_local std::mt19937_64 random{std::random_device{}() ^
                                       (static_cast<std::uint64_t>(getpid()) << 32)};
@@ -208,48 +185,20 @@ void PostgresStorage::connect() {
 void PostgresStorage::use_asynchronous_commits() {
   pqxx::nontransaction tx(connection_->connection);
   tx.exec("SET synchronous_commit TO OFF");
-}
-
-// Reads and single-statement writes use pqxx::nontransaction: one round trip instead of three
-// (BEGIN, the statement, COMMIT), which is most of what the driver does per trial.
-template <class Transaction, class Body>
-auto PostgresStorage::transact(const char* what, Body&& body) {
-  const auto give_up_at = std::chrono::steady_clock::now() + options_.retry_for;
-  auto backoff = std::chrono::milliseconds(50);
-  bool retrying = false;
-  for (;;) {
-    try {
-      if (!connection_ || !connection_->connection.is_open()) connect();
-      Transaction tx(connection_->connection);
-      auto result = body(tx, retrying);
-      tx.commit();
-      return result;
-    } catch (const std::exception& e) {
-      const bool lost = is_connection_loss(e);
-      if (!lost && !is_retryable_conflict(e)) throw;
-      if (lost) connection_.reset();
-      if (std::chrono::steady_clock::now() + backoff > give_up_at) {
-        throw std::runtime_error(
-            fmt::format("{}: {} failed and the connection did not come back "
-                        "within {} s: {}",
-                        url_, what, options_.retry_for.count() / 1000, e.what()));
-      }
-      // After a lost connection the previous attempt may have committed; the body checks.
-      retrying = retrying || lost;
-      if (lost) {
-        std::this_thread::sleep_for(backoff);
-        backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
-      }
-    }
-  }
+  if (options_.read_only) tx.exec("SET default_transaction_read_only TO ON");
 }
 
 void PostgresStorage::create_or_check_schema() {
   transact<pqxx::work>("checking the schema", [&](pqxx::transaction_base& tx, bool) {
     // Processes starting at once on an empty database: one creates, the others wait and see it.
+    // (An advisory lock is no write: a read-only session may take it.)
     tx.exec_params("SELECT pg_advisory_xact_lock($1)", kSchemaLock);
     const auto found = tx.exec("SELECT to_regclass('slamtune_schema') IS NOT NULL");
     if (!found[0][0].as<bool>()) {
+      if (options_.read_only)
+        throw InputError(url_, 0,
+                         "holds no slamtune studies (no schema); give the database that "
+                         "'slamtune study run' writes to");
       const auto tables =
           tx.exec("SELECT count(*) FROM pg_tables WHERE schemaname = current_schema()");
       if (tables[0][0].as<std::int64_t>() != 0) {
@@ -563,27 +512,26 @@ void PostgresStorage::unregister_worker(WorkerId worker) {
   });
 }
 
-std::vector<WorkerRecord> PostgresStorage::list_workers(StudyId study) {
+std::vector<WorkerRow> PostgresStorage::list_workers(StudyId study, std::int64_t limit) {
   std::lock_guard lock(mutex_);
   return transact<pqxx::nontransaction>("listing workers", [&](pqxx::transaction_base& tx, bool) {
-    std::vector<WorkerRecord> workers;
+    std::vector<WorkerRow> workers;
     for (const auto& row : tx.exec_params(
-             "SELECT w.id, w.host, w.pid, w.job_id, w.started_at, w.heartbeat_at, "
-             "coalesce(w.stopped_at, 0), "
-             "(SELECT count(*) FROM runs r WHERE r.worker_id = w.id AND r.state='finished'), "
-             "(SELECT count(*) FROM runs r WHERE r.worker_id = w.id AND r.state='running') "
-             "FROM workers w WHERE w.study_id=$1 ORDER BY w.id",
-             study)) {
-      WorkerRecord w;
-      w.info = WorkerInfo{row[0].as<std::int64_t>(),
-                          text(row[1]),
-                          row[2].as<std::int64_t>(),
-                          text(row[3]),
-                          real(row[4]),
-                          real(row[5])};
-      w.stopped_at = real(row[6]);
-      w.runs_done = row[7].as<std::int64_t>();
-      w.runs_running = row[8].as<std::int64_t>();
+             "SELECT w.id, w.host, w.pid, w.job_id, w.started_at, w.heartbeat_at, w.stopped_at, "
+             "(SELECT count(*) FROM runs r WHERE r.worker_id = w.id AND r.state='running'), "
+             "(SELECT count(*) FROM runs r WHERE r.worker_id = w.id AND r.state='finished') "
+             "FROM workers w WHERE w.study_id=$1 ORDER BY w.id DESC LIMIT $2",
+             study, limit)) {
+      WorkerRow w;
+      w.worker = WorkerInfo{row[0].as<std::int64_t>(),
+                            text(row[1]),
+                            row[2].as<std::int64_t>(),
+                            text(row[3]),
+                            real(row[4]),
+                            real(row[5])};
+      if (!row[6].is_null()) w.stopped_at = row[6].as<double>();
+      w.running = row[7].as<std::int64_t>();
+      w.finished = row[8].as<std::int64_t>();
       workers.push_back(std::move(w));
     }
     return workers;

@@ -27,6 +27,8 @@ struct PostgresConnection;  // libpqxx's connection, kept out of this header
 struct PostgresOptions {
   // How long a lost connection is retried before the call fails.
   std::chrono::milliseconds retry_for{120'000};
+  // Dashboards: every transaction read-only (the server refuses writes), no schema created.
+  bool read_only = false;
 };
 
 class PostgresStorage final : public Storage {
@@ -61,7 +63,6 @@ class PostgresStorage final : public Storage {
   WorkerInfo register_worker(StudyId study) override;
   void heartbeat(WorkerId worker) override;
   void unregister_worker(WorkerId worker) override;
-  std::vector<WorkerRecord> list_workers(StudyId study) override;
   std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
                                      std::optional<std::string> step) override;
   bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) override;
@@ -69,6 +70,17 @@ class PostgresStorage final : public Storage {
   std::int64_t requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) override;
 
   StudyCounts counts(StudyId study) override;
+
+  // Reads for dashboards (postgres_dashboard_reads.cpp).
+  std::vector<StepSummary> step_summaries(StudyId study) override;
+  std::vector<FailureCause> failure_causes(StudyId study, std::optional<std::string> step,
+                                           std::int64_t limit) override;
+  TrialPage trial_page(StudyId study, const TrialQuery& query) override;
+  std::optional<TrialRecord> trial_by_number(StudyId study, std::int64_t number) override;
+  std::vector<WorkerRow> list_workers(StudyId study, std::int64_t limit) override;
+  std::string change_token(StudyId study) override;
+  void visit_runs(StudyId study, const RunFilter& filter,
+                  const std::function<void(RunRecord&&)>& visit) override;
   std::map<RunState, std::int64_t> unfinished_runs(StudyId study) override;
 
   // How many times a lost connection was re-established (for tests and `study status`).

@@ -12,6 +12,7 @@
 
 #include "core/input_error.hpp"
 #include "study/process_liveness.hpp"
+#include "study/sqlite_rows.hpp"
 
 namespace slamtune::study {
 namespace {
@@ -96,21 +97,38 @@ CREATE INDEX workers_by_study ON workers(study_id);
 
 // kMigrations[i] takes a file from version i + 1 to i + 2.
 constexpr const char* kMigrations[] = {
-    // 2: the batch job a worker runs in, so `study status` and the Slurm executor can name it;
-    // runs by worker, so counting a worker's runs does not scan the study.
-    "ALTER TABLE workers ADD COLUMN job_id TEXT NOT NULL DEFAULT '';"
-    "CREATE INDEX runs_by_worker ON runs(worker_id, state);",
+    // 2: the batch job a worker runs in, so `study status` and the Slurm executor can name it.
+    "ALTER TABLE workers ADD COLUMN job_id TEXT NOT NULL DEFAULT ''",
 };
 static_assert(std::size(kMigrations) + 1 == SqliteStorage::kSchemaVersion);
 
-constexpr const char* kRunColumns =
+// For the dashboard reads (sqlite_dashboard_reads.cpp): per-trial run counts and the latest
+// activity without touching the runs' wide rows, trials of a step in number order, a worker's
+// runs, and the latest start and finish in O(log n).
+constexpr const char* kDashboardIndexes = R"sql(
+CREATE INDEX IF NOT EXISTS runs_by_study_trial ON runs(study_id, trial_id, state, outcome,
+  queued_at, started_at, finished_at);
+CREATE INDEX IF NOT EXISTS runs_by_finish ON runs(study_id, finished_at);
+CREATE INDEX IF NOT EXISTS runs_by_start ON runs(study_id, started_at);
+CREATE INDEX IF NOT EXISTS trials_by_step ON trials(study_id, step, number);
+CREATE INDEX IF NOT EXISTS runs_by_worker ON runs(worker_id, state);
+CREATE INDEX IF NOT EXISTS trials_by_state ON trials(study_id, state, number, objective);
+CREATE INDEX IF NOT EXISTS trials_by_objective ON trials(study_id, objective, number);
+CREATE INDEX IF NOT EXISTS trials_by_step_objective ON trials(study_id, step, objective, number);
+)sql";
+
+}  // namespace
+
+namespace sqlite_rows {
+
+const char* const kRunColumns =
     "r.id, r.trial_id, r.study_id, r.sequence, r.sequence_path, r.first_frame, r.end_frame, "
     "r.seed, r.fidelity, r.repeat, r.state, r.attempts, r.worker_id, r.queued_at, r.started_at, "
     "r.finished_at, r.outcome, r.cause, r.exit_code, r.signal, r.metrics, r.wall_seconds, "
     "r.cpu_seconds, r.peak_rss_kb, r.workdir, r.stdout_log, r.stderr_log, r.trajectory, "
     "r.stderr_tail";
 
-constexpr const char* kTrialColumns =
+const char* const kTrialColumns =
     "id, study_id, number, step, key, config, state, objective, attributes";
 
 nlohmann::json parse_json_column(const std::string& text) {
@@ -174,22 +192,48 @@ StudyInfo read_study(const Statement& s) {
   return StudyInfo{s.int64(0), s.text(1), parse_json_column(s.text(2)), s.real(3)};
 }
 
-}  // namespace
+}  // namespace sqlite_rows
 
-SqliteStorage::SqliteStorage(const std::string& path)
-    : path_(path), db_([&] {
-        if (path != ":memory:") {
-          const auto parent = std::filesystem::path(path).parent_path();
-          std::error_code ec;
-          if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-        }
-        return path;
-      }()) {
+using namespace sqlite_rows;
+
+SqliteStorage::SqliteStorage(const std::string& path, sqlite::Access access)
+    : path_(path),
+      access_(access),
+      db_(
+          [&] {
+            if (path != ":memory:" && access == sqlite::Access::read_write) {
+              const auto parent = std::filesystem::path(path).parent_path();
+              std::error_code ec;
+              if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+            }
+            return path;
+          }(),
+          access) {
+  if (access == sqlite::Access::read_only) {
+    check_schema_read_only();
+    find_dashboard_indexes();
+    return;
+  }
   // WAL: readers do not block the writer and a commit is one append. synchronous=NORMAL keeps
   // every commit safe against a killed process (only an OS crash could lose the last ones).
   if (path != ":memory:") db_.exec("PRAGMA journal_mode=WAL");
   db_.exec("PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
   create_or_check_schema();
+  find_dashboard_indexes();
+}
+
+void SqliteStorage::find_dashboard_indexes() {
+  Statement found(
+      db_,
+      "SELECT count(*) FROM sqlite_master WHERE type='index' AND name IN "
+      "('runs_by_study_trial','runs_by_finish','runs_by_start','trials_by_step',"
+      "'runs_by_worker','trials_by_state','trials_by_objective','trials_by_step_objective')");
+  found.step();
+  dashboard_indexes_ = found.int64(0) == 8;
+}
+
+std::string SqliteStorage::indexed_by(const char* index) const {
+  return dashboard_indexes_ ? std::string(" INDEXED BY ") + index : std::string();
 }
 
 void SqliteStorage::create_or_check_schema() {
@@ -213,7 +257,33 @@ void SqliteStorage::create_or_check_schema() {
   for (auto from = std::max<std::int64_t>(found, 1); from < kSchemaVersion; ++from)
     db_.exec(kMigrations[from - 1]);
   if (found != kSchemaVersion) db_.exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
+  // Indexes for the dashboard reads, added to files of any version (IF NOT EXISTS): a file
+  // written before they existed gets them the next time a writer opens it.
+  db_.exec(kDashboardIndexes);
   tx.commit();
+}
+
+void SqliteStorage::check_schema_read_only() {
+  Statement version(db_, "PRAGMA user_version");
+  version.step();
+  const auto found = version.int64(0);
+  if (found == 0) {
+    throw InputError(path_, 0,
+                     "is not a slamtune study file (no schema version); give the file that "
+                     "'slamtune study run' writes");
+  }
+  if (found > kSchemaVersion) {
+    throw InputError(path_, 0,
+                     "was written with schema version " + std::to_string(found) +
+                         ", newer than this slamtune reads (" + std::to_string(kSchemaVersion) +
+                         "); use a newer slamtune");
+  }
+  Statement tables(db_,
+                   "SELECT count(*) FROM sqlite_master WHERE type='table' AND name IN "
+                   "('studies','study_values','trials','workers','runs')");
+  tables.step();
+  if (tables.int64(0) != 5)
+    throw InputError(path_, 0, "is not a slamtune study file (tables missing)");
 }
 
 StudyInfo SqliteStorage::open_study(const std::string& name, const nlohmann::json& attributes) {
@@ -440,19 +510,28 @@ RunId SqliteStorage::import_run(TrialId trial, const RunRecord& run) {
 }
 
 std::vector<RunRecord> SqliteStorage::list_runs(StudyId study, const RunFilter& filter) {
+  std::vector<RunRecord> runs;
+  visit_runs(study, filter, [&](RunRecord&& run) { runs.push_back(std::move(run)); });
+  return runs;
+}
+
+void SqliteStorage::visit_runs(StudyId study, const RunFilter& filter,
+                               const std::function<void(RunRecord&&)>& visit) {
   std::lock_guard lock(mutex_);
+  // A filter not asked for is "?N IS NULL" (true), not "(?N IS NULL OR ...)": an OR keeps
+  // SQLite from the index of the filter that is asked for (a trial's runs: runs_by_trial).
   Statement select(db_, std::string("SELECT ") + kRunColumns +
-                            " FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=?1 "
-                            "AND (?2 IS NULL OR r.trial_id=?2) AND (?3 IS NULL OR t.step=?3) "
-                            "AND (?4 IS NULL OR r.state=?4) ORDER BY r.id");
+                            " FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=?1 " +
+                            (filter.trial ? "AND r.trial_id=?2 " : "AND ?2 IS NULL ") +
+                            (filter.step ? "AND t.step=?3 " : "AND ?3 IS NULL ") +
+                            (filter.state ? "AND r.state=?4 " : "AND ?4 IS NULL ") +
+                            "ORDER BY r.id");
   select.bind(1, study).bind(2, filter.trial).bind(3, filter.step);
   if (filter.state)
     select.bind(4, to_string(*filter.state));
   else
     select.bind_null(4);
-  std::vector<RunRecord> runs;
-  while (select.step()) runs.push_back(read_run(select));
-  return runs;
+  while (select.step()) visit(read_run(select));
 }
 
 WorkerInfo SqliteStorage::register_worker(StudyId study) {
@@ -493,28 +572,6 @@ void SqliteStorage::unregister_worker(WorkerId worker) {
   Statement update(db_, "UPDATE workers SET stopped_at=? WHERE id=?");
   update.bind(1, now_unix()).bind(2, worker).run();
   tx.commit();
-}
-
-std::vector<WorkerRecord> SqliteStorage::list_workers(StudyId study) {
-  std::lock_guard lock(mutex_);
-  Statement select(db_,
-                   "SELECT w.id, w.host, w.pid, w.job_id, w.started_at, w.heartbeat_at, "
-                   "coalesce(w.stopped_at, 0), "
-                   "(SELECT count(*) FROM runs r WHERE r.worker_id = w.id AND r.state='finished'), "
-                   "(SELECT count(*) FROM runs r WHERE r.worker_id = w.id AND r.state='running') "
-                   "FROM workers w WHERE w.study_id=? ORDER BY w.id");
-  select.bind(1, study);
-  std::vector<WorkerRecord> workers;
-  while (select.step()) {
-    WorkerRecord w;
-    w.info = WorkerInfo{select.int64(0), select.text(1), select.int64(2),
-                        select.text(3),  select.real(4), select.real(5)};
-    w.stopped_at = select.real(6);
-    w.runs_done = select.int64(7);
-    w.runs_running = select.int64(8);
-    workers.push_back(std::move(w));
-  }
-  return workers;
 }
 
 std::optional<RunRecord> SqliteStorage::claim_run(StudyId study, WorkerId worker,

@@ -14,8 +14,10 @@ namespace slamtune::study {
 
 class SqliteStorage final : public Storage {
  public:
-  // `path` is a file (created with its schema if absent) or ":memory:".
-  explicit SqliteStorage(const std::string& path);
+  // `path` is a file (created with its schema if absent) or ":memory:". Read-only: the file
+  // must exist and hold a slamtune schema; nothing is created and every write throws.
+  explicit SqliteStorage(const std::string& path,
+                         sqlite::Access access = sqlite::Access::read_write);
 
   static constexpr int kSchemaVersion = 2;
 
@@ -42,7 +44,6 @@ class SqliteStorage final : public Storage {
   WorkerInfo register_worker(StudyId study) override;
   void heartbeat(WorkerId worker) override;
   void unregister_worker(WorkerId worker) override;
-  std::vector<WorkerRecord> list_workers(StudyId study) override;
   std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
                                      std::optional<std::string> step) override;
   bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) override;
@@ -52,11 +53,29 @@ class SqliteStorage final : public Storage {
   StudyCounts counts(StudyId study) override;
   std::map<RunState, std::int64_t> unfinished_runs(StudyId study) override;
 
+  // --- reads for dashboards (sqlite_dashboard_reads.cpp)
+  std::vector<StepSummary> step_summaries(StudyId study) override;
+  std::vector<FailureCause> failure_causes(StudyId study, std::optional<std::string> step,
+                                           std::int64_t limit) override;
+  TrialPage trial_page(StudyId study, const TrialQuery& query) override;
+  std::optional<TrialRecord> trial_by_number(StudyId study, std::int64_t number) override;
+  std::vector<WorkerRow> list_workers(StudyId study, std::int64_t limit) override;
+  std::string change_token(StudyId study) override;
+  void visit_runs(StudyId study, const RunFilter& filter,
+                  const std::function<void(RunRecord&&)>& visit) override;
+
  private:
   void create_or_check_schema();
+  void check_schema_read_only();
+  // " INDEXED BY name" when the file has the dashboard indexes, else "" (a file written before
+  // them and opened read-only since: the reads are slower, never wrong).
+  std::string indexed_by(const char* index) const;
+  void find_dashboard_indexes();
   bool store_result(RunId id, WorkerId worker, const RunResultRecord& result, RunState state);
 
   std::string path_;
+  sqlite::Access access_ = sqlite::Access::read_write;
+  bool dashboard_indexes_ = false;
   std::mutex mutex_;  // one connection, shared by the threads of this process
   sqlite::Connection db_;
 };

@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -129,13 +130,6 @@ struct WorkerInfo {
   double heartbeat_at = 0.0;
 };
 
-// A worker as `study status` shows it: who, where, how much it did, when it last spoke.
-struct WorkerRecord {
-  WorkerInfo info;
-  double stopped_at = 0.0;        // 0 while it has not stopped (or died without saying so)
-  std::int64_t runs_done = 0;     // runs it finished (any outcome)
-  std::int64_t runs_running = 0;  // runs it holds now
-};
 
 struct RunFilter {
   std::optional<TrialId> trial;
@@ -148,6 +142,69 @@ struct StudyCounts {
   std::map<RunState, std::int64_t> runs_by_state;
   std::map<target::Outcome, std::int64_t> finished_by_outcome;
   std::int64_t runs() const;
+};
+
+// --- values of the dashboard reads (see the block at the end of Storage)
+
+// One pipeline step of a study (trials grouped by TrialRecord::step) at a glance.
+struct StepSummary {
+  std::string step;
+  std::int64_t trials = 0;
+  std::int64_t queued = 0;    // runs in state queued or interrupted (both wait for a worker)
+  std::int64_t running = 0;   // runs in state running
+  std::int64_t finished = 0;  // runs in state finished, whatever their outcome
+  std::int64_t failed = 0;    // finished runs whose outcome is_failure()
+  std::optional<double> best_objective;  // lowest TrialRecord::objective of the step's trials
+  double first_started_at = 0.0;         // earliest run started_at > 0 (0: no run ever started)
+  double last_finished_at = 0.0;         // latest run finished_at (0: none finished)
+  // Latest of: run queued_at, started_at, finished_at and trial creation (0: nothing yet).
+  double last_activity_at = 0.0;
+};
+
+// Finished runs that failed, grouped by (outcome, cause).
+struct FailureCause {
+  target::Outcome outcome = target::Outcome::crashed;
+  std::string cause;
+  std::int64_t runs = 0;
+  double last_finished_at = 0.0;
+};
+
+enum class TrialSort { number, objective, state, finished_at };
+std::string_view to_string(TrialSort sort);
+std::optional<TrialSort> parse_trial_sort(std::string_view word);
+
+// Which trials, in which order, which slice.
+struct TrialQuery {
+  std::optional<std::string> step;  // only the trials of this step
+  std::optional<TrialState> state;  // only trials in this state
+  std::string config_contains;      // only trials whose config_key(config) contains it ("": all)
+  TrialSort sort = TrialSort::number;
+  bool descending = false;
+  std::int64_t offset = 0;  // rows skipped after filtering and sorting (>= 0)
+  std::int64_t limit = 50;  // rows returned at most (1..1000)
+};
+
+// A trial with its runs counted.
+struct TrialRow {
+  TrialRecord trial;
+  std::int64_t runs = 0;    // all runs of the trial
+  std::int64_t queued = 0;  // queued or interrupted
+  std::int64_t running = 0;
+  std::int64_t finished = 0;      // whatever the outcome
+  std::int64_t failed = 0;        // finished with a failure outcome
+  double last_finished_at = 0.0;  // 0 when none finished
+};
+
+struct TrialPage {
+  std::int64_t total = 0;  // trials matching the filter (not only this page)
+  std::vector<TrialRow> rows;
+};
+
+struct WorkerRow {
+  WorkerInfo worker;
+  std::optional<double> stopped_at;  // set by unregister_worker()
+  std::int64_t running = 0;          // runs it holds now (state running)
+  std::int64_t finished = 0;         // runs it finished
 };
 
 class Storage {
@@ -199,8 +256,6 @@ class Storage {
   // Marks the worker stopped: its held runs count as stale at the next requeue_stale_runs().
   // Also how a driver declares dead a worker whose batch job ended (scancel, node failure).
   virtual void unregister_worker(WorkerId worker) = 0;
-  // The study's workers in registration order, with their run counts.
-  virtual std::vector<WorkerRecord> list_workers(StudyId study) = 0;
   // Atomically moves the oldest queued run (of `step` if given) to running for `worker`.
   virtual std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
                                              std::optional<std::string> step = std::nullopt) = 0;
@@ -217,6 +272,57 @@ class Storage {
   // Runs by state, unfinished states only (queued, running, interrupted): what a driver
   // polls while it waits, at a cost that does not grow with the runs already finished.
   virtual std::map<RunState, std::int64_t> unfinished_runs(StudyId study) = 0;
+
+  // --- reads for dashboards
+  // Small, bounded answers for `slamtune serve`, so that no page needs every run of a study.
+  // All are read-only and run in one consistent snapshot each. A backend implements them with
+  // aggregate queries; each must cost at most a scan of the study's trials and an index range
+  // of its runs, never a transfer of all runs to the client.
+
+  // One row per distinct TrialRecord::step of the study that has at least one trial, ordered
+  // by the step's first trial number (pipeline order). Run counts cover the runs of the step's
+  // trials; see StepSummary for each field.
+  virtual std::vector<StepSummary> step_summaries(StudyId study) = 0;
+
+  // Finished runs with a failure outcome (target::is_failure: not ok, not interrupted) of the
+  // study, or of the trials of `step` when given, grouped by (outcome, cause text exactly as
+  // stored), the most runs first, ties by latest finished_at first; at most `limit` groups.
+  virtual std::vector<FailureCause> failure_causes(StudyId study, std::optional<std::string> step,
+                                                   std::int64_t limit) = 0;
+
+  // One page of the study's trials: filtered by query.step / state / config_contains (a plain,
+  // case-sensitive substring of the trial's key or of its config as stored, i.e. the JSON text
+  // of to_json(config) such as {"noise":0.1}; no wildcards), sorted by query.sort in the
+  // direction asked, ties by number in the same direction: number; objective: the trials with
+  // an objective by objective, then those without one by number (last in both directions);
+  // state: by the state word alphabetically; finished_at: by the trial's latest run
+  // finished_at (0 when none). Then query.offset rows skipped, query.limit returned (an offset
+  // past the end gives no rows; total still counts every match).
+  virtual TrialPage trial_page(StudyId study, const TrialQuery& query) = 0;
+
+  // The trial of the study with that TrialRecord::number, if any.
+  virtual std::optional<TrialRecord> trial_by_number(StudyId study, std::int64_t number) = 0;
+
+  // The study's workers, latest registered first, at most `limit` (`study status`, the Slurm
+  // executor matching ended array tasks to their workers, the dashboard).
+  virtual std::vector<WorkerRow> list_workers(StudyId study, std::int64_t limit) = 0;
+
+  // A cheap fingerprint of everything a dashboard shows of the study: it changes whenever a
+  // trial is added or changes state or objective, a run is queued, claimed, finished,
+  // interrupted or re-queued, or a study value is added or changes its length (a value
+  // rewritten with the same length may be missed). Equal tokens: nothing the dashboard shows
+  // changed. Opaque text; only compared for equality, never parsed. Called every 100 ms by
+  // each page that waits for a change, so it must cost no scan of the finished runs (SQLite:
+  // per-state counts of the trials from a covering index; max run id, started_at and
+  // finished_at from indexes; counts of the queued, running and interrupted runs only).
+  virtual std::string change_token(StudyId study) = 0;
+
+  // Every run list_runs(study, filter) returns, in the same order, handed to `visit` one at a
+  // time instead of as one vector: what a reader of a large step keeps is up to it (the
+  // dashboard's figures read 300,000 runs in the memory of their aggregates). `visit` must not
+  // call this storage (a backend may hold its lock and a cursor meanwhile).
+  virtual void visit_runs(StudyId study, const RunFilter& filter,
+                          const std::function<void(RunRecord&&)>& visit) = 0;
 };
 
 // Opens a storage by URL: "sqlite:PATH" (file created if absent), "sqlite::memory:" (one
@@ -224,5 +330,10 @@ class Storage {
 // schema is created in an empty database). Throws InputError for an unknown scheme, an
 // unusable file, a refused connection or a database that is not a slamtune one.
 std::unique_ptr<Storage> open_storage(std::string_view url);
+
+// Opens an existing storage for reading only (dashboards): SQLite opens the file with
+// SQLITE_OPEN_READONLY and creates nothing (no file, no schema, no index, no WAL switch); every
+// write method then throws. InputError when the file does not exist or is not a slamtune study.
+std::unique_ptr<Storage> open_storage_read_only(std::string_view url);
 
 }  // namespace slamtune::study

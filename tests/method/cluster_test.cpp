@@ -185,10 +185,10 @@ TEST_F(Cluster, TwoWorkersRunAStudyTheDriverOnlyDrives) {
   ASSERT_EQ(status, 0) << shown;
   EXPECT_NE(shown.find("workers (2 in all)"), std::string::npos) << shown;
   auto storage = study::open_storage(url);
-  const auto workers = storage->list_workers(storage->find_study(name)->id);
+  const auto workers = storage->list_workers(storage->find_study(name)->id, 100);
   ASSERT_EQ(workers.size(), 2u);
-  EXPECT_EQ(workers[0].runs_done + workers[1].runs_done, static_cast<std::int64_t>(kStudyRuns));
-  for (const auto& w : workers) EXPECT_NE(w.stopped_at, 0.0) << "worker " << w.info.id;
+  EXPECT_EQ(workers[0].finished + workers[1].finished, static_cast<std::int64_t>(kStudyRuns));
+  for (const auto& w : workers) EXPECT_TRUE(w.stopped_at.has_value()) << "worker " << w.worker.id;
 }
 
 TEST_F(Cluster, AWorkerKilledTenTimesLosesAndRepeatsNothing) {

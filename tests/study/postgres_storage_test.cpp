@@ -143,7 +143,7 @@ TEST(PostgresStorage, SixteenClaimersTakeEveryRunExactlyOnce) {
   PostgresStorage storage(url);
   EXPECT_EQ(storage.counts(study_id).runs_by_state[RunState::finished], kRuns);
   std::int64_t done = 0;
-  for (const auto& worker : storage.list_workers(study_id)) done += worker.runs_done;
+  for (const auto& worker : storage.list_workers(study_id, 100)) done += worker.finished;
   EXPECT_EQ(done, kRuns);
 }
 

@@ -1,0 +1,279 @@
+// The SQLite side of Storage's "reads for dashboards": aggregate queries over the indexes of
+// kDashboardIndexes (sqlite_storage.cpp), so a page of a study of 300,000 runs reads a few
+// index ranges and at most a page of wide rows.
+#include <fmt/format.h>
+
+#include <map>
+
+#include "study/sqlite_rows.hpp"
+#include "study/sqlite_storage.hpp"
+
+namespace slamtune::study {
+namespace {
+
+using sqlite::ReadTransaction;
+using sqlite::Statement;
+
+// A failure is every outcome but ok and interrupted (target::is_failure); `r` names the runs
+// table ("" or "r.").
+std::string failed(std::string_view r) {
+  return fmt::format("({0}state='finished' AND {0}outcome NOT IN ('ok','interrupted'))", r);
+}
+
+constexpr const char* kTrialColumnsT =
+    "t.id, t.study_id, t.number, t.step, t.key, t.config, t.state, t.objective, t.attributes";
+
+// The WHERE clause of a trial query; ?1 study, ?2 step, ?3 state, ?4 config text. A filter
+// that is not asked for becomes "?N IS NULL" (always true, and every parameter is still there
+// to bind) rather than "(?N IS NULL OR column=?N)", which would keep SQLite off the indexes.
+std::string trial_filter(const TrialQuery& query) {
+  return fmt::format(
+      " WHERE t.study_id=?1 AND {} AND {} AND {}", query.step ? "t.step=?2" : "?2 IS NULL",
+      query.state ? "t.state=?3" : "?3 IS NULL",
+      query.config_contains.empty() ? "?4 = ''"
+                                    : "(instr(t.config, ?4) > 0 OR instr(t.key, ?4) > 0)");
+}
+
+void bind_trial_filter(Statement& s, StudyId study, const TrialQuery& query) {
+  s.bind(1, study).bind(2, query.step);
+  if (query.state) {
+    s.bind(3, to_string(*query.state));
+  } else {
+    s.bind_null(3);
+  }
+  s.bind(4, query.config_contains);
+}
+
+// Ties always go by number in the sort's direction, so that the indexes
+// (study_id, [step,] objective, number) and (study_id, state, number) give the order as they are.
+std::string order_by(const TrialQuery& query) {
+  const char* d = query.descending ? "DESC" : "ASC";
+  switch (query.sort) {
+    case TrialSort::number:
+      return fmt::format("t.number {}", d);
+    case TrialSort::objective:
+      return fmt::format("t.objective {0}, t.number {0}", d);
+    case TrialSort::state:
+      return fmt::format("t.state {0}, t.number {0}", d);
+    case TrialSort::finished_at:
+      return fmt::format("coalesce(p.last_finished, 0) {0}, t.number {0}", d);
+  }
+  return "t.number";
+}
+
+}  // namespace
+
+std::vector<StepSummary> SqliteStorage::step_summaries(StudyId study) {
+  std::lock_guard lock(mutex_);
+  ReadTransaction snapshot(db_);
+  // Two passes, each grouped by step straight away: the trials, then the runs joined to their
+  // trial (runs_by_study_trial holds every run column read). Grouping the runs per trial first
+  // and joining that to the trials costs three times as much at 300,000 runs.
+  Statement trials(db_,
+                   "SELECT step, count(*), min(objective), max(created_at), min(number) FROM "
+                   "trials WHERE study_id=?1 GROUP BY step ORDER BY min(number)");
+  trials.bind(1, study);
+  std::vector<StepSummary> steps;
+  std::map<std::string, std::size_t> index;
+  while (trials.step()) {
+    StepSummary s;
+    s.step = trials.text(0);
+    s.trials = trials.int64(1);
+    s.best_objective = trials.optional_real(2);
+    s.last_activity_at = trials.real(3);
+    index[s.step] = steps.size();
+    steps.push_back(std::move(s));
+  }
+  Statement runs(db_, fmt::format(R"sql(
+SELECT t.step, total(r.state IN ('queued','interrupted')), total(r.state='running'),
+       total(r.state='finished'), total({0}),
+       coalesce(min(CASE WHEN r.started_at > 0 THEN r.started_at END), 0),
+       coalesce(max(r.finished_at), 0), coalesce(max(max(r.queued_at, r.started_at, r.finished_at)), 0)
+FROM runs r{1} JOIN trials t ON t.id = r.trial_id WHERE r.study_id=?1 GROUP BY t.step)sql",
+                                  failed("r."), indexed_by("runs_by_study_trial")));
+  runs.bind(1, study);
+  while (runs.step()) {
+    const auto it = index.find(runs.text(0));
+    if (it == index.end()) continue;
+    auto& s = steps[it->second];
+    s.queued = static_cast<std::int64_t>(runs.real(1));
+    s.running = static_cast<std::int64_t>(runs.real(2));
+    s.finished = static_cast<std::int64_t>(runs.real(3));
+    s.failed = static_cast<std::int64_t>(runs.real(4));
+    s.first_started_at = runs.real(5);
+    s.last_finished_at = runs.real(6);
+    s.last_activity_at = std::max(s.last_activity_at, runs.real(7));
+  }
+  return steps;
+}
+
+std::vector<FailureCause> SqliteStorage::failure_causes(StudyId study,
+                                                        std::optional<std::string> step,
+                                                        std::int64_t limit) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, fmt::format(R"sql(
+SELECT r.outcome, coalesce(r.cause, ''), count(*), max(r.finished_at)
+FROM runs r{2}
+WHERE r.study_id=?1 AND {1} AND {0}
+GROUP BY r.outcome, coalesce(r.cause, '') ORDER BY count(*) DESC, max(r.finished_at) DESC
+LIMIT ?3)sql",
+                                    failed("r."), step ? "t.step=?2" : "?2 IS NULL",
+                                    // The join only when a step is asked for.
+                                    step ? " JOIN trials t ON t.id = r.trial_id" : ""));
+  select.bind(1, study).bind(2, step).bind(3, limit);
+  std::vector<FailureCause> causes;
+  while (select.step()) {
+    FailureCause c;
+    c.outcome = target::parse_outcome(select.text(0)).value_or(target::Outcome::crashed);
+    c.cause = select.text(1);
+    c.runs = select.int64(2);
+    c.last_finished_at = select.real(3);
+    causes.push_back(std::move(c));
+  }
+  return causes;
+}
+
+TrialPage SqliteStorage::trial_page(StudyId study, const TrialQuery& query) {
+  std::lock_guard lock(mutex_);
+  ReadTransaction snapshot(db_);
+  TrialPage page;
+  Statement total(db_, "SELECT count(*) FROM trials t" + trial_filter(query));
+  bind_trial_filter(total, study, query);
+  total.step();
+  page.total = total.int64(0);
+
+  // The page's ids first: the sort carries two columns per trial, not its config text. Only
+  // the finished_at order needs every trial's latest run, grouped from the index.
+  const bool by_finish = query.sort == TrialSort::finished_at;
+  const auto select_ids = [&](const std::string& extra, std::int64_t limit, std::int64_t offset,
+                              std::vector<TrialId>& out) {
+    const std::string sql = fmt::format(
+        "{}SELECT t.id FROM trials t{}{}{} ORDER BY {} LIMIT ?5 OFFSET ?6",
+        by_finish ? "WITH p AS (SELECT trial_id, max(finished_at) AS last_finished FROM runs" +
+                        indexed_by("runs_by_study_trial") + " WHERE study_id=?1 GROUP BY trial_id) "
+                  : std::string(),
+        by_finish ? " LEFT JOIN p ON p.trial_id = t.id" : "", trial_filter(query), extra,
+        order_by(query));
+    Statement ids(db_, sql);
+    bind_trial_filter(ids, study, query);
+    ids.bind(5, limit).bind(6, offset);
+    while (ids.step()) out.push_back(ids.int64(0));
+  };
+  std::vector<TrialId> page_ids;
+  if (query.sort != TrialSort::objective) {
+    select_ids("", query.limit, query.offset, page_ids);
+  } else {
+    // Trials without an objective come last in both directions: the ones with an objective in
+    // index order, then the others by number (two index ranges instead of a sort of them all).
+    Statement with_objective(
+        db_, "SELECT count(*) FROM trials t" + trial_filter(query) + " AND t.objective NOT NULL");
+    bind_trial_filter(with_objective, study, query);
+    with_objective.step();
+    const std::int64_t ranked = with_objective.int64(0);
+    if (query.offset < ranked) {
+      select_ids(" AND t.objective NOT NULL", query.limit, query.offset, page_ids);
+    }
+    const auto left = query.limit - static_cast<std::int64_t>(page_ids.size());
+    if (left > 0) {
+      select_ids(" AND t.objective IS NULL", left, std::max<std::int64_t>(0, query.offset - ranked),
+                 page_ids);
+    }
+  }
+
+  Statement row(db_, std::string("SELECT ") + kTrialColumnsT + " FROM trials t WHERE t.id=?");
+  // Not by study_id: left to itself the planner may walk runs_by_finish from the latest run
+  // down to the trial's (all runs of the study for an early trial).
+  // Trial ids are unique across studies: trial_id alone picks runs_by_trial (schema v1).
+  Statement counts(db_, fmt::format(R"sql(
+SELECT count(*), total(state IN ('queued','interrupted')), total(state='running'),
+       total(state='finished'), total({0}), coalesce(max(finished_at), 0)
+FROM runs WHERE trial_id=?)sql",
+                                    failed("")));
+  for (const TrialId id : page_ids) {
+    row.reset();
+    row.bind(1, id);
+    if (!row.step()) continue;
+    TrialRow r;
+    r.trial = sqlite_rows::read_trial(row);
+    counts.reset();
+    counts.bind(1, id);
+    counts.step();
+    r.runs = counts.int64(0);
+    r.queued = static_cast<std::int64_t>(counts.real(1));
+    r.running = static_cast<std::int64_t>(counts.real(2));
+    r.finished = static_cast<std::int64_t>(counts.real(3));
+    r.failed = static_cast<std::int64_t>(counts.real(4));
+    r.last_finished_at = counts.real(5);
+    page.rows.push_back(std::move(r));
+  }
+  return page;
+}
+
+std::optional<TrialRecord> SqliteStorage::trial_by_number(StudyId study, std::int64_t number) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, std::string("SELECT ") + kTrialColumnsT +
+                            " FROM trials t WHERE t.study_id=? AND t.number=?");
+  select.bind(1, study).bind(2, number);
+  if (!select.step()) return std::nullopt;
+  return sqlite_rows::read_trial(select);
+}
+
+std::vector<WorkerRow> SqliteStorage::list_workers(StudyId study, std::int64_t limit) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, fmt::format(R"sql(
+SELECT w.id, w.host, w.pid, w.started_at, w.heartbeat_at, w.stopped_at,
+       (SELECT count(*) FROM runs r{0} WHERE r.worker_id=w.id AND r.state='running'),
+       (SELECT count(*) FROM runs r{0} WHERE r.worker_id=w.id AND r.state='finished'), w.job_id
+FROM workers w WHERE w.study_id=? ORDER BY w.id DESC LIMIT ?)sql",
+                                    indexed_by("runs_by_worker")));
+  select.bind(1, study).bind(2, limit);
+  std::vector<WorkerRow> workers;
+  while (select.step()) {
+    WorkerRow w;
+    w.worker = WorkerInfo{select.int64(0), select.text(1), select.int64(2), select.text(8),
+                          select.real(3),  select.real(4)};
+    w.stopped_at = select.optional_real(5);
+    w.running = select.int64(6);
+    w.finished = select.int64(7);
+    workers.push_back(std::move(w));
+  }
+  return workers;
+}
+
+std::string SqliteStorage::change_token(StudyId study) {
+  std::lock_guard lock(mutex_);
+  ReadTransaction snapshot(db_);
+  std::string token;
+  // Trials: a new one raises max(id); a state or objective change moves its state's count or
+  // objective sum (one pass over the covering index trials_by_state, no table rows).
+  Statement trials(db_, "SELECT state, count(*), count(objective), total(objective) FROM trials" +
+                            indexed_by("trials_by_state") +
+                            " WHERE study_id=?1 GROUP BY state ORDER BY state");
+  trials.bind(1, study);
+  while (trials.step()) {
+    token += fmt::format("{}={}:{}:{:.17g}|", trials.text(0), trials.int64(1), trials.int64(2),
+                         trials.real(3));
+  }
+  // Runs, each from an index in O(log n) or over the runs waiting or running only: a queued run
+  // raises max(id), a claim max(started_at), a finish max(finished_at); a re-queue or an
+  // interrupt moves the counts of queued, running and interrupted runs. Finished runs are never
+  // counted (they are most of a large study's runs).
+  Statement runs(db_, R"sql(
+SELECT (SELECT coalesce(max(id), 0) FROM runs WHERE study_id=?1),
+       (SELECT coalesce(max(started_at), 0) FROM runs WHERE study_id=?1),
+       (SELECT coalesce(max(finished_at), 0) FROM runs WHERE study_id=?1),
+       (SELECT count(*) FROM runs WHERE study_id=?1 AND state='queued'),
+       (SELECT count(*) FROM runs WHERE study_id=?1 AND state='running'),
+       (SELECT count(*) FROM runs WHERE study_id=?1 AND state='interrupted'),
+       (SELECT coalesce(max(id), 0) FROM trials WHERE study_id=?1),
+       (SELECT count(*) FROM study_values WHERE study_id=?1),
+       (SELECT total(length(value)) FROM study_values WHERE study_id=?1))sql");
+  runs.bind(1, study);
+  runs.step();
+  token += fmt::format("r{}|s{:.6f}|f{:.6f}|q{}|u{}|i{}|t{}|v{}:{:.0f}", runs.int64(0),
+                       runs.real(1), runs.real(2), runs.int64(3), runs.int64(4), runs.int64(5),
+                       runs.int64(6), runs.int64(7), runs.real(8));
+  return token;
+}
+
+}  // namespace slamtune::study
