@@ -41,6 +41,6 @@ target_include_directories(slamtune PRIVATE ${SLAMTUNE_SOURCE_ROOT}
                                             ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(slamtune PRIVATE CLI11::CLI11 slamtune_lean_layers Threads::Threads)
 target_link_options(slamtune PRIVATE -static)
-# `slamtune` execs slamtune-full for every other verb: building one builds the other.
-#TMP add_dependencies(slamtune slamtune-full)
+# `slamtune` execs slamtune-full for every other verb. The two stay separate targets (no
+# dependency between them): whoever builds one by name builds both (scripts/main-job.sh does).
 slamtune_set_warnings(slamtune)
