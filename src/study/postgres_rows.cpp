@@ -28,7 +28,10 @@ double real(const pqxx::field& f) {
 namespace {
 nlohmann::json parse_json_column(const std::string& value) {
   if (value.empty()) return nlohmann::json::object();
-  return nlohmann::json::parse(value);
+  // A TrialSpec written as {step, config, key, {}} stores null attributes: read as {},
+  // since every reader of attributes, metrics and study attributes looks keys up.
+  auto parsed = nlohmann::json::parse(value);
+  return parsed.is_null() ? nlohmann::json::object() : parsed;
 }
 }  // namespace
 

@@ -133,7 +133,10 @@ const char* const kTrialColumns =
 
 nlohmann::json parse_json_column(const std::string& text) {
   if (text.empty()) return nlohmann::json::object();
-  return nlohmann::json::parse(text);
+  // A TrialSpec written as {step, config, key, {}} stores null attributes: read as {},
+  // since every reader of attributes, metrics and study attributes looks keys up.
+  auto parsed = nlohmann::json::parse(text);
+  return parsed.is_null() ? nlohmann::json::object() : parsed;
 }
 
 RunRecord read_run(const Statement& s) {
