@@ -4,6 +4,7 @@
 # (fake_slam, 24 runs), then its training step is cloned in SQL to RUNS runs, and the three
 # verbs are timed with hyperfine on each backend.
 #   bash bench/read_scale.sh [RUNS]        (default 1000000; needs build/bin and hyperfine)
+#   BACKENDS=postgresql VERBS=status bash bench/read_scale.sh   only those
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-1000000}
@@ -56,21 +57,30 @@ FROM trials c JOIN runs r ON r.trial_id = (SELECT min(id) FROM trials WHERE step
 WHERE c.key LIKE 'clone-%';
 SQL
 }
+backends=${BACKENDS:-sqlite postgresql}
+verbs=${VERBS:-status export report}
 measure() {  # $1: label
   echo "== $1: $("$bin/slamtune" study status "$work/study.yaml" | head -1)"
-  hyperfine -N -w 1 -r 3 \
-    "$bin/slamtune study status $work/study.yaml" \
-    "$bin/slamtune export $work/study.yaml --format csv --out $work/export" \
-    "$bin/slamtune report $work/study.yaml --out $work/report" 2>&1 | grep -E "Benchmark|Time"
+  local commands=()
+  for verb in $verbs; do
+    case $verb in
+      status) commands+=("$bin/slamtune study status $work/study.yaml") ;;
+      export) commands+=("$bin/slamtune export $work/study.yaml --format csv --out $work/export") ;;
+      report) commands+=("$bin/slamtune report $work/study.yaml --out $work/report") ;;
+    esac
+  done
+  hyperfine -N -w 1 -r 3 "${commands[@]}" 2>&1 | grep -E "Benchmark|Time"
 }
-# SQLite
-write_study "sqlite:$work/scale.db"
-"$bin/slamtune" study run "$work/study.yaml" --quiet --work "$work/runs" >/dev/null
-sed 's/generate_series(1, \([0-9]*\)) g/(WITH RECURSIVE s(g) AS (SELECT 1 UNION ALL SELECT g + 1 FROM s WHERE g < \1) SELECT g FROM s) AS s/' <(clone_sql) |
-  sqlite3 "$work/scale.db"
-measure "SQLite, $runs runs"
-# PostgreSQL
-write_study "$url"
-"$bin/slamtune" study run "$work/study.yaml" --quiet --work "$work/runs-pg" >/dev/null
-clone_sql | psql "$url" -q
-measure "PostgreSQL, $runs runs"
+if [[ " $backends " == *" sqlite "* ]]; then
+  write_study "sqlite:$work/scale.db"
+  "$bin/slamtune" study run "$work/study.yaml" --quiet --work "$work/runs" >/dev/null
+  sed 's/generate_series(1, \([0-9]*\)) g/(WITH RECURSIVE s(g) AS (SELECT 1 UNION ALL SELECT g + 1 FROM s WHERE g < \1) SELECT g FROM s) AS s/' <(clone_sql) |
+    sqlite3 "$work/scale.db"
+  measure "SQLite, $runs runs"
+fi
+if [[ " $backends " == *" postgresql "* ]]; then
+  write_study "$url"
+  "$bin/slamtune" study run "$work/study.yaml" --quiet --work "$work/runs-pg" >/dev/null
+  clone_sql | psql "$url" -q
+  measure "PostgreSQL, $runs runs"
+fi
