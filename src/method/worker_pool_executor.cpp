@@ -37,8 +37,7 @@ void WorkerPoolExecutor::keep_slurm_workers(study::StudyId study, std::int64_t q
           storage_.unregister_worker(worker.worker.id);
           if (worker.running > 0)
             log_ << fmt::format("slurm: task {} ended{} holding {} run(s); re-queued\n", task.task,
-                                task.state.empty() ? "" : " (" + task.state + ")",
-                                worker.running)
+                                task.state.empty() ? "" : " (" + task.state + ")", worker.running)
                  << std::flush;
         }
       }

@@ -230,8 +230,8 @@ FROM workers w WHERE w.study_id=? ORDER BY w.id DESC LIMIT ?)sql",
   std::vector<WorkerRow> workers;
   while (select.step()) {
     WorkerRow w;
-    w.worker = WorkerInfo{select.int64(0), select.text(1), select.int64(2), select.text(8),
-                          select.real(3),  select.real(4)};
+    w.worker = WorkerInfo{select.int64(0), select.text(1), select.int64(2),
+                          select.text(8),  select.real(3), select.real(4)};
     w.stopped_at = select.optional_real(5);
     w.running = select.int64(6);
     w.finished = select.int64(7);

@@ -130,7 +130,6 @@ struct WorkerInfo {
   double heartbeat_at = 0.0;
 };
 
-
 struct RunFilter {
   std::optional<TrialId> trial;
   std::optional<std::string> step;  // runs of the trials of this step

@@ -34,8 +34,8 @@ pid_t start(const std::string& arguments, const std::filesystem::path& log) {
   const pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);
-    const std::string command = "exec " + kSlamtune + " " + arguments + " > " + log.string() +
-                                " 2>&1";
+    const std::string command =
+        "exec " + kSlamtune + " " + arguments + " > " + log.string() + " 2>&1";
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -120,16 +120,16 @@ class Cluster : public ::testing::Test {
     int seed = 31;
     for (const char* sequence : {"train", "test-a"}) {
       int status = 0;
-      const auto out = run_command(kSlamtune + " synth --preset small --frames 10 --quiet --seed " +
-                                       std::to_string(seed++) + " --out " + (dir / sequence).string(),
-                                   &status);
+      const auto out =
+          run_command(kSlamtune + " synth --preset small --frames 10 --quiet --seed " +
+                          std::to_string(seed++) + " --out " + (dir / sequence).string(),
+                      &status);
       ASSERT_EQ(status, 0) << out;
     }
     // Each run spins for a while, so faults land while runs are in flight.
-    std::ofstream(dir / "study.yaml") << "study: " << name << "\nseed: 4\nworkers: 2\nstorage: "
-                                      << url
-                                      << "\ntarget:\n  kind: command\n  executable: " << fake
-                                      << R"(
+    std::ofstream(dir / "study.yaml")
+        << "study: " << name << "\nseed: 4\nworkers: 2\nstorage: " << url
+        << "\ntarget:\n  kind: command\n  executable: " << fake << R"(
   command: ["{executable}", --mode, spin, --cpu-ms, "{param:cpu_ms}", --truth,
             "{sequence}/poses.txt", --first, "{first_frame}", --frames, "10",
             --output, "{output}", --seed, "{seed}", --noise, "{param:noise}"]
@@ -167,9 +167,9 @@ steps:
 constexpr std::size_t kStudyRuns = 24;
 
 TEST_F(Cluster, TwoWorkersRunAStudyTheDriverOnlyDrives) {
-  const pid_t driver = start("study run " + study_file + " --executor workers --quiet --work " +
-                                 (dir / "runs").string(),
-                             dir / "driver.log");
+  const pid_t driver = start(
+      "study run " + study_file + " --executor workers --quiet --work " + (dir / "runs").string(),
+      dir / "driver.log");
   const pid_t a = start(worker_args(), dir / "worker-a.log");
   const pid_t b = start(worker_args(), dir / "worker-b.log");
   ASSERT_EQ(wait_exit(driver, std::chrono::seconds(240)), 0) << read_file(dir / "driver.log");
@@ -192,9 +192,9 @@ TEST_F(Cluster, TwoWorkersRunAStudyTheDriverOnlyDrives) {
 }
 
 TEST_F(Cluster, AWorkerKilledTenTimesLosesAndRepeatsNothing) {
-  const pid_t driver = start("study run " + study_file + " --executor workers --quiet --work " +
-                                 (dir / "runs").string(),
-                             dir / "driver.log");
+  const pid_t driver = start(
+      "study run " + study_file + " --executor workers --quiet --work " + (dir / "runs").string(),
+      dir / "driver.log");
   ExactlyOnce check(url, name);
   std::mt19937 random(99);
   std::uniform_int_distribution<int> delay_ms(150, 900);
@@ -275,10 +275,11 @@ class SlurmCluster : public Cluster {
 };
 
 TEST_F(SlurmCluster, ScancelOfOneWorkerMidRunLosesAndRepeatsNothing) {
-  const pid_t driver =
-      start("study run " + study_file + " --executor slurm --workers 2 --worker-idle-exit 30 "
-            "--quiet --work " + (dir / "runs").string(),
-            dir / "driver.log");
+  const pid_t driver = start("study run " + study_file +
+                                 " --executor slurm --workers 2 --worker-idle-exit 30 "
+                                 "--quiet --work " +
+                                 (dir / "runs").string(),
+                             dir / "driver.log");
   ExactlyOnce check(url, name);
   ASSERT_TRUE(wait_for_running_tasks(2)) << read_file(dir / "driver.log");
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // runs in flight
@@ -298,10 +299,11 @@ TEST_F(SlurmCluster, ScancelOfOneWorkerMidRunLosesAndRepeatsNothing) {
 }
 
 TEST_F(SlurmCluster, ScancelOfTheWholeArrayIsResubmittedAndLosesNothing) {
-  const pid_t driver =
-      start("study run " + study_file + " --executor slurm --workers 2 --worker-idle-exit 30 "
-            "--quiet --work " + (dir / "runs").string(),
-            dir / "driver.log");
+  const pid_t driver = start("study run " + study_file +
+                                 " --executor slurm --workers 2 --worker-idle-exit 30 "
+                                 "--quiet --work " +
+                                 (dir / "runs").string(),
+                             dir / "driver.log");
   ExactlyOnce check(url, name);
   ASSERT_TRUE(wait_for_running_tasks(2)) << read_file(dir / "driver.log");
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));

@@ -20,7 +20,8 @@ StudyId fill(Storage& storage) {
   storage.set_study_value(study.id, "optimizer:rs", {{"generation", 3}, {"state", {1, 2, 3}}});
   const auto base = storage.add_trial(study.id, TrialSpec{"baseline", {{"x", 1.5}}, "default", {}});
   const auto train = storage.add_trial(
-      study.id, TrialSpec{"rs", {{"x", 0.25}, {"n", std::int64_t{4}}}, "t0", {{"optimizer_id", 0}}});
+      study.id,
+      TrialSpec{"rs", {{"x", 0.25}, {"n", std::int64_t{4}}}, "t0", {{"optimizer_id", 0}}});
   storage.set_trial_state(base.id, TrialState::complete, 0.5);
   storage.set_trial_state(train.id, TrialState::running, std::nullopt);
   std::vector<RunSpec> specs;
