@@ -25,16 +25,6 @@ double real(const pqxx::field& f) {
   return f.is_null() ? 0.0 : f.as<double>();
 }
 
-namespace {
-nlohmann::json parse_json_column(const std::string& value) {
-  if (value.empty()) return nlohmann::json::object();
-  // A TrialSpec written as {step, config, key, {}} stores null attributes: read as {},
-  // since every reader of attributes, metrics and study attributes looks keys up.
-  auto parsed = nlohmann::json::parse(value);
-  return parsed.is_null() ? nlohmann::json::object() : parsed;
-}
-}  // namespace
-
 RunRecord read_run(const pqxx::row& row) {
   RunRecord r;
   r.id = row[0].as<std::int64_t>();

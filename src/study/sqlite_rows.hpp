@@ -13,7 +13,6 @@ namespace slamtune::study::sqlite_rows {
 extern const char* const kRunColumns;
 extern const char* const kTrialColumns;
 
-nlohmann::json parse_json_column(const std::string& text);
 RunRecord read_run(const sqlite::Statement& s);
 TrialRecord read_trial(const sqlite::Statement& s);
 StudyInfo read_study(const sqlite::Statement& s);

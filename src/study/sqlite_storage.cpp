@@ -131,14 +131,6 @@ const char* const kRunColumns =
 const char* const kTrialColumns =
     "id, study_id, number, step, key, config, state, objective, attributes";
 
-nlohmann::json parse_json_column(const std::string& text) {
-  if (text.empty()) return nlohmann::json::object();
-  // A TrialSpec written as {step, config, key, {}} stores null attributes: read as {},
-  // since every reader of attributes, metrics and study attributes looks keys up.
-  auto parsed = nlohmann::json::parse(text);
-  return parsed.is_null() ? nlohmann::json::object() : parsed;
-}
-
 RunRecord read_run(const Statement& s) {
   RunRecord r;
   r.id = s.int64(0);

@@ -71,6 +71,12 @@ std::optional<double> RunResultRecord::ate_rmse() const {
   return it->get<double>();
 }
 
+nlohmann::json parse_json_column(const std::string& text) {
+  if (text.empty()) return nlohmann::json::object();
+  auto parsed = nlohmann::json::parse(text);
+  return parsed.is_null() ? nlohmann::json::object() : parsed;
+}
+
 std::int64_t StudyCounts::runs() const {
   std::int64_t total = 0;
   for (const auto& [state, count] : runs_by_state) total += count;

@@ -324,6 +324,10 @@ class Storage {
                           const std::function<void(RunRecord&&)>& visit) = 0;
 };
 
+// A JSON column as stored by any backend: "" (never written) and null (a TrialSpec written
+// with {} attributes) read as {}, since every reader of attributes and metrics looks keys up.
+nlohmann::json parse_json_column(const std::string& text);
+
 // Opens a storage by URL: "sqlite:PATH" (file created if absent), "sqlite::memory:" (one
 // process only) or "postgresql://USER@HOST:PORT/DB" (also "postgres://", any libpq URI; the
 // schema is created in an empty database). Throws InputError for an unknown scheme, an
