@@ -2,7 +2,7 @@
 // PostgreSQL, >= 2,000 pairs/s, no run claimed twice, no deadlock over >= 1,000,000 claims).
 // Each worker is a thread with its own connection, as separate processes or machines would be;
 // runs are no-ops, so the figure is the storage's alone.
-//   build/bin/storage_throughput [--storage URL] [--workers 64] [--runs 1000000]
+//   build/bin/storage_throughput [--storage URL] [--workers 64] [--runs 1000000] [--jobs 1]
 // Without --storage a private PostgreSQL server is started (scripts/postgres-private.sh).
 #include <fmt/format.h>
 
@@ -24,10 +24,16 @@ int main(int argc, char** argv) {
   std::string url;
   int workers = 64;
   long runs = 1'000'000;
+  std::size_t jobs = 1;
   app.add_option("--storage", url, "storage URL (default: a private PostgreSQL server)");
   app.add_option("--workers", workers, "concurrent workers (threads, one connection each)")
       ->check(bench::at_least(1));
   app.add_option("--runs", runs, "no-op runs to claim and finish")->check(bench::at_least(1L));
+  app.add_option("--jobs", jobs,
+                 "runs each worker claims at once, as 'slamtune worker --jobs N' does when N "
+                 "slots are free (each still finished on its own)")
+      ->check(bench::at_least(std::size_t{1}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   std::optional<bench::PrivatePostgres> server;
@@ -75,11 +81,15 @@ int main(int argc, char** argv) {
         study::RunResultRecord result;
         result.outcome = target::Outcome::ok;
         result.metrics = {{"ate_rmse", 0.1}};
-        while (const auto run = storage->claim_run(study_id, worker.id)) {
-          const auto slot = static_cast<std::size_t>(run->id - first_id.load());
-          if (slot < claims.size()) ++claims[slot];
-          if (!storage->finish_run(run->id, worker.id, result)) ++refused;
-          ++pairs;
+        for (;;) {
+          const auto claimed = storage->claim_runs(study_id, worker.id, jobs);
+          if (claimed.empty()) break;
+          for (const auto& run : claimed) {
+            const auto slot = static_cast<std::size_t>(run.id - first_id.load());
+            if (slot < claims.size()) ++claims[slot];
+            if (!storage->finish_run(run.id, worker.id, result)) ++refused;
+            ++pairs;
+          }
         }
       } catch (const std::exception& e) {
         ++errors;
@@ -115,8 +125,9 @@ int main(int argc, char** argv) {
   const auto finished = counts.runs_by_state.count(study::RunState::finished)
                             ? counts.runs_by_state.at(study::RunState::finished)
                             : 0;
-  fmt::print("{} workers, {} claim+finish pairs in {:.1f} s: {:.0f} pairs/s\n", workers,
-             pairs.load(), seconds, static_cast<double>(pairs.load()) / seconds);
+  fmt::print(
+      "{} workers claiming {} at a time, {} claim+finish pairs in {:.1f} s: {:.0f} pairs/s\n",
+      workers, jobs, pairs.load(), seconds, static_cast<double>(pairs.load()) / seconds);
   fmt::print(
       "claimed twice: {}, never claimed: {}, refused finishes: {}, worker errors "
       "(deadlocks included): {}, finished in storage: {}\n",

@@ -5,12 +5,15 @@
 #   scripts/postgres-private.sh up DIR [PORT]   prints the storage URL on stdout
 #   scripts/postgres-private.sh down DIR
 #   scripts/postgres-private.sh restart DIR     stop and start on the same port (fault tests)
+#   scripts/postgres-private.sh crash DIR       the same with an immediate stop: what the
+#                                               server had not written out is lost, as in a
+#                                               power cut of the server process (fault tests)
 # PostgreSQL refuses to run as root: as root the server runs as the 'postgres' user (from
 # Debian's postgresql package), or 'nobody' when that user does not exist.
 set -euo pipefail
 
 usage() {
-  echo "usage: $0 up DIR [PORT] | down DIR | restart DIR" >&2
+  echo "usage: $0 up DIR [PORT] | down DIR | restart DIR | crash DIR" >&2
   exit 2
 }
 [ $# -ge 2 ] || usage
@@ -92,9 +95,9 @@ EOF
     [ -d "$dir/data" ] || exit 0
     pg_ctl -m fast stop 2>/dev/null || true
     ;;
-  restart)
+  restart | crash)
     [ -f "$dir/port" ] || { echo "postgres-private: $dir has no server (run 'up' first)" >&2; exit 1; }
-    pg_ctl -m fast stop
+    if [ "$action" = crash ]; then pg_ctl -m immediate stop; else pg_ctl -m fast stop; fi
     start "$(cat "$dir/port")"
     ;;
   *) usage ;;

@@ -416,7 +416,11 @@ void Pipeline::run_train(const TrainStep& step) {
     if (step.budget.spent(used_runs, used_seconds)) break;
     const auto requests = optimizer->ask(batch);
     if (requests.empty()) break;
-    std::vector<study::TrialRecord> records;
+    // The batch is written, and its results read, in a few storage calls (one round trip each
+    // on PostgreSQL), not a few per trial: with many workers and quick runs the driver's
+    // per-trial round trips, not the runs, set the pace of a study (bench/driver_loop).
+    std::vector<study::TrialSpec> specs;
+    specs.reserve(requests.size());
     for (const auto& request : requests) {
       const auto repeats =
           static_cast<std::size_t>(std::max(request.fidelity.repeats, 1)) * step.repeats;
@@ -425,16 +429,22 @@ void Pipeline::run_train(const TrainStep& step) {
           {"stage", request.stage},      {"frames_fraction", request.fidelity.frames_fraction},
           {"repeats", repeats},          {"resource", request.fidelity.resource},
           {"confirms", request.confirms}};
-      const auto trial = storage_.add_trial(
-          study_, {step.name, request.config,
-                   train_trial_key(static_cast<std::int64_t>(request.id)), attributes});
-      if (config_key(trial.config) != config_key(request.config)) {
+      specs.push_back({step.name, request.config,
+                       train_trial_key(static_cast<std::int64_t>(request.id)), attributes});
+    }
+    const std::vector<study::TrialRecord> records = storage_.add_trials(study_, specs);
+    std::vector<study::TrialRuns> batches;
+    batches.reserve(requests.size());
+    for (std::size_t i = 0; i < requests.size(); ++i) {
+      const auto& request = requests[i];
+      if (config_key(records[i].config) != config_key(request.config)) {
         throw InputError(file_.path.string(), step.line,
                          fmt::format("storage holds another config for trial {} of '{}' (the "
                                      "study file changed since it started): use a new 'study:' "
                                      "name",
                                      request.id, step.name));
       }
+      const auto repeats = specs[i].attributes.at("repeats").get<std::size_t>();
       std::int64_t& earlier = earlier_runs_of_config[config_key(request.config)];
       std::vector<study::RunSpec> runs;
       for (const auto& sequence : step.sequences) {
@@ -445,14 +455,22 @@ void Pipeline::run_train(const TrainStep& step) {
         }
       }
       earlier += static_cast<std::int64_t>(repeats);
-      storage_.enqueue_runs(trial.id, runs);
-      records.push_back(trial);
+      batches.push_back({records[i].id, std::move(runs)});
     }
+    storage_.enqueue_runs_of_trials(batches);
     execute(step.name);
+    std::vector<study::TrialId> trial_ids;
+    for (const auto& record : records) trial_ids.push_back(record.id);
+    std::map<study::TrialId, std::vector<study::RunRecord>> runs_by_trial;
+    for (auto& run : storage_.runs_of_trials(study_, trial_ids))
+      runs_by_trial[run.trial].push_back(std::move(run));
+    std::vector<study::TrialStateChange> changes;
+    changes.reserve(requests.size());
+    // Results are told after the states are stored, in ask order, as one trial at a time did.
+    std::vector<std::pair<std::size_t, optim::Outcome>> outcomes;
+    std::vector<std::size_t> used_runs_after;  // the step's runs once trial i is counted
     for (std::size_t i = 0; i < requests.size(); ++i) {
-      study::RunFilter filter;
-      filter.trial = records[i].id;
-      const auto runs = storage_.list_runs(study_, filter);
+      const auto& runs = runs_by_trial[records[i].id];
       std::vector<SequenceScore> scores;
       std::string cause;
       for (const auto& sequence : step.sequences) {
@@ -474,29 +492,37 @@ void Pipeline::run_train(const TrainStep& step) {
               run.result->wall_seconds / static_cast<double>(std::max<std::size_t>(batch, 1));
         }
       }
+      used_runs_after.push_back(used_runs);
       const auto objective = training_objective(scores, default_means);
-      ++trials;
       if (objective.value) {
-        storage_.set_trial_state(records[i].id, study::TrialState::complete, objective.value);
-        optimizer->tell(requests[i].id, optim::Outcome::success(*objective.value));
+        changes.push_back({records[i].id, study::TrialState::complete, objective.value});
+        outcomes.emplace_back(i, optim::Outcome::success(*objective.value));
       } else {
-        storage_.set_trial_state(records[i].id, study::TrialState::failed);
-        optimizer->tell(requests[i].id,
-                        optim::Outcome::failure(cause.empty() ? objective.failure : cause));
+        changes.push_back({records[i].id, study::TrialState::failed, std::nullopt});
+        outcomes.emplace_back(i,
+                              optim::Outcome::failure(cause.empty() ? objective.failure : cause));
       }
+    }
+    storage_.set_trial_states(changes);
+    bool incumbent_changed = false;
+    for (auto& [i, outcome] : outcomes) {
+      ++trials;
+      optimizer->tell(requests[i].id, std::move(outcome));
       // Estimates live as long as the optimiser, so the pointer names the config.
       const auto* incumbent = optimizer->incumbent();
       if (incumbent && (incumbent != last_incumbent || incumbent->mean() != last_incumbent_mean)) {
         last_incumbent = incumbent;
         last_incumbent_mean = incumbent->mean();
-        incumbents.push_back({{"runs", used_runs},
+        incumbents.push_back({{"runs", used_runs_after[i]},
                               {"trials", trials},
                               {"config", to_json(incumbent->config)},
                               {"mean", incumbent->mean()},
                               {"config_runs", incumbent->runs}});
-        storage_.set_study_value(study_, incumbents_key(step.name), incumbents);
+        incumbent_changed = true;
       }
     }
+    // Once per batch, not once per change: the list is the whole curve.
+    if (incumbent_changed) storage_.set_study_value(study_, incumbents_key(step.name), incumbents);
     if (trials % std::max<std::size_t>(batch * 5, 10) < requests.size()) {
       say(fmt::format("[{}] {} trials, {} runs, {:.0f} s of run time, incumbent {}\n", step.name,
                       trials, used_runs, used_seconds, incumbent_text()));

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <condition_variable>
+#include <deque>
 #include <exception>
 #include <map>
 #include <mutex>
@@ -129,12 +130,38 @@ ExecutorReport Executor::drain(StudyId study, const RunResolver& resolve) {
     return std::chrono::steady_clock::now() - since;
   };
 
+  // Threads looking for a run at the same moment share one claim: the first claims as many
+  // runs as there are threads looking (one round trip to storage), the others take theirs from
+  // `ready`. Every claimed run is taken by one of the threads that were looking.
+  std::mutex hand_out_mutex;
+  std::deque<RunRecord> ready;
+  std::atomic<std::size_t> looking{0};
+  const auto next_run = [&]() -> std::optional<RunRecord> {
+    ++looking;
+    std::lock_guard lock(hand_out_mutex);
+    try {
+      if (ready.empty()) {
+        for (auto& run : storage_.claim_runs(study, worker.id, std::max<std::size_t>(looking, 1),
+                                             options_.step))
+          ready.push_back(std::move(run));
+      }
+    } catch (...) {
+      --looking;
+      throw;
+    }
+    --looking;
+    if (ready.empty()) return std::nullopt;
+    RunRecord run = std::move(ready.front());
+    ready.pop_front();
+    return run;
+  };
+
   auto work = [&] {
     while (!stop.load() && !cancel.load() && !abort.load()) {
       std::optional<RunRecord> claimed;
       try {
         ++busy;
-        claimed = storage_.claim_run(study, worker.id, options_.step);
+        claimed = next_run();
         if (!claimed) --busy;
       } catch (...) {
         --busy;
@@ -242,6 +269,16 @@ ExecutorReport Executor::drain(StudyId study, const RunResolver& resolve) {
   std::vector<std::thread> pool;
   for (std::size_t i = 0; i < options_.jobs; ++i) pool.emplace_back(work);
   for (auto& thread : pool) thread.join();
+  // Claimed for a thread that then stopped (only after an error): back to the queue.
+  for (const RunRecord& run : ready) {
+    RunResultRecord unstarted;
+    unstarted.outcome = target::Outcome::interrupted;
+    unstarted.cause = "claimed, not started: slamtune stopped";
+    try {
+      storage_.interrupt_run(run.id, worker.id, unstarted);
+    } catch (...) {  // held by a stopped worker: the next requeue_stale_runs() queues it
+    }
+  }
   {
     std::lock_guard lock(wake_mutex);
     workers_done = true;

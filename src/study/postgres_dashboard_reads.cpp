@@ -58,24 +58,31 @@ std::vector<StepSummary> PostgresStorage::step_summaries(StudyId study) {
   std::lock_guard lock(mutex_);
   return transact<pqxx::work>("summarising steps", [&](pqxx::transaction_base& tx, bool) {
     std::vector<StepSummary> steps;
+    // Runs are summed by step directly (a step's counts are sums over its trials anyway), not
+    // grouped by trial first: at 1,000,000 trials the per-trial groups were most of the time.
+    // The join reads every run of the study once; the memory lets its hash of the trials stay
+    // in memory instead of spilling to disk in batches (the server's default is 4 MB).
+    tx.exec("SET LOCAL work_mem TO '256MB'");
     for (const auto& row : tx.exec_params(fmt::format(R"sql(
-WITH per_trial AS (
-  SELECT trial_id,
-         count(*) FILTER (WHERE state IN ('queued','interrupted')) AS queued,
-         count(*) FILTER (WHERE state='running') AS running,
-         count(*) FILTER (WHERE state='finished') AS finished,
+WITH run_steps AS (
+  SELECT t.step,
+         count(*) FILTER (WHERE r.state IN ('queued','interrupted')) AS queued,
+         count(*) FILTER (WHERE r.state='running') AS running,
+         count(*) FILTER (WHERE r.state='finished') AS finished,
          count(*) FILTER (WHERE {0}) AS failed,
-         min(CASE WHEN started_at > 0 THEN started_at END) AS first_started,
-         max(finished_at) AS last_finished,
-         max(greatest(queued_at, started_at, finished_at)) AS last_activity
-  FROM runs WHERE study_id=$1 GROUP BY trial_id)
-SELECT t.step, count(*), coalesce(sum(p.queued), 0), coalesce(sum(p.running), 0),
-       coalesce(sum(p.finished), 0), coalesce(sum(p.failed), 0), min(t.objective),
-       coalesce(min(p.first_started), 0), coalesce(max(p.last_finished), 0),
-       max(greatest(coalesce(p.last_activity, 0), t.created_at)), min(t.number)
-FROM trials t LEFT JOIN per_trial p ON p.trial_id = t.id
-WHERE t.study_id=$1 GROUP BY t.step ORDER BY min(t.number))sql",
-                                                      failed("")),
+         min(CASE WHEN r.started_at > 0 THEN r.started_at END) AS first_started,
+         max(r.finished_at) AS last_finished,
+         max(greatest(r.queued_at, r.started_at, r.finished_at)) AS last_activity
+  FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=$1 GROUP BY t.step),
+trial_steps AS (
+  SELECT step, count(*) AS trials, min(objective) AS best, max(created_at) AS last_created,
+         min(number) AS first_number
+  FROM trials WHERE study_id=$1 GROUP BY step)
+SELECT s.step, s.trials, coalesce(r.queued, 0), coalesce(r.running, 0), coalesce(r.finished, 0),
+       coalesce(r.failed, 0), s.best, coalesce(r.first_started, 0), coalesce(r.last_finished, 0),
+       greatest(coalesce(r.last_activity, 0), s.last_created), s.first_number
+FROM trial_steps s LEFT JOIN run_steps r ON r.step = s.step ORDER BY s.first_number)sql",
+                                                      failed("r.")),
                                           study)) {
       StepSummary s;
       s.step = text(row[0]);

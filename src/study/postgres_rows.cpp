@@ -1,5 +1,7 @@
 #include "study/postgres_rows.hpp"
 
+#include <fmt/format.h>
+
 #include <bit>
 
 namespace slamtune::study::postgres_rows {
@@ -80,6 +82,14 @@ TrialRecord read_trial(const pqxx::row& row) {
 StudyInfo read_study(const pqxx::row& row) {
   return StudyInfo{row[0].as<std::int64_t>(), text(row[1]), parse_json_column(text(row[2])),
                    real(row[3])};
+}
+
+std::string quoted(pqxx::transaction_base& tx, const std::string& value) {
+  return fmt::format("'{}'", tx.esc(value));
+}
+
+std::string literal(double value) {
+  return fmt::format("{:.17g}::double precision", value);
 }
 
 }  // namespace slamtune::study::postgres_rows

@@ -20,4 +20,10 @@ RunRecord read_run(const pqxx::row& row);
 TrialRecord read_trial(const pqxx::row& row);
 StudyInfo read_study(const pqxx::row& row);
 
+// SQL literals for statements built with many rows (VALUES lists): a string (pqxx's own
+// quote() trips a false -Wrestrict in GCC 12's string concatenation), and a double that reads
+// back bit for bit, so a fidelity written in one statement compares equal in the next.
+std::string quoted(pqxx::transaction_base& tx, const std::string& value);
+std::string literal(double value);
+
 }  // namespace slamtune::study::postgres_rows

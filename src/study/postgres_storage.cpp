@@ -14,18 +14,16 @@
 
 #include "core/input_error.hpp"
 #include "study/postgres_rows.hpp"
+#include "study/postgres_statements.hpp"
 #include "study/postgres_transact.hpp"
 #include "study/process_liveness.hpp"
 
 namespace slamtune::study {
 
 using namespace postgres_rows;
+using postgres_statements::kNow;
 
 namespace {
-
-// The database's clock, not the caller's: heartbeats written by one host and judged stale by
-// another must not depend on the two hosts' clocks agreeing.
-constexpr const char* kNow = "extract(epoch from clock_timestamp())";
 
 // Version 2 of the schema (the same tables and meaning as SQLite's version 2, plus the claim
 // token that makes a claim safe to repeat after a lost commit). The claim reads the queue
@@ -124,15 +122,6 @@ std::string redact(const std::string& url) {
   return url.substr(0, colon) + ":***" + url.substr(at);
 }
 
-// A string literal (pqxx's own quote() trips a false -Wrestrict in GCC 12's string concat).
-std::string quoted(pqxx::transaction_base& tx, const std::string& value) {
-  return fmt::format("'{}'", tx.esc(value));
-}
-
-std::string literal(double value) {
-  return fmt::format("{:.17g}::double precision", value);
-}
-
 }  // namespace
 
 PostgresStorage::PostgresStorage(const std::string& url, PostgresOptions options)
@@ -175,12 +164,12 @@ void PostgresStorage::connect() {
 }
 
 // Only results must survive a server crash the moment they are stored; finish_run() asks for
-// that itself (durable_result). Everything else commits without waiting for the disk:
-// PostgreSQL then loses at most the last fraction of a second of such commits, always a suffix
-// of the history, never a hole. A lost claim puts its run back in the queue (the worker's
-// finish is then refused and someone runs it again); lost trials, queued runs and step state
-// are re-created by the driver's --resume, which replays the same asks. Without this each of
-// the driver's writes waited for an fsync (3 ms here), and the driver, not the workers, set
+// that itself (kFinish in postgres_statements.cpp, in the same round trip). Everything else commits
+// without waiting for the disk: PostgreSQL then loses at most the last fraction of a second of such
+// commits, always a suffix of the history, never a hole. A lost claim puts its run back in the
+// queue (the worker's finish is then refused and someone runs it again); lost trials, queued runs
+// and step state are re-created by the driver's --resume, which replays the same asks. Without this
+// each of the driver's writes waited for an fsync (3 ms here), and the driver, not the workers, set
 // the pace of a study.
 void PostgresStorage::use_asynchronous_commits() {
   pqxx::nontransaction tx(connection_->connection);
@@ -318,8 +307,7 @@ TrialRecord PostgresStorage::add_trial(StudyId study, const TrialSpec& spec) {
 TrialRecord PostgresStorage::trial(TrialId id) {
   std::lock_guard lock(mutex_);
   return transact<pqxx::nontransaction>("reading a trial", [&](pqxx::transaction_base& tx, bool) {
-    const auto rows =
-        tx.exec_params(std::string("SELECT ") + kTrialColumns + " FROM trials WHERE id=$1", id);
+    const auto rows = tx.exec_prepared(postgres_statements::kTrialById, id);
     if (rows.empty()) throw std::out_of_range("no trial " + std::to_string(id));
     return read_trial(rows[0]);
   });
@@ -497,7 +485,7 @@ WorkerInfo PostgresStorage::register_worker(StudyId study) {
 void PostgresStorage::heartbeat(WorkerId worker) {
   std::lock_guard lock(mutex_);
   transact<pqxx::nontransaction>("sending a heartbeat", [&](pqxx::transaction_base& tx, bool) {
-    tx.exec_params(std::string("UPDATE workers SET heartbeat_at=") + kNow + " WHERE id=$1", worker);
+    tx.exec_prepared(postgres_statements::kHeartbeat, worker);
     return 0;
   });
 }
@@ -538,35 +526,31 @@ std::vector<WorkerRow> PostgresStorage::list_workers(StudyId study, std::int64_t
   });
 }
 
-std::optional<RunRecord> PostgresStorage::claim_run(StudyId study, WorkerId worker,
-                                                    std::optional<std::string> step) {
+std::vector<RunRecord> PostgresStorage::claim_runs(StudyId study, WorkerId worker,
+                                                   std::size_t max_runs,
+                                                   std::optional<std::string> step) {
   std::lock_guard lock(mutex_);
+  if (max_runs == 0) return {};
   const std::string token = claim_token();
-  // One statement, committed on its own: a round trip per claim, not four (BEGIN ... COMMIT).
+  const auto limit = static_cast<std::int64_t>(max_runs);
   return transact<pqxx::nontransaction>(
-      "claiming a run", [&](pqxx::transaction_base& tx, bool retrying) -> std::optional<RunRecord> {
+      "claiming runs", [&](pqxx::transaction_base& tx, bool retrying) -> std::vector<RunRecord> {
+        std::vector<RunRecord> claimed;
+        const auto read = [&](const pqxx::result& rows) {
+          for (const auto& row : rows) claimed.push_back(read_run(row));
+          std::sort(claimed.begin(), claimed.end(),
+                    [](const RunRecord& a, const RunRecord& b) { return a.id < b.id; });
+          return claimed;
+        };
         if (retrying) {
-          // The previous attempt may have committed: that claim is ours, do not take a second run.
-          const auto mine = tx.exec_params(std::string("SELECT ") + kRunColumns +
-                                               " FROM runs r WHERE r.worker_id=$1 AND "
-                                               "r.state='running' AND r.claim_token=$2",
-                                           worker, token);
-          if (!mine.empty()) return read_run(mine[0]);
+          // The previous attempt may have committed: those runs are ours, do not take more.
+          const auto mine = tx.exec_prepared(postgres_statements::kClaimedWithToken, worker, token);
+          if (!mine.empty()) return read(mine);
         }
-        const std::string pick =
-            step ? "SELECT q.id FROM runs q JOIN trials t ON t.id = q.trial_id WHERE q.study_id=$1 "
-                   "AND q.state='queued' AND t.step=$4 ORDER BY q.id LIMIT 1 FOR UPDATE OF q SKIP "
-                   "LOCKED"
-                 : "SELECT q.id FROM runs q WHERE q.study_id=$1 AND q.state='queued' ORDER BY q.id "
-                   "LIMIT 1 FOR UPDATE SKIP LOCKED";
-        const std::string update = fmt::format(
-            "UPDATE runs r SET state='running', worker_id=$2, attempts=r.attempts+1, "
-            "started_at={}, claim_token=$3 WHERE r.id = ({}) RETURNING {}",
-            kNow, pick, kRunColumns);
-        const auto rows = step ? tx.exec_params(update, study, worker, token, *step)
-                               : tx.exec_params(update, study, worker, token);
-        if (rows.empty()) return std::nullopt;
-        return read_run(rows[0]);
+        return read(
+            step ? tx.exec_prepared(postgres_statements::kClaimOfStep, study, worker, token, limit,
+                                    *step)
+                 : tx.exec_prepared(postgres_statements::kClaim, study, worker, token, limit));
       });
 }
 
@@ -576,13 +560,9 @@ bool PostgresStorage::store_result(RunId id, WorkerId worker, const RunResultRec
   // One UPDATE, committed on its own (the lookup after a lost connection only reads).
   return transact<pqxx::nontransaction>(
       "storing a result", [&](pqxx::transaction_base& tx, bool retrying) {
-        const auto updated = tx.exec_params(
-            fmt::format("UPDATE runs SET state=$1, finished_at={}, outcome=$2, cause=$3, "
-                        "exit_code=$4, signal=$5, metrics=$6, wall_seconds=$7, cpu_seconds=$8, "
-                        "peak_rss_kb=$9, workdir=$10, stdout_log=$11, stderr_log=$12, "
-                        "trajectory=$13, stderr_tail=$14 WHERE id=$15 AND state='running' AND "
-                        "worker_id=$16",
-                        state == RunState::finished ? kNow : "0"),
+        const auto updated = tx.exec_prepared(
+            state == RunState::finished ? postgres_statements::kFinish
+                                        : postgres_statements::kInterrupt,
             state_name, std::string(target::to_string(result.outcome)), result.cause,
             result.exit_code, result.signal, result.metrics.dump(), result.wall_seconds,
             result.cpu_seconds, result.peak_rss_kb, result.workdir, result.stdout_log,

@@ -54,6 +54,10 @@ class PostgresStorage final : public Storage {
   TrialRecord trial(TrialId id) override;
   std::vector<TrialRecord> list_trials(StudyId study, std::optional<std::string> step) override;
   void set_trial_state(TrialId id, TrialState state, std::optional<double> objective) override;
+  std::vector<TrialRecord> add_trials(StudyId study, std::span<const TrialSpec> specs) override;
+  void enqueue_runs_of_trials(std::span<const TrialRuns> batches) override;
+  std::vector<RunRecord> runs_of_trials(StudyId study, std::span<const TrialId> trials) override;
+  void set_trial_states(std::span<const TrialStateChange> changes) override;
 
   std::vector<RunId> enqueue_runs(TrialId trial, std::span<const RunSpec> runs) override;
   RunRecord run(RunId id) override;
@@ -63,8 +67,8 @@ class PostgresStorage final : public Storage {
   WorkerInfo register_worker(StudyId study) override;
   void heartbeat(WorkerId worker) override;
   void unregister_worker(WorkerId worker) override;
-  std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
-                                     std::optional<std::string> step) override;
+  std::vector<RunRecord> claim_runs(StudyId study, WorkerId worker, std::size_t max_runs,
+                                    std::optional<std::string> step) override;
   bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) override;
   bool interrupt_run(RunId id, WorkerId worker, const RunResultRecord& partial) override;
   std::int64_t requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) override;

@@ -16,8 +16,12 @@
 
 namespace slamtune::study {
 
+// The connection with the hot statements of workers prepared on it (postgres_statements.cpp):
+// a claim, a finish or a heartbeat is then executed without being parsed and planned again,
+// which is most of the server's CPU per statement. A new connection (after a lost one)
+// prepares them again.
 struct PostgresConnection {
-  explicit PostgresConnection(const std::string& conninfo) : connection(conninfo) {}
+  explicit PostgresConnection(const std::string& conninfo);
   pqxx::connection connection;
 };
 

@@ -569,30 +569,40 @@ void SqliteStorage::unregister_worker(WorkerId worker) {
   tx.commit();
 }
 
-std::optional<RunRecord> SqliteStorage::claim_run(StudyId study, WorkerId worker,
-                                                  std::optional<std::string> step) {
+std::vector<RunRecord> SqliteStorage::claim_runs(StudyId study, WorkerId worker,
+                                                 std::size_t max_runs,
+                                                 std::optional<std::string> step) {
   std::lock_guard lock(mutex_);
+  std::vector<RunRecord> claimed;
+  if (max_runs == 0) return claimed;
   WriteTransaction tx(db_);
   // Inside BEGIN IMMEDIATE no other connection can write, so select-then-update is atomic.
   Statement pick(db_, step ? "SELECT r.id FROM runs r JOIN trials t ON t.id = r.trial_id "
                              "WHERE r.study_id=? AND r.state='queued' AND t.step=? "
-                             "ORDER BY r.id LIMIT 1"
+                             "ORDER BY r.id LIMIT ?"
                            : "SELECT id FROM runs WHERE study_id=? AND state='queued' "
-                             "ORDER BY id LIMIT 1");
+                             "ORDER BY id LIMIT ?");
   pick.bind(1, study);
   if (step) pick.bind(2, *step);
-  if (!pick.step()) return std::nullopt;
-  const RunId id = pick.int64(0);
+  pick.bind(step ? 3 : 2, static_cast<std::int64_t>(max_runs));
+  std::vector<RunId> ids;
+  while (pick.step()) ids.push_back(pick.int64(0));
+  if (ids.empty()) return claimed;
+  const double now = now_unix();
   Statement update(db_,
                    "UPDATE runs SET state='running', worker_id=?, attempts=attempts+1, "
                    "started_at=? WHERE id=? AND state='queued'");
-  update.bind(1, worker).bind(2, now_unix()).bind(3, id).run();
   Statement select(db_, std::string("SELECT ") + kRunColumns + " FROM runs r WHERE r.id=?");
-  select.bind(1, id);
-  select.step();
-  RunRecord record = read_run(select);
+  for (const RunId id : ids) {
+    update.reset();
+    update.bind(1, worker).bind(2, now).bind(3, id).run();
+    select.reset();
+    select.bind(1, id);
+    select.step();
+    claimed.push_back(read_run(select));
+  }
   tx.commit();
-  return record;
+  return claimed;
 }
 
 bool SqliteStorage::store_result(RunId id, WorkerId worker, const RunResultRecord& result,

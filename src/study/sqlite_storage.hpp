@@ -44,8 +44,8 @@ class SqliteStorage final : public Storage {
   WorkerInfo register_worker(StudyId study) override;
   void heartbeat(WorkerId worker) override;
   void unregister_worker(WorkerId worker) override;
-  std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
-                                     std::optional<std::string> step) override;
+  std::vector<RunRecord> claim_runs(StudyId study, WorkerId worker, std::size_t max_runs,
+                                    std::optional<std::string> step) override;
   bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) override;
   bool interrupt_run(RunId id, WorkerId worker, const RunResultRecord& partial) override;
   std::int64_t requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) override;

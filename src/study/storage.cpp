@@ -1,5 +1,6 @@
 #include "study/storage.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "core/input_error.hpp"
@@ -75,6 +76,40 @@ nlohmann::json parse_json_column(const std::string& text) {
   if (text.empty()) return nlohmann::json::object();
   auto parsed = nlohmann::json::parse(text);
   return parsed.is_null() ? nlohmann::json::object() : parsed;
+}
+
+std::vector<TrialRecord> Storage::add_trials(StudyId study, std::span<const TrialSpec> specs) {
+  std::vector<TrialRecord> trials;
+  trials.reserve(specs.size());
+  for (const auto& spec : specs) trials.push_back(add_trial(study, spec));
+  return trials;
+}
+
+void Storage::enqueue_runs_of_trials(std::span<const TrialRuns> batches) {
+  for (const auto& batch : batches) enqueue_runs(batch.trial, batch.runs);
+}
+
+std::vector<RunRecord> Storage::runs_of_trials(StudyId study, std::span<const TrialId> trials) {
+  std::vector<RunRecord> runs;
+  for (const TrialId trial : trials) {
+    RunFilter filter;
+    filter.trial = trial;
+    for (auto& run : list_runs(study, filter)) runs.push_back(std::move(run));
+  }
+  std::sort(runs.begin(), runs.end(),
+            [](const RunRecord& a, const RunRecord& b) { return a.id < b.id; });
+  return runs;
+}
+
+void Storage::set_trial_states(std::span<const TrialStateChange> changes) {
+  for (const auto& change : changes) set_trial_state(change.trial, change.state, change.objective);
+}
+
+std::optional<RunRecord> Storage::claim_run(StudyId study, WorkerId worker,
+                                            std::optional<std::string> step) {
+  auto claimed = claim_runs(study, worker, 1, std::move(step));
+  if (claimed.empty()) return std::nullopt;
+  return std::move(claimed.front());
 }
 
 std::int64_t StudyCounts::runs() const {

@@ -130,6 +130,19 @@ struct WorkerInfo {
   double heartbeat_at = 0.0;
 };
 
+// The runs to queue for one trial (Storage::enqueue_runs_of_trials).
+struct TrialRuns {
+  TrialId trial = 0;
+  std::vector<RunSpec> runs;
+};
+
+// A trial's new state and objective (Storage::set_trial_states).
+struct TrialStateChange {
+  TrialId trial = 0;
+  TrialState state = TrialState::pending;
+  std::optional<double> objective;
+};
+
 struct RunFilter {
   std::optional<TrialId> trial;
   std::optional<std::string> step;  // runs of the trials of this step
@@ -237,6 +250,16 @@ class Storage {
   virtual void set_trial_state(TrialId id, TrialState state,
                                std::optional<double> objective = std::nullopt) = 0;
 
+  // --- the driver's batches: what it writes and reads for each batch of asks, in a few round
+  // trips instead of a few per trial. Each means the same as the single call for every
+  // element, in order; the defaults make exactly those calls, and a backend whose calls cost a
+  // round trip each (PostgreSQL) writes the whole batch in one transaction.
+  virtual std::vector<TrialRecord> add_trials(StudyId study, std::span<const TrialSpec> specs);
+  virtual void enqueue_runs_of_trials(std::span<const TrialRuns> batches);
+  // The runs of these trials, ordered by id.
+  virtual std::vector<RunRecord> runs_of_trials(StudyId study, std::span<const TrialId> trials);
+  virtual void set_trial_states(std::span<const TrialStateChange> changes);
+
   // --- runs
   // Queues runs of a trial; returns their ids in the order given (existing ids for runs that
   // were already there, whatever their state).
@@ -256,8 +279,12 @@ class Storage {
   // Also how a driver declares dead a worker whose batch job ended (scancel, node failure).
   virtual void unregister_worker(WorkerId worker) = 0;
   // Atomically moves the oldest queued run (of `step` if given) to running for `worker`.
-  virtual std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
-                                             std::optional<std::string> step = std::nullopt) = 0;
+  std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
+                                     std::optional<std::string> step = std::nullopt);
+  // The same for up to `max_runs` of the oldest queued runs at once, in id order: one round
+  // trip for a worker with that many free slots.
+  virtual std::vector<RunRecord> claim_runs(StudyId study, WorkerId worker, std::size_t max_runs,
+                                            std::optional<std::string> step = std::nullopt) = 0;
   // Stores the result and marks the run finished, in one transaction. Returns false (and
   // stores nothing) when the run is no longer held by `worker` (it was re-queued as stale).
   virtual bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) = 0;

@@ -147,8 +147,8 @@ TEST(PostgresStorage, SixteenClaimersTakeEveryRunExactlyOnce) {
   EXPECT_EQ(done, kRuns);
 }
 
-// A private server of its own, so restarting it does not disturb the other tests.
-TEST(PostgresStorage, AServerRestartDuringAStudyLosesAndRepeatsNothing) {
+// A private server of its own, so restarting and crashing it does not disturb the other tests.
+TEST(PostgresStorage, AServerRestartLosesAndRepeatsNothingAndACrashKeepsEveryResult) {
   TempDir dir;
   int status = 0;
   const std::string out = slamtune::testing::run_command(
@@ -210,6 +210,34 @@ TEST(PostgresStorage, AServerRestartDuringAStudyLosesAndRepeatsNothing) {
     EXPECT_EQ(run.attempts, 1) << "run " << run.id;
     EXPECT_EQ(finished[run.id], 1) << "run " << run.id;
   }
+
+  // A result is durable when finish_run() returns, although the session commits everything
+  // else asynchronously: a crash (an immediate stop: what the server had not written out is
+  // lost) right after the last finish keeps every result. Asynchronous finishes lose the last
+  // ones here (they wait up to wal_writer_delay, 200 ms, before being written out).
+  constexpr int kMore = 300;
+  std::vector<RunId> stored;
+  {
+    PostgresStorage own(url);
+    const auto trial = own.add_trial(study_id, TrialSpec{"", {}, "more", {}});
+    own.enqueue_runs(trial.id, specs(kMore));
+    const auto worker = own.register_worker(study_id);
+    while (const auto run = own.claim_run(study_id, worker.id, std::nullopt)) {
+      ASSERT_TRUE(own.finish_run(run->id, worker.id, ok(0.25)));
+      stored.push_back(run->id);
+    }
+    const std::string crash = slamtune::testing::run_command(
+        PostgresServer::script() + " crash " + (dir / "pg").string(), &status);
+    ASSERT_EQ(status, 0) << crash;
+  }
+  ASSERT_EQ(stored.size(), static_cast<std::size_t>(kMore));
+  PostgresStorage after(url);
+  int kept = 0;
+  for (const RunId id : stored) {
+    const auto run = after.run(id);
+    if (run.state == RunState::finished && run.result && run.result->ate_rmse() == 0.25) ++kept;
+  }
+  EXPECT_EQ(kept, kMore) << "results lost in the crash";
 }
 
 }  // namespace

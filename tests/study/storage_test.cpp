@@ -117,6 +117,79 @@ TEST_P(StorageBackends, ClaimFinishAndRefuseLateResults) {
   EXPECT_EQ(counts.finished_by_outcome.at(target::Outcome::crashed), 1);
 }
 
+TEST_P(StorageBackends, ABatchClaimTakesTheOldestRunsOnceInIdOrder) {
+  auto storage = open();
+  const auto study = storage->open_study("a");
+  const auto trial = storage->add_trial(study.id, TrialSpec{"", {}, "", {}});
+  const auto ids = storage->enqueue_runs(trial.id, repeats(5));
+  const WorkerInfo a = storage->register_worker(study.id);
+  const WorkerInfo b = storage->register_worker(study.id);
+  EXPECT_TRUE(storage->claim_runs(study.id, a.id, 0).empty());
+  const auto first = storage->claim_runs(study.id, a.id, 3);
+  ASSERT_EQ(first.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(first[i].id, ids[i]);
+    EXPECT_EQ(first[i].state, RunState::running);
+    EXPECT_EQ(first[i].attempts, 1);
+  }
+  const auto rest = storage->claim_runs(study.id, b.id, 10);  // only 2 left
+  ASSERT_EQ(rest.size(), 2u);
+  EXPECT_EQ(rest[0].id, ids[3]);
+  EXPECT_EQ(rest[1].id, ids[4]);
+  EXPECT_TRUE(storage->claim_runs(study.id, b.id, 4).empty());
+  // Each is held by its own claimer: b cannot finish a's run.
+  EXPECT_FALSE(storage->finish_run(first[0].id, b.id, ok_result(0.1)));
+  EXPECT_TRUE(storage->finish_run(first[0].id, a.id, ok_result(0.1)));
+  EXPECT_EQ(storage->counts(study.id).runs_by_state[RunState::running], 4);
+}
+
+TEST_P(StorageBackends, TheDriversBatchCallsMeanTheSingleCallsInOrder) {
+  auto storage = open();
+  const auto study = storage->open_study("a");
+  const Config x{{"x", std::int64_t{1}}}, y{{"x", std::int64_t{2}}};
+  storage->add_trial(study.id, TrialSpec{"train", x, "t0", {}});  // stored before the batch
+  const std::vector<TrialSpec> specs = {
+      TrialSpec{"train", y, "t1", {{"stage", 1}}}, TrialSpec{"train", x, "t0", {}},
+      TrialSpec{"train", x, "t2", {}}, TrialSpec{"test", y, "t1", {}}};
+  const auto trials = storage->add_trials(study.id, specs);
+  ASSERT_EQ(trials.size(), 4u);
+  // New trials are numbered in the order given, after the stored ones; a stored one is found.
+  EXPECT_EQ(trials[0].number, 1);
+  EXPECT_EQ(trials[0].config, y);
+  EXPECT_EQ(trials[0].attributes["stage"], 1);
+  EXPECT_EQ(trials[1].number, 0);
+  EXPECT_EQ(trials[2].number, 2);
+  EXPECT_EQ(trials[3].number, 3);
+  EXPECT_EQ(trials[3].step, "test");
+  EXPECT_EQ(storage->add_trials(study.id, specs)[2].id, trials[2].id);  // idempotent
+  EXPECT_EQ(storage->list_trials(study.id).size(), 4u);
+
+  const std::vector<TrialRuns> batches = {{trials[0].id, repeats(2)},
+                                          {trials[2].id, repeats(3, "other")}};
+  storage->enqueue_runs_of_trials(batches);
+  storage->enqueue_runs_of_trials(batches);  // no duplicates
+  EXPECT_EQ(storage->counts(study.id).runs_by_state[RunState::queued], 5);
+  const std::vector<TrialId> wanted = {trials[2].id, trials[0].id};
+  const auto runs = storage->runs_of_trials(study.id, wanted);
+  ASSERT_EQ(runs.size(), 5u);
+  for (std::size_t i = 1; i < runs.size(); ++i) EXPECT_LT(runs[i - 1].id, runs[i].id);
+  EXPECT_EQ(runs[0].trial, trials[0].id);
+  EXPECT_EQ(runs[1].spec.seed, 1001u);
+  EXPECT_EQ(runs[4].spec.sequence, "other");
+  EXPECT_EQ(runs[4].spec.repeat, 2);
+  const std::vector<TrialId> none = {trials[3].id};
+  EXPECT_TRUE(storage->runs_of_trials(study.id, none).empty());
+
+  const std::vector<TrialStateChange> changes = {{trials[0].id, TrialState::complete, 0.125},
+                                                 {trials[2].id, TrialState::failed, std::nullopt}};
+  storage->set_trial_states(changes);
+  EXPECT_EQ(storage->trial(trials[0].id).state, TrialState::complete);
+  EXPECT_DOUBLE_EQ(*storage->trial(trials[0].id).objective, 0.125);
+  EXPECT_EQ(storage->trial(trials[2].id).state, TrialState::failed);
+  EXPECT_FALSE(storage->trial(trials[2].id).objective.has_value());
+  EXPECT_EQ(storage->trial(trials[1].id).state, TrialState::pending);
+}
+
 TEST_P(StorageBackends, RunOfAKilledWorkerIsRequeuedAndItsLateResultRefused) {
   auto storage = open();
   const auto study = storage->open_study("a");
