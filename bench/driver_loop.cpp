@@ -98,10 +98,8 @@ steps:
       const auto worker = own->register_worker(study_id);
       // An idle worker backs off as the real one does (Executor's poll), up to 50 ms.
       auto idle = std::chrono::milliseconds(1);
-      // As the executor's threads do: a result goes with the claim of the next run.
-      std::optional<study::RunRecord> run;
       while (!stop) {
-        if (!run) run = own->claim_run(study_id, worker.id);
+        const auto run = own->claim_run(study_id, worker.id);
         if (!run) {
           std::this_thread::sleep_for(idle);
           idle = std::min(idle * 2, std::chrono::milliseconds(50));
@@ -113,15 +111,8 @@ steps:
         study::RunResultRecord result;
         result.outcome = target::Outcome::ok;
         result.metrics = {{"ate_rmse", 0.1 + 0.2 * (a - 0.7) * (a - 0.7)}};
-        auto both = own->finish_and_claim(run->id, worker.id, result, study_id, 1);
-        run.reset();
-        if (!both.claimed.empty()) run = std::move(both.claimed.front());
+        own->finish_run(run->id, worker.id, result);
         ++done;
-      }
-      if (run) {  // claimed as the driver finished: give it back
-        study::RunResultRecord unstarted;
-        unstarted.outcome = target::Outcome::interrupted;
-        own->interrupt_run(run->id, worker.id, unstarted);
       }
       own->unregister_worker(worker.id);
     });

@@ -8,7 +8,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <deque>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -82,25 +81,15 @@ int main(int argc, char** argv) {
         study::RunResultRecord result;
         result.outcome = target::Outcome::ok;
         result.metrics = {{"ate_rmse", 0.1}};
-        // As the executor's threads do: a result is stored together with the claim of the
-        // next run (finish_and_claim), one round trip per pair.
-        std::deque<study::RunRecord> held;
-        for (auto& run : storage->claim_runs(study_id, worker.id, jobs)) held.push_back(run);
-        while (!held.empty()) {
-          const study::RunRecord run = held.front();
-          held.pop_front();
-          const auto slot = static_cast<std::size_t>(run.id - first_id.load());
-          if (slot < claims.size()) ++claims[slot];
-          bool stored = false;
-          if (held.empty()) {
-            auto both = storage->finish_and_claim(run.id, worker.id, result, study_id, jobs);
-            stored = both.stored;
-            for (auto& next : both.claimed) held.push_back(std::move(next));
-          } else {
-            stored = storage->finish_run(run.id, worker.id, result);
+        for (;;) {
+          const auto claimed = storage->claim_runs(study_id, worker.id, jobs);
+          if (claimed.empty()) break;
+          for (const auto& run : claimed) {
+            const auto slot = static_cast<std::size_t>(run.id - first_id.load());
+            if (slot < claims.size()) ++claims[slot];
+            if (!storage->finish_run(run.id, worker.id, result)) ++refused;
+            ++pairs;
           }
-          if (!stored) ++refused;
-          ++pairs;
         }
       } catch (const std::exception& e) {
         ++errors;

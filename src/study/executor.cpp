@@ -215,23 +215,9 @@ ExecutorReport Executor::drain(StudyId study, const RunResolver& resolve) {
       }
       bool stored = false;
       try {
-        if (record.outcome == target::Outcome::interrupted) {
-          stored = storage_.interrupt_run(run.id, worker.id, record);
-        } else if (stop.load() || cancel.load() || abort.load()) {
-          stored = storage_.finish_run(run.id, worker.id, record);
-        } else {
-          // This thread's next run comes with the result, in the same round trip, unless one
-          // is already waiting in `ready`; threads looking at this moment get one too.
-          std::lock_guard lock(hand_out_mutex);
-          if (ready.empty()) {
-            auto both = storage_.finish_and_claim(run.id, worker.id, record, study,
-                                                  1 + looking.load(), options_.step);
-            stored = both.stored;
-            for (auto& next : both.claimed) ready.push_back(std::move(next));
-          } else {
-            stored = storage_.finish_run(run.id, worker.id, record);
-          }
-        }
+        stored = record.outcome == target::Outcome::interrupted
+                     ? storage_.interrupt_run(run.id, worker.id, record)
+                     : storage_.finish_run(run.id, worker.id, record);
       } catch (...) {
         std::lock_guard lock(report_mutex);
         if (!first_error) first_error = std::current_exception();

@@ -40,35 +40,16 @@ std::string result_statement(const char* finished_at, bool durable) {
       finished_at, durable ? " AND set_config('synchronous_commit', 'on', true) IS NOT NULL" : "");
 }
 
-// Data-modifying CTEs: both updates see one snapshot and commit together; they never touch
-// the same row (one is running, the others queued).
-std::string finish_and_claim_statement(const char* pick) {
-  return fmt::format(
-      "WITH done AS ({} RETURNING id), claimed AS (UPDATE runs r SET state='running', "
-      "worker_id=$16, attempts=r.attempts+1, started_at={}, claim_token=$17 WHERE r.id = "
-      "ANY(ARRAY({})) RETURNING r.*) SELECT {}, d.n FROM (SELECT count(*) AS n FROM done) d "
-      "LEFT JOIN claimed r ON true ORDER BY r.id",
-      result_statement(kNow, true), kNow, pick, postgres_rows::kRunColumns);
-}
-
-constexpr const char* kPick =
-    "SELECT q.id FROM runs q WHERE q.study_id={} AND q.state='queued' ORDER BY q.id LIMIT {} "
-    "FOR UPDATE SKIP LOCKED";
-constexpr const char* kPickOfStep =
-    "SELECT q.id FROM runs q JOIN trials t ON t.id = q.trial_id WHERE q.study_id={} AND "
-    "q.state='queued' AND t.step={} ORDER BY q.id LIMIT {} FOR UPDATE OF q SKIP LOCKED";
-
 }  // namespace
 
 void prepare_all(pqxx::connection& connection) {
-  connection.prepare(kClaim, claim_statement(fmt::format(kPick, "$1", "$4").c_str()));
+  connection.prepare(kClaim, claim_statement("SELECT q.id FROM runs q WHERE q.study_id=$1 AND "
+                                             "q.state='queued' ORDER BY q.id LIMIT $4 FOR "
+                                             "UPDATE SKIP LOCKED"));
   connection.prepare(kClaimOfStep,
-                     claim_statement(fmt::format(kPickOfStep, "$1", "$5", "$4").c_str()));
-  connection.prepare(kFinishAndClaim,
-                     finish_and_claim_statement(fmt::format(kPick, "$18", "$19").c_str()));
-  connection.prepare(
-      kFinishAndClaimOfStep,
-      finish_and_claim_statement(fmt::format(kPickOfStep, "$18", "$20", "$19").c_str()));
+                     claim_statement("SELECT q.id FROM runs q JOIN trials t ON t.id = q.trial_id "
+                                     "WHERE q.study_id=$1 AND q.state='queued' AND t.step=$5 "
+                                     "ORDER BY q.id LIMIT $4 FOR UPDATE OF q SKIP LOCKED"));
   connection.prepare(kClaimedWithToken,
                      fmt::format("SELECT {} FROM runs r WHERE r.worker_id=$1 AND "
                                  "r.state='running' AND r.claim_token=$2 ORDER BY r.id",

@@ -25,12 +25,6 @@ inline constexpr const char* kClaimedWithToken = "slamtune_claimed_with_token";
 // an interrupted one need not.
 inline constexpr const char* kFinish = "slamtune_finish";
 inline constexpr const char* kInterrupt = "slamtune_interrupt";
-// kFinish and kClaim in one statement and one (synchronous) commit: $1..$16 as kFinish, $17
-// claim token, $18 study, $19 how many. Rows: a claimed run's columns (NULL when none was
-// queued), then the number of results stored (0 or 1).
-inline constexpr const char* kFinishAndClaim = "slamtune_finish_and_claim";
-// The same, of one step: $20 the step.
-inline constexpr const char* kFinishAndClaimOfStep = "slamtune_finish_and_claim_of_step";
 // $1 worker.
 inline constexpr const char* kHeartbeat = "slamtune_heartbeat";
 // $1 trial.

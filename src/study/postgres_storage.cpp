@@ -576,56 +576,6 @@ bool PostgresStorage::store_result(RunId id, WorkerId worker, const RunResultRec
       });
 }
 
-Storage::FinishAndClaim PostgresStorage::finish_and_claim(RunId id, WorkerId worker,
-                                                          const RunResultRecord& result,
-                                                          StudyId study, std::size_t max_runs,
-                                                          std::optional<std::string> step) {
-  std::lock_guard lock(mutex_);
-  if (max_runs == 0) return {store_result(id, worker, result, RunState::finished), {}};
-  const std::string token = claim_token();
-  const auto limit = static_cast<std::int64_t>(max_runs);
-  return transact<pqxx::nontransaction>(
-      "storing a result and claiming runs",
-      [&](pqxx::transaction_base& tx, bool retrying) -> FinishAndClaim {
-        FinishAndClaim out;
-        if (retrying) {
-          // The statement commits as a whole: if the result is stored as ours, so is the claim,
-          // and the claimed runs carry the token.
-          const auto row = tx.exec_params("SELECT state, worker_id FROM runs WHERE id=$1", id);
-          if (!row.empty() && text(row[0][0]) == "finished" && !row[0][1].is_null() &&
-              row[0][1].as<std::int64_t>() == worker) {
-            out.stored = true;
-            for (const auto& mine :
-                 tx.exec_prepared(postgres_statements::kClaimedWithToken, worker, token))
-              out.claimed.push_back(read_run(mine));
-            return out;
-          }
-        }
-        const std::string outcome(target::to_string(result.outcome));
-        const auto metrics = result.metrics.dump();
-        const auto rows =
-            step ? tx.exec_prepared(postgres_statements::kFinishAndClaimOfStep, "finished", outcome,
-                                    result.cause, result.exit_code, result.signal, metrics,
-                                    result.wall_seconds, result.cpu_seconds, result.peak_rss_kb,
-                                    result.workdir, result.stdout_log, result.stderr_log,
-                                    result.trajectory, result.stderr_tail, id, worker, token, study,
-                                    limit, *step)
-                 : tx.exec_prepared(postgres_statements::kFinishAndClaim, "finished", outcome,
-                                    result.cause, result.exit_code, result.signal, metrics,
-                                    result.wall_seconds, result.cpu_seconds, result.peak_rss_kb,
-                                    result.workdir, result.stdout_log, result.stderr_log,
-                                    result.trajectory, result.stderr_tail, id, worker, token, study,
-                                    limit);
-        for (const auto& row : rows) {
-          out.stored =
-              row[static_cast<pqxx::row::size_type>(row.size() - 1)].as<std::int64_t>() == 1;
-          if (row[0].is_null()) continue;  // nothing was queued
-          out.claimed.push_back(read_run(row));
-        }
-        return out;
-      });
-}
-
 bool PostgresStorage::finish_run(RunId id, WorkerId worker, const RunResultRecord& result) {
   std::lock_guard lock(mutex_);
   return store_result(id, worker, result, RunState::finished);

@@ -70,9 +70,6 @@ class PostgresStorage final : public Storage {
   std::vector<RunRecord> claim_runs(StudyId study, WorkerId worker, std::size_t max_runs,
                                     std::optional<std::string> step) override;
   bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) override;
-  FinishAndClaim finish_and_claim(RunId id, WorkerId worker, const RunResultRecord& result,
-                                  StudyId study, std::size_t max_runs,
-                                  std::optional<std::string> step) override;
   bool interrupt_run(RunId id, WorkerId worker, const RunResultRecord& partial) override;
   std::int64_t requeue_stale_runs(StudyId study, std::chrono::seconds stale_after) override;
 

@@ -105,16 +105,6 @@ void Storage::set_trial_states(std::span<const TrialStateChange> changes) {
   for (const auto& change : changes) set_trial_state(change.trial, change.state, change.objective);
 }
 
-Storage::FinishAndClaim Storage::finish_and_claim(RunId id, WorkerId worker,
-                                                  const RunResultRecord& result, StudyId study,
-                                                  std::size_t max_runs,
-                                                  std::optional<std::string> step) {
-  FinishAndClaim out;
-  out.stored = finish_run(id, worker, result);
-  out.claimed = claim_runs(study, worker, max_runs, std::move(step));
-  return out;
-}
-
 std::optional<RunRecord> Storage::claim_run(StudyId study, WorkerId worker,
                                             std::optional<std::string> step) {
   auto claimed = claim_runs(study, worker, 1, std::move(step));

@@ -288,16 +288,6 @@ class Storage {
   // Stores the result and marks the run finished, in one transaction. Returns false (and
   // stores nothing) when the run is no longer held by `worker` (it was re-queued as stale).
   virtual bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) = 0;
-  // finish_run(id, worker, result), then claim_runs(study, worker, max_runs, step): a worker's
-  // step between two runs, in one round trip (and one commit) where the backend can. The
-  // result is stored or refused exactly as by finish_run; `stored` says which.
-  struct FinishAndClaim {
-    bool stored = false;
-    std::vector<RunRecord> claimed;
-  };
-  virtual FinishAndClaim finish_and_claim(RunId id, WorkerId worker, const RunResultRecord& result,
-                                          StudyId study, std::size_t max_runs,
-                                          std::optional<std::string> step = std::nullopt);
   // Marks a held run interrupted (Ctrl-C); the next requeue_stale_runs() queues it again.
   virtual bool interrupt_run(RunId id, WorkerId worker, const RunResultRecord& partial) = 0;
   // Re-queues interrupted runs and running runs whose worker is dead (same host, pid gone) or

@@ -143,46 +143,6 @@ TEST_P(StorageBackends, ABatchClaimTakesTheOldestRunsOnceInIdOrder) {
   EXPECT_EQ(storage->counts(study.id).runs_by_state[RunState::running], 4);
 }
 
-TEST_P(StorageBackends, AResultAndTheNextClaimGoTogether) {
-  auto storage = open();
-  const auto study = storage->open_study("a");
-  const auto train = storage->add_trial(study.id, TrialSpec{"train", {}, "t", {}});
-  const auto test = storage->add_trial(study.id, TrialSpec{"test", {}, "t", {}});
-  const auto train_runs = storage->enqueue_runs(train.id, repeats(3));
-  const auto test_runs = storage->enqueue_runs(test.id, repeats(2));
-  const WorkerInfo me = storage->register_worker(study.id);
-  const WorkerInfo other = storage->register_worker(study.id);
-  const auto first = storage->claim_run(study.id, me.id);
-  ASSERT_TRUE(first.has_value());
-  EXPECT_EQ(first->id, train_runs[0]);
-
-  auto both = storage->finish_and_claim(first->id, me.id, ok_result(0.2), study.id, 2);
-  EXPECT_TRUE(both.stored);
-  ASSERT_EQ(both.claimed.size(), 2u);
-  EXPECT_EQ(both.claimed[0].id, train_runs[1]);
-  EXPECT_EQ(both.claimed[1].id, train_runs[2]);
-  EXPECT_EQ(both.claimed[0].worker, me.id);
-  EXPECT_DOUBLE_EQ(*storage->run(first->id).result->ate_rmse(), 0.2);
-
-  // A result refused (the run is not held by this worker) is not stored; the claim still is.
-  both = storage->finish_and_claim(train_runs[1], other.id, ok_result(0.9), study.id, 1, "test");
-  EXPECT_FALSE(both.stored);
-  ASSERT_EQ(both.claimed.size(), 1u);
-  EXPECT_EQ(both.claimed[0].id, test_runs[0]);  // of the step asked for
-  EXPECT_EQ(both.claimed[0].worker, other.id);
-  EXPECT_EQ(storage->run(train_runs[1]).state, RunState::running);
-
-  EXPECT_TRUE(storage->finish_and_claim(train_runs[1], me.id, ok_result(0.3), study.id, 5, "train")
-                  .claimed.empty());  // nothing of "train" is queued any more
-  both = storage->finish_and_claim(train_runs[2], me.id, ok_result(0.4), study.id, 5);
-  EXPECT_TRUE(both.stored);
-  ASSERT_EQ(both.claimed.size(), 1u);
-  EXPECT_EQ(both.claimed[0].id, test_runs[1]);
-  const auto counts = storage->counts(study.id);
-  EXPECT_EQ(counts.runs_by_state.at(RunState::finished), 3);
-  EXPECT_EQ(counts.runs_by_state.at(RunState::running), 2);
-}
-
 TEST_P(StorageBackends, TheDriversBatchCallsMeanTheSingleCallsInOrder) {
   auto storage = open();
   const auto study = storage->open_study("a");
