@@ -129,8 +129,9 @@ steps:
       "runs/s ({})\n",
       workers, optimizer, done.load(), seconds, static_cast<double>(done.load()) / seconds,
       storage->url());
-  fmt::print("driver: {} batches; {:.2f} s waiting for the workers, {:.2f} s of its own (asks, "
-             "tells, trials and runs written, results read)\n",
-             executor.rounds, executor.waiting, seconds - executor.waiting);
+  fmt::print(
+      "driver: {} batches; {:.2f} s waiting for the workers, {:.2f} s of its own (asks, "
+      "tells, trials and runs written, results read)\n",
+      executor.rounds, executor.waiting, seconds - executor.waiting);
   return 0;
 }
