@@ -43,19 +43,8 @@ slamtune=$build/bin/slamtune
 [ -x "$slamtune" ] && [ -x "$build/bin/stvo" ] || { echo "build slamtune and stvo first" >&2; exit 2; }
 mkdir -p "$out/data" "$out/csv"
 
-# The main job's sequences (scripts/run-main-job-study.sh): name frames trajectory seed.
-synth() {
-  [ -f "$out/data/$1/poses.txt" ] || "$slamtune" synth --out "$out/data/$1" --preset small \
-    --frames "$2" --trajectory "$3" --seed "$4" --noise 6 --motion-blur --exposure-drift 0.3 \
-    --threads 2 --quiet
-}
-synth train-a 50 curves 41
-synth train-b 50 straight 42
-synth val-a 50 curves 43
-synth val-b 50 straight 44
-synth test-a 50 curves 45
-synth test-b 50 straight 46
-synth test-c 50 curves 47
+# The main job's seven sequences, made by the script the main job uses.
+bash "$root/scripts/synth-main-job-sequences.sh" "$slamtune" "$out/data"
 
 # study NAME SEED: the common head (no placebo: nothing here is chosen by sensitivity).
 study_head() {

@@ -20,22 +20,8 @@ mkdir -p "$out/data"
 cp "$root/examples/main-job.yaml" "$out/main-job.yaml"
 start=$(date +%s)
 
-# name frames trajectory seed: small (640x192) streets, exact poses in poses.txt, all in the
-# main job's domain: a noisy, slow-shutter camera with drifting exposure (examples/main-job.yaml).
-synth() {
-  if [ ! -f "$out/data/$1/poses.txt" ]; then
-    echo "== synth $1 ($2 frames, $3)"
-    "$slamtune" synth --out "$out/data/$1" --preset small --frames "$2" --trajectory "$3" \
-      --seed "$4" --noise 6 --motion-blur --exposure-drift 0.3 --threads 2 --quiet
-  fi
-}
-synth train-a 50 curves 41
-synth train-b 50 straight 42
-synth val-a 50 curves 43
-synth val-b 50 straight 44
-synth test-a 50 curves 45
-synth test-b 50 straight 46
-synth test-c 50 curves 47
+# The seven sequences of the main job's domain (examples/main-job.yaml).
+bash "$root/scripts/synth-main-job-sequences.sh" "$slamtune" "$out/data"
 
 echo "== study run"
 "$slamtune" study run "$out/main-job.yaml" --resume --work "$out/runs"

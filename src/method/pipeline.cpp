@@ -420,10 +420,12 @@ void Pipeline::run_train(const TrainStep& step) {
     // on PostgreSQL), not a few per trial: with many workers and quick runs the driver's
     // per-trial round trips, not the runs, set the pace of a study (bench/driver_loop).
     std::vector<study::TrialSpec> specs;
+    std::vector<std::size_t> repeats_of;  // runs per sequence of each request
     specs.reserve(requests.size());
     for (const auto& request : requests) {
       const auto repeats =
           static_cast<std::size_t>(std::max(request.fidelity.repeats, 1)) * step.repeats;
+      repeats_of.push_back(repeats);
       const nlohmann::json attributes = {
           {"optimizer_id", request.id},  {"group", request.group},
           {"stage", request.stage},      {"frames_fraction", request.fidelity.frames_fraction},
@@ -444,7 +446,7 @@ void Pipeline::run_train(const TrainStep& step) {
                                      "name",
                                      request.id, step.name));
       }
-      const auto repeats = specs[i].attributes.at("repeats").get<std::size_t>();
+      const std::size_t repeats = repeats_of[i];
       std::int64_t& earlier = earlier_runs_of_config[config_key(request.config)];
       std::vector<study::RunSpec> runs;
       for (const auto& sequence : step.sequences) {

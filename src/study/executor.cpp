@@ -132,7 +132,8 @@ ExecutorReport Executor::drain(StudyId study, const RunResolver& resolve) {
 
   // Threads looking for a run at the same moment share one claim: the first claims as many
   // runs as there are threads looking (one round trip to storage), the others take theirs from
-  // `ready`. Every claimed run is taken by one of the threads that were looking.
+  // `ready`. Every claimed run is taken by one of the threads that were looking (each of them
+  // pops one once it holds the lock), so `ready` is empty when the threads end.
   std::mutex hand_out_mutex;
   std::deque<RunRecord> ready;
   std::atomic<std::size_t> looking{0};
@@ -269,16 +270,6 @@ ExecutorReport Executor::drain(StudyId study, const RunResolver& resolve) {
   std::vector<std::thread> pool;
   for (std::size_t i = 0; i < options_.jobs; ++i) pool.emplace_back(work);
   for (auto& thread : pool) thread.join();
-  // Claimed for a thread that then stopped (only after an error): back to the queue.
-  for (const RunRecord& run : ready) {
-    RunResultRecord unstarted;
-    unstarted.outcome = target::Outcome::interrupted;
-    unstarted.cause = "claimed, not started: slamtune stopped";
-    try {
-      storage_.interrupt_run(run.id, worker.id, unstarted);
-    } catch (...) {  // held by a stopped worker: the next requeue_stale_runs() queues it
-    }
-  }
   {
     std::lock_guard lock(wake_mutex);
     workers_done = true;

@@ -110,7 +110,7 @@ void PostgresStorage::enqueue_runs_of_trials(std::span<const TrialRuns> batches)
       }
       // The study comes from each trial, so a trial id that does not exist inserts nothing;
       // that is checked below.
-      const auto inserted = tx.exec(fmt::format(
+      tx.exec(fmt::format(
           "INSERT INTO runs(study_id, trial_id, sequence, sequence_path, first_frame, end_frame, "
           "seed, fidelity, repeat, state, queued_at) SELECT t.study_id, input.trial, "
           "input.sequence, input.sequence_path, input.first_frame, input.end_frame, input.seed, "
@@ -118,7 +118,6 @@ void PostgresStorage::enqueue_runs_of_trials(std::span<const TrialRuns> batches)
           "sequence, sequence_path, first_frame, end_frame, seed, fidelity, repeat) JOIN trials "
           "t ON t.id = input.trial ORDER BY input.ord ON CONFLICT DO NOTHING",
           kNow, values));
-      (void)inserted;
     }
     std::vector<std::int64_t> trial_ids;
     for (const auto& batch : batches) trial_ids.push_back(batch.trial);
