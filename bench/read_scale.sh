@@ -5,6 +5,7 @@
 # verbs are timed with hyperfine on each backend.
 #   bash bench/read_scale.sh [RUNS]        (default 1000000; needs build/bin and hyperfine)
 #   BACKENDS=postgresql VERBS=status bash bench/read_scale.sh   only those
+#   KEEP=1 bash bench/read_scale.sh   keeps the studies and the server afterwards, for profiling
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-1000000}
@@ -12,7 +13,11 @@ work=$(mktemp -d /tmp/slamtune-read-scale-XXXXXX)
 chmod 755 "$work"  # the server runs as the postgres user
 pg_dir=$work/pg
 url=$(bash scripts/postgres-private.sh up "$pg_dir")
-trap 'bash scripts/postgres-private.sh down "$pg_dir"; rm -rf "$work"' EXIT
+if [[ -n ${KEEP:-} ]]; then  # keep the studies and the server, to profile the verbs by hand
+  trap 'echo "kept $work (server $url; stop: bash scripts/postgres-private.sh down $pg_dir)"' EXIT
+else
+  trap 'bash scripts/postgres-private.sh down "$pg_dir"; rm -rf "$work"' EXIT
+fi
 bin=build/bin
 for s in train test-a; do "$bin/slamtune" synth --preset small --frames 10 --quiet --out "$work/$s"; done
 write_study() {  # $1: storage URL

@@ -14,7 +14,7 @@ build_and_run=(
   libopencv-dev libceres-dev
   libsqlite3-dev sqlite3 libpqxx-dev libxlsxwriter-dev libpng-dev libjpeg62-turbo-dev libdeflate-dev
   libcairo2-dev libboost-dev
-  libcpp-httplib-dev
+  libcpp-httplib-dev libsimdjson-dev
   libgtest-dev libgmock-dev
 )
 tests_and_bench=(

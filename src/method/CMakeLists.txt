@@ -10,3 +10,9 @@ add_library(slamtune_opencv_ml INTERFACE)
 target_include_directories(slamtune_opencv_ml SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(slamtune_opencv_ml INTERFACE opencv_ml opencv_core)
 target_link_libraries(slamtune_method PRIVATE slamtune_opencv_ml)
+# Whole-step reads of trials (train_trial_reader.cpp) parse each trial's JSON with simdjson's
+# on-demand parser: 18x faster than nlohmann's DOM on the two small documents a trial has
+# (0.2 s against 3.6 s per million), which a step of a million trials needs. Private: only
+# that file includes it.
+find_package(simdjson REQUIRED)
+target_link_libraries(slamtune_method PRIVATE simdjson::simdjson)

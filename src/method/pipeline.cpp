@@ -15,6 +15,7 @@
 #include "method/objective.hpp"
 #include "method/recommendation.hpp"
 #include "method/score_output.hpp"
+#include "method/trial_run_summary.hpp"
 #include "optim/factory.hpp"
 
 namespace slamtune::method {
@@ -495,12 +496,19 @@ void Pipeline::run_train(const TrainStep& step) {
         }
       }
       used_runs_after.push_back(used_runs);
+      // Stored with the trial, so readers of the step need not read its runs.
+      TrialRunSummaryBuilder summary;
+      for (const auto& run : runs) summary.add(run);
+      nlohmann::json attributes = records[i].attributes;
+      attributes[kRunsSummaryAttribute] = summary_json(summary.finish(step.sequences));
       const auto objective = training_objective(scores, default_means);
       if (objective.value) {
-        changes.push_back({records[i].id, study::TrialState::complete, objective.value});
+        changes.push_back(
+            {records[i].id, study::TrialState::complete, objective.value, std::move(attributes)});
         outcomes.emplace_back(i, optim::Outcome::success(*objective.value));
       } else {
-        changes.push_back({records[i].id, study::TrialState::failed, std::nullopt});
+        changes.push_back(
+            {records[i].id, study::TrialState::failed, std::nullopt, std::move(attributes)});
         outcomes.emplace_back(i,
                               optim::Outcome::failure(cause.empty() ? objective.failure : cause));
       }

@@ -8,6 +8,8 @@
 
 #include "core/random.hpp"
 #include "method/selection.hpp"
+#include "method/train_trial_reader.hpp"
+#include "method/trial_run_summary.hpp"
 
 namespace slamtune::method {
 
@@ -62,12 +64,6 @@ RunView run_view(const study::RunRecord& run) {
 
 namespace {
 
-bool finished(const study::RunRecord& run) {
-  // An interrupted run says nothing about the config: it is waiting to run again.
-  return run.state == study::RunState::finished && run.result &&
-         run.result->outcome != target::Outcome::interrupted;
-}
-
 const BaselineStep* baseline_step(const StudyFile& file) {
   for (const auto& s : file.steps) {
     if (const auto* b = std::get_if<BaselineStep>(&s)) return b;
@@ -103,7 +99,7 @@ BaselineResult collect_baseline(const StudyFile& file, study::Storage& storage,
   std::map<std::string, std::vector<RunView>> views;
   for (const auto& [trial, list] : runs) {
     for (const auto& run : list) {
-      if (!finished(run)) {
+      if (!run_counts(run)) {
         ++result.queued;
         continue;
       }
@@ -141,7 +137,7 @@ std::optional<SensitivityResult> collect_sensitivity(const StudyFile& file, stud
     const auto it = runs.find(trial.id);
     if (it == runs.end()) continue;
     for (const auto& run : it->second) {
-      if (!finished(run)) {
+      if (!run_counts(run)) {
         ++result.queued;
         continue;
       }
@@ -175,69 +171,60 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   result.name = step.name;
   result.optimizer = step.optimizer["kind"] ? step.optimizer["kind"].as<std::string>() : "";
   result.sequences = step.sequences;
-  result.started_at = std::numeric_limits<double>::infinity();
-  // A train step can hold 100,000 trials and 300,000 runs: its runs are streamed into the
-  // trials' views (visit_runs) rather than held, so reading it costs the views, not the runs.
-  std::map<study::TrialId, std::size_t> view_of;
-  struct Accumulated {
-    std::map<std::string, std::vector<double>> sums;
-    std::map<std::string, bool> failed;
-  };
-  std::vector<Accumulated> accumulated;
-  for (auto& trial : storage.list_trials(study, step.name)) {
-    TrainTrialView view;
-    view.optimizer_id = trial.attributes.value("optimizer_id", std::int64_t{-1});
-    view.config = std::move(trial.config);
-    view.frames_fraction = number_or(trial.attributes, "frames_fraction", 1.0);
-    view.repeats = trial.attributes.value("repeats", std::int64_t{1});
-    view.group = trial.attributes.value("group", -1);
-    view.stage = trial.attributes.value("stage", -1);
-    view.confirms = trial.attributes.value("confirms", false);
-    view.finished =
-        trial.state == study::TrialState::complete || trial.state == study::TrialState::failed;
-    view.objective = trial.state == study::TrialState::complete ? trial.objective : std::nullopt;
-    view_of[trial.id] = result.trials.size();
-    result.trials.push_back(std::move(view));
-  }
-  accumulated.resize(result.trials.size());
-  study::RunFilter filter;
-  filter.step = step.name;
-  storage.visit_runs(study, filter, [&](study::RunRecord&& run) {
-    const auto at = view_of.find(run.trial);
-    if (at == view_of.end()) return;  // a trial added after list_trials: the next read has it
-    auto& view = result.trials[at->second];
-    auto& acc = accumulated[at->second];
-    if (run.started_at > 0) result.started_at = std::min(result.started_at, run.started_at);
-    if (!finished(run)) return;
-    ++view.runs;
-    view.run_seconds += run.result->wall_seconds;
-    view.finished_at = std::max(view.finished_at, run.finished_at);
-    if (const auto ate = run.result->ate_rmse()) {
-      acc.sums[run.spec.sequence].push_back(*ate);
+  // A train step can hold a million trials: each is read from its row with the summary of its
+  // runs the pipeline stored when it told the trial, so reading a step costs its trials, not
+  // its runs. Only trials without one (running, or stored by an older slamtune) read runs.
+  std::vector<study::TrialId> unsummarized;
+  std::map<study::TrialId, std::size_t> view_of;  // of the unsummarized trials
+  TrainTrialReader reader;
+  double started_at = 0.0;
+  storage.visit_stored_trials(study, step.name, [&](const study::StoredTrial& row) {
+    auto read = reader.read(row);
+    if (read.summary) {
+      apply_summary(read.view, *read.summary, step.sequences);
+      if (read.summary->started_at > 0 &&
+          (started_at == 0.0 || read.summary->started_at < started_at)) {
+        started_at = read.summary->started_at;
+      }
     } else {
-      acc.failed[run.spec.sequence] = true;
-      if (view.failure.empty()) {
-        view.failure = fmt::format("{} on {}: {}", target::to_string(run.result->outcome),
-                                   run.spec.sequence, run.result->cause);
-      }
+      unsummarized.push_back(row.id);
+      view_of[row.id] = result.trials.size();
     }
+    result.trials.push_back(std::move(read.view));
   });
-  for (std::size_t i = 0; i < result.trials.size(); ++i) {
-    auto& view = result.trials[i];
-    auto& acc = accumulated[i];
-    for (const auto& sequence : step.sequences) {
-      if (acc.failed[sequence] || acc.sums[sequence].empty()) {
-        view.sequence_means[sequence] = std::nullopt;
-      } else {
-        view.sequence_means[sequence] = mean(acc.sums[sequence]);
-      }
+  std::map<study::TrialId, TrialRunSummaryBuilder> builders;
+  const auto add = [&](const study::RunRecord& run) {
+    if (view_of.contains(run.trial)) builders[run.trial].add(run);
+  };
+  // A few trials (a batch in flight): their runs by id. Many (an older study): one pass over
+  // the step's runs, streamed.
+  constexpr std::size_t kByIdUpTo = 2'000;
+  if (unsummarized.size() <= kByIdUpTo) {
+    if (!unsummarized.empty()) {
+      for (const auto& run : storage.runs_of_trials(study, unsummarized)) add(run);
     }
+  } else {
+    study::RunFilter filter;
+    filter.step = step.name;
+    storage.visit_runs(study, filter, [&](study::RunRecord&& run) { add(run); });
+  }
+  for (const auto& [trial, at] : view_of) {
+    const auto summary = builders[trial].finish(step.sequences);
+    apply_summary(result.trials[at], summary, step.sequences);
+    if (summary.started_at > 0 && (started_at == 0.0 || summary.started_at < started_at)) {
+      started_at = summary.started_at;
+    }
+  }
+  result.started_at = started_at;
+  for (const auto& view : result.trials) {
     result.runs += view.runs;
     result.run_seconds += view.run_seconds;
-    acc = {};
   }
-  std::stable_sort(result.trials.begin(), result.trials.end(),
-                   [](const auto& a, const auto& b) { return a.optimizer_id < b.optimizer_id; });
+  // Rows come in creation order, which is the optimiser's order unless trials were imported.
+  const auto by_id = [](const auto& a, const auto& b) { return a.optimizer_id < b.optimizer_id; };
+  if (!std::is_sorted(result.trials.begin(), result.trials.end(), by_id)) {
+    std::stable_sort(result.trials.begin(), result.trials.end(), by_id);
+  }
   if (const auto stored = storage.study_value(study, incumbents_key(step.name))) {
     for (const auto& j : *stored) {
       result.incumbents.push_back({j.at("runs").get<std::size_t>(),
@@ -253,7 +240,6 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
       // A record this version cannot read: readers fall back on the trials' own values.
     }
   }
-  if (!std::isfinite(result.started_at)) result.started_at = 0.0;
   return result;
 }
 
@@ -346,7 +332,7 @@ TestResult collect_test(const StudyFile& file, const TestStep& step, const Basel
         if (const auto r = runs.find(t->second->id); r != runs.end()) {
           for (const auto& run : r->second) {
             if (run.spec.sequence != sequence) continue;
-            if (!finished(run)) {
+            if (!run_counts(run)) {
               ++result.queued;
               continue;
             }

@@ -160,14 +160,16 @@ void PostgresStorage::set_trial_states(std::span<const TrialStateChange> changes
       for (std::size_t i = begin; i < end; ++i) {
         const auto& change = changes[i];
         values += fmt::format(
-            "{}({}::bigint, {}, {})", i == begin ? "" : ",", change.trial,
+            "{}({}::bigint, {}, {}, {})", i == begin ? "" : ",", change.trial,
             quoted(tx, std::string(to_string(change.state))),
-            change.objective ? literal(*change.objective) : std::string("NULL::double precision"));
+            change.objective ? literal(*change.objective) : std::string("NULL::double precision"),
+            change.attributes ? quoted(tx, change.attributes->dump()) : std::string("NULL::text"));
       }
-      tx.exec(fmt::format(
-          "UPDATE trials t SET state=input.state, objective=input.objective FROM (VALUES {}) AS "
-          "input(id, state, objective) WHERE t.id = input.id",
-          values));
+      tx.exec(
+          fmt::format("UPDATE trials t SET state=input.state, objective=input.objective, "
+                      "attributes=coalesce(input.attributes, t.attributes) FROM (VALUES {}) AS "
+                      "input(id, state, objective, attributes) WHERE t.id = input.id",
+                      values));
     }
     return 0;
   });

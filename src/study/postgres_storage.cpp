@@ -331,14 +331,35 @@ std::vector<TrialRecord> PostgresStorage::list_trials(StudyId study,
   });
 }
 
-void PostgresStorage::set_trial_state(TrialId id, TrialState state,
-                                      std::optional<double> objective) {
+void PostgresStorage::visit_stored_trials(StudyId study, const std::string& step,
+                                          const std::function<void(const StoredTrial&)>& visit) {
   std::lock_guard lock(mutex_);
-  transact<pqxx::nontransaction>("updating a trial", [&](pqxx::transaction_base& tx, bool) {
-    tx.exec_params("UPDATE trials SET state=$1, objective=$2 WHERE id=$3",
-                   std::string(to_string(state)), objective, id);
-    return 0;
-  });
+  // Pages of 50,000 by number (the unique index on study and number): memory stays at a page
+  // whatever the step's size, and each page is one round trip.
+  constexpr std::int64_t kPage = 50'000;
+  std::int64_t after = -1;
+  for (;;) {
+    const auto rows =
+        transact<pqxx::nontransaction>("listing trials", [&](pqxx::transaction_base& tx, bool) {
+          return tx.exec_params(
+              "SELECT id, number, key, config, state, objective, attributes FROM trials "
+              "WHERE study_id=$1 AND step=$2 AND number > $3 ORDER BY number LIMIT $4",
+              study, step, after, kPage);
+        });
+    for (const auto& r : rows) {
+      StoredTrial row;
+      row.id = r[0].as<std::int64_t>();
+      row.number = r[1].as<std::int64_t>();
+      row.key = {r[2].c_str(), r[2].size()};
+      row.config = {r[3].c_str(), r[3].size()};
+      row.state = parse_trial_state({r[4].c_str(), r[4].size()}).value_or(TrialState::pending);
+      if (!r[5].is_null()) row.objective = r[5].as<double>();
+      row.attributes = {r[6].c_str(), r[6].size()};
+      after = row.number;
+      visit(row);
+    }
+    if (static_cast<std::int64_t>(rows.size()) < kPage) break;
+  }
 }
 
 std::vector<RunId> PostgresStorage::enqueue_runs(TrialId trial, std::span<const RunSpec> runs) {

@@ -53,7 +53,8 @@ class PostgresStorage final : public Storage {
   TrialRecord add_trial(StudyId study, const TrialSpec& spec) override;
   TrialRecord trial(TrialId id) override;
   std::vector<TrialRecord> list_trials(StudyId study, std::optional<std::string> step) override;
-  void set_trial_state(TrialId id, TrialState state, std::optional<double> objective) override;
+  void visit_stored_trials(StudyId study, const std::string& step,
+                           const std::function<void(const StoredTrial&)>& visit) override;
   std::vector<TrialRecord> add_trials(StudyId study, std::span<const TrialSpec> specs) override;
   void enqueue_runs_of_trials(std::span<const TrialRuns> batches) override;
   std::vector<RunRecord> runs_of_trials(StudyId study, std::span<const TrialId> trials) override;

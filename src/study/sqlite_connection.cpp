@@ -124,10 +124,13 @@ double Statement::real(int column) const {
   return sqlite3_column_double(stmt_, column);
 }
 std::string Statement::text(int column) const {
+  return std::string(text_view(column));
+}
+std::string_view Statement::text_view(int column) const {
   const auto* data = sqlite3_column_text(stmt_, column);
   if (data == nullptr) return {};
-  return std::string(reinterpret_cast<const char*>(data),
-                     static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column)));
+  return {reinterpret_cast<const char*>(data),
+          static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column))};
 }
 std::optional<std::int64_t> Statement::optional_int64(int column) const {
   if (is_null(column)) return std::nullopt;

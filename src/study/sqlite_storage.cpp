@@ -385,11 +385,43 @@ std::vector<TrialRecord> SqliteStorage::list_trials(StudyId study,
   return trials;
 }
 
-void SqliteStorage::set_trial_state(TrialId id, TrialState state, std::optional<double> objective) {
+void SqliteStorage::visit_stored_trials(StudyId study, const std::string& step,
+                                        const std::function<void(const StoredTrial&)>& visit) {
   std::lock_guard lock(mutex_);
+  Statement select(db_,
+                   "SELECT id, number, key, config, state, objective, attributes FROM trials "
+                   "WHERE study_id=? AND step=? ORDER BY number");
+  select.bind(1, study).bind(2, step);
+  while (select.step()) {
+    StoredTrial row;
+    row.id = select.int64(0);
+    row.number = select.int64(1);
+    row.key = select.text_view(2);
+    row.config = select.text_view(3);
+    row.state = parse_trial_state(select.text_view(4)).value_or(TrialState::pending);
+    row.objective = select.optional_real(5);
+    row.attributes = select.text_view(6);
+    visit(row);
+  }
+}
+
+void SqliteStorage::set_trial_states(std::span<const TrialStateChange> changes) {
+  std::lock_guard lock(mutex_);
+  if (changes.empty()) return;
   WriteTransaction tx(db_);
-  Statement update(db_, "UPDATE trials SET state=?, objective=? WHERE id=?");
-  update.bind(1, to_string(state)).bind(2, objective).bind(3, id).run();
+  Statement update(db_,
+                   "UPDATE trials SET state=?, objective=?, attributes=coalesce(?, attributes) "
+                   "WHERE id=?");
+  for (const auto& change : changes) {
+    const std::optional<std::string> attributes =
+        change.attributes ? std::optional<std::string>(change.attributes->dump()) : std::nullopt;
+    update.bind(1, to_string(change.state))
+        .bind(2, change.objective)
+        .bind(3, attributes)
+        .bind(4, change.trial)
+        .run();
+    update.reset();
+  }
   tx.commit();
 }
 

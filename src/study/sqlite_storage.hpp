@@ -34,7 +34,9 @@ class SqliteStorage final : public Storage {
   TrialRecord add_trial(StudyId study, const TrialSpec& spec) override;
   TrialRecord trial(TrialId id) override;
   std::vector<TrialRecord> list_trials(StudyId study, std::optional<std::string> step) override;
-  void set_trial_state(TrialId id, TrialState state, std::optional<double> objective) override;
+  void visit_stored_trials(StudyId study, const std::string& step,
+                           const std::function<void(const StoredTrial&)>& visit) override;
+  void set_trial_states(std::span<const TrialStateChange> changes) override;
 
   std::vector<RunId> enqueue_runs(TrialId trial, std::span<const RunSpec> runs) override;
   RunRecord run(RunId id) override;

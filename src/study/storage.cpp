@@ -101,8 +101,9 @@ std::vector<RunRecord> Storage::runs_of_trials(StudyId study, std::span<const Tr
   return runs;
 }
 
-void Storage::set_trial_states(std::span<const TrialStateChange> changes) {
-  for (const auto& change : changes) set_trial_state(change.trial, change.state, change.objective);
+void Storage::set_trial_state(TrialId id, TrialState state, std::optional<double> objective) {
+  const TrialStateChange change{id, state, objective, std::nullopt};
+  set_trial_states({&change, 1});
 }
 
 std::optional<RunRecord> Storage::claim_run(StudyId study, WorkerId worker,

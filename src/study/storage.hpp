@@ -141,6 +141,22 @@ struct TrialStateChange {
   TrialId trial = 0;
   TrialState state = TrialState::pending;
   std::optional<double> objective;
+  // When set, replaces the trial's attributes in the same write (the pipeline adds what the
+  // trial's runs came to when it tells a training trial, so readers need not read the runs).
+  std::optional<nlohmann::json> attributes;
+};
+
+// A trial as stored, its JSON columns as text and its strings as views into the backend's
+// row (valid during the visit only): whole-step readers (a step of a million trials) parse
+// only what they use, with a fast parser, instead of building two JSON documents per trial.
+struct StoredTrial {
+  TrialId id = 0;
+  std::int64_t number = 0;
+  std::string_view key;
+  std::string_view config;  // JSON object text
+  TrialState state = TrialState::pending;
+  std::optional<double> objective;
+  std::string_view attributes;  // JSON object text ("" when never written)
 };
 
 struct RunFilter {
@@ -247,8 +263,13 @@ class Storage {
   // All trials of a study in creation order; only those of `step` when given.
   virtual std::vector<TrialRecord> list_trials(StudyId study,
                                                std::optional<std::string> step = std::nullopt) = 0;
-  virtual void set_trial_state(TrialId id, TrialState state,
-                               std::optional<double> objective = std::nullopt) = 0;
+  // set_trial_states with one change.
+  void set_trial_state(TrialId id, TrialState state,
+                       std::optional<double> objective = std::nullopt);
+  // The trials of `step` in creation order, one row at a time (see StoredTrial); `visit` must not
+  // call this storage.
+  virtual void visit_stored_trials(StudyId study, const std::string& step,
+                                   const std::function<void(const StoredTrial&)>& visit) = 0;
 
   // --- the driver's batches: what it writes and reads for each batch of asks, in a few round
   // trips instead of a few per trial. Each means the same as the single call for every
@@ -258,7 +279,8 @@ class Storage {
   virtual void enqueue_runs_of_trials(std::span<const TrialRuns> batches);
   // The runs of these trials, ordered by id.
   virtual std::vector<RunRecord> runs_of_trials(StudyId study, std::span<const TrialId> trials);
-  virtual void set_trial_states(std::span<const TrialStateChange> changes);
+  // In one transaction on both backends.
+  virtual void set_trial_states(std::span<const TrialStateChange> changes) = 0;
 
   // --- runs
   // Queues runs of a trial; returns their ids in the order given (existing ids for runs that

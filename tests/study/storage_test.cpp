@@ -180,14 +180,45 @@ TEST_P(StorageBackends, TheDriversBatchCallsMeanTheSingleCallsInOrder) {
   const std::vector<TrialId> none = {trials[3].id};
   EXPECT_TRUE(storage->runs_of_trials(study.id, none).empty());
 
-  const std::vector<TrialStateChange> changes = {{trials[0].id, TrialState::complete, 0.125},
-                                                 {trials[2].id, TrialState::failed, std::nullopt}};
+  const std::vector<TrialStateChange> changes = {
+      {trials[0].id, TrialState::complete, 0.125, nlohmann::json{{"stage", 1}, {"n", 7}}},
+      {trials[2].id, TrialState::failed, std::nullopt, std::nullopt}};
   storage->set_trial_states(changes);
   EXPECT_EQ(storage->trial(trials[0].id).state, TrialState::complete);
   EXPECT_DOUBLE_EQ(*storage->trial(trials[0].id).objective, 0.125);
+  EXPECT_EQ(storage->trial(trials[0].id).attributes, (nlohmann::json{{"stage", 1}, {"n", 7}}));
   EXPECT_EQ(storage->trial(trials[2].id).state, TrialState::failed);
   EXPECT_FALSE(storage->trial(trials[2].id).objective.has_value());
+  EXPECT_EQ(storage->trial(trials[2].id).attributes, nlohmann::json::object());  // kept
   EXPECT_EQ(storage->trial(trials[1].id).state, TrialState::pending);
+
+  // The rows of a step as stored, in creation order, the same as list_trials reads them.
+  std::vector<StoredTrial> rows;
+  std::vector<std::string> texts;  // the views die with the visit
+  storage->visit_stored_trials(study.id, "train", [&](const StoredTrial& row) {
+    rows.push_back(row);
+    texts.push_back(std::string(row.key) + "|" + std::string(row.config) + "|" +
+                    std::string(row.attributes));
+  });
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].id, trials[1].id);
+  EXPECT_EQ(rows[1].number, 1);
+  EXPECT_EQ(rows[2].id, trials[2].id);
+  EXPECT_EQ(rows[0].state, TrialState::pending);
+  EXPECT_EQ(rows[1].state, TrialState::complete);
+  EXPECT_DOUBLE_EQ(rows[1].objective.value_or(0.0), 0.125);
+  EXPECT_EQ(rows[2].state, TrialState::failed);
+  EXPECT_FALSE(rows[2].objective.has_value());
+  EXPECT_EQ(texts[1].substr(0, 3), "t1|");
+  const auto parts = texts[1].substr(3);
+  const auto bar = parts.find('|');
+  EXPECT_EQ(nlohmann::json::parse(parts.substr(0, bar)), to_json(y));
+  EXPECT_EQ(nlohmann::json::parse(parts.substr(bar + 1)), (nlohmann::json{{"stage", 1}, {"n", 7}}));
+  int tests = 0;
+  storage->visit_stored_trials(study.id, "test", [&](const StoredTrial&) { ++tests; });
+  EXPECT_EQ(tests, 1);
+  storage->visit_stored_trials(study.id, "none", [&](const StoredTrial&) { ++tests; });
+  EXPECT_EQ(tests, 1);
 }
 
 TEST_P(StorageBackends, RunOfAKilledWorkerIsRequeuedAndItsLateResultRefused) {
