@@ -45,10 +45,12 @@ YAML
 }
 # Clone the training trials (with their runs) until the study holds $runs runs. Plain SQL that
 # both databases take: new trials numbered after the last, runs copied from trial 'rs' #0.
+# $1: the SQL of the clone's attributes, those of rs #0 with optimizer_id 100000 + g (the
+# optimiser numbers its trials in order, and readers rely on it).
 clone_sql() {
   cat <<SQL
 INSERT INTO trials(study_id, number, step, key, config, state, objective, attributes, created_at)
-SELECT t.study_id, 100000 + g, t.step, 'clone-' || g, t.config, t.state, t.objective, t.attributes, t.created_at
+SELECT t.study_id, 100000 + g, t.step, 'clone-' || g, t.config, t.state, t.objective, $1, t.created_at
 FROM trials t, generate_series(1, $((runs - 24))) g
 WHERE t.id = (SELECT min(id) FROM trials WHERE step = 'rs');
 INSERT INTO runs(study_id, trial_id, sequence, sequence_path, first_frame, end_frame, seed, fidelity,
@@ -79,13 +81,15 @@ measure() {  # $1: label
 if [[ " $backends " == *" sqlite "* ]]; then
   write_study "sqlite:$work/scale.db"
   "$bin/slamtune" study run "$work/study.yaml" --quiet --work "$work/runs" >/dev/null
-  sed 's/generate_series(1, \([0-9]*\)) g/(WITH RECURSIVE s(g) AS (SELECT 1 UNION ALL SELECT g + 1 FROM s WHERE g < \1) SELECT g FROM s) AS s/' <(clone_sql) |
+  sed 's/generate_series(1, \([0-9]*\)) g/(WITH RECURSIVE s(g) AS (SELECT 1 UNION ALL SELECT g + 1 FROM s WHERE g < \1) SELECT g FROM s) AS s/' \
+    <(clone_sql "json_set(t.attributes, '\$.optimizer_id', 100000 + g)") |
     sqlite3 "$work/scale.db"
   measure "SQLite, $runs runs"
 fi
 if [[ " $backends " == *" postgresql "* ]]; then
   write_study "$url"
   "$bin/slamtune" study run "$work/study.yaml" --quiet --work "$work/runs-pg" >/dev/null
-  clone_sql | psql "$url" -q
+  clone_sql "jsonb_set(t.attributes::jsonb, '{optimizer_id}', to_jsonb(100000 + g))::text" |
+    psql "$url" -q
   measure "PostgreSQL, $runs runs"
 fi

@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 
 #include "core/input_error.hpp"
+#include "core/random.hpp"
 
 namespace slamtune::method {
 
@@ -139,9 +141,10 @@ std::vector<UnitScale> unit_scales(const TrainResult& train,
 }
 
 // Fits the forest to one response over the points and fills `shares` with its decomposition.
-void decompose(VarianceShares& shares, const std::vector<std::string>& names,
-               const std::vector<double>& points, const std::vector<double>& responses,
-               const ImportanceOptions& options) {
+void fit_and_decompose(VarianceShares& shares, const std::vector<std::string>& names,
+                       const std::vector<double>& points, const std::vector<double>& responses,
+                       const ImportanceOptions& options) {
+  const std::size_t d = names.size();
   const auto trees = fit_forest_boxes(points, names.size(), responses, options.forest);
   const auto forest = decompose_forest(trees);
   shares.trees = forest.trees;
@@ -149,13 +152,41 @@ void decompose(VarianceShares& shares, const std::vector<std::string>& names,
     shares.unavailable = "every trial gave the same value: there is no variance to decompose";
     return;
   }
-  const std::size_t d = names.size();
   for (std::size_t i = 0; i < d; ++i) shares.main_effects.push_back({names[i], "", forest.main[i]});
   for (std::size_t i = 0; i < d; ++i) {
     for (std::size_t j = i + 1; j < d; ++j) {
       shares.interactions.push_back({names[i], names[j], forest.interaction[pair_index(i, j, d)]});
     }
   }
+}
+
+// The same over at most options.max_points rows: a random subset of a larger step, the same for
+// a given seed, kept in the step's order.
+void decompose(VarianceShares& shares, const std::vector<std::string>& names,
+               const std::vector<double>& points, const std::vector<double>& responses,
+               const ImportanceOptions& options) {
+  if (responses.size() <= options.max_points) {
+    fit_and_decompose(shares, names, points, responses, options);
+    return;
+  }
+  const std::size_t d = names.size();
+  std::vector<std::size_t> rows(responses.size());
+  std::iota(rows.begin(), rows.end(), std::size_t{0});
+  Rng rng(derive_seed(options.forest.seed, 11));
+  std::shuffle(rows.begin(), rows.end(), rng);
+  rows.resize(options.max_points);
+  std::sort(rows.begin(), rows.end());
+  std::vector<double> sample_points, sample_responses;
+  sample_points.reserve(rows.size() * d);
+  sample_responses.reserve(rows.size());
+  for (const auto r : rows) {
+    const auto first = points.begin() + static_cast<std::ptrdiff_t>(r * d);
+    sample_points.insert(sample_points.end(), first, first + static_cast<std::ptrdiff_t>(d));
+    sample_responses.push_back(responses[r]);
+  }
+  shares.response += fmt::format(" (a random {} of them)", rows.size());
+  shares.points = rows.size();
+  fit_and_decompose(shares, names, sample_points, sample_responses, options);
 }
 
 }  // namespace

@@ -27,6 +27,11 @@ namespace slamtune::method {
 
 struct ImportanceOptions {
   std::size_t min_trials = 10;  // fewer points say nothing a forest could split on
+  // A forest is fitted on at most this many trials, a random subset of a larger step (seeded by
+  // forest.seed): fitting grows faster than linearly (bench/importance_speed: 0.57 s for 8,871
+  // trials), and a step of a million trials would take minutes for fractions that a 20,000-point
+  // sample of the same space already fixes to about a hundredth.
+  std::size_t max_points = 20'000;
   // The same default seed everywhere, so the verb, the report and the exports agree.
   ForestOptions forest;
 };
@@ -42,7 +47,7 @@ struct EffectShare {
 
 struct VarianceShares {
   std::string response;     // what was decomposed, in words
-  std::size_t points = 0;   // trials the forest was fitted on
+  std::size_t points = 0;   // trials the forest was fitted on (at most max_points of them)
   std::size_t trees = 0;    // trees with a variance (their fractions are averaged)
   std::string unavailable;  // why nothing was decomposed; empty when it was
   // In the step's parameter order and pair_index order (empty when not decomposed);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 
 #include "core/random.hpp"
 #include "method/selection.hpp"
@@ -178,13 +179,14 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   std::map<study::TrialId, std::size_t> view_of;  // of the unsummarized trials
   TrainTrialReader reader;
   double started_at = 0.0;
+  result.trials.reserve(static_cast<std::size_t>(storage.count_trials(study, step.name)));
   storage.visit_stored_trials(study, step.name, [&](const study::StoredTrial& row) {
     auto read = reader.read(row);
     if (read.summary) {
-      apply_summary(read.view, *read.summary, step.sequences);
-      if (read.summary->started_at > 0 &&
-          (started_at == 0.0 || read.summary->started_at < started_at)) {
-        started_at = read.summary->started_at;
+      const double first_start = read.summary->started_at;
+      apply_summary(read.view, std::move(*read.summary), step.sequences);
+      if (first_start > 0 && (started_at == 0.0 || first_start < started_at)) {
+        started_at = first_start;
       }
     } else {
       unsummarized.push_back(row.id);
@@ -209,10 +211,11 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
     storage.visit_runs(study, filter, [&](study::RunRecord&& run) { add(run); });
   }
   for (const auto& [trial, at] : view_of) {
-    const auto summary = builders[trial].finish(step.sequences);
-    apply_summary(result.trials[at], summary, step.sequences);
-    if (summary.started_at > 0 && (started_at == 0.0 || summary.started_at < started_at)) {
-      started_at = summary.started_at;
+    auto summary = builders[trial].finish(step.sequences);
+    const double first_start = summary.started_at;
+    apply_summary(result.trials[at], std::move(summary), step.sequences);
+    if (first_start > 0 && (started_at == 0.0 || first_start < started_at)) {
+      started_at = first_start;
     }
   }
   result.started_at = started_at;
@@ -247,11 +250,26 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
                                            const BaselineResult& baseline,
                                            const std::vector<TrainResult>& trains) {
   (void)file;
-  std::vector<TrainedCandidate> candidates;
-  std::map<std::string, SelectedConfig> by_key;
+  // Each config once, at its best trial, in the order first met (select_candidates keeps that
+  // order among equal objectives): a step of a million trials is one pass and one key each.
+  struct Best {
+    std::vector<SelectedConfig> configs;
+    std::unordered_map<std::string, std::size_t> index_of;
+    void offer(std::string key, const TrainTrialView& trial, const std::string& from, bool passed) {
+      const auto [it, added] = index_of.try_emplace(key, configs.size());
+      if (added) {
+        configs.push_back(
+            {std::move(key), trial.config, *trial.objective, from, trial.optimizer_id, passed});
+      } else if (*trial.objective < configs[it->second].objective) {
+        configs[it->second] = {std::move(key), trial.config,       *trial.objective,
+                               from,           trial.optimizer_id, passed};
+      }
+    }
+  };
+  Best passing;
   // Configs that ran without failure but missed eq. 4.1, their best trial each: for
   // `fallback: best`.
-  std::map<std::string, SelectedConfig> not_passed_by_key;
+  Best not_passing;
   for (const auto& train : trains) {
     if (!step.from.empty() &&
         std::find(step.from.begin(), step.from.end(), train.name) == step.from.end()) {
@@ -261,39 +279,37 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
       // A partial-fidelity ATE (a prefix of the frames) is not comparable with l_d.
       if (!trial.full_fidelity() || !trial.objective) continue;
       bool passes = true;
+      bool trial_failed = false;
       for (const auto& sequence : train.sequences) {
         const auto mean_ate = trial.sequence_means.at(sequence);
         const auto it = baseline.sequences.find(sequence);
+        if (!mean_ate) trial_failed = true;
         if (!mean_ate || it == baseline.sequences.end() ||
             *mean_ate > it->second.summary.interval.lower) {
           passes = false;
         }
       }
-      const std::string key = config_key(trial.config);
-      candidates.push_back({key, passes ? trial.objective : std::nullopt});
-      const auto known = by_key.find(key);
-      if (passes && (known == by_key.end() || *trial.objective < known->second.objective)) {
-        by_key[key] = {key, trial.config, *trial.objective, train.name, trial.optimizer_id};
-      }
-      const bool trial_failed = std::any_of(
-          train.sequences.begin(), train.sequences.end(),
-          [&](const std::string& sequence) { return !trial.sequence_means.at(sequence); });
-      const auto best = not_passed_by_key.find(key);
-      if (!passes && !trial_failed &&
-          (best == not_passed_by_key.end() || *trial.objective < best->second.objective)) {
-        not_passed_by_key[key] = {key,        trial.config,       *trial.objective,
-                                  train.name, trial.optimizer_id, false};
+      if (passes) {
+        passing.offer(config_key(trial.config), trial, train.name, true);
+      } else if (!trial_failed) {
+        not_passing.offer(config_key(trial.config), trial, train.name, false);
       }
     }
   }
+  std::vector<TrainedCandidate> candidates;
+  candidates.reserve(passing.configs.size());
+  for (const auto& c : passing.configs) candidates.push_back({c.key, c.objective});
   // Objectives of several training sequences are ratios; eq. 4.1 was checked per sequence.
   const auto passed =
       select_candidates(candidates, {std::numeric_limits<double>::infinity(), step.top});
   std::vector<SelectedConfig> out;
-  for (const auto& p : passed) out.push_back(by_key.at(p.id));
+  for (const auto& p : passed) out.push_back(passing.configs[passing.index_of.at(p.id)]);
   if (out.empty() && step.fallback == SelectFallback::best) {
     // Nothing passed: the best configs that ran without failure, best first, marked as such.
-    for (auto& [key, config] : not_passed_by_key) out.push_back(config);
+    // (By key first, as before: equal objectives keep the configs' key order.)
+    std::map<std::string, const SelectedConfig*> by_key;
+    for (const auto& c : not_passing.configs) by_key.emplace(c.key, &c);
+    for (const auto& [key, config] : by_key) out.push_back(*config);
     std::stable_sort(out.begin(), out.end(),
                      [](const auto& a, const auto& b) { return a.objective < b.objective; });
     const std::size_t keep = step.top > 0 ? step.top : step.fallback_count;

@@ -130,17 +130,16 @@ ReadTrainTrial TrainTrialReader::read(const study::StoredTrial& row) {
   return out;
 }
 
-void apply_summary(TrainTrialView& view, const TrialRunSummary& summary,
+void apply_summary(TrainTrialView& view, TrialRunSummary&& summary,
                    const std::vector<std::string>& sequences) {
   view.runs = summary.runs;
   view.run_seconds = summary.run_seconds;
   view.finished_at = summary.finished_at;
-  view.failure = summary.failure;
-  view.sequence_means.clear();
-  for (const auto& sequence : sequences) {
-    const auto it = summary.sequence_means.find(sequence);
-    view.sequence_means[sequence] = it == summary.sequence_means.end() ? std::nullopt : it->second;
-  }
+  view.failure = std::move(summary.failure);
+  // The stored means, with nullopt for a training sequence they lack (the study file gained
+  // one), so readers can look each sequence up.
+  view.sequence_means = std::move(summary.sequence_means);
+  for (const auto& sequence : sequences) view.sequence_means.try_emplace(sequence, std::nullopt);
 }
 
 }  // namespace slamtune::method

@@ -36,7 +36,7 @@ class TrainTrialReader {
 };
 
 // The view's run fields from a summary; each of `sequences` gets a mean or nullopt.
-void apply_summary(TrainTrialView& view, const TrialRunSummary& summary,
+void apply_summary(TrainTrialView& view, TrialRunSummary&& summary,
                    const std::vector<std::string>& sequences);
 
 }  // namespace slamtune::method

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <stdexcept>
 
@@ -15,42 +16,74 @@ namespace slamtune::report {
 
 namespace {
 
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
+void append_csv_field(std::string& out, std::string_view text) {
+  if (text.find_first_of(",\"\n\r") == std::string_view::npos) {
+    out += text;
+    return;
   }
-  return quoted + "\"";
+  out += '"';
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  out += '"';
 }
 
-void write_file(const std::string& path, const std::string& text) {
+void append_csv_cell(std::string& out, const Cell& cell) {
+  if (const auto* s = std::get_if<std::string>(&cell)) {
+    append_csv_field(out, *s);
+  } else {
+    // Shortest round-trip text: a CSV read back gives the same doubles.
+    append_cell_text(out, cell, 0);
+  }
+}
+
+// The CSV text of `table`, handed to `flush` a megabyte or so at a time: a table of a million
+// rows is written without holding its text.
+void write_csv(const Table& table, const std::function<void(const std::string&)>& flush) {
+  std::string out;
+  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    if (c > 0) out += ',';
+    append_csv_field(out, table.columns[c]);
+  }
+  out += "\n";
+  table.for_each_row([&](const std::vector<Cell>& row) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c > 0) out += ',';
+      append_csv_cell(out, row[c]);
+    }
+    out += "\n";
+    if (out.size() >= (1u << 20)) {
+      flush(out);
+      out.clear();
+    }
+  });
+  flush(out);
+}
+
+std::ofstream open_for_writing(const std::string& path) {
   std::ofstream out(path, std::ios::binary);
   if (!out)
     throw InputError(path, 0, "cannot write file (check the folder exists and is writable)");
-  out << text;
+  return out;
+}
+
+void check_written(const std::ofstream& out, const std::string& path) {
   if (!out) throw InputError(path, 0, "write failed (disk full?)");
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  auto out = open_for_writing(path);
+  out << text;
+  check_written(out, path);
 }
 
 }  // namespace
 
 std::string csv_text(const Table& table) {
-  std::string out;
-  for (std::size_t c = 0; c < table.columns.size(); ++c) {
-    if (c > 0) out += ',';
-    out += csv_field(table.columns[c]);
-  }
-  out += "\n";
-  for (const auto& row : table.rows) {
-    for (std::size_t c = 0; c < row.size(); ++c) {
-      // Shortest round-trip text: a CSV read back gives the same doubles.
-      if (c > 0) out += ',';
-      out += csv_field(cell_text(row[c], 0));
-    }
-    out += "\n";
-  }
-  return out;
+  std::string text;
+  write_csv(table, [&](const std::string& part) { text += part; });
+  return text;
 }
 
 std::vector<std::string> write_csv_tables(const std::vector<Table>& tables,
@@ -61,7 +94,11 @@ std::vector<std::string> write_csv_tables(const std::vector<Table>& tables,
   std::vector<std::string> paths;
   for (const auto& table : tables) {
     const std::string path = (std::filesystem::path(dir) / (table.name + ".csv")).string();
-    write_file(path, csv_text(table));
+    auto out = open_for_writing(path);
+    write_csv(table, [&](const std::string& part) {
+      out.write(part.data(), static_cast<std::streamsize>(part.size()));
+    });
+    check_written(out, path);
     paths.push_back(path);
   }
   return paths;
@@ -98,11 +135,22 @@ void write_xlsx(const std::vector<Table>& tables, const std::string& path) {
                            nullptr);
     }
     worksheet_freeze_panes(ws, 1, 0);
-    for (std::size_t r = 0; r < table.rows.size(); ++r) {
-      const auto row = static_cast<lxw_row_t>(r + 1);
-      for (std::size_t c = 0; c < table.rows[r].size(); ++c) {
+    // A sheet holds 1,048,576 rows (the header is one); libxlsxwriter drops cells past that
+    // without a word, so a longer table is refused instead of cut.
+    constexpr std::size_t kSheetRows = 1'048'576;
+    if (table.row_count() + 1 > kSheetRows) {
+      workbook_close(workbook);
+      throw InputError(path, 0,
+                       fmt::format("table '{}' has {} rows, more than a sheet holds ({}): use "
+                                   "--format csv",
+                                   table.name, table.row_count(), kSheetRows - 1));
+    }
+    lxw_row_t row = 0;
+    table.for_each_row([&](const std::vector<Cell>& cells) {
+      ++row;
+      for (std::size_t c = 0; c < cells.size(); ++c) {
         const auto col = static_cast<lxw_col_t>(c);
-        const Cell& cell = table.rows[r][c];
+        const Cell& cell = cells[c];
         if (const auto* d = std::get_if<double>(&cell)) {
           worksheet_write_number(ws, row, col, *d, nullptr);
         } else if (const auto* i = std::get_if<std::int64_t>(&cell)) {
@@ -111,7 +159,7 @@ void write_xlsx(const std::vector<Table>& tables, const std::string& path) {
           worksheet_write_string(ws, row, col, s->c_str(), nullptr);
         }
       }
-    }
+    });
   }
   const lxw_error error = workbook_close(workbook);
   if (error != LXW_NO_ERROR) {
@@ -123,7 +171,7 @@ nlohmann::json tables_json(const std::vector<Table>& tables) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& table : tables) {
     nlohmann::json rows = nlohmann::json::array();
-    for (const auto& row : table.rows) {
+    table.for_each_row([&](const std::vector<Cell>& row) {
       nlohmann::json cells = nlohmann::json::array();
       for (const auto& cell : row) {
         std::visit(
@@ -138,7 +186,7 @@ nlohmann::json tables_json(const std::vector<Table>& tables) {
             cell);
       }
       rows.push_back(std::move(cells));
-    }
+    });
     out.push_back(
         {{"name", table.name}, {"title", table.title}, {"columns", table.columns}, {"rows", rows}});
   }

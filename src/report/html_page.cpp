@@ -137,11 +137,11 @@ std::string render_table(const Table& table) {
   out += "<thead><tr>";
   for (const auto& c : table.columns) out += "<th>" + html_escape(c) + "</th>";
   out += "</tr></thead><tbody>\n";
-  for (const auto& row : table.rows) {
+  table.for_each_row([&](const std::vector<Cell>& row) {
     out += "<tr>";
     for (const auto& cell : row) out += render_cell(cell);
     out += "</tr>\n";
-  }
+  });
   return out + "</tbody></table></div>\n";
 }
 

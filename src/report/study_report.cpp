@@ -379,15 +379,14 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
       s.paragraphs.push_back(fmt::format(
           "{} ({}): {} trials, {} runs, {:.0f} s of run time{}.", train.name, train.optimizer,
           train.trials.size(), train.runs, train.run_seconds, train.done ? "" : " (not finished)"));
-      auto table = train_table(train);
       // The page shows the best trials first; the exports keep the optimiser's order.
-      std::stable_sort(table.rows.begin(), table.rows.end(), [](const auto& a, const auto& b) {
-        const auto* x = std::get_if<double>(&a[5]);
-        const auto* y = std::get_if<double>(&b[5]);
-        if (x && y) return *x < *y;
-        return x != nullptr && y == nullptr;
-      });
-      s.tables.push_back(cut(std::move(table), options.max_rows_in_page, notes));
+      s.tables.push_back(best_trials_table(train, options.max_rows_in_page));
+      if (train.trials.size() > options.max_rows_in_page) {
+        notes.push_back(
+            fmt::format("Table train_{} shows its {} best of {} trials; the exports "
+                        "hold all.",
+                        train.name, options.max_rows_in_page, train.trials.size()));
+      }
     }
     page.sections.push_back(std::move(s));
   }

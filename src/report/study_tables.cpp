@@ -1,6 +1,7 @@
 #include "report/study_tables.hpp"
 
 #include <algorithm>
+#include <numeric>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -84,19 +85,52 @@ Table sensitivity_points_table(const method::SensitivityResult& s) {
   return t;
 }
 
-Table train_table(const method::TrainResult& train) {
-  Table t{"train_" + train.name,
+namespace {
+
+Table train_table_head(const method::TrainResult& train) {
+  return {"train_" + train.name,
           fmt::format("Training '{}' ({}) on {}", train.name, train.optimizer,
                       fmt::join(train.sequences, ", ")),
           {"trial", "group", "stage", "confirms", "frames_fraction", "repeats", "objective", "runs",
            "run_seconds", "failure", "config"},
           {}};
-  for (const auto& trial : train.trials) {
-    t.add_row({Cell{trial.optimizer_id}, Cell{std::int64_t{trial.group}},
-               Cell{std::int64_t{trial.stage}}, text(trial.confirms ? "yes" : "no"),
-               trial.frames_fraction, Cell{trial.repeats}, optional_number(trial.objective),
-               count(trial.runs), trial.run_seconds, text(trial.failure),
-               text(config_key(trial.config))});
+}
+
+void train_row(const method::TrainTrialView& trial, std::vector<Cell>& row) {
+  row.assign({Cell{trial.optimizer_id}, Cell{std::int64_t{trial.group}},
+              Cell{std::int64_t{trial.stage}}, text(trial.confirms ? "yes" : "no"),
+              trial.frames_fraction, Cell{trial.repeats}, optional_number(trial.objective),
+              count(trial.runs), trial.run_seconds, text(trial.failure),
+              text(config_key(trial.config))});
+}
+
+}  // namespace
+
+Table train_table(const method::TrainResult& train) {
+  Table t = train_table_head(train);
+  t.generated = train.trials.size();
+  t.generate = [&train](std::size_t i, std::vector<Cell>& row) { train_row(train.trials[i], row); };
+  return t;
+}
+
+Table best_trials_table(const method::TrainResult& train, std::size_t count) {
+  std::vector<std::size_t> order(train.trials.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  const auto better = [&](std::size_t a, std::size_t b) {
+    const auto& x = train.trials[a].objective;
+    const auto& y = train.trials[b].objective;
+    if (x && y) return *x < *y || (*x == *y && a < b);
+    if (x || y) return x.has_value();
+    return a < b;
+  };
+  count = std::min(count, order.size());
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(count), order.end(),
+                    better);
+  Table t = train_table_head(train);
+  for (std::size_t k = 0; k < count; ++k) {
+    std::vector<Cell> row;
+    train_row(train.trials[order[k]], row);
+    t.add_row(std::move(row));
   }
   return t;
 }

@@ -19,7 +19,11 @@ Table baseline_table(const method::BaselineResult& baseline);
 Table baseline_runs_table(const method::BaselineResult& baseline);
 Table sensitivity_table(const method::SensitivityResult& sensitivity);
 Table sensitivity_points_table(const method::SensitivityResult& sensitivity);
+// Every trial in the optimiser's order. Its rows are made on demand (a step can hold a million
+// trials), from `train`, which must outlive the table.
 Table train_table(const method::TrainResult& train);
+// The `count` best trials, lowest objective first (then those without one, in order).
+Table best_trials_table(const method::TrainResult& train, std::size_t count);
 Table incumbents_table(const method::TrainResult& train);
 // Every main effect, then every pair, largest ATE share first: fraction of the variance (mean
 // and std over trees) of log ATE and of the failures; empty cells where nothing was decomposed.

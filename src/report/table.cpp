@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 namespace slamtune::report {
@@ -15,19 +16,41 @@ void Table::add_row(std::vector<Cell> row) {
   rows.push_back(std::move(row));
 }
 
-std::string cell_text(const Cell& cell, int precision) {
-  struct Visitor {
-    int precision;
-    std::string operator()(std::monostate) const { return {}; }
-    std::string operator()(const std::string& s) const { return s; }
-    std::string operator()(double d) const {
-      if (std::isnan(d)) return "nan";
-      if (precision <= 0) return fmt::format("{}", d);  // shortest text that reads back exactly
-      return fmt::format("{:.{}g}", d, precision);
+void Table::for_each_row(const std::function<void(const std::vector<Cell>&)>& visit) const {
+  for (const auto& row : rows) visit(row);
+  std::vector<Cell> row;
+  for (std::size_t i = 0; i < generated; ++i) {
+    row.clear();
+    generate(i, row);
+    if (row.size() != columns.size()) {
+      throw std::invalid_argument(fmt::format("table {}: generated row {} of {} cells, {} columns",
+                                              name, i, row.size(), columns.size()));
     }
-    std::string operator()(std::int64_t i) const { return std::to_string(i); }
-  };
-  return std::visit(Visitor{precision}, cell);
+    visit(row);
+  }
+}
+
+void append_cell_text(std::string& out, const Cell& cell, int precision) {
+  auto to = std::back_inserter(out);
+  if (const auto* d = std::get_if<double>(&cell)) {
+    if (std::isnan(*d)) {
+      out += "nan";
+    } else if (precision <= 0) {
+      fmt::format_to(to, "{}", *d);  // shortest text that reads back exactly
+    } else {
+      fmt::format_to(to, "{:.{}g}", *d, precision);
+    }
+  } else if (const auto* i = std::get_if<std::int64_t>(&cell)) {
+    fmt::format_to(to, "{}", *i);
+  } else if (const auto* s = std::get_if<std::string>(&cell)) {
+    out += *s;
+  }
+}
+
+std::string cell_text(const Cell& cell, int precision) {
+  std::string out;
+  append_cell_text(out, cell, precision);
+  return out;
 }
 
 }  // namespace slamtune::report

@@ -331,6 +331,15 @@ std::vector<TrialRecord> PostgresStorage::list_trials(StudyId study,
   });
 }
 
+std::int64_t PostgresStorage::count_trials(StudyId study, const std::string& step) {
+  std::lock_guard lock(mutex_);
+  return transact<pqxx::nontransaction>("counting trials", [&](pqxx::transaction_base& tx, bool) {
+    return tx
+        .exec_params1("SELECT count(*) FROM trials WHERE study_id=$1 AND step=$2", study, step)[0]
+        .as<std::int64_t>();
+  });
+}
+
 void PostgresStorage::visit_stored_trials(StudyId study, const std::string& step,
                                           const std::function<void(const StoredTrial&)>& visit) {
   std::lock_guard lock(mutex_);

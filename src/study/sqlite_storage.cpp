@@ -204,6 +204,9 @@ SqliteStorage::SqliteStorage(const std::string& path, sqlite::Access access)
             return path;
           }(),
           access) {
+  // Reads of a large study (a step of a million trials) map the file instead of a pread per
+  // page: a third of an export's time went to those calls (perf, bench/read_scale.sh).
+  if (path != ":memory:") db_.exec("PRAGMA mmap_size=4294967296");
   if (access == sqlite::Access::read_only) {
     check_schema_read_only();
     find_dashboard_indexes();
@@ -385,6 +388,14 @@ std::vector<TrialRecord> SqliteStorage::list_trials(StudyId study,
   return trials;
 }
 
+std::int64_t SqliteStorage::count_trials(StudyId study, const std::string& step) {
+  std::lock_guard lock(mutex_);
+  Statement count(db_, "SELECT count(*) FROM trials WHERE study_id=? AND step=?");
+  count.bind(1, study).bind(2, step);
+  count.step();
+  return count.int64(0);
+}
+
 void SqliteStorage::visit_stored_trials(StudyId study, const std::string& step,
                                         const std::function<void(const StoredTrial&)>& visit) {
   std::lock_guard lock(mutex_);
@@ -547,8 +558,14 @@ void SqliteStorage::visit_runs(StudyId study, const RunFilter& filter,
   std::lock_guard lock(mutex_);
   // A filter not asked for is "?N IS NULL" (true), not "(?N IS NULL OR ...)": an OR keeps
   // SQLite from the index of the filter that is asked for (a trial's runs: runs_by_trial).
-  Statement select(db_, std::string("SELECT ") + kRunColumns +
-                            " FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=?1 " +
+  // A step's runs are found from its trials (trials_by_step, then runs_by_trial; CROSS JOIN
+  // fixes that order): without statistics SQLite otherwise went through every run of the study
+  // and looked up its trial, 1.2 s for the baseline's 12 runs of a study of a million.
+  const std::string from =
+      filter.step ? " FROM trials t CROSS JOIN runs r ON r.trial_id = t.id "
+                    "WHERE t.study_id=?1 AND r.study_id=?1 "
+                  : " FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=?1 ";
+  Statement select(db_, std::string("SELECT ") + kRunColumns + from +
                             (filter.trial ? "AND r.trial_id=?2 " : "AND ?2 IS NULL ") +
                             (filter.step ? "AND t.step=?3 " : "AND ?3 IS NULL ") +
                             (filter.state ? "AND r.state=?4 " : "AND ?4 IS NULL ") +

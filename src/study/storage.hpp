@@ -270,6 +270,8 @@ class Storage {
   // call this storage.
   virtual void visit_stored_trials(StudyId study, const std::string& step,
                                    const std::function<void(const StoredTrial&)>& visit) = 0;
+  // How many trials `step` has (a reader reserves its views once instead of growing them).
+  virtual std::int64_t count_trials(StudyId study, const std::string& step) = 0;
 
   // --- the driver's batches: what it writes and reads for each batch of asks, in a few round
   // trips instead of a few per trial. Each means the same as the single call for every

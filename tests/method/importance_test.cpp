@@ -149,6 +149,25 @@ TEST_F(StudyImportance, FindsTheMainEffectTheInteractionAndWhatCrashes) {
   for (const auto* other : {"a", "u", "v"}) EXPECT_LT(main_share(failure, other), 0.05);
 }
 
+TEST_F(StudyImportance, ALargeStepIsDecomposedOnARandomSubsetWithTheSameAnswer) {
+  ImportanceOptions options;
+  options.max_points = 400;  // of 1,000 trials, about 850 successful
+  const auto importance = study_importance(file, results, "", options);
+  EXPECT_EQ(importance.trials, 1000u);
+  ASSERT_TRUE(importance.ate.decomposed()) << importance.ate.unavailable;
+  EXPECT_EQ(importance.ate.points, 400u);
+  EXPECT_NE(importance.ate.response.find("(a random 400 of them)"), std::string::npos)
+      << importance.ate.response;
+  EXPECT_EQ(importance.failure.points, 400u);
+  // The same ranking as on every trial (FindsTheMainEffect...), with a coarser fit.
+  EXPECT_NEAR(main_share(importance.ate, "a"), 0.64, 0.12);
+  EXPECT_EQ(largest_first(importance.ate.interactions).front()->label(), "u x v");
+  EXPECT_GT(main_share(importance.failure, "c"), 0.7);
+  // The subset depends on the seed only: the same call gives the same fractions.
+  const auto again = study_importance(file, results, "", options);
+  EXPECT_EQ(main_share(again.ate, "a"), main_share(importance.ate, "a"));
+}
+
 TEST_F(StudyImportance, TheVerdictSaysWhatTheSweepMissed) {
   ASSERT_TRUE(results.sensitivity);
   const auto importance = study_importance(file, results, "rs");

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -80,8 +81,31 @@ TEST_F(StudyReport, TablesCoverEveryStep) {
   const auto baseline = baseline_table(*results.baseline);
   ASSERT_EQ(baseline.rows.size(), 3u);
   EXPECT_EQ(std::get<std::int64_t>(baseline.rows[0][1]), 8);
+  const auto& trials = results.trains[0].trials;
   const auto train = train_table(results.trains[0]);
-  EXPECT_EQ(train.rows.size(), 24u);  // 8 x 3 generations
+  EXPECT_EQ(train.row_count(), 24u);  // 8 x 3 generations
+  std::size_t i = 0;
+  train.for_each_row([&](const std::vector<Cell>& row) {
+    EXPECT_EQ(std::get<std::int64_t>(row[0]), trials[i].optimizer_id);
+    if (trials[i].objective) {
+      EXPECT_EQ(std::get<double>(row[6]), *trials[i].objective);
+    }
+    EXPECT_EQ(std::get<std::int64_t>(row[7]), static_cast<std::int64_t>(trials[i].runs));
+    ++i;
+  });
+  EXPECT_EQ(i, 24u);
+  // The page's table: the best trials first, by objective.
+  const auto best = best_trials_table(results.trains[0], 5);
+  ASSERT_EQ(best.row_count(), 5u);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& t : trials) {
+    if (t.objective) lowest = std::min(lowest, *t.objective);
+  }
+  EXPECT_EQ(std::get<double>(best.rows[0][6]), lowest);
+  for (std::size_t k = 1; k < best.rows.size(); ++k) {
+    EXPECT_LE(std::get<double>(best.rows[k - 1][6]), std::get<double>(best.rows[k][6]));
+  }
+  EXPECT_EQ(best_trials_table(results.trains[0], 100).row_count(), 24u);
 }
 
 TEST_F(StudyReport, PageIsSelfContainedAndFiguresExistInBothFormats) {
