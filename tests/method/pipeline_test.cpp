@@ -10,6 +10,7 @@
 
 #include "core/input_error.hpp"
 #include "core/statistics.hpp"
+#include "method/trial_run_summary.hpp"
 #include "model_executor.hpp"
 
 namespace slamtune::method {
@@ -173,6 +174,62 @@ TEST_F(PipelineTest, SeveralTrainingSequencesAreNormalisedByTheDefault) {
          *trial.sequence_means.at("big") / baseline.at("big").summary.interval.mean) /
         2.0;
     EXPECT_NEAR(*trial.objective, expected, 1e-12);
+  }
+}
+
+TEST_F(PipelineTest, ATrainStepReadsTheSameFromItsStoredSummariesAsFromItsRuns) {
+  // Two training sequences, so each trial has two means.
+  std::string text = std::string(kStudy).replace(kStudy.find("sequences: [train], optimizer"),
+                                                 std::string("sequences: [train]").size(),
+                                                 "sequences: [train, big]");
+  for (std::size_t at; (at = text.find("sequences: [test-a, big]")) != std::string::npos;)
+    text.replace(at, std::string("sequences: [test-a, big]").size(), "sequences: [test-a]");
+  file = parse_study_file(text, "/tmp/model.yaml");
+  Pipeline(file, model_setup(), *storage, *executor, log, false).run();
+  const auto& step = std::get<TrainStep>(file.steps[2]);
+  const auto study = storage->find_study(file.name)->id;
+  const auto summarized = collect_train(step, *storage, study);
+  ASSERT_GE(summarized.trials.size(), 15u);  // a budget of 30 runs, 2 per trial
+  // Every told trial carries its runs' summary, and it counts the runs storage holds.
+  std::vector<study::TrialStateChange> strip;
+  for (const auto& trial : storage->list_trials(study, std::string("rs"))) {
+    ASSERT_TRUE(trial.attributes.contains(kRunsSummaryAttribute)) << trial.key;
+    study::RunFilter filter;
+    filter.trial = trial.id;
+    EXPECT_EQ(trial.attributes[kRunsSummaryAttribute]["runs"].get<std::size_t>(),
+              storage->list_runs(study, filter).size());
+    auto attributes = trial.attributes;
+    attributes.erase(kRunsSummaryAttribute);
+    strip.push_back({trial.id, trial.state, trial.objective, attributes});
+  }
+  // A study stored before summaries were (or a trial still running) is read from its runs, to
+  // the same views.
+  storage->set_trial_states(strip);
+  const auto from_runs = collect_train(step, *storage, study);
+  ASSERT_EQ(from_runs.trials.size(), summarized.trials.size());
+  EXPECT_EQ(from_runs.runs, 2 * summarized.trials.size());
+  EXPECT_EQ(from_runs.runs, summarized.runs);
+  EXPECT_EQ(from_runs.run_seconds, summarized.run_seconds);
+  EXPECT_EQ(from_runs.started_at, summarized.started_at);
+  EXPECT_GT(summarized.started_at, 0.0);
+  for (std::size_t i = 0; i < summarized.trials.size(); ++i) {
+    const auto& a = summarized.trials[i];
+    const auto& b = from_runs.trials[i];
+    EXPECT_EQ(a.optimizer_id, b.optimizer_id);
+    EXPECT_EQ(a.config, b.config);
+    EXPECT_EQ(a.objective, b.objective);
+    EXPECT_EQ(a.runs, b.runs);
+    EXPECT_EQ(a.run_seconds, b.run_seconds);
+    EXPECT_EQ(a.finished_at, b.finished_at);
+    EXPECT_EQ(a.failure, b.failure);
+    EXPECT_EQ(a.sequence_means, b.sequence_means);
+    ASSERT_EQ(a.sequence_means.size(), 2u);
+    if (a.objective) {  // a successful trial has a mean on both sequences
+      EXPECT_TRUE(a.sequence_means.at("big").has_value());
+      EXPECT_TRUE(a.sequence_means.at("train").has_value());
+    } else {
+      EXPECT_FALSE(a.failure.empty());
+    }
   }
 }
 
