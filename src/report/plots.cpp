@@ -100,6 +100,20 @@ void plot_convergence(const std::vector<method::TrainResult>& trains, std::size_
     }
     if (best.empty()) continue;
     any = true;
+    // The line is flat between improvements: only the ends of each flat stretch are drawn, the
+    // same picture from a handful of points instead of one per trial (a million in a big step).
+    std::vector<double> line_runs, line_seconds, line_best;
+    for (std::size_t i = 0; i < best.size(); ++i) {
+      const bool end =
+          i == 0 || i + 1 == best.size() || best[i] != best[i - 1] || best[i] != best[i + 1];
+      if (!end) continue;
+      line_runs.push_back(runs[i]);
+      line_seconds.push_back(seconds[i]);
+      line_best.push_back(best[i]);
+    }
+    runs = std::move(line_runs);
+    seconds = std::move(line_seconds);
+    best = std::move(line_best);
     const std::string label = fmt::format("{} ({})", train.name, train.optimizer);
     by_runs.line(runs, best, {.color = plot::palette(t), .width = 2.0}, label);
     by_time.line(seconds, best, {.color = plot::palette(t), .width = 2.0}, label);
