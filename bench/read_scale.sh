@@ -91,5 +91,8 @@ if [[ " $backends " == *" postgresql "* ]]; then
   "$bin/slamtune" study run "$work/study.yaml" --quiet --work "$work/runs-pg" >/dev/null
   clone_sql "jsonb_set(t.attributes::jsonb, '{optimizer_id}', to_jsonb(100000 + g))::text" |
     psql "$url" -q
+  # A study grows slowly and autovacuum keeps up; a million rows inserted at once would be
+  # vacuumed during the measurement instead (export varied by +-1.4 s).
+  psql "$url" -qc "VACUUM ANALYZE"
   measure "PostgreSQL, $runs runs"
 fi
