@@ -54,6 +54,16 @@ StudyFile with_training(const std::string& optimizer_and_budget) {
   return parse_study_file(text, "/tmp/model.yaml");
 }
 
+// kStudy training on big too; the test steps keep to test-a, the sequence training never saw.
+StudyFile training_on_train_and_big() {
+  std::string text = std::string(kStudy).replace(kStudy.find("sequences: [train], optimizer"),
+                                                 std::string("sequences: [train]").size(),
+                                                 "sequences: [train, big]");
+  for (std::size_t at; (at = text.find("sequences: [test-a, big]")) != std::string::npos;)
+    text.replace(at, std::string("sequences: [test-a, big]").size(), "sequences: [test-a]");
+  return parse_study_file(text, "/tmp/model.yaml");
+}
+
 class PipelineTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -156,13 +166,7 @@ TEST_F(PipelineTest, ResumeRunsNothingTwiceAndAFreshStartIsRefused) {
 }
 
 TEST_F(PipelineTest, SeveralTrainingSequencesAreNormalisedByTheDefault) {
-  // Training on big too: the test steps keep to test-a, the sequence training never saw.
-  std::string text = std::string(kStudy).replace(kStudy.find("sequences: [train], optimizer"),
-                                                 std::string("sequences: [train]").size(),
-                                                 "sequences: [train, big]");
-  for (std::size_t at; (at = text.find("sequences: [test-a, big]")) != std::string::npos;)
-    text.replace(at, std::string("sequences: [test-a, big]").size(), "sequences: [test-a]");
-  file = parse_study_file(text, "/tmp/model.yaml");
+  file = training_on_train_and_big();
   Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
   pipeline.run();
   const auto results = collect_results(file, *storage);
@@ -178,13 +182,7 @@ TEST_F(PipelineTest, SeveralTrainingSequencesAreNormalisedByTheDefault) {
 }
 
 TEST_F(PipelineTest, ATrainStepReadsTheSameFromItsStoredSummariesAsFromItsRuns) {
-  // Two training sequences, so each trial has two means.
-  std::string text = std::string(kStudy).replace(kStudy.find("sequences: [train], optimizer"),
-                                                 std::string("sequences: [train]").size(),
-                                                 "sequences: [train, big]");
-  for (std::size_t at; (at = text.find("sequences: [test-a, big]")) != std::string::npos;)
-    text.replace(at, std::string("sequences: [test-a, big]").size(), "sequences: [test-a]");
-  file = parse_study_file(text, "/tmp/model.yaml");
+  file = training_on_train_and_big();  // two training sequences: each trial has two means
   Pipeline(file, model_setup(), *storage, *executor, log, false).run();
   const auto& step = std::get<TrainStep>(file.steps[2]);
   const auto study = storage->find_study(file.name)->id;
