@@ -95,34 +95,35 @@ ReadTrainTrial TrainTrialReader::read(const study::StoredTrial& row) {
       }
     }
     view.optimizer_id = -1;
-    if (!row.attributes.empty()) {
+    // A trial written with {} attributes stores null (parse_json_column reads both as {}).
+    if (!row.attributes.empty() && row.attributes != "null") {
       auto doc = parser_->iterate(row.attributes);
-      // A trial written with {} attributes stores null (parse_json_column reads both as {}).
-      if (doc.type().value() == od::json_type::object) {
-        for (auto field : doc.get_object()) {
-          const std::string_view key = field.unescaped_key().value();
-          od::value value = field.value();
-          if (key == "optimizer_id") {
-            view.optimizer_id = integer(value);
-          } else if (key == "frames_fraction") {
-            view.frames_fraction = number(value);
-          } else if (key == "repeats") {
-            view.repeats = integer(value);
-          } else if (key == "group") {
-            view.group = static_cast<int>(integer(value));
-          } else if (key == "stage") {
-            view.stage = static_cast<int>(integer(value));
-          } else if (key == "confirms") {
-            view.confirms = value.get_bool().value();
-          } else if (key == kRunsSummaryAttribute) {
-            out.summary = summary_of(value.get_object().value());
-          }
+      for (auto field : doc.get_object()) {
+        const std::string_view key = field.unescaped_key().value();
+        od::value value = field.value();
+        if (key == "optimizer_id") {
+          view.optimizer_id = integer(value);
+        } else if (key == "frames_fraction") {
+          view.frames_fraction = number(value);
+        } else if (key == "repeats") {
+          view.repeats = integer(value);
+        } else if (key == "group") {
+          view.group = static_cast<int>(integer(value));
+        } else if (key == "stage") {
+          view.stage = static_cast<int>(integer(value));
+        } else if (key == "confirms") {
+          view.confirms = value.get_bool().value();
+        } else if (key == kRunsSummaryAttribute) {
+          out.summary = summary_of(value.get_object().value());
         }
       }
     }
   } catch (const simdjson::simdjson_error& e) {
     throw std::invalid_argument(
         fmt::format("trial '{}' (number {}): unreadable JSON ({})", row.key, row.number, e.what()));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(
+        fmt::format("trial '{}' (number {}): {}", row.key, row.number, e.what()));
   }
   view.finished =
       row.state == study::TrialState::complete || row.state == study::TrialState::failed;

@@ -1,0 +1,98 @@
+#include "method/train_trial_reader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace slamtune::method {
+namespace {
+
+// The row's views point into `config` and `attributes`, which must outlive it.
+study::StoredTrial row_of(const std::string& config, const std::string& attributes) {
+  study::StoredTrial row;
+  row.id = 7;
+  row.number = 3;
+  row.key = "trial/5";
+  row.config = config;
+  row.attributes = attributes;
+  row.state = study::TrialState::complete;
+  row.objective = 0.25;
+  return row;
+}
+
+TEST(TrainTrialReader, ReadsWhatThePipelineStores) {
+  const std::string config = R"({"b":true,"k":3,"mode":"fast","x":0.125})";
+  const std::string attributes =
+      R"({"confirms":true,"frames_fraction":0.5,"group":2,"optimizer_id":5,"repeats":3,)"
+      R"("resource":0.5,"stage":1,"runs_summary":{"failure":"","finished_at":20.5,)"
+      R"("run_seconds":1.75,"runs":3,"sequence_means":{"a":0.2,"b":null},"started_at":10.0}})";
+  TrainTrialReader reader;
+  const auto read = reader.read(row_of(config, attributes));
+  const auto& view = read.view;
+  EXPECT_EQ(view.config, (Config{{"b", ParamValue{true}},
+                                 {"k", ParamValue{std::int64_t{3}}},
+                                 {"mode", ParamValue{std::string("fast")}},
+                                 {"x", ParamValue{0.125}}}));
+  EXPECT_EQ(view.optimizer_id, 5);
+  EXPECT_EQ(view.frames_fraction, 0.5);
+  EXPECT_EQ(view.repeats, 3);
+  EXPECT_EQ(view.group, 2);
+  EXPECT_EQ(view.stage, 1);
+  EXPECT_TRUE(view.confirms);
+  EXPECT_TRUE(view.finished);
+  EXPECT_EQ(view.objective, 0.25);
+  ASSERT_TRUE(read.summary.has_value());
+  EXPECT_EQ(read.summary->runs, 3u);
+  EXPECT_EQ(read.summary->run_seconds, 1.75);
+  EXPECT_EQ(read.summary->started_at, 10.0);
+  EXPECT_EQ(read.summary->finished_at, 20.5);
+  EXPECT_EQ(read.summary->sequence_means.at("a"), 0.2);
+  EXPECT_FALSE(read.summary->sequence_means.at("b").has_value());
+
+  // Applied to the view, every training sequence gets a mean or nullopt.
+  auto applied = view;
+  auto summary = *read.summary;
+  apply_summary(applied, std::move(summary), {"a", "b", "c"});
+  EXPECT_EQ(applied.runs, 3u);
+  EXPECT_EQ(applied.finished_at, 20.5);
+  EXPECT_EQ(applied.sequence_means.at("a"), 0.2);
+  EXPECT_FALSE(applied.sequence_means.at("c").has_value());
+}
+
+TEST(TrainTrialReader, ATrialWithoutSummaryOrAttributesReadsWithDefaults) {
+  TrainTrialReader reader;
+  const std::string config = R"({"x":1.5})";  // the row's views point into it
+  for (const std::string attributes : {"", "null", "{}"}) {
+    auto row = row_of(config, attributes);
+    row.state = study::TrialState::failed;
+    const auto read = reader.read(row);
+    EXPECT_FALSE(read.summary.has_value()) << attributes;
+    EXPECT_EQ(read.view.optimizer_id, -1);
+    EXPECT_EQ(read.view.frames_fraction, 1.0);
+    EXPECT_TRUE(read.view.finished);
+    EXPECT_FALSE(read.view.objective.has_value());  // failed: no objective whatever is stored
+  }
+}
+
+TEST(TrainTrialReader, MalformedJsonNamesTheTrial) {
+  TrainTrialReader reader;
+  const auto message = [&](const std::string& config, const std::string& attributes) {
+    try {
+      reader.read(row_of(config, attributes));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  for (const auto& [config, attributes] : {std::pair<std::string, std::string>{R"({"x":)", "{}"},
+                                           {R"({"x":[1,2]})", "{}"},
+                                           {R"({"x":1})", R"({"optimizer_id":"five"})"},
+                                           {R"({"x":1})", R"({"runs_summary":{"runs":)"}}) {
+    const auto text = message(config, attributes);
+    EXPECT_NE(text.find("trial 'trial/5' (number 3)"), std::string::npos)
+        << config << " " << attributes << ": " << text;
+  }
+}
+
+}  // namespace
+}  // namespace slamtune::method
