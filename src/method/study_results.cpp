@@ -175,21 +175,19 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   // A train step can hold a million trials: each is read from its row with the summary of its
   // runs the pipeline stored when it told the trial, so reading a step costs its trials, not
   // its runs. Only trials without one (running, or stored by an older slamtune) read runs.
-  std::vector<study::TrialId> unsummarized;
-  std::map<study::TrialId, std::size_t> view_of;  // of the unsummarized trials
+  std::map<study::TrialId, std::size_t> view_of;  // trials stored without a summary -> view
   TrainTrialReader reader;
-  double started_at = 0.0;
+  double started_at = 0.0;  // the step's earliest run start, 0 while none started
+  const auto note_start = [&](double start) {
+    if (start > 0 && (started_at == 0.0 || start < started_at)) started_at = start;
+  };
   result.trials.reserve(static_cast<std::size_t>(storage.count_trials(study, step.name)));
   storage.visit_stored_trials(study, step.name, [&](const study::StoredTrial& row) {
     auto read = reader.read(row);
     if (read.summary) {
-      const double first_start = read.summary->started_at;
+      note_start(read.summary->started_at);
       apply_summary(read.view, std::move(*read.summary), step.sequences);
-      if (first_start > 0 && (started_at == 0.0 || first_start < started_at)) {
-        started_at = first_start;
-      }
     } else {
-      unsummarized.push_back(row.id);
       view_of[row.id] = result.trials.size();
     }
     result.trials.push_back(std::move(read.view));
@@ -201,9 +199,11 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   // A few trials (a batch in flight): their runs by id. Many (an older study): one pass over
   // the step's runs, streamed.
   constexpr std::size_t kByIdUpTo = 2'000;
-  if (unsummarized.size() <= kByIdUpTo) {
-    if (!unsummarized.empty()) {
-      for (const auto& run : storage.runs_of_trials(study, unsummarized)) add(run);
+  if (view_of.size() <= kByIdUpTo) {
+    if (!view_of.empty()) {
+      std::vector<study::TrialId> ids;
+      for (const auto& [trial, at] : view_of) ids.push_back(trial);
+      for (const auto& run : storage.runs_of_trials(study, ids)) add(run);
     }
   } else {
     study::RunFilter filter;
@@ -212,11 +212,8 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   }
   for (const auto& [trial, at] : view_of) {
     auto summary = builders[trial].finish(step.sequences);
-    const double first_start = summary.started_at;
+    note_start(summary.started_at);
     apply_summary(result.trials[at], std::move(summary), step.sequences);
-    if (first_start > 0 && (started_at == 0.0 || first_start < started_at)) {
-      started_at = first_start;
-    }
   }
   result.started_at = started_at;
   for (const auto& view : result.trials) {
