@@ -62,9 +62,12 @@ std::vector<StepSummary> PostgresStorage::step_summaries(StudyId study) {
     // grouped by trial first: at 1,000,000 trials the per-trial groups were most of the time.
     // The join reads every run of the study once; the memory lets its hash of the trials stay
     // in memory instead of spilling to disk in batches (the server's default is 4 MB).
+    // MATERIALIZED: each CTE runs once. The planner guesses one step, joins the two with a
+    // nested loop and, inlined, would read the runs again for every step (4.1 s instead of
+    // 1.9 s for three steps of 1,000,000 runs).
     tx.exec("SET LOCAL work_mem TO '256MB'");
     for (const auto& row : tx.exec_params(fmt::format(R"sql(
-WITH run_steps AS (
+WITH run_steps AS MATERIALIZED (
   SELECT t.step,
          count(*) FILTER (WHERE r.state IN ('queued','interrupted')) AS queued,
          count(*) FILTER (WHERE r.state='running') AS running,
@@ -74,7 +77,7 @@ WITH run_steps AS (
          max(r.finished_at) AS last_finished,
          max(greatest(r.queued_at, r.started_at, r.finished_at)) AS last_activity
   FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=$1 GROUP BY t.step),
-trial_steps AS (
+trial_steps AS MATERIALIZED (
   SELECT step, count(*) AS trials, min(objective) AS best, max(created_at) AS last_created,
          min(number) AS first_number
   FROM trials WHERE study_id=$1 GROUP BY step)
