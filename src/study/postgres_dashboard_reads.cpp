@@ -68,7 +68,7 @@ std::vector<StepSummary> PostgresStorage::step_summaries(StudyId study) {
     tx.exec("SET LOCAL work_mem TO '256MB'");
     for (const auto& row : tx.exec_params(fmt::format(R"sql(
 WITH run_steps AS MATERIALIZED (
-  SELECT t.step,
+  SELECT r.step,
          count(*) FILTER (WHERE r.state IN ('queued','interrupted')) AS queued,
          count(*) FILTER (WHERE r.state='running') AS running,
          count(*) FILTER (WHERE r.state='finished') AS finished,
@@ -76,7 +76,7 @@ WITH run_steps AS MATERIALIZED (
          min(CASE WHEN r.started_at > 0 THEN r.started_at END) AS first_started,
          max(r.finished_at) AS last_finished,
          max(greatest(r.queued_at, r.started_at, r.finished_at)) AS last_activity
-  FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=$1 GROUP BY t.step),
+  FROM runs r WHERE r.study_id=$1 GROUP BY r.step),
 trial_steps AS MATERIALIZED (
   SELECT step, count(*) AS trials, min(objective) AS best, max(created_at) AS last_created,
          min(number) AS first_number
@@ -114,11 +114,11 @@ std::vector<FailureCause> PostgresStorage::failure_causes(StudyId study,
         for (const auto& row :
              tx.exec_params(fmt::format(R"sql(
 SELECT r.outcome, coalesce(r.cause, ''), count(*), max(r.finished_at)
-FROM runs r JOIN trials t ON t.id = r.trial_id
+FROM runs r
 WHERE r.study_id=$1 AND {1} AND {0}
 GROUP BY r.outcome, coalesce(r.cause, '') ORDER BY count(*) DESC, max(r.finished_at) DESC
 LIMIT $3)sql",
-                                        failed("r."), step ? "t.step=$2" : "$2::text IS NULL"),
+                                        failed("r."), step ? "r.step=$2" : "$2::text IS NULL"),
                             study, step, limit)) {
           FailureCause c;
           c.outcome = target::parse_outcome(text(row[0])).value_or(target::Outcome::crashed);
@@ -252,8 +252,8 @@ void PostgresStorage::visit_runs(StudyId study, const RunFilter& filter,
         transact<pqxx::nontransaction>("listing runs", [&](pqxx::transaction_base& tx, bool) {
           return tx.exec_params(
               std::string("SELECT ") + postgres_rows::kRunColumns +
-                  " FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=$1 "
-                  "AND ($2::bigint IS NULL OR r.trial_id=$2) AND ($3::text IS NULL OR t.step=$3) "
+                  " FROM runs r WHERE r.study_id=$1 "
+                  "AND ($2::bigint IS NULL OR r.trial_id=$2) AND ($3::text IS NULL OR r.step=$3) "
                   "AND ($4::text IS NULL OR r.state=$4) AND r.id > $5 ORDER BY r.id LIMIT $6",
               study, filter.trial, filter.step, state, after, kPage);
         });

@@ -47,9 +47,9 @@ void prepare_all(pqxx::connection& connection) {
                                              "q.state='queued' ORDER BY q.id LIMIT $4 FOR "
                                              "UPDATE SKIP LOCKED"));
   connection.prepare(kClaimOfStep,
-                     claim_statement("SELECT q.id FROM runs q JOIN trials t ON t.id = q.trial_id "
-                                     "WHERE q.study_id=$1 AND q.state='queued' AND t.step=$5 "
-                                     "ORDER BY q.id LIMIT $4 FOR UPDATE OF q SKIP LOCKED"));
+                     claim_statement("SELECT q.id FROM runs q WHERE q.study_id=$1 AND "
+                                     "q.state='queued' AND q.step=$5 ORDER BY q.id LIMIT $4 FOR "
+                                     "UPDATE SKIP LOCKED"));
   connection.prepare(kClaimedWithToken,
                      fmt::format("SELECT {} FROM runs r WHERE r.worker_id=$1 AND "
                                  "r.state='running' AND r.claim_token=$2 ORDER BY r.id",

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <iterator>
 #include <map>
 #include <pqxx/pqxx>
 #include <random>
@@ -103,6 +104,40 @@ CREATE INDEX runs_by_worker ON runs(worker_id, state);
 CREATE INDEX workers_by_study ON workers(study_id);
 )sql";
 
+// What each later version changes, in order. A new database is created at version 2 (kSchema)
+// and then takes every migration, an older one those above its version: the current schema is
+// made one way only. Each runs in the schema check's transaction, under its lock.
+struct Migration {
+  int to_version;
+  const char* sql;
+};
+constexpr Migration kMigrations[] = {
+    // Each run's step, copied from its trial by a trigger when the run is inserted (whatever
+    // inserts it), so that the step summary of `study status` counts a study's runs without
+    // joining a million runs with their trials. A trial's step never changes.
+    {3, R"sql(
+ALTER TABLE runs ADD COLUMN step TEXT;
+UPDATE runs r SET step = t.step FROM trials t WHERE t.id = r.trial_id;
+ALTER TABLE runs ALTER COLUMN step SET NOT NULL;
+CREATE FUNCTION slamtune_run_step() RETURNS trigger LANGUAGE plpgsql AS $$
+BEGIN
+  SELECT t.step INTO NEW.step FROM trials t WHERE t.id = NEW.trial_id;
+  RETURN NEW;
+END $$;
+CREATE TRIGGER runs_step BEFORE INSERT ON runs FOR EACH ROW EXECUTE FUNCTION slamtune_run_step();
+)sql"},
+};
+static_assert(std::size(kMigrations) > 0 &&
+              std::end(kMigrations)[-1].to_version == PostgresStorage::kSchemaVersion);
+
+// Takes a schema of `from_version` (2 or later) to the current one, in `tx`.
+void migrate(pqxx::transaction_base& tx, int from_version) {
+  for (const auto& migration : kMigrations)
+    if (migration.to_version > from_version) tx.exec(migration.sql);
+  tx.exec_params("INSERT INTO slamtune_schema(version) VALUES($1)",
+                 PostgresStorage::kSchemaVersion);
+}
+
 // Any constant: the lock that serialises schema creation between processes starting at once.
 constexpr std::int64_t kSchemaLock = 0x51a3700e;
 
@@ -196,7 +231,7 @@ void PostgresStorage::create_or_check_schema() {
                          "one; create an empty database for slamtune (createdb slamtune)");
       }
       tx.exec(kSchema);
-      tx.exec_params("INSERT INTO slamtune_schema(version) VALUES($1)", kSchemaVersion);
+      migrate(tx, 2);
       return 0;
     }
     const auto version = tx.exec("SELECT max(version) FROM slamtune_schema");
@@ -207,11 +242,20 @@ void PostgresStorage::create_or_check_schema() {
                                    "slamtune reads ({}); use a newer slamtune",
                                    value, kSchemaVersion));
     }
-    if (value < kSchemaVersion) {
+    if (value < 2) {
       throw InputError(url_, 0,
                        fmt::format("has schema version {}, which this slamtune does not "
-                                   "migrate (it starts PostgreSQL storage at version {})",
-                                   value, kSchemaVersion));
+                                   "migrate (it starts PostgreSQL storage at version 2)",
+                                   value));
+    }
+    if (value < kSchemaVersion) {
+      if (options_.read_only)
+        throw InputError(url_, 0,
+                         fmt::format("has schema version {} from an older slamtune, and a "
+                                     "read-only reader does not upgrade it to version {}; run "
+                                     "'slamtune study status' on it once (that upgrades it)",
+                                     value, kSchemaVersion));
+      migrate(tx, value);
     }
     return 0;
   });
@@ -480,8 +524,8 @@ std::vector<RunRecord> PostgresStorage::list_runs(StudyId study, const RunFilter
                      : std::nullopt;
     const auto rows = tx.exec_params(
         std::string("SELECT ") + kRunColumns +
-            " FROM runs r JOIN trials t ON t.id = r.trial_id WHERE r.study_id=$1 "
-            "AND ($2::bigint IS NULL OR r.trial_id=$2) AND ($3::text IS NULL OR t.step=$3) "
+            " FROM runs r WHERE r.study_id=$1 "
+            "AND ($2::bigint IS NULL OR r.trial_id=$2) AND ($3::text IS NULL OR r.step=$3) "
             "AND ($4::text IS NULL OR r.state=$4) ORDER BY r.id",
         study, filter.trial, filter.step, state);
     std::vector<RunRecord> out;

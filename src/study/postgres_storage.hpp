@@ -38,7 +38,8 @@ class PostgresStorage final : public Storage {
   explicit PostgresStorage(const std::string& url, PostgresOptions options = {});
   ~PostgresStorage() override;
 
-  static constexpr int kSchemaVersion = 2;  // the same numbering as SQLite's
+  // Version 2 has the tables of SQLite's version 2; version 3 adds each run's step.
+  static constexpr int kSchemaVersion = 3;
 
   std::string url() const override { return url_; }
   int schema_version() const override { return kSchemaVersion; }

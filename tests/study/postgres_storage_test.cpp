@@ -83,6 +83,74 @@ TEST(PostgresStorage, RefusesWhatIsNotAUsableSlamtuneDatabase) {
   EXPECT_EQ(open_storage(secret)->url().find("hunter2"), std::string::npos);
 }
 
+// A database of schema version 2 (before runs had their step) is upgraded when it is opened:
+// the runs it holds get their trials' steps, and the step summary, failure causes and claims
+// of a step, which read runs.step, answer as they would have.
+TEST(PostgresStorage, UpgradesASchemaVersion2DatabaseWithItsRuns) {
+  const std::string url = PostgresServer::fresh_database();
+  ASSERT_FALSE(url.empty());
+  StudyId study_id = 0;
+  {
+    PostgresStorage storage(url);
+    const auto study = storage.open_study("a", {});
+    study_id = study.id;
+    const auto baseline = storage.add_trial(study.id, TrialSpec{"baseline", {}, "", {}});
+    const auto train = storage.add_trial(study.id, TrialSpec{"rs", {}, "", {}});
+    storage.enqueue_runs(baseline.id, specs(2));
+    storage.enqueue_runs(train.id, specs(3));
+    const auto worker = storage.register_worker(study.id);
+    const auto first = storage.claim_run(study.id, worker.id, std::string("baseline"));
+    ASSERT_TRUE(first.has_value());
+    RunResultRecord crash;
+    crash.outcome = target::Outcome::crashed;
+    crash.cause = "segfault";
+    ASSERT_TRUE(storage.finish_run(first->id, worker.id, crash));
+  }
+  // What version 2 was: no step column on runs, no trigger.
+  PostgresServer::psql(url,
+                       "DROP TRIGGER runs_step ON runs; DROP FUNCTION slamtune_run_step(); "
+                       "ALTER TABLE runs DROP COLUMN step; DELETE FROM slamtune_schema; "
+                       "INSERT INTO slamtune_schema(version) VALUES (2)");
+
+  // A read-only reader (the dashboard) does not write the upgrade; it says what does.
+  PostgresOptions read_only;
+  read_only.read_only = true;
+  try {
+    PostgresStorage reader(url, read_only);
+    ADD_FAILURE() << "a read-only reader opened a version 2 database";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("schema version 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("study status"), std::string::npos) << e.what();
+  }
+
+  PostgresStorage storage(url);
+  EXPECT_EQ(PostgresServer::psql(url, "SELECT max(version) FROM slamtune_schema"), "3\n");
+  EXPECT_EQ(PostgresServer::psql(url, "SELECT count(*) FROM runs WHERE step IS NULL"), "0\n");
+  auto summaries = storage.step_summaries(study_id);
+  ASSERT_EQ(summaries.size(), 2u);
+  EXPECT_EQ(summaries[0].step, "baseline");
+  EXPECT_EQ(summaries[0].queued, 1);
+  EXPECT_EQ(summaries[0].finished, 1);
+  EXPECT_EQ(summaries[0].failed, 1);
+  EXPECT_EQ(summaries[1].step, "rs");
+  EXPECT_EQ(summaries[1].queued, 3);
+  const auto causes = storage.failure_causes(study_id, std::string("baseline"), 10);
+  ASSERT_EQ(causes.size(), 1u);
+  EXPECT_EQ(causes[0].cause, "segfault");
+  EXPECT_TRUE(storage.failure_causes(study_id, std::string("rs"), 10).empty());
+
+  // Runs queued after the upgrade take their trial's step too.
+  const auto later = storage.add_trial(study_id, TrialSpec{"rs", {{"x", 1.0}}, "", {}});
+  storage.enqueue_runs(later.id, specs(2));
+  const auto worker = storage.register_worker(study_id);
+  EXPECT_EQ(storage.claim_runs(study_id, worker.id, 10, std::string("rs")).size(), 5u);
+  EXPECT_EQ(storage.claim_runs(study_id, worker.id, 10, std::string("baseline")).size(), 1u);
+  summaries = storage.step_summaries(study_id);
+  ASSERT_EQ(summaries.size(), 2u);
+  EXPECT_EQ(summaries[1].trials, 2);
+  EXPECT_EQ(summaries[1].running, 5);
+}
+
 TEST(PostgresStorage, ReconnectsWhenTheServerDropsTheConnection) {
   const std::string url = PostgresServer::fresh_database();
   ASSERT_FALSE(url.empty());

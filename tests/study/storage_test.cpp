@@ -60,7 +60,7 @@ INSTANTIATE_TEST_SUITE_P(Backend, StorageBackends, ::testing::Values("sqlite", "
 
 TEST_P(StorageBackends, StudiesTrialsAndRunsAreIdempotent) {
   auto storage = open();
-  EXPECT_EQ(storage->schema_version(), 2);
+  EXPECT_EQ(storage->schema_version(), GetParam() == "sqlite" ? 2 : 3);  // 3 adds runs.step
   const StudyInfo study = storage->open_study("a", {{"target", "stvo"}});
   EXPECT_EQ(storage->open_study("a", {{"target", "other"}}).id, study.id);
   EXPECT_EQ(storage->find_study("a")->attributes["target"], "stvo");
