@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -36,6 +37,18 @@ bool runs_here(int argc, char** argv) {
   return true;
 }
 
+// Studies of a million trials build a few hundred megabytes of small objects, and on the
+// machines measured (bench/cluster.md) a quarter of `export` and `report` went to page faults:
+// glibc's transparent huge pages for malloc (glibc >= 2.35; a no-op where the kernel's THP is
+// off) took export of a million trials from 3.3 s to 2.2 s. A user's own GLIBC_TUNABLES wins.
+// slamtune-full takes the setting out of its environment at start (kTunablesSetByLauncher),
+// so the SLAM programs and tools it starts run as they would anywhere.
+void use_huge_pages_for_malloc() {
+  if (std::getenv("GLIBC_TUNABLES") != nullptr) return;
+  setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
+  setenv(slamtune::cli::kTunablesSetByLauncher, "1", 1);
+}
+
 std::filesystem::path full_program() {
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -53,6 +66,7 @@ int main(int argc, char** argv) {
   }
   if (runs_here(argc, argv)) return slamtune::cli::run_app(argc, argv);
   const auto full = full_program();
+  use_huge_pages_for_malloc();
   execv(full.c_str(), argv);
   std::cerr << "slamtune: error: cannot start " << full.string() << " (" << std::strerror(errno)
             << "); it runs every verb but ape, rpe, drift and traj, and is installed beside "

@@ -4,5 +4,6 @@
 #include "cli/run_app.hpp"
 
 int main(int argc, char** argv) {
+  slamtune::cli::forget_launcher_tunables();
   return slamtune::cli::run_app(argc, argv);
 }

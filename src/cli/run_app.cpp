@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 
@@ -10,6 +11,14 @@
 #include "core/input_error.hpp"
 
 namespace slamtune::cli {
+
+void forget_launcher_tunables() {
+  // glibc read the tunables when this process started; the environment only matters for
+  // children from here on.
+  if (std::getenv(kTunablesSetByLauncher) == nullptr) return;
+  unsetenv("GLIBC_TUNABLES");
+  unsetenv(kTunablesSetByLauncher);
+}
 
 int run_app(int argc, char** argv) {
   CLI::App app{

@@ -7,4 +7,10 @@ namespace slamtune::cli {
 
 int run_app(int argc, char** argv);
 
+// Set by `slamtune` when it sets GLIBC_TUNABLES for slamtune-full (lean_main.cpp); slamtune-full
+// then removes both from its environment (forget_launcher_tunables), so its children do not
+// inherit a setting the user never made.
+inline constexpr const char* kTunablesSetByLauncher = "SLAMTUNE_SET_GLIBC_TUNABLES";
+void forget_launcher_tunables();
+
 }  // namespace slamtune::cli

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -71,6 +72,37 @@ TEST_F(CliVerbs, RatesJsonGivesTheThesisGenerations) {
     EXPECT_DOUBLE_EQ(configs[i]["failure"].get<double>(), expected[i][3]);
   }
   EXPECT_TRUE(configs[2]["sequences"][1]["error_reduction"].is_null());
+}
+
+// `slamtune` sets glibc's huge-page tunable for slamtune-full only (lean_main.cpp): the SLAM
+// program a run starts sees the environment the user gave, a GLIBC_TUNABLES of theirs included.
+TEST_F(CliVerbs, TheSlamProgramInheritsTheUsersEnvironmentNotTheLaunchersTunables) {
+  const auto dir = std::filesystem::path(SLAMTUNE_BINARY_DIR) / "test-scratch" / "method" / "env";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto synth = run("synth --preset small --frames 4 --quiet --out " + (dir / "seq").string());
+  ASSERT_EQ(synth.exit_code, 0) << synth.text;
+  const auto env_file = dir / "env.txt";
+  std::ofstream(dir / "target.yaml") << "kind: command\nexecutable: /bin/sh\ncommand: [/bin/sh, "
+                                        "-c, \"env > "
+                                     << env_file.string() << "\"]\n";
+  const auto environment_of_the_run = [&](const std::string& prefix) {
+    std::filesystem::remove(env_file);
+    const std::string command = prefix + kSlamtune + " run --target " +
+                                (dir / "target.yaml").string() + " --sequence " +
+                                (dir / "seq").string() + " --frames 0:4 > /dev/null 2>&1";
+    (void)std::system(command.c_str());  // the run fails (no trajectory); its env is written
+    std::ifstream in(env_file);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  const auto plain = environment_of_the_run("env -u GLIBC_TUNABLES ");
+  ASSERT_NE(plain.find("PATH="), std::string::npos) << "the run wrote no environment";
+  EXPECT_EQ(plain.find("GLIBC_TUNABLES"), std::string::npos) << plain;
+  EXPECT_EQ(plain.find("SLAMTUNE_SET_GLIBC_TUNABLES"), std::string::npos) << plain;
+  const auto users = environment_of_the_run("GLIBC_TUNABLES=glibc.malloc.check=0 ");
+  EXPECT_NE(users.find("GLIBC_TUNABLES=glibc.malloc.check=0\n"), std::string::npos) << users;
 }
 
 TEST_F(CliVerbs, BadCsvExitsTwoNamingFileAndLine) {
