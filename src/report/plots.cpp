@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "plot/figure.hpp"
+#include "report/convergence_line.hpp"
 
 namespace slamtune::report {
 
@@ -83,40 +84,12 @@ void plot_convergence(const std::vector<method::TrainResult>& trains, std::size_
   bool any = false;
   for (std::size_t t = 0; t < trains.size(); ++t) {
     const auto& train = trains[t];
-    std::vector<double> runs, seconds, best;
-    double used_runs = 0.0, used_seconds = 0.0;
-    double best_so_far = std::numeric_limits<double>::infinity();
-    for (const auto& trial : train.trials) {
-      used_runs += static_cast<double>(trial.runs);
-      used_seconds += trial.run_seconds / static_cast<double>(std::max<std::size_t>(workers, 1));
-      if (trial.full_fidelity() && trial.objective) {
-        best_so_far = std::min(best_so_far, *trial.objective);
-      }
-      if (std::isfinite(best_so_far)) {
-        runs.push_back(used_runs);
-        seconds.push_back(used_seconds);
-        best.push_back(best_so_far);
-      }
-    }
-    if (best.empty()) continue;
+    const auto line = convergence_line(train, workers);
+    if (line.best.empty()) continue;
     any = true;
-    // The line is flat between improvements: only the ends of each flat stretch are drawn, the
-    // same picture from a handful of points instead of one per trial (a million in a big step).
-    std::vector<double> line_runs, line_seconds, line_best;
-    for (std::size_t i = 0; i < best.size(); ++i) {
-      const bool end =
-          i == 0 || i + 1 == best.size() || best[i] != best[i - 1] || best[i] != best[i + 1];
-      if (!end) continue;
-      line_runs.push_back(runs[i]);
-      line_seconds.push_back(seconds[i]);
-      line_best.push_back(best[i]);
-    }
-    runs = std::move(line_runs);
-    seconds = std::move(line_seconds);
-    best = std::move(line_best);
     const std::string label = fmt::format("{} ({})", train.name, train.optimizer);
-    by_runs.line(runs, best, {.color = plot::palette(t), .width = 2.0}, label);
-    by_time.line(seconds, best, {.color = plot::palette(t), .width = 2.0}, label);
+    by_runs.line(line.runs, line.best, {.color = plot::palette(t), .width = 2.0}, label);
+    by_time.line(line.seconds, line.best, {.color = plot::palette(t), .width = 2.0}, label);
   }
   if (any) {
     by_runs.legend();
