@@ -674,11 +674,9 @@ std::int64_t PostgresStorage::requeue_stale_runs(StudyId study, std::chrono::sec
         study, static_cast<double>(stale_after.count()));
     std::int64_t requeued = 0;
     for (const auto& row : holders) {
-      const bool silent = row[4].as<bool>();
-      const bool stopped = row[5].as<bool>();
-      const bool gone =
-          text(row[1]) == host && !process_alive(row[2].as<std::int64_t>(), text(row[3]));
-      if (!(silent || stopped || gone)) continue;
+      const RunHolder holder{text(row[1]), row[2].as<std::int64_t>(), text(row[3]),
+                             row[4].as<bool>(), row[5].as<bool>()};
+      if (!holder_is_dead(holder, host)) continue;
       requeued += tx.exec_params(
                         "UPDATE runs SET state='queued', worker_id=NULL, outcome=NULL, "
                         "claim_token=NULL WHERE study_id=$1 AND state='running' AND worker_id=$2",

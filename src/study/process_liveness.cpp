@@ -66,4 +66,9 @@ bool process_alive(std::int64_t pid, const std::string& start_token) {
   return start_token.empty() || stat.start_token == start_token;
 }
 
+bool holder_is_dead(const RunHolder& holder, const std::string& this_host) {
+  return holder.stopped || holder.silent ||
+         (holder.host == this_host && !process_alive(holder.pid, holder.process_start));
+}
+
 }  // namespace slamtune::study

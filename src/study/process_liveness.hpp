@@ -17,4 +17,16 @@ std::string process_start_token(std::int64_t pid);
 // True when a process with this pid exists and (if `start_token` is not empty) started then.
 bool process_alive(std::int64_t pid, const std::string& start_token);
 
+// A worker that holds running runs, as a storage backend reads it.
+struct RunHolder {
+  std::string host;
+  std::int64_t pid = 0;
+  std::string process_start;
+  bool silent = false;   // no heartbeat for longer than the stale limit
+  bool stopped = false;  // unregistered (it ended, or its batch job did)
+};
+// The rule every backend re-queues by: the holder stopped, fell silent, or runs on this host
+// and its process is gone (its runs go back to the queue at once, without waiting for silence).
+bool holder_is_dead(const RunHolder& holder, const std::string& this_host);
+
 }  // namespace slamtune::study

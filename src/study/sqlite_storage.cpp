@@ -709,10 +709,9 @@ std::int64_t SqliteStorage::requeue_stale_runs(StudyId study, std::chrono::secon
   holders.bind(1, study);
   std::set<WorkerId> dead;
   while (holders.step()) {
-    const bool stopped = !holders.is_null(5);
-    const bool silent = holders.real(4) < silent_since;
-    const bool gone = holders.text(1) == host && !process_alive(holders.int64(2), holders.text(3));
-    if (stopped || silent || gone) dead.insert(holders.int64(0));
+    const RunHolder holder{holders.text(1), holders.int64(2), holders.text(3),
+                           holders.real(4) < silent_since, !holders.is_null(5)};
+    if (holder_is_dead(holder, host)) dead.insert(holders.int64(0));
   }
   std::int64_t requeued = 0;
   Statement requeue_running(db_,
