@@ -379,10 +379,13 @@ TrialRecord SqliteStorage::trial(TrialId id) {
 std::vector<TrialRecord> SqliteStorage::list_trials(StudyId study,
                                                     std::optional<std::string> step) {
   std::lock_guard lock(mutex_);
-  Statement select(db_, std::string("SELECT ") + kTrialColumns +
-                            " FROM trials WHERE study_id=?1 AND (?2 IS NULL OR step=?2) "
-                            "ORDER BY number");
-  select.bind(1, study).bind(2, step);
+  // Two statements, not one with "(?2 IS NULL OR step=?2)": SQLite plans a statement once for
+  // any ?2, and that plan walks every trial of the study, so the one trial of a test step was
+  // found by reading a million (0.1 s per call in a study of that size).
+  Statement select(db_, fmt::format("SELECT {} FROM trials WHERE study_id=?1{} ORDER BY number",
+                                    kTrialColumns, step ? " AND step=?2" : ""));
+  select.bind(1, study);
+  if (step) select.bind(2, *step);
   std::vector<TrialRecord> trials;
   while (select.step()) trials.push_back(read_trial(select));
   return trials;
