@@ -181,7 +181,7 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   const auto note_start = [&](double start) {
     if (start > 0 && (started_at == 0.0 || start < started_at)) started_at = start;
   };
-  result.trials.reserve(static_cast<std::size_t>(storage.count_trials(study, step.name)));
+  result.trials.reserve(static_cast<std::size_t>(storage.trials_upper_bound(study)));
   storage.visit_stored_trials(study, step.name, [&](const study::StoredTrial& row) {
     auto read = reader.read(row);
     if (read.summary) {

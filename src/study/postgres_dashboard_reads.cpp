@@ -118,7 +118,10 @@ FROM runs r
 WHERE r.study_id=$1 AND {1} AND {0}
 GROUP BY r.outcome, coalesce(r.cause, '') ORDER BY count(*) DESC, max(r.finished_at) DESC
 LIMIT $3)sql",
-                                        failed("r."), step ? "r.step=$2" : "$2::text IS NULL"),
+                                        failed("r."),
+                                        step ? "r.trial_id IN (SELECT t.id FROM trials t WHERE "
+                                               "t.study_id=$1 AND t.step=$2)"
+                                             : "$2::text IS NULL"),
                             study, step, limit)) {
           FailureCause c;
           c.outcome = target::parse_outcome(text(row[0])).value_or(target::Outcome::crashed);
@@ -251,10 +254,8 @@ void PostgresStorage::visit_runs(StudyId study, const RunFilter& filter,
     const auto rows =
         transact<pqxx::nontransaction>("listing runs", [&](pqxx::transaction_base& tx, bool) {
           return tx.exec_params(
-              std::string("SELECT ") + postgres_rows::kRunColumns +
-                  " FROM runs r WHERE r.study_id=$1 "
-                  "AND ($2::bigint IS NULL OR r.trial_id=$2) AND ($3::text IS NULL OR r.step=$3) "
-                  "AND ($4::text IS NULL OR r.state=$4) AND r.id > $5 ORDER BY r.id LIMIT $6",
+              fmt::format("SELECT {} FROM runs r WHERE {} AND r.id > $5 ORDER BY r.id LIMIT $6",
+                          postgres_rows::kRunColumns, postgres_rows::run_filter_conditions(filter)),
               study, filter.trial, filter.step, state, after, kPage);
         });
     for (const auto& row : rows) {

@@ -13,6 +13,10 @@ namespace slamtune::study::postgres_rows {
 extern const char* const kRunColumns;    // of "runs r", in read_run's order
 extern const char* const kTrialColumns;  // of "trials", in read_trial's order
 
+// The conditions of `filter` on "runs r", with $1 the study, $2 the trial, $3 the step and $4
+// the state (a filter not asked for is "$N IS NULL", true).
+std::string run_filter_conditions(const RunFilter& filter);
+
 std::string text(const pqxx::field& f);  // "" for NULL
 std::optional<std::int64_t> optional_int(const pqxx::field& f);
 double real(const pqxx::field& f);  // 0 for NULL

@@ -375,11 +375,14 @@ std::vector<TrialRecord> PostgresStorage::list_trials(StudyId study,
   });
 }
 
-std::int64_t PostgresStorage::count_trials(StudyId study, const std::string& step) {
+std::int64_t PostgresStorage::trials_upper_bound(StudyId study) {
   std::lock_guard lock(mutex_);
-  return transact<pqxx::nontransaction>("counting trials", [&](pqxx::transaction_base& tx, bool) {
+  return transact<pqxx::nontransaction>("bounding trials", [&](pqxx::transaction_base& tx, bool) {
     return tx
-        .exec_params1("SELECT count(*) FROM trials WHERE study_id=$1 AND step=$2", study, step)[0]
+        .exec_params1(
+            "SELECT coalesce(max(number) - min(number) + 1, 0) FROM trials WHERE "
+            "study_id=$1",
+            study)[0]
         .as<std::int64_t>();
   });
 }
@@ -522,12 +525,10 @@ std::vector<RunRecord> PostgresStorage::list_runs(StudyId study, const RunFilter
     const std::optional<std::string> state =
         filter.state ? std::optional<std::string>(std::string(to_string(*filter.state)))
                      : std::nullopt;
-    const auto rows = tx.exec_params(
-        std::string("SELECT ") + kRunColumns +
-            " FROM runs r WHERE r.study_id=$1 "
-            "AND ($2::bigint IS NULL OR r.trial_id=$2) AND ($3::text IS NULL OR r.step=$3) "
-            "AND ($4::text IS NULL OR r.state=$4) ORDER BY r.id",
-        study, filter.trial, filter.step, state);
+    const auto rows =
+        tx.exec_params(fmt::format("SELECT {} FROM runs r WHERE {} ORDER BY r.id", kRunColumns,
+                                   postgres_rows::run_filter_conditions(filter)),
+                       study, filter.trial, filter.step, state);
     std::vector<RunRecord> out;
     out.reserve(rows.size());
     for (const auto& row : rows) out.push_back(read_run(row));

@@ -56,7 +56,7 @@ class PostgresStorage final : public Storage {
   std::vector<TrialRecord> list_trials(StudyId study, std::optional<std::string> step) override;
   void visit_stored_trials(StudyId study, const std::string& step,
                            const std::function<void(const StoredTrial&)>& visit) override;
-  std::int64_t count_trials(StudyId study, const std::string& step) override;
+  std::int64_t trials_upper_bound(StudyId study) override;
   std::vector<TrialRecord> add_trials(StudyId study, std::span<const TrialSpec> specs) override;
   void enqueue_runs_of_trials(std::span<const TrialRuns> batches) override;
   std::vector<RunRecord> runs_of_trials(StudyId study, std::span<const TrialId> trials) override;

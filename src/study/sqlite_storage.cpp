@@ -391,12 +391,15 @@ std::vector<TrialRecord> SqliteStorage::list_trials(StudyId study,
   return trials;
 }
 
-std::int64_t SqliteStorage::count_trials(StudyId study, const std::string& step) {
+std::int64_t SqliteStorage::trials_upper_bound(StudyId study) {
   std::lock_guard lock(mutex_);
-  Statement count(db_, "SELECT count(*) FROM trials WHERE study_id=? AND step=?");
-  count.bind(1, study).bind(2, step);
-  count.step();
-  return count.int64(0);
+  // Two subqueries: SQLite reads min() or max() from an index end only when it is alone.
+  Statement bound(db_,
+                  "SELECT coalesce((SELECT max(number) FROM trials WHERE study_id=?1) - "
+                  "(SELECT min(number) FROM trials WHERE study_id=?1) + 1, 0)");
+  bound.bind(1, study);
+  bound.step();
+  return bound.int64(0);
 }
 
 void SqliteStorage::visit_stored_trials(StudyId study, const std::string& step,

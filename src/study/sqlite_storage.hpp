@@ -36,7 +36,7 @@ class SqliteStorage final : public Storage {
   std::vector<TrialRecord> list_trials(StudyId study, std::optional<std::string> step) override;
   void visit_stored_trials(StudyId study, const std::string& step,
                            const std::function<void(const StoredTrial&)>& visit) override;
-  std::int64_t count_trials(StudyId study, const std::string& step) override;
+  std::int64_t trials_upper_bound(StudyId study) override;
   void set_trial_states(std::span<const TrialStateChange> changes) override;
 
   std::vector<RunId> enqueue_runs(TrialId trial, std::span<const RunSpec> runs) override;

@@ -270,8 +270,11 @@ class Storage {
   // call this storage.
   virtual void visit_stored_trials(StudyId study, const std::string& step,
                                    const std::function<void(const StoredTrial&)>& visit) = 0;
-  // How many trials `step` has (a reader reserves its views once instead of growing them).
-  virtual std::int64_t count_trials(StudyId study, const std::string& step) = 0;
+  // At least as many as any step of the study has trials: the span of its trial numbers, which
+  // are unique in a study. Two ends of an index, where a count reads every entry (0.7 s for a
+  // million on PostgreSQL): a reader reserves its views once with it; the memory of views it
+  // never fills is never touched.
+  virtual std::int64_t trials_upper_bound(StudyId study) = 0;
 
   // --- the driver's batches: what it writes and reads for each batch of asks, in a few round
   // trips instead of a few per trial. Each means the same as the single call for every
