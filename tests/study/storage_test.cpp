@@ -179,6 +179,19 @@ TEST_P(StorageBackends, TheDriversBatchCallsMeanTheSingleCallsInOrder) {
   EXPECT_EQ(runs[4].spec.repeat, 2);
   const std::vector<TrialId> none = {trials[3].id};
   EXPECT_TRUE(storage->runs_of_trials(study.id, none).empty());
+  // The runs of a step: its trials' runs only, and none for a step without runs.
+  const auto test_runs = storage->enqueue_runs(trials[3].id, repeats(1));
+  std::vector<RunId> visited;
+  storage->visit_runs(study.id, RunFilter{std::nullopt, "train", std::nullopt},
+                      [&](RunRecord&& run) { visited.push_back(run.id); });
+  EXPECT_EQ(visited.size(), 5u);
+  const auto of_test = storage->list_runs(study.id, RunFilter{std::nullopt, "test", std::nullopt});
+  ASSERT_EQ(of_test.size(), 1u);
+  EXPECT_EQ(of_test[0].id, test_runs[0]);
+  EXPECT_TRUE(
+      storage->list_runs(study.id, RunFilter{std::nullopt, "baseline", std::nullopt}).empty());
+  EXPECT_EQ(storage->list_runs(study.id, RunFilter{trials[2].id, "train", RunState::queued}).size(),
+            3u);
 
   const std::vector<TrialStateChange> changes = {
       {trials[0].id, TrialState::complete, 0.125, nlohmann::json{{"stage", 1}, {"n", 7}}},
@@ -219,6 +232,10 @@ TEST_P(StorageBackends, TheDriversBatchCallsMeanTheSingleCallsInOrder) {
   EXPECT_EQ(tests, 1);
   storage->visit_stored_trials(study.id, "none", [&](const StoredTrial&) { ++tests; });
   EXPECT_EQ(tests, 1);
+  // Four trials numbered 0..3: the bound is their span, at least any step's count; a study
+  // without trials bounds none.
+  EXPECT_EQ(storage->trials_upper_bound(study.id), 4);
+  EXPECT_EQ(storage->trials_upper_bound(storage->open_study("empty").id), 0);
 }
 
 TEST_P(StorageBackends, RunOfAKilledWorkerIsRequeuedAndItsLateResultRefused) {
