@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <future>
 #include <iterator>
 #include <map>
 #include <pqxx/pqxx>
@@ -390,18 +391,25 @@ std::int64_t PostgresStorage::trials_upper_bound(StudyId study) {
 void PostgresStorage::visit_stored_trials(StudyId study, const std::string& step,
                                           const std::function<void(const StoredTrial&)>& visit) {
   std::lock_guard lock(mutex_);
-  // Pages of 50,000 by number (the unique index on study and number): memory stays at a page
-  // whatever the step's size, and each page is one round trip.
-  constexpr std::int64_t kPage = 50'000;
-  std::int64_t after = -1;
+  // Pages of 50,000 by number (the unique index on study and number): memory stays at two pages
+  // whatever the step's size, and each page is one round trip. The next page is fetched on a
+  // second thread while this one visits the current page: the server's work and the visitor's
+  // overlap. (Only the fetching thread uses the connection; `visit` must not use the storage.)
+  const std::int64_t page = std::max<std::int64_t>(options_.trial_page_rows, 1);
+  const auto fetch = [&](std::int64_t after) {
+    return transact<pqxx::nontransaction>("listing trials", [&](pqxx::transaction_base& tx, bool) {
+      return tx.exec_params(
+          "SELECT id, number, key, config, state, objective, attributes FROM trials "
+          "WHERE study_id=$1 AND step=$2 AND number > $3 ORDER BY number LIMIT $4",
+          study, step, after, page);
+    });
+  };
+  pqxx::result rows = fetch(-1);
   for (;;) {
-    const auto rows =
-        transact<pqxx::nontransaction>("listing trials", [&](pqxx::transaction_base& tx, bool) {
-          return tx.exec_params(
-              "SELECT id, number, key, config, state, objective, attributes FROM trials "
-              "WHERE study_id=$1 AND step=$2 AND number > $3 ORDER BY number LIMIT $4",
-              study, step, after, kPage);
-        });
+    const bool more = static_cast<std::int64_t>(rows.size()) == page;
+    std::future<pqxx::result> next;
+    if (more)
+      next = std::async(std::launch::async, fetch, rows[rows.size() - 1][1].as<std::int64_t>());
     for (const auto& r : rows) {
       StoredTrial row;
       row.id = r[0].as<std::int64_t>();
@@ -411,10 +419,10 @@ void PostgresStorage::visit_stored_trials(StudyId study, const std::string& step
       row.state = parse_trial_state({r[4].c_str(), r[4].size()}).value_or(TrialState::pending);
       if (!r[5].is_null()) row.objective = r[5].as<double>();
       row.attributes = {r[6].c_str(), r[6].size()};
-      after = row.number;
       visit(row);
     }
-    if (static_cast<std::int64_t>(rows.size()) < kPage) break;
+    if (!more) break;
+    rows = next.get();
   }
 }
 

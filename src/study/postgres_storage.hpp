@@ -29,6 +29,8 @@ struct PostgresOptions {
   std::chrono::milliseconds retry_for{120'000};
   // Dashboards: every transaction read-only (the server refuses writes), no schema created.
   bool read_only = false;
+  // Trials per page of visit_stored_trials (tests make it small to cross pages).
+  std::int64_t trial_page_rows = 50'000;
 };
 
 class PostgresStorage final : public Storage {

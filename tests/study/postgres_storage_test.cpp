@@ -151,6 +151,47 @@ TEST(PostgresStorage, UpgradesASchemaVersion2DatabaseWithItsRuns) {
   EXPECT_EQ(summaries[1].running, 5);
 }
 
+// A step read in pages, the next fetched while the current one is visited: every trial once,
+// in creation order, across page ends (here pages of 3 for 7 trials, and of exactly 7).
+TEST(PostgresStorage, AStepReadInPagesVisitsEveryTrialOnceInOrder) {
+  const std::string url = PostgresServer::fresh_database();
+  ASSERT_FALSE(url.empty());
+  StudyId study_id = 0;
+  std::vector<TrialId> train;
+  {
+    PostgresStorage storage(url);
+    study_id = storage.open_study("a", {}).id;
+    for (int i = 0; i < 7; ++i) {
+      const Config config{{"x", static_cast<double>(i)}};
+      train.push_back(storage.add_trial(study_id, TrialSpec{"train", config, "", {}}).id);
+      storage.add_trial(study_id, TrialSpec{"other", config, "", {}});  // interleaved
+    }
+  }
+  for (const std::int64_t page : {3, 7, 1}) {
+    PostgresOptions options;
+    options.trial_page_rows = page;
+    PostgresStorage storage(url, options);
+    std::vector<TrialId> seen;
+    std::vector<std::string> configs;
+    storage.visit_stored_trials(study_id, "train", [&](const StoredTrial& row) {
+      seen.push_back(row.id);
+      configs.emplace_back(row.config);
+    });
+    EXPECT_EQ(seen, train) << "pages of " << page;
+    ASSERT_EQ(configs.size(), 7u);
+    EXPECT_EQ(nlohmann::json::parse(configs[6]).at("x"), 6.0);
+    // A visitor's exception ends the visit, with the next page in flight, and leaves the
+    // storage usable.
+    int visited = 0;
+    EXPECT_THROW(storage.visit_stored_trials(study_id, "train",
+                                             [&](const StoredTrial&) {
+                                               if (++visited == 2) throw std::runtime_error("x");
+                                             }),
+                 std::runtime_error);
+    EXPECT_EQ(storage.list_trials(study_id, std::string("train")).size(), 7u);
+  }
+}
+
 TEST(PostgresStorage, ReconnectsWhenTheServerDropsTheConnection) {
   const std::string url = PostgresServer::fresh_database();
   ASSERT_FALSE(url.empty());
