@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <unordered_map>
 
 #include "core/random.hpp"
@@ -181,14 +182,20 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   const auto note_start = [&](double start) {
     if (start > 0 && (started_at == 0.0 || start < started_at)) started_at = start;
   };
-  result.trials.reserve(static_cast<std::size_t>(storage.trials_upper_bound(study)));
+  const std::size_t width = step.sequences.size();  // means per trial
+  const auto bound = static_cast<std::size_t>(storage.trials_upper_bound(study));
+  result.trials.reserve(bound);
+  result.sequence_means.reserve(bound * width);
+  const auto means_of = [&](std::size_t at) { return result.sequence_means.data() + at * width; };
   storage.visit_stored_trials(study, step.name, [&](const study::StoredTrial& row) {
     auto read = reader.read(row);
+    const std::size_t at = result.trials.size();
+    result.sequence_means.resize((at + 1) * width);
     if (read.summary) {
       note_start(read.summary->started_at);
-      apply_summary(read.view, std::move(*read.summary), step.sequences);
+      apply_summary(read.view, std::move(*read.summary), step.sequences, means_of(at));
     } else {
-      view_of[row.id] = result.trials.size();
+      view_of[row.id] = at;
     }
     result.trials.push_back(std::move(read.view));
   });
@@ -213,7 +220,7 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   for (const auto& [trial, at] : view_of) {
     auto summary = builders[trial].finish(step.sequences);
     note_start(summary.started_at);
-    apply_summary(result.trials[at], std::move(summary), step.sequences);
+    apply_summary(result.trials[at], std::move(summary), step.sequences, means_of(at));
   }
   result.started_at = started_at;
   for (const auto& view : result.trials) {
@@ -223,7 +230,22 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   // Rows come in creation order, which is the optimiser's order unless trials were imported.
   const auto by_id = [](const auto& a, const auto& b) { return a.optimizer_id < b.optimizer_id; };
   if (!std::is_sorted(result.trials.begin(), result.trials.end(), by_id)) {
-    std::stable_sort(result.trials.begin(), result.trials.end(), by_id);
+    // Trials and their rows of means move together.
+    std::vector<std::size_t> order(result.trials.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return result.trials[a].optimizer_id < result.trials[b].optimizer_id;
+    });
+    std::vector<TrainTrialView> trials;
+    std::vector<std::optional<double>> means;
+    trials.reserve(order.size());
+    means.reserve(order.size() * width);
+    for (const std::size_t i : order) {
+      trials.push_back(std::move(result.trials[i]));
+      means.insert(means.end(), means_of(i), means_of(i) + width);
+    }
+    result.trials = std::move(trials);
+    result.sequence_means = std::move(means);
   }
   if (const auto stored = storage.study_value(study, incumbents_key(step.name))) {
     for (const auto& j : *stored) {
@@ -272,14 +294,15 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
         std::find(step.from.begin(), step.from.end(), train.name) == step.from.end()) {
       continue;
     }
-    for (const auto& trial : train.trials) {
+    for (std::size_t t = 0; t < train.trials.size(); ++t) {
+      const auto& trial = train.trials[t];
       // A partial-fidelity ATE (a prefix of the frames) is not comparable with l_d.
       if (!trial.full_fidelity() || !trial.objective) continue;
       bool passes = true;
       bool trial_failed = false;
-      for (const auto& sequence : train.sequences) {
-        const auto mean_ate = trial.sequence_means.at(sequence);
-        const auto it = baseline.sequences.find(sequence);
+      for (std::size_t s = 0; s < train.sequences.size(); ++s) {
+        const auto mean_ate = train.sequence_mean(t, s);
+        const auto it = baseline.sequences.find(train.sequences[s]);
         if (!mean_ate) trial_failed = true;
         if (!mean_ate || it == baseline.sequences.end() ||
             *mean_ate > it->second.summary.interval.lower) {

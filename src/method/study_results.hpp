@@ -71,8 +71,7 @@ struct TrainTrialView {
   std::size_t runs = 0;
   double run_seconds = 0.0;  // sum of the trial's run wall times
   double finished_at = 0.0;  // latest run end, unix seconds
-  // Mean ATE per training sequence at this fidelity (nullopt when a run failed).
-  std::map<std::string, std::optional<double>> sequence_means;
+  // (Its mean ATE per training sequence is in TrainResult::sequence_means.)
   bool full_fidelity() const { return frames_fraction >= 1.0; }
 };
 
@@ -90,7 +89,11 @@ struct TrainResult {
   std::string name;
   std::string optimizer;
   std::vector<std::string> sequences;
-  std::vector<TrainTrialView> trials;      // in the optimiser's order
+  std::vector<TrainTrialView> trials;  // in the optimiser's order
+  // Each trial's mean ATE on each training sequence at its fidelity (nullopt when a run
+  // failed): trial by trial, in `sequences` order. One flat table rather than a map per trial:
+  // a step of a million trials saved 100 MB of map nodes. Read it with sequence_mean().
+  std::vector<std::optional<double>> sequence_means;
   std::vector<IncumbentPoint> incumbents;  // in order; empty if stored before it was recorded
   // The space the step tuned (after the sensitivity step's top k and dropped values); nullopt
   // for a step stored before the space was recorded.
@@ -99,6 +102,11 @@ struct TrainResult {
   double run_seconds = 0.0;
   double started_at = 0.0;  // earliest run start, unix seconds
   bool done = false;
+
+  // The mean of trials[trial] on sequences[sequence].
+  std::optional<double> sequence_mean(std::size_t trial, std::size_t sequence) const {
+    return sequence_means[trial * sequences.size() + sequence];
+  }
 };
 
 struct SelectedConfig {

@@ -132,15 +132,17 @@ ReadTrainTrial TrainTrialReader::read(const study::StoredTrial& row) {
 }
 
 void apply_summary(TrainTrialView& view, TrialRunSummary&& summary,
-                   const std::vector<std::string>& sequences) {
+                   const std::vector<std::string>& sequences, std::optional<double>* means) {
   view.runs = summary.runs;
   view.run_seconds = summary.run_seconds;
   view.finished_at = summary.finished_at;
   view.failure = std::move(summary.failure);
-  // The stored means, with nullopt for a training sequence they lack (the study file gained
-  // one), so readers can look each sequence up.
-  view.sequence_means = std::move(summary.sequence_means);
-  for (const auto& sequence : sequences) view.sequence_means.try_emplace(sequence, std::nullopt);
+  // nullopt for a training sequence the stored means lack (the study file gained one); a mean
+  // of a sequence the file no longer trains on is not read.
+  for (std::size_t s = 0; s < sequences.size(); ++s) {
+    const auto it = summary.sequence_means.find(sequences[s]);
+    means[s] = it == summary.sequence_means.end() ? std::nullopt : it->second;
+  }
 }
 
 }  // namespace slamtune::method

@@ -35,8 +35,9 @@ class TrainTrialReader {
   std::unique_ptr<Parser> parser_;
 };
 
-// The view's run fields from a summary; each of `sequences` gets a mean or nullopt.
+// The view's run fields from a summary, and its mean on each of `sequences` (or nullopt) into
+// means[0 .. sequences.size()), the trial's row of TrainResult::sequence_means.
 void apply_summary(TrainTrialView& view, TrialRunSummary&& summary,
-                   const std::vector<std::string>& sequences);
+                   const std::vector<std::string>& sequences, std::optional<double>* means);
 
 }  // namespace slamtune::method

@@ -171,11 +171,15 @@ TEST_F(PipelineTest, SeveralTrainingSequencesAreNormalisedByTheDefault) {
   pipeline.run();
   const auto results = collect_results(file, *storage);
   const auto& baseline = results.baseline->sequences;
-  for (const auto& trial : results.trains[0].trials) {
+  const auto& train = results.trains[0];
+  ASSERT_EQ(train.sequences, (std::vector<std::string>{"train", "big"}));
+  ASSERT_EQ(train.sequence_means.size(), 2 * train.trials.size());
+  for (std::size_t t = 0; t < train.trials.size(); ++t) {
+    const auto& trial = train.trials[t];
     if (!trial.objective) continue;
     const double expected =
-        (*trial.sequence_means.at("train") / baseline.at("train").summary.interval.mean +
-         *trial.sequence_means.at("big") / baseline.at("big").summary.interval.mean) /
+        (*train.sequence_mean(t, 0) / baseline.at("train").summary.interval.mean +
+         *train.sequence_mean(t, 1) / baseline.at("big").summary.interval.mean) /
         2.0;
     EXPECT_NEAR(*trial.objective, expected, 1e-12);
   }
@@ -220,14 +224,45 @@ TEST_F(PipelineTest, ATrainStepReadsTheSameFromItsStoredSummariesAsFromItsRuns) 
     EXPECT_EQ(a.run_seconds, b.run_seconds);
     EXPECT_EQ(a.finished_at, b.finished_at);
     EXPECT_EQ(a.failure, b.failure);
-    EXPECT_EQ(a.sequence_means, b.sequence_means);
-    ASSERT_EQ(a.sequence_means.size(), 2u);
+    EXPECT_EQ(summarized.sequence_mean(i, 0), from_runs.sequence_mean(i, 0));
+    EXPECT_EQ(summarized.sequence_mean(i, 1), from_runs.sequence_mean(i, 1));
     if (a.objective) {  // a successful trial has a mean on both sequences
-      EXPECT_TRUE(a.sequence_means.at("big").has_value());
-      EXPECT_TRUE(a.sequence_means.at("train").has_value());
+      EXPECT_TRUE(summarized.sequence_mean(i, 0).has_value());
+      EXPECT_TRUE(summarized.sequence_mean(i, 1).has_value());
     } else {
       EXPECT_FALSE(a.failure.empty());
     }
+  }
+}
+
+// Trials whose rows are not in the optimiser's order (imported from another study) are read in
+// its order, each with its own row of means.
+TEST_F(PipelineTest, ATrainStepStoredOutOfTheOptimisersOrderIsReadInItsOrderWithItsMeans) {
+  file = training_on_train_and_big();
+  Pipeline(file, model_setup(), *storage, *executor, log, false).run();
+  const auto& step = std::get<TrainStep>(file.steps[2]);
+  const auto study = storage->find_study(file.name)->id;
+  const auto in_order = collect_train(step, *storage, study);
+  const std::size_t n = in_order.trials.size();
+  ASSERT_GE(n, 15u);
+  // The optimiser's ids reversed: the last trial stored is now the optimiser's first.
+  std::vector<study::TrialStateChange> reverse;
+  for (const auto& trial : storage->list_trials(study, std::string("rs"))) {
+    auto attributes = trial.attributes;
+    attributes["optimizer_id"] = 1000 - attributes["optimizer_id"].get<std::int64_t>();
+    reverse.push_back({trial.id, trial.state, trial.objective, attributes});
+  }
+  storage->set_trial_states(reverse);
+  const auto reversed = collect_train(step, *storage, study);
+  ASSERT_EQ(reversed.trials.size(), n);
+  ASSERT_EQ(reversed.sequence_means.size(), 2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& was = in_order.trials[n - 1 - i];
+    EXPECT_EQ(reversed.trials[i].optimizer_id, 1000 - was.optimizer_id);
+    EXPECT_EQ(reversed.trials[i].config, was.config);
+    EXPECT_EQ(reversed.trials[i].objective, was.objective);
+    EXPECT_EQ(reversed.sequence_mean(i, 0), in_order.sequence_mean(n - 1 - i, 0));
+    EXPECT_EQ(reversed.sequence_mean(i, 1), in_order.sequence_mean(n - 1 - i, 1));
   }
 }
 

@@ -52,11 +52,13 @@ TEST(TrainTrialReader, ReadsWhatThePipelineStores) {
   // Applied to the view, every training sequence gets a mean or nullopt.
   auto applied = view;
   auto summary = *read.summary;
-  apply_summary(applied, std::move(summary), {"a", "b", "c"});
+  std::vector<std::optional<double>> means(3, 9.0);
+  apply_summary(applied, std::move(summary), {"c", "a", "b"}, means.data());
   EXPECT_EQ(applied.runs, 3u);
   EXPECT_EQ(applied.finished_at, 20.5);
-  EXPECT_EQ(applied.sequence_means.at("a"), 0.2);
-  EXPECT_FALSE(applied.sequence_means.at("c").has_value());
+  EXPECT_FALSE(means[0].has_value());  // c: not in the summary
+  EXPECT_EQ(means[1], 0.2);            // a
+  EXPECT_FALSE(means[2].has_value());  // b: stored as failed
 }
 
 TEST(TrainTrialReader, ATrialWithoutSummaryOrAttributesReadsWithDefaults) {
