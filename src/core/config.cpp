@@ -4,21 +4,39 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <string_view>
 
 namespace slamtune {
 
-std::string to_string(const ParamValue& value) {
-  if (const auto* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
-  if (const auto* i = std::get_if<std::int64_t>(&value)) return std::to_string(*i);
-  if (const auto* d = std::get_if<double>(&value)) {
+namespace {
+
+// The text of `value` appended to `out`: to_string and config_key share it, and config_key (a
+// million calls for a big train step's table) needs no string per value.
+void append_value(std::string& out, const ParamValue& value) {
+  if (const auto* b = std::get_if<bool>(&value)) {
+    out += *b ? "true" : "false";
+  } else if (const auto* i = std::get_if<std::int64_t>(&value)) {
+    char buffer[24];
+    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, *i);
+    out.append(buffer, end);
+  } else if (const auto* d = std::get_if<double>(&value)) {
     char buffer[64];
     const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, *d);
-    std::string text(buffer, end);
+    const std::string_view text(buffer, static_cast<std::size_t>(end - buffer));
+    out += text;
     // Keep floats recognisable as floats when written into settings files ("2" -> "2.0").
-    if (std::isfinite(*d) && text.find_first_of(".eE") == std::string::npos) text += ".0";
-    return text;
+    if (std::isfinite(*d) && text.find_first_of(".eE") == std::string_view::npos) out += ".0";
+  } else {
+    out += std::get<std::string>(value);
   }
-  return std::get<std::string>(value);
+}
+
+}  // namespace
+
+std::string to_string(const ParamValue& value) {
+  std::string text;
+  append_value(text, value);
+  return text;
 }
 
 double to_double(const ParamValue& value) {
@@ -61,7 +79,7 @@ std::string config_key(const Config& config) {
     if (!key.empty()) key += ',';
     key += name;
     key += '=';
-    key += to_string(value);
+    append_value(key, value);
   }
   return key;
 }

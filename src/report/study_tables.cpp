@@ -96,12 +96,21 @@ Table train_table_head(const method::TrainResult& train) {
           {}};
 }
 
+// Cells made in place (not copied out of an initializer list): a train step's table is made a
+// row at a time for every trial, a million in a big step.
 void train_row(const method::TrainTrialView& trial, std::vector<Cell>& row) {
-  row.assign({Cell{trial.optimizer_id}, Cell{std::int64_t{trial.group}},
-              Cell{std::int64_t{trial.stage}}, text(trial.confirms ? "yes" : "no"),
-              trial.frames_fraction, Cell{trial.repeats}, optional_number(trial.objective),
-              count(trial.runs), trial.run_seconds, text(trial.failure),
-              text(config_key(trial.config))});
+  row.clear();
+  row.emplace_back(trial.optimizer_id);
+  row.emplace_back(std::int64_t{trial.group});
+  row.emplace_back(std::int64_t{trial.stage});
+  row.emplace_back(std::in_place_type<std::string>, trial.confirms ? "yes" : "no");
+  row.emplace_back(trial.frames_fraction);
+  row.emplace_back(trial.repeats);
+  row.push_back(optional_number(trial.objective));
+  row.push_back(count(trial.runs));
+  row.emplace_back(trial.run_seconds);
+  row.emplace_back(std::in_place_type<std::string>, trial.failure);
+  row.emplace_back(config_key(trial.config));
 }
 
 }  // namespace
