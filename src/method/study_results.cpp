@@ -270,18 +270,27 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
                                            const std::vector<TrainResult>& trains) {
   (void)file;
   // Each config once, at its best trial, in the order first met (select_candidates keeps that
-  // order among equal objectives): a step of a million trials is one pass and one key each.
+  // order among equal objectives): a step of a million trials is one pass and one key each. A
+  // config is its best trial's view until it is chosen; only the chosen few are copied out.
+  struct Entry {
+    const std::string* key;  // the index's own key
+    const TrainTrialView* trial;
+    const std::string* from;  // train step
+    double objective() const { return *trial->objective; }
+    SelectedConfig selected(bool passed) const {
+      return {*key, trial->config, objective(), *from, trial->optimizer_id, passed};
+    }
+  };
   struct Best {
-    std::vector<SelectedConfig> configs;
-    std::unordered_map<std::string, std::size_t> index_of;
-    void offer(std::string key, const TrainTrialView& trial, const std::string& from, bool passed) {
-      const auto [it, added] = index_of.try_emplace(key, configs.size());
+    std::vector<Entry> entries;
+    std::unordered_map<std::string, std::size_t> index_of;  // nodes: their keys stay put
+    void offer(std::string key, const TrainTrialView& trial, const std::string& from) {
+      const auto [it, added] = index_of.try_emplace(std::move(key), entries.size());
       if (added) {
-        configs.push_back(
-            {std::move(key), trial.config, *trial.objective, from, trial.optimizer_id, passed});
-      } else if (*trial.objective < configs[it->second].objective) {
-        configs[it->second] = {std::move(key), trial.config,       *trial.objective,
-                               from,           trial.optimizer_id, passed};
+        entries.push_back({&it->first, &trial, &from});
+      } else if (*trial.objective < entries[it->second].objective()) {
+        entries[it->second].trial = &trial;
+        entries[it->second].from = &from;
       }
     }
   };
@@ -310,30 +319,35 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
         }
       }
       if (passes) {
-        passing.offer(config_key(trial.config), trial, train.name, true);
+        passing.offer(config_key(trial.config), trial, train.name);
       } else if (!trial_failed) {
-        not_passing.offer(config_key(trial.config), trial, train.name, false);
+        not_passing.offer(config_key(trial.config), trial, train.name);
       }
     }
   }
   std::vector<TrainedCandidate> candidates;
-  candidates.reserve(passing.configs.size());
-  for (const auto& c : passing.configs) candidates.push_back({c.key, c.objective});
+  candidates.reserve(passing.entries.size());
+  for (const auto& e : passing.entries) candidates.push_back({*e.key, e.objective()});
   // Objectives of several training sequences are ratios; eq. 4.1 was checked per sequence.
   const auto passed =
       select_candidates(candidates, {std::numeric_limits<double>::infinity(), step.top});
   std::vector<SelectedConfig> out;
-  for (const auto& p : passed) out.push_back(passing.configs[passing.index_of.at(p.id)]);
+  for (const auto& p : passed)
+    out.push_back(passing.entries[passing.index_of.at(p.id)].selected(true));
   if (out.empty() && step.fallback == SelectFallback::best) {
-    // Nothing passed: the best configs that ran without failure, best first, marked as such.
-    // (By key first, as before: equal objectives keep the configs' key order.)
-    std::map<std::string, const SelectedConfig*> by_key;
-    for (const auto& c : not_passing.configs) by_key.emplace(c.key, &c);
-    for (const auto& [key, config] : by_key) out.push_back(*config);
-    std::stable_sort(out.begin(), out.end(),
-                     [](const auto& a, const auto& b) { return a.objective < b.objective; });
+    // Nothing passed: the best configs that ran without failure, best first, marked as such;
+    // equal objectives in the configs' key order.
     const std::size_t keep = step.top > 0 ? step.top : step.fallback_count;
-    if (out.size() > keep) out.resize(keep);
+    std::vector<const Entry*> order;
+    order.reserve(not_passing.entries.size());
+    for (const auto& e : not_passing.entries) order.push_back(&e);
+    const auto better = [](const Entry* a, const Entry* b) {
+      return a->objective() < b->objective() ||
+             (a->objective() == b->objective() && *a->key < *b->key);
+    };
+    const auto end = order.begin() + static_cast<std::ptrdiff_t>(std::min(keep, order.size()));
+    std::partial_sort(order.begin(), end, order.end(), better);
+    for (auto it = order.begin(); it != end; ++it) out.push_back((*it)->selected(false));
   }
   return out;
 }

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "method/default_interval.hpp"
 #include "method/objective.hpp"
@@ -21,6 +23,22 @@ TEST(Selection, KeepsRunsAtOrBelowTheLowerBoundBestFirst) {
   ASSERT_EQ(top.size(), 1u);
   EXPECT_EQ(top[0].id, "b");
   EXPECT_TRUE(select_candidates(trained, {0.1, 0}).empty());
+}
+
+// Equal ATEs keep the order the ids were first met in, with or without a top k, and an id met
+// again keeps its first place at its better ATE.
+TEST(Selection, TiesKeepTheOrderFirstMetAndTopKCutsAfterIt) {
+  const std::vector<TrainedCandidate> trained = {{"z", 0.2}, {"y", 0.1}, {"x", 0.2},
+                                                 {"w", 0.2}, {"z", 0.1}, {"v", 0.05}};
+  const auto all = select_candidates(trained, {1.0, 0});
+  std::vector<std::string> ids;
+  for (const auto& c : all) ids.push_back(c.id);
+  EXPECT_EQ(ids, (std::vector<std::string>{"v", "z", "y", "x", "w"}));
+  const auto top = select_candidates(trained, {1.0, 4});
+  ids.clear();
+  for (const auto& c : top) ids.push_back(c.id);
+  EXPECT_EQ(ids, (std::vector<std::string>{"v", "z", "y", "x"}));
+  EXPECT_DOUBLE_EQ(*top[1].ate, 0.1);
 }
 
 TEST(Objective, SingleSequenceIsTheMeanAte) {
