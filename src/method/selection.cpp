@@ -7,6 +7,19 @@
 
 namespace slamtune::method {
 
+std::vector<std::size_t> best_first(std::span<const double> objectives, std::size_t top_k) {
+  std::vector<std::size_t> order(objectives.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  const auto better = [&](std::size_t a, std::size_t b) {
+    return objectives[a] < objectives[b] || (objectives[a] == objectives[b] && a < b);
+  };
+  const std::size_t keep = top_k > 0 ? std::min(top_k, order.size()) : order.size();
+  const auto end = order.begin() + static_cast<std::ptrdiff_t>(keep);
+  std::partial_sort(order.begin(), end, order.end(), better);
+  order.erase(end, order.end());
+  return order;
+}
+
 std::vector<TrainedCandidate> select_candidates(const std::vector<TrainedCandidate>& trained,
                                                 const SelectionRule& rule) {
   // Each id once at its best ATE, in the order first met; then best first, ties in that order.
@@ -22,18 +35,11 @@ std::vector<TrainedCandidate> select_candidates(const std::vector<TrainedCandida
       passed[found->second].ate = candidate.ate;
     }
   }
-  std::vector<std::size_t> order(passed.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  const auto better = [&](std::size_t a, std::size_t b) {
-    return *passed[a].ate < *passed[b].ate || (*passed[a].ate == *passed[b].ate && a < b);
-  };
-  const std::size_t keep =
-      rule.top_k > 0 ? std::min<std::size_t>(rule.top_k, order.size()) : order.size();
-  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(keep), order.end(),
-                    better);
+  std::vector<double> ates;
+  ates.reserve(passed.size());
+  for (const auto& candidate : passed) ates.push_back(*candidate.ate);
   std::vector<TrainedCandidate> best;
-  best.reserve(keep);
-  for (std::size_t k = 0; k < keep; ++k) best.push_back(std::move(passed[order[k]]));
+  for (const std::size_t i : best_first(ates, rule.top_k)) best.push_back(std::move(passed[i]));
   return best;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,11 @@ struct SelectionRule {
   double default_lower = 0.0;  // l_d of the training sequence
   std::size_t top_k = 0;       // 0: every candidate that passes
 };
+
+// Indices of `objectives` best (smallest) first, equal ones in index order; only the first
+// `top_k` (0: all). The order every selection uses; only the kept ones are fully sorted (a
+// train step can offer a million).
+std::vector<std::size_t> best_first(std::span<const double> objectives, std::size_t top_k);
 
 // The candidates that pass, best (smallest ATE) first; ties keep their input order.
 // Duplicated ids (the same config trained twice) are kept once, with their best ATE.

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "core/config_identity.hpp"
 #include "core/random.hpp"
 #include "method/selection.hpp"
 #include "method/train_trial_reader.hpp"
@@ -269,28 +270,29 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
                                            const BaselineResult& baseline,
                                            const std::vector<TrainResult>& trains) {
   (void)file;
-  // Each config once, at its best trial, in the order first met (select_candidates keeps that
-  // order among equal objectives): a step of a million trials is one pass and one key each. A
-  // config is its best trial's view until it is chosen; only the chosen few are copied out.
+  // Each config once, at its best trial, in the order first met: a step of a million trials
+  // is one pass and one hash each (of the config itself: no key text per trial). A config is
+  // its best trial's view until it is chosen; only the chosen few are copied out.
   struct Entry {
-    const std::string* key;  // the index's own key
     const TrainTrialView* trial;
     const std::string* from;  // train step
     double objective() const { return *trial->objective; }
     SelectedConfig selected(bool passed) const {
-      return {*key, trial->config, objective(), *from, trial->optimizer_id, passed};
+      return {config_key(trial->config), trial->config, objective(), *from,
+              trial->optimizer_id,       passed};
     }
   };
   struct Best {
     std::vector<Entry> entries;
-    std::unordered_map<std::string, std::size_t> index_of;  // nodes: their keys stay put
-    void offer(std::string key, const TrainTrialView& trial, const std::string& from) {
-      const auto [it, added] = index_of.try_emplace(std::move(key), entries.size());
+    std::unordered_map<const Config*, std::size_t, ConfigIdentityHash, ConfigIdentityEqual>
+        index_of;
+    void offer(const TrainTrialView& trial, const std::string& from) {
+      const auto [it, added] = index_of.try_emplace(&trial.config, entries.size());
       if (added) {
-        entries.push_back({&it->first, &trial, &from});
+        entries.push_back({&trial, &from});
       } else if (*trial.objective < entries[it->second].objective()) {
-        entries[it->second].trial = &trial;
-        entries[it->second].from = &from;
+        // The index's key points at the best trial's config: equal to this one.
+        entries[it->second] = {&trial, &from};
       }
     }
   };
@@ -319,35 +321,36 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
         }
       }
       if (passes) {
-        passing.offer(config_key(trial.config), trial, train.name);
+        passing.offer(trial, train.name);
       } else if (!trial_failed) {
-        not_passing.offer(config_key(trial.config), trial, train.name);
+        not_passing.offer(trial, train.name);
       }
     }
   }
-  std::vector<TrainedCandidate> candidates;
-  candidates.reserve(passing.entries.size());
-  for (const auto& e : passing.entries) candidates.push_back({*e.key, e.objective()});
   // Objectives of several training sequences are ratios; eq. 4.1 was checked per sequence.
-  const auto passed =
-      select_candidates(candidates, {std::numeric_limits<double>::infinity(), step.top});
+  std::vector<double> objectives;
+  objectives.reserve(passing.entries.size());
+  for (const auto& e : passing.entries) objectives.push_back(e.objective());
   std::vector<SelectedConfig> out;
-  for (const auto& p : passed)
-    out.push_back(passing.entries[passing.index_of.at(p.id)].selected(true));
+  for (const std::size_t i : best_first(objectives, step.top))
+    out.push_back(passing.entries[i].selected(true));
   if (out.empty() && step.fallback == SelectFallback::best) {
     // Nothing passed: the best configs that ran without failure, best first, marked as such;
-    // equal objectives in the configs' key order.
+    // equal objectives in the order of their keys.
     const std::size_t keep = step.top > 0 ? step.top : step.fallback_count;
-    std::vector<const Entry*> order;
-    order.reserve(not_passing.entries.size());
-    for (const auto& e : not_passing.entries) order.push_back(&e);
-    const auto better = [](const Entry* a, const Entry* b) {
-      return a->objective() < b->objective() ||
-             (a->objective() == b->objective() && *a->key < *b->key);
+    std::vector<std::string> keys;
+    keys.reserve(not_passing.entries.size());
+    for (const auto& e : not_passing.entries) keys.push_back(config_key(e.trial->config));
+    std::vector<std::size_t> order(keys.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    const auto better = [&](std::size_t a, std::size_t b) {
+      const double x = not_passing.entries[a].objective(), y = not_passing.entries[b].objective();
+      return x < y || (x == y && keys[a] < keys[b]);
     };
     const auto end = order.begin() + static_cast<std::ptrdiff_t>(std::min(keep, order.size()));
     std::partial_sort(order.begin(), end, order.end(), better);
-    for (auto it = order.begin(); it != end; ++it) out.push_back((*it)->selected(false));
+    for (auto it = order.begin(); it != end; ++it)
+      out.push_back(not_passing.entries[*it].selected(false));
   }
   return out;
 }
