@@ -305,6 +305,14 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
         std::find(step.from.begin(), step.from.end(), train.name) == step.from.end()) {
       continue;
     }
+    // l_d of each training sequence, looked up once per step (nullopt: no baseline for it).
+    std::vector<std::optional<double>> lower;
+    for (const auto& sequence : train.sequences) {
+      const auto it = baseline.sequences.find(sequence);
+      lower.push_back(it == baseline.sequences.end()
+                          ? std::nullopt
+                          : std::optional<double>(it->second.summary.interval.lower));
+    }
     for (std::size_t t = 0; t < train.trials.size(); ++t) {
       const auto& trial = train.trials[t];
       // A partial-fidelity ATE (a prefix of the frames) is not comparable with l_d.
@@ -313,12 +321,8 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
       bool trial_failed = false;
       for (std::size_t s = 0; s < train.sequences.size(); ++s) {
         const auto mean_ate = train.sequence_mean(t, s);
-        const auto it = baseline.sequences.find(train.sequences[s]);
         if (!mean_ate) trial_failed = true;
-        if (!mean_ate || it == baseline.sequences.end() ||
-            *mean_ate > it->second.summary.interval.lower) {
-          passes = false;
-        }
+        if (!mean_ate || !lower[s] || *mean_ate > *lower[s]) passes = false;
       }
       if (passes) {
         passing.offer(trial, train.name);
