@@ -111,18 +111,16 @@ std::vector<FailureCause> PostgresStorage::failure_causes(StudyId study,
   return transact<pqxx::nontransaction>(
       "reading failure causes", [&](pqxx::transaction_base& tx, bool) {
         std::vector<FailureCause> causes;
-        for (const auto& row :
-             tx.exec_params(fmt::format(R"sql(
+        for (const auto& row : tx.exec_params(
+                 fmt::format(R"sql(
 SELECT r.outcome, coalesce(r.cause, ''), count(*), max(r.finished_at)
 FROM runs r
 WHERE r.study_id=$1 AND {1} AND {0}
 GROUP BY r.outcome, coalesce(r.cause, '') ORDER BY count(*) DESC, max(r.finished_at) DESC
 LIMIT $3)sql",
-                                        failed("r."),
-                                        step ? "r.trial_id IN (SELECT t.id FROM trials t WHERE "
-                                               "t.study_id=$1 AND t.step=$2)"
-                                             : "$2::text IS NULL"),
-                            study, step, limit)) {
+                             failed("r."),
+                             step ? postgres_rows::runs_of_step("$2") : "$2::text IS NULL"),
+                 study, step, limit)) {
           FailureCause c;
           c.outcome = target::parse_outcome(text(row[0])).value_or(target::Outcome::crashed);
           c.cause = text(row[1]);

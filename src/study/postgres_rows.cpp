@@ -16,16 +16,20 @@ const char* const kRunColumns =
 const char* const kTrialColumns =
     "id, study_id, number, step, key, config, state, objective, attributes";
 
+std::string runs_of_step(std::string_view step_parameter) {
+  // Through the trials' step index, then runs_by_trial: 0.5 ms for the baseline's 12 runs
+  // among a million, where "r.step = $3" scans the study's runs (0.45 s). Callers write it
+  // only when a step is asked for: "($3 IS NULL OR r.trial_id IN (...))" is planned as a
+  // subquery run for every run of the study (1.4 s for the same 12 runs).
+  return fmt::format("r.trial_id IN (SELECT t.id FROM trials t WHERE t.study_id=$1 AND t.step={})",
+                     step_parameter);
+}
+
 std::string run_filter_conditions(const RunFilter& filter) {
-  // A step's runs are found through its trials (the trials' step index, then runs_by_trial),
-  // and only when asked for: "($3 IS NULL OR r.trial_id IN (...))" is planned as a subquery
-  // run for every run of the study (1.4 s for the baseline's 12 runs among a million), and
-  // "r.step = $3" scans the study's runs (0.45 s).
   return fmt::format(
       "r.study_id=$1 AND ($2::bigint IS NULL OR r.trial_id=$2) AND {} AND ($4::text IS NULL OR "
       "r.state=$4)",
-      filter.step ? "r.trial_id IN (SELECT t.id FROM trials t WHERE t.study_id=$1 AND t.step=$3)"
-                  : "$3::text IS NULL");
+      filter.step ? runs_of_step("$3") : "$3::text IS NULL");
 }
 
 std::string text(const pqxx::field& f) {

@@ -5,6 +5,7 @@
 
 #include <pqxx/pqxx>
 #include <string>
+#include <string_view>
 
 #include "study/storage.hpp"
 
@@ -13,6 +14,9 @@ namespace slamtune::study::postgres_rows {
 extern const char* const kRunColumns;    // of "runs r", in read_run's order
 extern const char* const kTrialColumns;  // of "trials", in read_trial's order
 
+// The condition that a run of "runs r" belongs to the step in parameter `step_parameter`
+// ("$3"), of the study in $1: through the step's trials.
+std::string runs_of_step(std::string_view step_parameter);
 // The conditions of `filter` on "runs r", with $1 the study, $2 the trial, $3 the step and $4
 // the state (a filter not asked for is "$N IS NULL", true).
 std::string run_filter_conditions(const RunFilter& filter);
