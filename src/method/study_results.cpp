@@ -4,14 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numeric>
-#include <unordered_map>
+#include <thread>
 
-#include "core/config_identity.hpp"
+#include "core/distinct_configs.hpp"
 #include "core/random.hpp"
 #include "method/selection.hpp"
 #include "method/train_trial_reader.hpp"
 #include "method/trial_run_summary.hpp"
+#include "study/parallel_trial_reads.hpp"
 
 namespace slamtune::method {
 
@@ -168,7 +170,8 @@ std::optional<SensitivityResult> collect_sensitivity(const StudyFile& file, stud
   return result;
 }
 
-TrainResult collect_train(const TrainStep& step, study::Storage& storage, study::StudyId study) {
+TrainResult collect_train(const TrainStep& step, study::Storage& storage, study::StudyId study,
+                          std::int64_t min_trials_per_part) {
   TrainResult result;
   result.name = step.name;
   result.optimizer = step.optimizer["kind"] ? step.optimizer["kind"].as<std::string>() : "";
@@ -176,29 +179,66 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   // A train step can hold a million trials: each is read from its row with the summary of its
   // runs the pipeline stored when it told the trial, so reading a step costs its trials, not
   // its runs. Only trials without one (running, or stored by an older slamtune) read runs.
-  std::map<study::TrialId, std::size_t> view_of;  // trials stored without a summary -> view
-  TrainTrialReader reader;
-  double started_at = 0.0;  // the step's earliest run start, 0 while none started
-  const auto note_start = [&](double start) {
-    if (start > 0 && (started_at == 0.0 || start < started_at)) started_at = start;
-  };
   const std::size_t width = step.sequences.size();  // means per trial
+  // What each part of the step's read holds (study::visit_stored_trials_in_parts: a big step is
+  // read on a thread per core), joined in order after.
+  struct Part {
+    TrainTrialReader reader;
+    std::vector<TrainTrialView> trials;
+    std::vector<std::optional<double>> means;                          // `width` per trial
+    std::vector<std::pair<study::TrialId, std::size_t>> unsummarised;  // trial -> its view
+    double started_at = 0.0;  // the part's earliest run start, 0 while none started
+  };
+  const auto note_start = [](double& earliest, double start) {
+    if (start > 0 && (earliest == 0.0 || start < earliest)) earliest = start;
+  };
+  // Each part reserves room for the whole step (at most the span of the study's trial numbers):
+  // pages never filled are never touched, and the first part's vectors then take the others'
+  // rows without moving.
   const auto bound = static_cast<std::size_t>(storage.trials_upper_bound(study));
-  result.trials.reserve(bound);
-  result.sequence_means.reserve(bound * width);
-  const auto means_of = [&](std::size_t at) { return result.sequence_means.data() + at * width; };
-  storage.visit_stored_trials(study, step.name, [&](const study::StoredTrial& row) {
-    auto read = reader.read(row);
-    const std::size_t at = result.trials.size();
-    result.sequence_means.resize((at + 1) * width);
-    if (read.summary) {
-      note_start(read.summary->started_at);
-      apply_summary(read.view, std::move(*read.summary), step.sequences, means_of(at));
-    } else {
-      view_of[row.id] = at;
+  const std::size_t max_parts = std::clamp<std::size_t>(
+      bound / static_cast<std::size_t>(std::max<std::int64_t>(min_trials_per_part, 1)), 1,
+      std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<Part> parts(max_parts);
+  for (auto& part : parts) {
+    part.trials.reserve(bound);
+    part.means.reserve(bound * width);
+  }
+  const std::size_t used = study::visit_stored_trials_in_parts(
+      storage, study, step.name, max_parts,
+      [&](std::size_t p, const study::StoredTrial& row) {
+        Part& part = parts[p];
+        auto read = part.reader.read(row);
+        const std::size_t at = part.trials.size();
+        part.means.resize((at + 1) * width);
+        if (read.summary) {
+          note_start(part.started_at, read.summary->started_at);
+          apply_summary(read.view, std::move(*read.summary), step.sequences,
+                        part.means.data() + at * width);
+        } else {
+          part.unsummarised.emplace_back(row.id, at);
+        }
+        part.trials.push_back(std::move(read.view));
+      },
+      min_trials_per_part);
+  std::map<study::TrialId, std::size_t> view_of;  // trials stored without a summary -> view
+  double started_at = 0.0;  // the step's earliest run start, 0 while none started
+  {
+    result.trials = std::move(parts.front().trials);
+    result.sequence_means = std::move(parts.front().means);
+    for (std::size_t p = 0; p < std::max<std::size_t>(used, 1); ++p) {
+      Part& part = parts[p];
+      const std::size_t base = p == 0 ? 0 : result.trials.size();
+      if (p > 0) {
+        std::move(part.trials.begin(), part.trials.end(), std::back_inserter(result.trials));
+        result.sequence_means.insert(result.sequence_means.end(), part.means.begin(),
+                                     part.means.end());
+      }
+      for (const auto& [trial, at] : part.unsummarised) view_of[trial] = base + at;
+      note_start(started_at, part.started_at);
     }
-    result.trials.push_back(std::move(read.view));
-  });
+  }
+  const auto means_of = [&](std::size_t at) { return result.sequence_means.data() + at * width; };
   std::map<study::TrialId, TrialRunSummaryBuilder> builders;
   const auto add = [&](const study::RunRecord& run) {
     if (view_of.contains(run.trial)) builders[run.trial].add(run);
@@ -219,7 +259,7 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   }
   for (const auto& [trial, at] : view_of) {
     auto summary = builders[trial].finish(step.sequences);
-    note_start(summary.started_at);
+    note_start(started_at, summary.started_at);
     apply_summary(result.trials[at], std::move(summary), step.sequences, means_of(at));
   }
   result.started_at = started_at;
@@ -270,8 +310,8 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
                                            const std::vector<TrainResult>& trains) {
   (void)file;
   // Each config once, at its best trial, in the order first met: a step of a million trials
-  // is one pass and one hash each (of the config itself: no key text per trial). A config is
-  // its best trial's view until it is chosen; only the chosen few are copied out.
+  // is one pass, then best_of_each_config's sort of their hashes (no key text per trial). A
+  // config is its best trial's view until it is chosen; only the chosen few are copied out.
   struct Entry {
     const TrainTrialView* trial;
     const std::string* from;  // train step
@@ -281,24 +321,26 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
               trial->optimizer_id,       passed};
     }
   };
-  struct Best {
-    std::vector<Entry> entries;
-    std::unordered_map<const Config*, std::size_t, ConfigIdentityHash, ConfigIdentityEqual>
-        index_of;
+  struct Offers {
+    std::vector<Entry> offered;
+    std::vector<const Config*> configs;
+    std::vector<double> objectives;
     void offer(const TrainTrialView& trial, const std::string& from) {
-      const auto [it, added] = index_of.try_emplace(&trial.config, entries.size());
-      if (added) {
-        entries.push_back({&trial, &from});
-      } else if (*trial.objective < entries[it->second].objective()) {
-        // The index's key points at the best trial's config: equal to this one.
-        entries[it->second] = {&trial, &from};
-      }
+      offered.push_back({&trial, &from});
+      configs.push_back(&trial.config);
+      objectives.push_back(*trial.objective);
+    }
+    std::vector<Entry> best_of_each() const {
+      std::vector<Entry> entries;
+      for (const auto& d : best_of_each_config(configs, objectives))
+        entries.push_back(offered[d.best]);
+      return entries;
     }
   };
-  Best passing;
+  Offers passing_offers;
   // Configs that ran without failure but missed eq. 4.1, their best trial each: for
   // `fallback: best`.
-  Best not_passing;
+  Offers not_passing_offers;
   for (const auto& train : trains) {
     if (!step.from.empty() &&
         std::find(step.from.begin(), step.from.end(), train.name) == step.from.end()) {
@@ -324,36 +366,36 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
         if (!mean_ate || !lower[s] || *mean_ate > *lower[s]) passes = false;
       }
       if (passes) {
-        passing.offer(trial, train.name);
+        passing_offers.offer(trial, train.name);
       } else if (!trial_failed) {
-        not_passing.offer(trial, train.name);
+        not_passing_offers.offer(trial, train.name);
       }
     }
   }
+  const std::vector<Entry> passing = passing_offers.best_of_each();
   // Objectives of several training sequences are ratios; eq. 4.1 was checked per sequence.
   std::vector<double> objectives;
-  objectives.reserve(passing.entries.size());
-  for (const auto& e : passing.entries) objectives.push_back(e.objective());
+  objectives.reserve(passing.size());
+  for (const auto& e : passing) objectives.push_back(e.objective());
   std::vector<SelectedConfig> out;
   for (const std::size_t i : best_first(objectives, step.top))
-    out.push_back(passing.entries[i].selected(true));
+    out.push_back(passing[i].selected(true));
   if (out.empty() && step.fallback == SelectFallback::best) {
     // Nothing passed: the best configs that ran without failure, best first, marked as such;
     // equal objectives in the order of their keys.
     const std::size_t keep = step.top > 0 ? step.top : step.fallback_count;
-    std::vector<std::string> keys;
-    keys.reserve(not_passing.entries.size());
-    for (const auto& e : not_passing.entries) keys.push_back(config_key(e.trial->config));
-    std::vector<std::size_t> order(keys.size());
+    const std::vector<Entry> not_passing = not_passing_offers.best_of_each();
+    std::vector<std::size_t> order(not_passing.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
+    // Keys are built for ties only: a step where nothing passed can hold a million configs.
     const auto better = [&](std::size_t a, std::size_t b) {
-      const double x = not_passing.entries[a].objective(), y = not_passing.entries[b].objective();
-      return x < y || (x == y && keys[a] < keys[b]);
+      const double x = not_passing[a].objective(), y = not_passing[b].objective();
+      return x < y || (x == y && config_key(not_passing[a].trial->config) <
+                                     config_key(not_passing[b].trial->config));
     };
     const auto end = order.begin() + static_cast<std::ptrdiff_t>(std::min(keep, order.size()));
     std::partial_sort(order.begin(), end, order.end(), better);
-    for (auto it = order.begin(); it != end; ++it)
-      out.push_back(not_passing.entries[*it].selected(false));
+    for (auto it = order.begin(); it != end; ++it) out.push_back(not_passing[*it].selected(false));
   }
   return out;
 }

@@ -19,6 +19,7 @@
 #include "method/sensitivity_analysis.hpp"
 #include "method/study_file.hpp"
 #include "method/validation_race.hpp"
+#include "study/parallel_trial_reads.hpp"
 #include "study/storage.hpp"
 
 namespace slamtune::method {
@@ -201,7 +202,10 @@ BaselineResult collect_baseline(const StudyFile& file, study::Storage& storage,
                                 study::StudyId study);
 std::optional<SensitivityResult> collect_sensitivity(const StudyFile& file, study::Storage& storage,
                                                      study::StudyId study);
-TrainResult collect_train(const TrainStep& step, study::Storage& storage, study::StudyId study);
+// A big step is read on a thread per core, in parts of at least `min_trials_per_part` trial
+// numbers (study::visit_stored_trials_in_parts); the result is the same for any part size.
+TrainResult collect_train(const TrainStep& step, study::Storage& storage, study::StudyId study,
+                          std::int64_t min_trials_per_part = study::kTrialsPerReadPart);
 // Eq. 4.1 over the train steps `step.from` (all when empty): each of the trial's training
 // sequences has mean ATE <= l_d there and no run failed; best objective first, top k.
 std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectStep& step,

@@ -388,8 +388,22 @@ std::int64_t PostgresStorage::trials_upper_bound(StudyId study) {
   });
 }
 
-void PostgresStorage::visit_stored_trials(StudyId study, const std::string& step,
-                                          const std::function<void(const StoredTrial&)>& visit) {
+std::optional<NumberRange> PostgresStorage::step_numbers(StudyId study, const std::string& step) {
+  std::lock_guard lock(mutex_);
+  return transact<pqxx::nontransaction>(
+      "reading a step's trial numbers",
+      [&](pqxx::transaction_base& tx, bool) -> std::optional<NumberRange> {
+        const auto ends = tx.exec_params(
+            "SELECT min(number), max(number) FROM trials WHERE study_id=$1 AND step=$2", study,
+            step);
+        if (ends[0][0].is_null()) return std::nullopt;
+        return NumberRange{ends[0][0].as<std::int64_t>(), ends[0][1].as<std::int64_t>()};
+      });
+}
+
+void PostgresStorage::visit_stored_trial_range(
+    StudyId study, const std::string& step, NumberRange numbers,
+    const std::function<void(const StoredTrial&)>& visit) {
   std::lock_guard lock(mutex_);
   // Pages of 50,000 by number (the unique index on study and number): memory stays at two pages
   // whatever the step's size, and each page is one round trip. The next page is fetched on a
@@ -400,11 +414,13 @@ void PostgresStorage::visit_stored_trials(StudyId study, const std::string& step
     return transact<pqxx::nontransaction>("listing trials", [&](pqxx::transaction_base& tx, bool) {
       return tx.exec_params(
           "SELECT id, number, key, config, state, objective, attributes FROM trials "
-          "WHERE study_id=$1 AND step=$2 AND number > $3 ORDER BY number LIMIT $4",
-          study, step, after, page);
+          "WHERE study_id=$1 AND step=$2 AND number > $3 AND number <= $5 ORDER BY number "
+          "LIMIT $4",
+          study, step, after, page, numbers.last);
     });
   };
-  pqxx::result rows = fetch(-1);
+  // Numbers are at least 0, so "after -1" starts a full range at its first trial.
+  pqxx::result rows = fetch(std::max<std::int64_t>(numbers.first, 0) - 1);
   for (;;) {
     const bool more = static_cast<std::int64_t>(rows.size()) == page;
     std::future<pqxx::result> next;

@@ -56,8 +56,9 @@ class PostgresStorage final : public Storage {
   TrialRecord add_trial(StudyId study, const TrialSpec& spec) override;
   TrialRecord trial(TrialId id) override;
   std::vector<TrialRecord> list_trials(StudyId study, std::optional<std::string> step) override;
-  void visit_stored_trials(StudyId study, const std::string& step,
-                           const std::function<void(const StoredTrial&)>& visit) override;
+  void visit_stored_trial_range(StudyId study, const std::string& step, NumberRange numbers,
+                                const std::function<void(const StoredTrial&)>& visit) override;
+  std::optional<NumberRange> step_numbers(StudyId study, const std::string& step) override;
   std::int64_t trials_upper_bound(StudyId study) override;
   std::vector<TrialRecord> add_trials(StudyId study, std::span<const TrialSpec> specs) override;
   void enqueue_runs_of_trials(std::span<const TrialRuns> batches) override;

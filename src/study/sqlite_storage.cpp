@@ -402,13 +402,26 @@ std::int64_t SqliteStorage::trials_upper_bound(StudyId study) {
   return bound.int64(0);
 }
 
-void SqliteStorage::visit_stored_trials(StudyId study, const std::string& step,
-                                        const std::function<void(const StoredTrial&)>& visit) {
+std::optional<NumberRange> SqliteStorage::step_numbers(StudyId study, const std::string& step) {
+  std::lock_guard lock(mutex_);
+  // Two subqueries: SQLite reads min() or max() from an index end only when it is alone.
+  Statement ends(db_,
+                 "SELECT (SELECT min(number) FROM trials WHERE study_id=?1 AND step=?2), "
+                 "(SELECT max(number) FROM trials WHERE study_id=?1 AND step=?2)");
+  ends.bind(1, study).bind(2, step);
+  ends.step();
+  if (ends.is_null(0)) return std::nullopt;
+  return NumberRange{ends.int64(0), ends.int64(1)};
+}
+
+void SqliteStorage::visit_stored_trial_range(StudyId study, const std::string& step,
+                                             NumberRange numbers,
+                                             const std::function<void(const StoredTrial&)>& visit) {
   std::lock_guard lock(mutex_);
   Statement select(db_,
                    "SELECT id, number, key, config, state, objective, attributes FROM trials "
-                   "WHERE study_id=? AND step=? ORDER BY number");
-  select.bind(1, study).bind(2, step);
+                   "WHERE study_id=? AND step=? AND number BETWEEN ? AND ? ORDER BY number");
+  select.bind(1, study).bind(2, step).bind(3, numbers.first).bind(4, numbers.last);
   while (select.step()) {
     StoredTrial row;
     row.id = select.int64(0);

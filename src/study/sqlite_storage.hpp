@@ -34,8 +34,9 @@ class SqliteStorage final : public Storage {
   TrialRecord add_trial(StudyId study, const TrialSpec& spec) override;
   TrialRecord trial(TrialId id) override;
   std::vector<TrialRecord> list_trials(StudyId study, std::optional<std::string> step) override;
-  void visit_stored_trials(StudyId study, const std::string& step,
-                           const std::function<void(const StoredTrial&)>& visit) override;
+  void visit_stored_trial_range(StudyId study, const std::string& step, NumberRange numbers,
+                                const std::function<void(const StoredTrial&)>& visit) override;
+  std::optional<NumberRange> step_numbers(StudyId study, const std::string& step) override;
   std::int64_t trials_upper_bound(StudyId study) override;
   void set_trial_states(std::span<const TrialStateChange> changes) override;
 

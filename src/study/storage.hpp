@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -159,6 +160,12 @@ struct StoredTrial {
   std::string_view attributes;  // JSON object text ("" when never written)
 };
 
+// Trial numbers from `first` to `last`, both included.
+struct NumberRange {
+  std::int64_t first = std::numeric_limits<std::int64_t>::min();
+  std::int64_t last = std::numeric_limits<std::int64_t>::max();
+};
+
 struct RunFilter {
   std::optional<TrialId> trial;
   std::optional<std::string> step;  // runs of the trials of this step
@@ -268,8 +275,16 @@ class Storage {
                        std::optional<double> objective = std::nullopt);
   // The trials of `step` in creation order, one row at a time (see StoredTrial); `visit` must not
   // call this storage.
-  virtual void visit_stored_trials(StudyId study, const std::string& step,
-                                   const std::function<void(const StoredTrial&)>& visit) = 0;
+  void visit_stored_trials(StudyId study, const std::string& step,
+                           const std::function<void(const StoredTrial&)>& visit) {
+    visit_stored_trial_range(study, step, NumberRange{}, visit);
+  }
+  // The same for the trials numbered within `numbers`.
+  virtual void visit_stored_trial_range(StudyId study, const std::string& step, NumberRange numbers,
+                                        const std::function<void(const StoredTrial&)>& visit) = 0;
+  // The lowest and the highest number of the step's trials (nullopt: it has none), from two
+  // index ends: a reader of a big step splits it into ranges, one per thread and connection.
+  virtual std::optional<NumberRange> step_numbers(StudyId study, const std::string& step) = 0;
   // At least as many as any step of the study has trials: the span of its trial numbers, which
   // are unique in a study. Two ends of an index, where a count reads every entry (0.7 s for a
   // million on PostgreSQL): a reader reserves its views once with it; the memory of views it

@@ -8,10 +8,12 @@
 #include <set>
 #include <sstream>
 
+#include "../target/fixture.hpp"
 #include "core/input_error.hpp"
 #include "core/statistics.hpp"
 #include "method/trial_run_summary.hpp"
 #include "model_executor.hpp"
+#include "study/storage_copy.hpp"
 
 namespace slamtune::method {
 namespace {
@@ -192,6 +194,29 @@ TEST_F(PipelineTest, ATrainStepReadsTheSameFromItsStoredSummariesAsFromItsRuns) 
   const auto study = storage->find_study(file.name)->id;
   const auto summarized = collect_train(step, *storage, study);
   ASSERT_GE(summarized.trials.size(), 15u);  // a budget of 30 runs, 2 per trial
+  // The same step read in parts on several threads (a big step is): the study copied to a file,
+  // which each part opens again, and read in parts of 3 trial numbers.
+  const auto read_in_parts = [&] {
+    slamtune::testing::TempDir dir;
+    auto copy = study::open_storage("sqlite:" + (dir.path() / "copy.db").string());
+    study::copy_studies(*storage, *copy, file.name);
+    return collect_train(step, *copy, copy->find_study(file.name)->id, 3);
+  };
+  const auto expect_same = [](const TrainResult& a, const TrainResult& b) {
+    ASSERT_EQ(a.trials.size(), b.trials.size());
+    EXPECT_EQ(a.sequence_means, b.sequence_means);
+    EXPECT_EQ(a.runs, b.runs);
+    EXPECT_EQ(a.run_seconds, b.run_seconds);
+    EXPECT_EQ(a.started_at, b.started_at);
+    for (std::size_t i = 0; i < a.trials.size(); ++i) {
+      EXPECT_EQ(a.trials[i].optimizer_id, b.trials[i].optimizer_id) << i;
+      EXPECT_EQ(a.trials[i].config, b.trials[i].config) << i;
+      EXPECT_EQ(a.trials[i].objective, b.trials[i].objective) << i;
+      EXPECT_EQ(a.trials[i].runs, b.trials[i].runs) << i;
+      EXPECT_EQ(a.trials[i].finished_at, b.trials[i].finished_at) << i;
+    }
+  };
+  expect_same(read_in_parts(), summarized);
   // Every told trial carries its runs' summary, and it counts the runs storage holds.
   std::vector<study::TrialStateChange> strip;
   for (const auto& trial : storage->list_trials(study, std::string("rs"))) {
@@ -208,6 +233,7 @@ TEST_F(PipelineTest, ATrainStepReadsTheSameFromItsStoredSummariesAsFromItsRuns) 
   // the same views.
   storage->set_trial_states(strip);
   const auto from_runs = collect_train(step, *storage, study);
+  expect_same(read_in_parts(), from_runs);  // the trials without a summary found across parts
   ASSERT_EQ(from_runs.trials.size(), summarized.trials.size());
   EXPECT_EQ(from_runs.runs, 2 * summarized.trials.size());
   EXPECT_EQ(from_runs.runs, summarized.runs);

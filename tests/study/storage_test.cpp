@@ -2,12 +2,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <mutex>
 #include <set>
 #include <thread>
 
 #include "../target/fixture.hpp"
 #include "core/input_error.hpp"
 #include "postgres_server.hpp"
+#include "study/parallel_trial_reads.hpp"
 #include "study/sqlite_connection.hpp"
 #include "study/storage.hpp"
 
@@ -236,6 +239,94 @@ TEST_P(StorageBackends, TheDriversBatchCallsMeanTheSingleCallsInOrder) {
   // without trials bounds none.
   EXPECT_EQ(storage->trials_upper_bound(study.id), 4);
   EXPECT_EQ(storage->trials_upper_bound(storage->open_study("empty").id), 0);
+}
+
+// A big step read on several threads: every trial once, each part in number order and below
+// the next, together the order of one sequential visit; trials of another step are not read.
+TEST_P(StorageBackends, AStepReadInPartsIsTheSequentialReadCutIntoConsecutiveRanges) {
+  auto storage = open();
+  const StudyInfo study = storage->open_study("parts");
+  std::vector<TrialSpec> specs;
+  for (int i = 0; i < 40; ++i) {
+    // One trial in five belongs to another step, so the step's numbers have gaps.
+    specs.push_back(TrialSpec{
+        i % 5 == 4 ? "other" : "train", Config{{"x", static_cast<std::int64_t>(i)}}, "", {}});
+  }
+  storage->add_trials(study.id, specs);
+  const auto numbers = storage->step_numbers(study.id, "train");
+  ASSERT_TRUE(numbers.has_value());
+  EXPECT_EQ(numbers->first, 0);
+  EXPECT_EQ(numbers->last, 38);
+  EXPECT_FALSE(storage->step_numbers(study.id, "none").has_value());
+  std::vector<std::int64_t> in_range;
+  storage->visit_stored_trial_range(
+      study.id, "train", NumberRange{10, 20},
+      [&](const StoredTrial& row) { in_range.push_back(row.number); });
+  EXPECT_EQ(in_range, (std::vector<std::int64_t>{10, 11, 12, 13, 15, 16, 17, 18, 20}));
+
+  std::vector<std::int64_t> sequential;
+  storage->visit_stored_trials(study.id, "train",
+                               [&](const StoredTrial& row) { sequential.push_back(row.number); });
+  ASSERT_EQ(sequential.size(), 32u);
+  std::vector<std::vector<std::int64_t>> parts(3);
+  std::mutex guard;  // the test's own check that visits of different parts run apart
+  const std::size_t used = visit_stored_trials_in_parts(
+      *storage, study.id, "train", 3,
+      [&](std::size_t part, const StoredTrial& row) {
+        std::lock_guard lock(guard);
+        ASSERT_LT(part, parts.size());
+        parts[part].push_back(row.number);
+      },
+      /*min_numbers_per_part=*/5);
+  EXPECT_EQ(used, 3u);
+  std::vector<std::int64_t> joined;
+  for (const auto& part : parts) {
+    EXPECT_FALSE(part.empty());
+    EXPECT_TRUE(std::is_sorted(part.begin(), part.end()));
+    if (!joined.empty() && !part.empty()) {
+      EXPECT_LT(joined.back(), part.front());
+    }
+    joined.insert(joined.end(), part.begin(), part.end());
+  }
+  EXPECT_EQ(joined, sequential);
+  // A small step is one part; a step without trials none.
+  int rows = 0;
+  EXPECT_EQ(visit_stored_trials_in_parts(*storage, study.id, "train", 3,
+                                         [&](std::size_t, const StoredTrial&) { ++rows; }),
+            1u);
+  EXPECT_EQ(rows, 32);
+  EXPECT_EQ(visit_stored_trials_in_parts(*storage, study.id, "none", 3,
+                                         [&](std::size_t, const StoredTrial&) { ++rows; }),
+            0u);
+  // An error in one part reaches the caller once every part has stopped.
+  EXPECT_THROW(visit_stored_trials_in_parts(
+                   *storage, study.id, "train", 3,
+                   [&](std::size_t part, const StoredTrial&) {
+                     if (part == 1) throw std::runtime_error("visitor failed");
+                   },
+                   5),
+               std::runtime_error);
+}
+
+// An in-memory database cannot be opened a second time: it is read on one thread, all of it.
+TEST(ParallelTrialReads, AnInMemoryDatabaseIsReadInOnePart) {
+  auto storage = open_storage("sqlite::memory:");
+  const StudyInfo study = storage->open_study("parts");
+  std::vector<TrialSpec> specs;
+  for (int i = 0; i < 12; ++i)
+    specs.push_back(TrialSpec{"train", Config{{"x", static_cast<std::int64_t>(i)}}, "", {}});
+  storage->add_trials(study.id, specs);
+  std::vector<std::int64_t> numbers;
+  EXPECT_EQ(visit_stored_trials_in_parts(
+                *storage, study.id, "train", 4,
+                [&](std::size_t part, const StoredTrial& row) {
+                  EXPECT_EQ(part, 0u);
+                  numbers.push_back(row.number);
+                },
+                2),
+            1u);
+  EXPECT_EQ(numbers.size(), 12u);
+  EXPECT_TRUE(std::is_sorted(numbers.begin(), numbers.end()));
 }
 
 TEST_P(StorageBackends, RunOfAKilledWorkerIsRequeuedAndItsLateResultRefused) {
