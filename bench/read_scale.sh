@@ -45,15 +45,17 @@ YAML
 }
 # Clone the training trials (with their runs) until the study holds $runs runs. Plain SQL that
 # both databases take: new trials numbered after the last, each with a config of its own (as a
-# random search's are: selection then keeps a million distinct configs), runs copied from trial
-# 'rs' #0.
+# random search's are: selection then keeps a million distinct configs) and an objective of its
+# own (rising with the noise, plus a jitter, as fake_slam's ATE does: the importance forest
+# then has a response to fit, and selection no ties to break), runs copied from trial 'rs' #0.
 # $1: the SQL of the clone's attributes, those of rs #0 with optimizer_id 100000 + g (the
 # optimiser numbers its trials in order, and readers rely on it).
 clone_sql() {
   cat <<SQL
 INSERT INTO trials(study_id, number, step, key, config, state, objective, attributes, created_at)
 SELECT t.study_id, 100000 + g, t.step, 'clone-' || g, '{"noise":' || (0.001 + g * 2.4e-7) || '}',
-  t.state, t.objective, $1, t.created_at
+  t.state, t.objective * (0.5 + 4 * (0.001 + g * 2.4e-7)) + (((g % 1000) * 7919) % 1000) * 1e-6, $1,
+  t.created_at
 FROM trials t, generate_series(1, $((runs - 24))) g
 WHERE t.id = (SELECT min(id) FROM trials WHERE step = 'rs');
 INSERT INTO runs(study_id, trial_id, sequence, sequence_path, first_frame, end_frame, seed, fidelity,

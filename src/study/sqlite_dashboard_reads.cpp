@@ -69,9 +69,14 @@ std::vector<StepSummary> SqliteStorage::step_summaries(StudyId study) {
   // Two passes, each grouped by step straight away: the trials, then the runs joined to their
   // trial (runs_by_study_trial holds every run column read). Grouping the runs per trial first
   // and joining that to the trials costs three times as much at 300,000 runs.
-  Statement trials(db_,
-                   "SELECT step, count(*), min(objective), max(created_at), min(number) FROM "
-                   "trials WHERE study_id=?1 GROUP BY step ORDER BY min(number)");
+  // Through trials_by_step: its rows come in number order, so the table rows it points at are
+  // read in the file's order. SQLite's own choice, trials_by_step_objective, points at them in
+  // the order of their objectives, a random read each: 4.5 s against 0.96 s for a step of a
+  // million trials with distinct objectives (bench/read_scale.sh).
+  Statement trials(db_, fmt::format("SELECT step, count(*), min(objective), max(created_at), "
+                                    "min(number) FROM trials{} WHERE study_id=?1 GROUP BY step "
+                                    "ORDER BY min(number)",
+                                    indexed_by("trials_by_step")));
   trials.bind(1, study);
   std::vector<StepSummary> steps;
   std::map<std::string, std::size_t> index;
