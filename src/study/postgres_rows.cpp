@@ -1,5 +1,8 @@
 #include "study/postgres_rows.hpp"
 
+#include <charconv>
+#include <string_view>
+
 #include <fmt/format.h>
 
 #include <bit>
@@ -39,8 +42,18 @@ std::optional<std::int64_t> optional_int(const pqxx::field& f) {
   if (f.is_null()) return std::nullopt;
   return f.as<std::int64_t>();
 }
+double number(const pqxx::field& f) {
+  // std::from_chars, not pqxx's conversion through an istream: that was a tenth of the client's
+  // time reading a step of a million trials (perf). PostgreSQL prints a double exactly, and
+  // from_chars reads it back exactly, Infinity and NaN included.
+  const std::string_view digits(f.c_str(), f.size());
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (error != std::errc() || end != digits.data() + digits.size()) return f.as<double>();
+  return value;
+}
 double real(const pqxx::field& f) {
-  return f.is_null() ? 0.0 : f.as<double>();
+  return f.is_null() ? 0.0 : number(f);
 }
 
 RunRecord read_run(const pqxx::row& row) {
@@ -53,7 +66,7 @@ RunRecord read_run(const pqxx::row& row) {
   r.spec.first_frame = row[5].as<std::int64_t>();
   r.spec.end_frame = row[6].as<std::int64_t>();
   r.spec.seed = std::bit_cast<std::uint64_t>(row[7].as<std::int64_t>());
-  r.spec.fidelity = row[8].as<double>();
+  r.spec.fidelity = number(row[8]);
   r.spec.repeat = row[9].as<std::int64_t>();
   r.state = parse_run_state(text(row[10])).value_or(RunState::queued);
   r.attempts = row[11].as<std::int64_t>();
@@ -90,7 +103,7 @@ TrialRecord read_trial(const pqxx::row& row) {
   t.key = text(row[4]);
   t.config = config_from_json(nlohmann::json::parse(text(row[5])));
   t.state = parse_trial_state(text(row[6])).value_or(TrialState::pending);
-  if (!row[7].is_null()) t.objective = row[7].as<double>();
+  if (!row[7].is_null()) t.objective = number(row[7]);
   t.attributes = parse_json_column(text(row[8]));
   return t;
 }

@@ -23,7 +23,8 @@ std::string run_filter_conditions(const RunFilter& filter);
 
 std::string text(const pqxx::field& f);  // "" for NULL
 std::optional<std::int64_t> optional_int(const pqxx::field& f);
-double real(const pqxx::field& f);  // 0 for NULL
+double number(const pqxx::field& f);  // a non-NULL double
+double real(const pqxx::field& f);    // 0 for NULL
 RunRecord read_run(const pqxx::row& row);
 TrialRecord read_trial(const pqxx::row& row);
 StudyInfo read_study(const pqxx::row& row);

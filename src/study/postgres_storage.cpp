@@ -433,7 +433,7 @@ void PostgresStorage::visit_stored_trial_range(
       row.key = {r[2].c_str(), r[2].size()};
       row.config = {r[3].c_str(), r[3].size()};
       row.state = parse_trial_state({r[4].c_str(), r[4].size()}).value_or(TrialState::pending);
-      if (!r[5].is_null()) row.objective = r[5].as<double>();
+      if (!r[5].is_null()) row.objective = postgres_rows::number(r[5]);
       row.attributes = {r[6].c_str(), r[6].size()};
       visit(row);
     }
@@ -577,7 +577,7 @@ WorkerInfo PostgresStorage::register_worker(StudyId study) {
         study, info.host, info.pid, start, info.job_id);
   });
   info.id = row[0].as<std::int64_t>();
-  info.started_at = info.heartbeat_at = row[1].as<double>();
+  info.started_at = info.heartbeat_at = postgres_rows::number(row[1]);
   return info;
 }
 
@@ -616,7 +616,7 @@ std::vector<WorkerRow> PostgresStorage::list_workers(StudyId study, std::int64_t
                             text(row[3]),
                             real(row[4]),
                             real(row[5])};
-      if (!row[6].is_null()) w.stopped_at = row[6].as<double>();
+      if (!row[6].is_null()) w.stopped_at = postgres_rows::number(row[6]);
       w.running = row[7].as<std::int64_t>();
       w.finished = row[8].as<std::int64_t>();
       workers.push_back(std::move(w));

@@ -3,6 +3,8 @@
 // (FOR UPDATE SKIP LOCKED), and a server restart in the middle of a study.
 #include <gtest/gtest.h>
 
+#include <bit>
+
 #include <atomic>
 #include <map>
 #include <mutex>
@@ -189,6 +191,38 @@ TEST(PostgresStorage, AStepReadInPagesVisitsEveryTrialOnceInOrder) {
                                              }),
                  std::runtime_error);
     EXPECT_EQ(storage.list_trials(study_id, std::string("train")).size(), 7u);
+  }
+}
+
+// Doubles come back exactly as they were stored, through every reader of a trial's objective:
+// the server prints them in their shortest exact text, and the client reads that text back.
+TEST(PostgresStorage, DoublesReadBackExactly) {
+  const std::string url = PostgresServer::fresh_database();
+  ASSERT_FALSE(url.empty());
+  PostgresStorage storage(url);
+  const auto study = storage.open_study("a", {});
+  const std::vector<double> values = {0.1,     1.0 / 3.0, 5e-324, 1.7976931348623157e308,
+                                      -2.5e-8, 12345.0,   -0.0,   0.013210141604075238};
+  std::vector<TrialStateChange> changes;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const auto trial = storage.add_trial(
+        study.id, TrialSpec{"train", {{"i", static_cast<std::int64_t>(i)}}, "", {}});
+    changes.push_back({trial.id, TrialState::complete, values[i], std::nullopt});
+  }
+  storage.set_trial_states(changes);
+  std::vector<double> visited, listed;
+  storage.visit_stored_trials(study.id, "train", [&](const StoredTrial& row) {
+    visited.push_back(row.objective.value_or(-1.0));
+  });
+  for (const auto& trial : storage.list_trials(study.id, std::string("train")))
+    listed.push_back(trial.objective.value_or(-1.0));
+  ASSERT_EQ(visited.size(), values.size());
+  ASSERT_EQ(listed.size(), values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(visited[i]), std::bit_cast<std::uint64_t>(values[i]))
+        << values[i];
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(listed[i]), std::bit_cast<std::uint64_t>(values[i]))
+        << values[i];
   }
 }
 
