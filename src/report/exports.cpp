@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <future>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "core/input_error.hpp"
 
@@ -40,6 +42,14 @@ void append_csv_cell(std::string& out, const Cell& cell) {
 
 // The CSV text of `table`, handed to `flush` a megabyte or so at a time: a table of a million
 // rows is written without holding its text.
+void append_csv_row(std::string& out, const std::vector<Cell>& row) {
+  for (std::size_t c = 0; c < row.size(); ++c) {
+    if (c > 0) out += ',';
+    append_csv_cell(out, row[c]);
+  }
+  out += "\n";
+}
+
 void write_csv(const Table& table, const std::function<void(const std::string&)>& flush) {
   std::string out;
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
@@ -47,18 +57,43 @@ void write_csv(const Table& table, const std::function<void(const std::string&)>
     append_csv_field(out, table.columns[c]);
   }
   out += "\n";
-  table.for_each_row([&](const std::vector<Cell>& row) {
-    for (std::size_t c = 0; c < row.size(); ++c) {
-      if (c > 0) out += ',';
-      append_csv_cell(out, row[c]);
-    }
-    out += "\n";
+  for (const auto& row : table.rows) {
+    append_csv_row(out, row);
     if (out.size() >= (1u << 20)) {
       flush(out);
       out.clear();
     }
-  });
+  }
   flush(out);
+  // Generated rows (a train step of a million trials) are made and formatted in chunks, one
+  // per core at a time, and written in order: formatting was a single core's work while the
+  // other waited. A chunk's text is about a megabyte.
+  constexpr std::size_t kChunk = 16'384;
+  const std::size_t cores =
+      table.generated >= 4 * kChunk ? std::max(1u, std::thread::hardware_concurrency()) : 1;
+  std::vector<std::string> texts(cores);
+  for (std::size_t first = 0; first < table.generated; first += kChunk * cores) {
+    const auto format = [&](std::size_t k) {
+      texts[k].clear();
+      const std::size_t begin = first + k * kChunk;
+      table.for_each_generated_row(begin, begin + kChunk, [&](const std::vector<Cell>& row) {
+        append_csv_row(texts[k], row);
+      });
+    };
+    {
+      // (A future from std::async waits for its thread when destroyed, also when format(0)
+      // throws: no chunk outlives the texts.)
+      std::vector<std::future<void>> others;
+      for (std::size_t k = 1; k < cores && first + k * kChunk < table.generated; ++k)
+        others.push_back(std::async(std::launch::async, format, k));
+      format(0);
+      for (auto& other : others) other.get();
+    }
+    for (const auto& text : texts) {
+      if (!text.empty()) flush(text);
+    }
+    for (auto& text : texts) text.clear();
+  }
 }
 
 std::ofstream open_for_writing(const std::string& path) {

@@ -1,5 +1,7 @@
 #include "report/table.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -18,8 +20,14 @@ void Table::add_row(std::vector<Cell> row) {
 
 void Table::for_each_row(const std::function<void(const std::vector<Cell>&)>& visit) const {
   for (const auto& row : rows) visit(row);
+  for_each_generated_row(0, generated, visit);
+}
+
+void Table::for_each_generated_row(
+    std::size_t first, std::size_t last,
+    const std::function<void(const std::vector<Cell>&)>& visit) const {
   std::vector<Cell> row;
-  for (std::size_t i = 0; i < generated; ++i) {
+  for (std::size_t i = first; i < std::min(last, generated); ++i) {
     row.clear();
     generate(i, row);
     if (row.size() != columns.size()) {

@@ -20,7 +20,9 @@ struct Table {
   std::vector<std::vector<Cell>> rows;  // each as long as columns
   // A long table (a train step of a million trials) makes its rows on demand instead of holding
   // them: `generated` rows after `rows`, row i written into `row` by `generate(i, row)`.
-  // Writers read both through row_count() and for_each_row(), in that order.
+  // Writers read both through row_count() and for_each_row(), in that order. `generate` may be
+  // called from several threads at once for different rows (the CSV writer makes a long table
+  // on every core), so it must only read what it shares.
   std::size_t generated = 0;
   std::function<void(std::size_t, std::vector<Cell>& row)> generate{};
 
@@ -28,6 +30,9 @@ struct Table {
   std::size_t row_count() const { return rows.size() + generated; }
   // Throws std::invalid_argument when a generated row has the wrong length.
   void for_each_row(const std::function<void(const std::vector<Cell>&)>& visit) const;
+  // Generated rows first..last-1 only, checked the same way.
+  void for_each_generated_row(std::size_t first, std::size_t last,
+                              const std::function<void(const std::vector<Cell>&)>& visit) const;
 };
 
 // Text of a cell as CSV and HTML show it: doubles with up to `precision` significant digits,

@@ -48,6 +48,37 @@ TEST(Csv, QuotesAndRoundTripsDoubles) {
   EXPECT_EQ(read_all(paths[0]), text);
 }
 
+// A long generated table is formatted in chunks on every core: its text is still every row
+// once, in order, after the stored rows, and a bad row still stops it with its number.
+TEST(Csv, ALongGeneratedTableIsWrittenInOrderWhateverTheChunks) {
+  Table t{"long", "", {"i", "x", "name"}, {}};
+  t.add_row({std::int64_t{-1}, 0.5, std::string("stored, quoted")});
+  t.generated = 70'001;  // more than four chunks, and not a whole number of them
+  t.generate = [](std::size_t i, std::vector<Cell>& row) {
+    row.emplace_back(static_cast<std::int64_t>(i));
+    row.emplace_back(static_cast<double>(i) / 10.0);
+    row.emplace_back(std::string("r") + std::to_string(i));
+  };
+  std::string expected = "i,x,name\n-1,0.5,\"stored, quoted\"\n";
+  for (std::size_t i = 0; i < t.generated; ++i) {
+    expected += std::to_string(i) + "," + cell_text(Cell{static_cast<double>(i) / 10.0}, 0) + ",r" +
+                std::to_string(i) + "\n";
+  }
+  EXPECT_EQ(csv_text(t), expected);
+
+  t.generate = [](std::size_t i, std::vector<Cell>& row) {
+    row.emplace_back(static_cast<std::int64_t>(i));
+    row.emplace_back(1.0);
+    if (i != 50'000) row.emplace_back(std::string("ok"));  // row 50,000 is one cell short
+  };
+  try {
+    csv_text(t);
+    FAIL() << "a short generated row was written";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("generated row 50000"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Json, EmptyCellsAreNull) {
   const auto j = tables_json({sample_table()});
   ASSERT_EQ(j["tables"].size(), 1u);
