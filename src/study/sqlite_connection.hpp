@@ -16,6 +16,10 @@ namespace slamtune::study::sqlite {
 
 enum class Access { read_write, read_only };
 
+// Reads of a large study (a step of a million trials) map the file instead of a pread per page:
+// a third of an export's time went to those calls (perf, bench/read_scale.sh).
+inline constexpr const char* kMapTheFile = "PRAGMA mmap_size=4294967296";
+
 class Connection {
  public:
   // Opens (creating, unless read-only) the database file; ":memory:" for an in-memory database.

@@ -3,6 +3,7 @@
 // index ranges and at most a page of wide rows.
 #include <fmt/format.h>
 
+#include <future>
 #include <map>
 
 #include "study/sqlite_rows.hpp"
@@ -65,49 +66,83 @@ std::string order_by(const TrialQuery& query) {
 
 std::vector<StepSummary> SqliteStorage::step_summaries(StudyId study) {
   std::lock_guard lock(mutex_);
-  ReadTransaction snapshot(db_);
   // Two passes, each grouped by step straight away: the trials, then the runs joined to their
   // trial (runs_by_study_trial holds every run column read). Grouping the runs per trial first
-  // and joining that to the trials costs three times as much at 300,000 runs.
-  // Through trials_by_step: its rows come in number order, so the table rows it points at are
-  // read in the file's order. SQLite's own choice, trials_by_step_objective, points at them in
-  // the order of their objectives, a random read each: 4.5 s against 0.96 s for a step of a
-  // million trials with distinct objectives (bench/read_scale.sh).
-  Statement trials(db_, fmt::format("SELECT step, count(*), min(objective), max(created_at), "
-                                    "min(number) FROM trials{} WHERE study_id=?1 GROUP BY step "
-                                    "ORDER BY min(number)",
-                                    indexed_by("trials_by_step")));
-  trials.bind(1, study);
-  std::vector<StepSummary> steps;
-  std::map<std::string, std::size_t> index;
-  while (trials.step()) {
-    StepSummary s;
-    s.step = trials.text(0);
-    s.trials = trials.int64(1);
-    s.best_objective = trials.optional_real(2);
-    s.last_activity_at = trials.real(3);
-    index[s.step] = steps.size();
-    steps.push_back(std::move(s));
-  }
-  Statement runs(db_, fmt::format(R"sql(
+  // and joining that to the trials costs three times as much at 300,000 runs. The trials' pass
+  // runs on a second connection of its own while this one makes the runs' pass: a study of a
+  // million runs takes each about a second. (Each pass reads its own snapshot: a trial added
+  // between them shows in neither's totals or in both, and its runs are left out until the
+  // next call; a file that cannot be opened twice, ":memory:", makes the passes in turn.)
+  const auto trial_pass = [&](sqlite::Connection& connection) {
+    ReadTransaction snapshot(connection);
+    // Through trials_by_step: its rows come in number order, so the table rows it points at
+    // are read in the file's order. SQLite's own choice, trials_by_step_objective, points at
+    // them in the order of their objectives, a random read each: 4.5 s against 0.96 s for a
+    // step of a million trials with distinct objectives (bench/read_scale.sh).
+    Statement trials(connection, fmt::format("SELECT step, count(*), min(objective), "
+                                             "max(created_at), min(number) FROM trials{} WHERE "
+                                             "study_id=?1 GROUP BY step ORDER BY min(number)",
+                                             indexed_by("trials_by_step")));
+    trials.bind(1, study);
+    std::vector<StepSummary> steps;
+    while (trials.step()) {
+      StepSummary s;
+      s.step = trials.text(0);
+      s.trials = trials.int64(1);
+      s.best_objective = trials.optional_real(2);
+      s.last_activity_at = trials.real(3);
+      steps.push_back(std::move(s));
+    }
+    return steps;
+  };
+  const auto run_pass = [&](sqlite::Connection& connection) {
+    ReadTransaction snapshot(connection);
+    Statement runs(connection, fmt::format(R"sql(
 SELECT t.step, total(r.state IN ('queued','interrupted')), total(r.state='running'),
        total(r.state='finished'), total({0}),
        coalesce(min(CASE WHEN r.started_at > 0 THEN r.started_at END), 0),
        coalesce(max(r.finished_at), 0), coalesce(max(max(r.queued_at, r.started_at, r.finished_at)), 0)
 FROM runs r{1} JOIN trials t ON t.id = r.trial_id WHERE r.study_id=?1 GROUP BY t.step)sql",
-                                  failed("r."), indexed_by("runs_by_study_trial")));
-  runs.bind(1, study);
-  while (runs.step()) {
-    const auto it = index.find(runs.text(0));
-    if (it == index.end()) continue;
-    auto& s = steps[it->second];
-    s.queued = static_cast<std::int64_t>(runs.real(1));
-    s.running = static_cast<std::int64_t>(runs.real(2));
-    s.finished = static_cast<std::int64_t>(runs.real(3));
-    s.failed = static_cast<std::int64_t>(runs.real(4));
-    s.first_started_at = runs.real(5);
-    s.last_finished_at = runs.real(6);
-    s.last_activity_at = std::max(s.last_activity_at, runs.real(7));
+                                           failed("r."), indexed_by("runs_by_study_trial")));
+    runs.bind(1, study);
+    std::map<std::string, StepSummary> of_step;  // only the run fields are filled
+    while (runs.step()) {
+      auto& s = of_step[runs.text(0)];
+      s.queued = static_cast<std::int64_t>(runs.real(1));
+      s.running = static_cast<std::int64_t>(runs.real(2));
+      s.finished = static_cast<std::int64_t>(runs.real(3));
+      s.failed = static_cast<std::int64_t>(runs.real(4));
+      s.first_started_at = runs.real(5);
+      s.last_finished_at = runs.real(6);
+      s.last_activity_at = runs.real(7);
+    }
+    return of_step;
+  };
+  std::vector<StepSummary> steps;
+  std::map<std::string, StepSummary> runs_of_step;
+  if (path_ == ":memory:") {
+    steps = trial_pass(db_);
+    runs_of_step = run_pass(db_);
+  } else {
+    auto trials = std::async(std::launch::async, [&] {
+      sqlite::Connection other(path_, sqlite::Access::read_only);
+      other.exec(sqlite::kMapTheFile);
+      return trial_pass(other);
+    });
+    runs_of_step = run_pass(db_);
+    steps = trials.get();
+  }
+  for (auto& s : steps) {
+    const auto it = runs_of_step.find(s.step);
+    if (it == runs_of_step.end()) continue;
+    const StepSummary& r = it->second;
+    s.queued = r.queued;
+    s.running = r.running;
+    s.finished = r.finished;
+    s.failed = r.failed;
+    s.first_started_at = r.first_started_at;
+    s.last_finished_at = r.last_finished_at;
+    s.last_activity_at = std::max(s.last_activity_at, r.last_activity_at);
   }
   return steps;
 }

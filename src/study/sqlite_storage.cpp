@@ -204,9 +204,7 @@ SqliteStorage::SqliteStorage(const std::string& path, sqlite::Access access)
             return path;
           }(),
           access) {
-  // Reads of a large study (a step of a million trials) map the file instead of a pread per
-  // page: a third of an export's time went to those calls (perf, bench/read_scale.sh).
-  if (path != ":memory:") db_.exec("PRAGMA mmap_size=4294967296");
+  if (path != ":memory:") db_.exec(sqlite::kMapTheFile);
   if (access == sqlite::Access::read_only) {
     check_schema_read_only();
     find_dashboard_indexes();
