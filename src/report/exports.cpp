@@ -73,8 +73,8 @@ void write_csv(const Table& table, const std::function<void(const std::string&)>
       table.generated >= 4 * kChunk ? std::max(1u, std::thread::hardware_concurrency()) : 1;
   std::vector<std::string> texts(cores);
   for (std::size_t first = 0; first < table.generated; first += kChunk * cores) {
+    for (auto& text : texts) text.clear();  // a chunk not started this round stays empty
     const auto format = [&](std::size_t k) {
-      texts[k].clear();
       const std::size_t begin = first + k * kChunk;
       table.for_each_generated_row(begin, begin + kChunk, [&](const std::vector<Cell>& row) {
         append_csv_row(texts[k], row);
@@ -92,7 +92,6 @@ void write_csv(const Table& table, const std::function<void(const std::string&)>
     for (const auto& text : texts) {
       if (!text.empty()) flush(text);
     }
-    for (auto& text : texts) text.clear();
   }
 }
 

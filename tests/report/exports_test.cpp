@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -64,7 +65,16 @@ TEST(Csv, ALongGeneratedTableIsWrittenInOrderWhateverTheChunks) {
     expected += std::to_string(i) + "," + cell_text(Cell{static_cast<double>(i) / 10.0}, 0) + ",r" +
                 std::to_string(i) + "\n";
   }
-  EXPECT_EQ(csv_text(t), expected);
+  // (Compared by size, then by the first difference: gtest's diff of two 1.5 MB texts of
+  // lines would take minutes.)
+  const std::string text = csv_text(t);
+  ASSERT_EQ(text.size(), expected.size());
+  const auto differs = std::mismatch(text.begin(), text.end(), expected.begin()).first;
+  EXPECT_TRUE(differs == text.end())
+      << "first difference at byte " << (differs - text.begin()) << ": "
+      << std::string(differs, text.begin() + std::min<std::ptrdiff_t>(
+                                                 differs - text.begin() + 40,
+                                                 static_cast<std::ptrdiff_t>(text.size())));
 
   t.generate = [](std::size_t i, std::vector<Cell>& row) {
     row.emplace_back(static_cast<std::int64_t>(i));

@@ -269,7 +269,7 @@ TEST_P(StorageBackends, AStepReadInPartsIsTheSequentialReadCutIntoConsecutiveRan
                                [&](const StoredTrial& row) { sequential.push_back(row.number); });
   ASSERT_EQ(sequential.size(), 32u);
   std::vector<std::vector<std::int64_t>> parts(3);
-  std::mutex guard;  // the test's own check that visits of different parts run apart
+  std::mutex guard;  // parts visit at once, from their own threads
   const std::size_t used = visit_stored_trials_in_parts(
       *storage, study.id, "train", 3,
       [&](std::size_t part, const StoredTrial& row) {
