@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "study/postgres_rows.hpp"
 #include "study/postgres_transact.hpp"
@@ -19,8 +21,9 @@ namespace {
 
 // One UPDATE of the picked rows, committed on its own: a round trip per claim, not four
 // (BEGIN ... COMMIT). ARRAY(...) makes the pick an init plan, run once: the planner may not
-// turn it into a join that reads more queued rows than the limit. The pick reads runs_queued,
-// the partial index of queued runs by id.
+// turn it into a join that reads more queued rows than the limit. The pick orders by id + 0,
+// which only runs_queued (the partial index of queued runs by study and id + 0) gives in order:
+// the planner can neither walk the primary key through the finished runs nor sort the queue.
 std::string claim_statement(const char* pick) {
   return fmt::format(
       "UPDATE runs r SET state='running', worker_id=$2, attempts=r.attempts+1, started_at={}, "
@@ -42,24 +45,33 @@ std::string result_statement(const char* finished_at, bool durable) {
 
 }  // namespace
 
+std::string text_of(std::string_view name) {
+  if (name == kClaim)
+    return claim_statement(
+        "SELECT q.id FROM runs q WHERE q.study_id=$1 AND q.state='queued' ORDER BY q.id + 0 "
+        "LIMIT $4 FOR UPDATE SKIP LOCKED");
+  if (name == kClaimOfStep)
+    return claim_statement(
+        "SELECT q.id FROM runs q WHERE q.study_id=$1 AND q.state='queued' AND q.step=$5 ORDER BY "
+        "q.id + 0 LIMIT $4 FOR UPDATE SKIP LOCKED");
+  if (name == kClaimedWithToken)
+    return fmt::format(
+        "SELECT {} FROM runs r WHERE r.worker_id=$1 AND r.state='running' AND r.claim_token=$2 "
+        "ORDER BY r.id",
+        postgres_rows::kRunColumns);
+  if (name == kFinish) return result_statement(kNow, true);
+  if (name == kInterrupt) return result_statement("0", false);
+  if (name == kHeartbeat)
+    return fmt::format("UPDATE workers SET heartbeat_at={} WHERE id=$1", kNow);
+  if (name == kTrialById)
+    return fmt::format("SELECT {} FROM trials WHERE id=$1", postgres_rows::kTrialColumns);
+  throw std::logic_error(fmt::format("no prepared statement is named '{}'", name));
+}
+
 void prepare_all(pqxx::connection& connection) {
-  connection.prepare(kClaim, claim_statement("SELECT q.id FROM runs q WHERE q.study_id=$1 AND "
-                                             "q.state='queued' ORDER BY q.id LIMIT $4 FOR "
-                                             "UPDATE SKIP LOCKED"));
-  connection.prepare(kClaimOfStep,
-                     claim_statement("SELECT q.id FROM runs q WHERE q.study_id=$1 AND "
-                                     "q.state='queued' AND q.step=$5 ORDER BY q.id LIMIT $4 FOR "
-                                     "UPDATE SKIP LOCKED"));
-  connection.prepare(kClaimedWithToken,
-                     fmt::format("SELECT {} FROM runs r WHERE r.worker_id=$1 AND "
-                                 "r.state='running' AND r.claim_token=$2 ORDER BY r.id",
-                                 postgres_rows::kRunColumns));
-  connection.prepare(kFinish, result_statement(kNow, true));
-  connection.prepare(kInterrupt, result_statement("0", false));
-  connection.prepare(kHeartbeat,
-                     fmt::format("UPDATE workers SET heartbeat_at={} WHERE id=$1", kNow));
-  connection.prepare(
-      kTrialById, fmt::format("SELECT {} FROM trials WHERE id=$1", postgres_rows::kTrialColumns));
+  for (const char* name :
+       {kClaim, kClaimOfStep, kClaimedWithToken, kFinish, kInterrupt, kHeartbeat, kTrialById})
+    connection.prepare(name, text_of(name));
 }
 
 }  // namespace postgres_statements

@@ -5,6 +5,9 @@
 
 #include <pqxx/pqxx>
 
+#include <string>
+#include <string_view>
+
 namespace slamtune::study::postgres_statements {
 
 // The database's clock, not the caller's: heartbeats written by one host and judged stale by
@@ -29,6 +32,10 @@ inline constexpr const char* kInterrupt = "slamtune_interrupt";
 inline constexpr const char* kHeartbeat = "slamtune_heartbeat";
 // $1 trial.
 inline constexpr const char* kTrialById = "slamtune_trial_by_id";
+
+// The SQL of the statement named `name` (one of the above), as prepared: for tests that look
+// at its plan. libpqxx sends a PREPARE only when a statement is first executed.
+std::string text_of(std::string_view name);
 
 // Prepares all of the above on `connection`.
 void prepare_all(pqxx::connection& connection);

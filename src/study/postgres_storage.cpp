@@ -98,7 +98,7 @@ CREATE TABLE runs(
   trajectory TEXT,
   stderr_tail TEXT,
   UNIQUE(trial_id, sequence, first_frame, end_frame, fidelity, repeat));
-CREATE INDEX runs_queued ON runs(id) WHERE state = 'queued';  -- the claim's only index
+CREATE INDEX runs_queued ON runs(id) WHERE state = 'queued';  -- replaced by version 4
 CREATE INDEX runs_by_state ON runs(study_id, state);
 CREATE INDEX runs_by_trial ON runs(trial_id);
 CREATE INDEX runs_by_worker ON runs(worker_id, state);
@@ -126,6 +126,18 @@ BEGIN
   RETURN NEW;
 END $$;
 CREATE TRIGGER runs_step BEFORE INSERT ON runs FOR EACH ROW EXECUTE FUNCTION slamtune_run_step();
+)sql"},
+    // The queue index by study and by (id + 0), an order that no other index gives, so that
+    // the claim's plan cannot depend on how stale the table's statistics are. With runs_queued
+    // on id alone, a claim planned from statistics taken while most runs were queued walks the
+    // primary key from its first run, through every run already finished (PostgreSQL assumes
+    // the queued runs are spread over all ids, when they all sit at the end); one planned
+    // while the table looked empty took the queued runs by runs_by_state and sorted them all.
+    // Either plan costs a claim milliseconds to a third of a second once a study has 100,000
+    // runs, and a cached plan stays until the next ANALYZE.
+    {4, R"sql(
+DROP INDEX runs_queued;
+CREATE INDEX runs_queued ON runs(study_id, (id + 0)) WHERE state = 'queued';
 )sql"},
 };
 static_assert(std::size(kMigrations) > 0 &&

@@ -1,6 +1,7 @@
 // What only the PostgreSQL backend has to get right: clear refusals (a wrong URL, no server, a
 // database of somebody else's), reconnecting after a lost connection, many concurrent claimers
 // (FOR UPDATE SKIP LOCKED), and a server restart in the middle of a study.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -9,11 +10,13 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "../target/fixture.hpp"
 #include "core/input_error.hpp"
 #include "postgres_server.hpp"
+#include "study/postgres_statements.hpp"
 #include "study/postgres_storage.hpp"
 #include "study/storage.hpp"
 
@@ -126,7 +129,8 @@ TEST(PostgresStorage, UpgradesASchemaVersion2DatabaseWithItsRuns) {
   }
 
   PostgresStorage storage(url);
-  EXPECT_EQ(PostgresServer::psql(url, "SELECT max(version) FROM slamtune_schema"), "3\n");
+  EXPECT_EQ(PostgresServer::psql(url, "SELECT max(version) FROM slamtune_schema"),
+            std::to_string(PostgresStorage::kSchemaVersion) + "\n");
   EXPECT_EQ(PostgresServer::psql(url, "SELECT count(*) FROM runs WHERE step IS NULL"), "0\n");
   auto summaries = storage.step_summaries(study_id);
   ASSERT_EQ(summaries.size(), 2u);
@@ -151,6 +155,76 @@ TEST(PostgresStorage, UpgradesASchemaVersion2DatabaseWithItsRuns) {
   ASSERT_EQ(summaries.size(), 2u);
   EXPECT_EQ(summaries[1].trials, 2);
   EXPECT_EQ(summaries[1].running, 5);
+}
+
+// The claim's plan reads the queue index, whatever the statistics say, with a custom plan and
+// with the cached generic one: statistics taken while every run was queued (the planner then
+// takes the primary key's first run to be queued, and walks every finished one), or while the
+// table was empty (it then sorts the whole queue on each claim). Autovacuum is off for the
+// table, so no ANALYZE mends the statistics before the plans are made.
+TEST(PostgresStorage, AClaimReadsTheQueueIndexWhateverTheStatistics) {
+  const auto plans_of_the_claims = [](const std::string& url, StudyId study) {
+    pqxx::connection connection(url);
+    pqxx::nontransaction(connection)
+        .exec(fmt::format("PREPARE claim AS {}; PREPARE claim_of_step AS {}",
+                          postgres_statements::text_of(postgres_statements::kClaim),
+                          postgres_statements::text_of(postgres_statements::kClaimOfStep)));
+    std::string plans;
+    for (const char* mode : {"force_custom_plan", "force_generic_plan"}) {
+      pqxx::nontransaction tx(connection);
+      tx.exec(std::string("SET plan_cache_mode = ") + mode);
+      // EXPLAIN EXECUTE takes no bound parameters: the study goes into the text.
+      for (const auto& statement :
+           {fmt::format("EXPLAIN EXECUTE claim({}, NULL, 'token', 1)", study),
+            fmt::format("EXPLAIN EXECUTE claim_of_step({}, NULL, 'token', 1, 'rs')", study)})
+        for (const auto& row : tx.exec(statement)) plans += row[0].as<std::string>() + "\n";
+    }
+    return plans;
+  };
+  // Every scan of the picked runs (alias q) goes through runs_queued, and nothing is sorted.
+  const auto reads_the_queue_index = [](const std::string& plans) {
+    std::istringstream lines(plans);
+    int picks = 0;
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find("Sort") != std::string::npos) return false;
+      if (line.find(" on runs q") == std::string::npos) continue;
+      if (line.find("Index Scan using runs_queued on runs q") == std::string::npos) return false;
+      ++picks;
+    }
+    return picks == 4;
+  };
+
+  const std::string stale = PostgresServer::fresh_database();
+  ASSERT_FALSE(stale.empty());
+  {
+    PostgresStorage storage(stale);
+    const auto study = storage.open_study("a", {});
+    PostgresServer::psql(stale, "ALTER TABLE runs SET (autovacuum_enabled = false)");
+    storage.enqueue_runs(storage.add_trial(study.id, TrialSpec{"rs", {}, "", {}}).id, specs(20000));
+    PostgresServer::psql(stale, "ANALYZE runs");
+    PostgresServer::psql(stale,
+                         "UPDATE runs SET state='finished' WHERE id < (SELECT min(id) + 19000 "
+                         "FROM runs)");
+    const auto plans = plans_of_the_claims(stale, study.id);
+    EXPECT_TRUE(reads_the_queue_index(plans)) << plans;
+  }
+
+  const std::string empty = PostgresServer::fresh_database();
+  ASSERT_FALSE(empty.empty());
+  {
+    PostgresStorage storage(empty);
+    const auto study = storage.open_study("a", {});
+    PostgresServer::psql(empty, "ALTER TABLE runs SET (autovacuum_enabled = false); ANALYZE runs");
+    storage.enqueue_runs(storage.add_trial(study.id, TrialSpec{"rs", {}, "", {}}).id, specs(20000));
+    const auto plans = plans_of_the_claims(empty, study.id);
+    EXPECT_TRUE(reads_the_queue_index(plans)) << plans;
+    // And the claim still takes the oldest queued run first.
+    const auto worker = storage.register_worker(study.id);
+    const auto first = storage.claim_run(study.id, worker.id);
+    ASSERT_TRUE(first.has_value());
+    EXPECT_EQ(std::to_string(first->id) + "\n",
+              PostgresServer::psql(empty, "SELECT min(id) FROM runs"));
+  }
 }
 
 // A step read in pages, the next fetched while the current one is visited: every trial once,
