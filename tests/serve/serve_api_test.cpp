@@ -88,6 +88,10 @@ class ServeApi : public ::testing::Test {
     options.storage = "sqlite:" + study.db.string();
     server = std::make_unique<RunningServer>(options);
   }
+  void TearDown() override {
+    server.reset();
+    std::filesystem::remove_all(study.dir);
+  }
   Json json(const std::string& path) {
     const auto answer = server->get(path);
     EXPECT_EQ(answer.status, 200) << path << ": " << answer.body;
@@ -264,7 +268,8 @@ TEST_F(ServeApi, AFinishedRunIsSeenWithinTwoSecondsAndNothingIsWritten) {
 }
 
 TEST(ServeToken, EveryRequestNeedsTheTokenWhenOneIsSet) {
-  const auto study = make_api_study(per_test_dir("token"));
+  const testing::ScratchDir scratch("token");
+  const auto study = make_api_study(scratch.path());
   ServeOptions options;
   options.storage = "sqlite:" + study.db.string();
   options.token = "s3cret-token";

@@ -130,6 +130,9 @@ class ServeBrowser : public ::testing::Test {
     }
     dir = per_test_dir("browser");
   }
+  void TearDown() override {
+    if (!dir.empty()) std::filesystem::remove_all(dir);
+  }
   std::filesystem::path dir;
 };
 
