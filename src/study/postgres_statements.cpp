@@ -48,12 +48,12 @@ std::string result_statement(const char* finished_at, bool durable) {
 std::string text_of(std::string_view name) {
   if (name == kClaim)
     return claim_statement(
-        "SELECT q.id FROM runs q WHERE q.study_id=$1 AND q.state='queued' ORDER BY q.id + 0 "
-        "LIMIT $4 FOR UPDATE SKIP LOCKED");
+        "SELECT q.id FROM runs q WHERE q.study_id=$1 AND q.state='queued' AND q.id + 0 > $5 "
+        "ORDER BY q.id + 0 LIMIT $4 FOR UPDATE SKIP LOCKED");
   if (name == kClaimOfStep)
     return claim_statement(
-        "SELECT q.id FROM runs q WHERE q.study_id=$1 AND q.state='queued' AND q.step=$5 ORDER BY "
-        "q.id + 0 LIMIT $4 FOR UPDATE SKIP LOCKED");
+        "SELECT q.id FROM runs q WHERE q.study_id=$1 AND q.state='queued' AND q.id + 0 > $5 AND "
+        "q.step=$6 ORDER BY q.id + 0 LIMIT $4 FOR UPDATE SKIP LOCKED");
   if (name == kClaimedWithToken)
     return fmt::format(
         "SELECT {} FROM runs r WHERE r.worker_id=$1 AND r.state='running' AND r.claim_token=$2 "

@@ -14,9 +14,10 @@ namespace slamtune::study::postgres_statements {
 // another must not depend on the two hosts' clocks agreeing.
 inline constexpr const char* kNow = "extract(epoch from clock_timestamp())";
 
-// $1 study, $2 worker, $3 claim token, $4 how many: up to $4 of the oldest queued runs.
+// $1 study, $2 worker, $3 claim token, $4 how many, $5 a run id: up to $4 of the oldest queued
+// runs after run $5 (0: of all queued runs).
 inline constexpr const char* kClaim = "slamtune_claim";
-// The same, of one step: $5 the step.
+// The same, of one step: $6 the step.
 inline constexpr const char* kClaimOfStep = "slamtune_claim_of_step";
 // $1 worker, $2 claim token: the runs an earlier attempt of this claim took (after a lost
 // connection, that attempt may have committed).

@@ -637,6 +637,15 @@ std::vector<WorkerRow> PostgresStorage::list_workers(StudyId study, std::int64_t
   });
 }
 
+// A claim looks for queued runs after the last run this process claimed, not from the start of
+// the queue. The queue index keeps the entries of claimed runs until VACUUM, and a scan from
+// the start steps over every one of them: a million-run study's claims slowed from 1,900 to
+// 1,250 pairs/s within its first 100,000 claims, and the server spent 45 % of its time in that
+// walk (_bt_killitems, heap_hot_search_buffer). Runs queued again behind the cursor (a dead
+// worker's, an interrupted one) are found when the look ahead finds nothing, and at least every
+// kWholeQueueEvery.
+constexpr auto kWholeQueueEvery = std::chrono::seconds(10);
+
 std::vector<RunRecord> PostgresStorage::claim_runs(StudyId study, WorkerId worker,
                                                    std::size_t max_runs,
                                                    std::optional<std::string> step) {
@@ -644,6 +653,11 @@ std::vector<RunRecord> PostgresStorage::claim_runs(StudyId study, WorkerId worke
   if (max_runs == 0) return {};
   const std::string token = claim_token();
   const auto limit = static_cast<std::int64_t>(max_runs);
+  const auto now = std::chrono::steady_clock::now();
+  if (now - whole_queue_at_ >= kWholeQueueEvery) {
+    claim_after_ = 0;
+    whole_queue_at_ = now;
+  }
   return transact<pqxx::nontransaction>(
       "claiming runs", [&](pqxx::transaction_base& tx, bool retrying) -> std::vector<RunRecord> {
         std::vector<RunRecord> claimed;
@@ -658,10 +672,17 @@ std::vector<RunRecord> PostgresStorage::claim_runs(StudyId study, WorkerId worke
           const auto mine = tx.exec_prepared(postgres_statements::kClaimedWithToken, worker, token);
           if (!mine.empty()) return read(mine);
         }
-        return read(
-            step ? tx.exec_prepared(postgres_statements::kClaimOfStep, study, worker, token, limit,
-                                    *step)
-                 : tx.exec_prepared(postgres_statements::kClaim, study, worker, token, limit));
+        const auto claim_after = [&](RunId after) {
+          return step ? tx.exec_prepared(postgres_statements::kClaimOfStep, study, worker, token,
+                                         limit, after, *step)
+                      : tx.exec_prepared(postgres_statements::kClaim, study, worker, token, limit,
+                                         after);
+        };
+        auto rows = claim_after(claim_after_);
+        if (rows.empty() && claim_after_ != 0) rows = claim_after(0);
+        read(rows);
+        if (!claimed.empty()) claim_after_ = claimed.back().id;
+        return claimed;
       });
 }
 

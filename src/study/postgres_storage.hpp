@@ -115,6 +115,10 @@ class PostgresStorage final : public Storage {
   std::mutex mutex_;  // one connection, shared by the threads of this process
   std::unique_ptr<PostgresConnection> connection_;
   std::int64_t reconnects_ = 0;
+  // Where this process's next claim starts looking in the queue: after the last run it claimed,
+  // and from the start when that finds nothing or kWholeQueueEvery has passed (claim_runs).
+  RunId claim_after_ = 0;
+  std::chrono::steady_clock::time_point whole_queue_at_{};
 };
 
 }  // namespace slamtune::study

@@ -175,8 +175,8 @@ TEST(PostgresStorage, AClaimReadsTheQueueIndexWhateverTheStatistics) {
       tx.exec(std::string("SET plan_cache_mode = ") + mode);
       // EXPLAIN EXECUTE takes no bound parameters: the study goes into the text.
       for (const auto& statement :
-           {fmt::format("EXPLAIN EXECUTE claim({}, NULL, 'token', 1)", study),
-            fmt::format("EXPLAIN EXECUTE claim_of_step({}, NULL, 'token', 1, 'rs')", study)})
+           {fmt::format("EXPLAIN EXECUTE claim({}, NULL, 'token', 1, 0)", study),
+            fmt::format("EXPLAIN EXECUTE claim_of_step({}, NULL, 'token', 1, 0, 'rs')", study)})
         for (const auto& row : tx.exec(statement)) plans += row[0].as<std::string>() + "\n";
     }
     return plans;
@@ -225,6 +225,42 @@ TEST(PostgresStorage, AClaimReadsTheQueueIndexWhateverTheStatistics) {
     EXPECT_EQ(std::to_string(first->id) + "\n",
               PostgresServer::psql(empty, "SELECT min(id) FROM runs"));
   }
+}
+
+// A claim looks after the last run this process claimed; a run queued again behind that point
+// (here by hand, as requeue_stale_runs does for a dead worker's) is claimed once nothing is
+// left ahead, and every run is claimed exactly once.
+TEST(PostgresStorage, ARunQueuedAgainBehindTheLastClaimIsStillClaimed) {
+  const std::string url = PostgresServer::fresh_database();
+  ASSERT_FALSE(url.empty());
+  PostgresStorage storage(url);
+  const auto study = storage.open_study("a", {});
+  const auto ids =
+      storage.enqueue_runs(storage.add_trial(study.id, TrialSpec{"rs", {}, "", {}}).id, specs(6));
+  const auto worker = storage.register_worker(study.id);
+  std::vector<RunId> order;
+  for (int i = 0; i < 3; ++i) order.push_back(storage.claim_run(study.id, worker.id)->id);
+  EXPECT_EQ(order, std::vector<RunId>(ids.begin(), ids.begin() + 3));
+  // The first run goes back to the queue, behind the last claim.
+  PostgresServer::psql(url, fmt::format("UPDATE runs SET state='queued', worker_id=NULL "
+                                        "WHERE id={}",
+                                        ids[0]));
+  for (int i = 0; i < 4; ++i) {
+    const auto run = storage.claim_run(study.id, worker.id, std::string("rs"));
+    ASSERT_TRUE(run.has_value());
+    order.push_back(run->id);
+  }
+  EXPECT_FALSE(storage.claim_run(study.id, worker.id).has_value());
+  // Ahead first, then the one behind.
+  EXPECT_EQ(order, (std::vector<RunId>{ids[0], ids[1], ids[2], ids[3], ids[4], ids[5], ids[0]}));
+  // A second process starts from the start of the queue.
+  PostgresServer::psql(url, fmt::format("UPDATE runs SET state='queued', worker_id=NULL "
+                                        "WHERE id={}",
+                                        ids[1]));
+  PostgresStorage other(url);
+  const auto again = other.claim_runs(study.id, worker.id, 5, std::nullopt);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].id, ids[1]);
 }
 
 // A step read in pages, the next fetched while the current one is visited: every trial once,
