@@ -681,7 +681,9 @@ std::vector<RunRecord> PostgresStorage::claim_runs(StudyId study, WorkerId worke
         auto rows = claim_after(claim_after_);
         if (rows.empty() && claim_after_ != 0) rows = claim_after(0);
         read(rows);
-        if (!claimed.empty()) claim_after_ = claimed.back().id;
+        // Nothing queued at all: an idle worker's next polls look from the start, one
+        // statement each.
+        claim_after_ = claimed.empty() ? 0 : claimed.back().id;
         return claimed;
       });
 }
