@@ -2,8 +2,9 @@
 // The PostgreSQL backend of Storage, for studies shared by many machines (a cluster's workers,
 // a driver on the login node). Same guarantees as SQLite, by other means:
 // - every call is one short transaction (READ COMMITTED), so no lock is held across a run;
-// - claim_run() is one UPDATE of the oldest queued row picked FOR UPDATE SKIP LOCKED: workers
-//   never wait on each other's claims and no run is handed out twice;
+// - claim_run() is one UPDATE of the oldest queued row (after this process's last claim, see
+//   claim_runs) picked FOR UPDATE SKIP LOCKED: workers never wait on each other's claims and
+//   no run is handed out twice;
 // - a result is durable when finish_run() returns; other writes commit asynchronously (see
 //   use_asynchronous_commits() for why that loses nothing);
 // - a lost connection is retried with backoff (a server restart, a network blip). A statement
