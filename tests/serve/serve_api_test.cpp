@@ -9,6 +9,7 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
+#include "../target/fixture.hpp"
 #include "core/input_error.hpp"
 #include "serve/html_views.hpp"
 #include "serve/serve_options.hpp"
@@ -268,7 +269,7 @@ TEST_F(ServeApi, AFinishedRunIsSeenWithinTwoSecondsAndNothingIsWritten) {
 }
 
 TEST(ServeToken, EveryRequestNeedsTheTokenWhenOneIsSet) {
-  const testing::ScratchDir scratch("token");
+  const slamtune::testing::TempDir scratch;  // removed with what it holds at the end
   const auto study = make_api_study(scratch.path());
   ServeOptions options;
   options.storage = "sqlite:" + study.db.string();

@@ -26,23 +26,6 @@ inline std::filesystem::path per_test_dir(const std::string& prefix) {
   return dir;
 }
 
-// The running test's scratch folder, made, and removed with all it holds when this goes out of
-// scope: a test leaves nothing in the temporary folder.
-class ScratchDir {
- public:
-  explicit ScratchDir(const std::string& prefix) : path_(per_test_dir(prefix)) {}
-  ~ScratchDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
 // A response header's value, or "".
 inline std::string header(const httplib::Headers& headers, const std::string& name) {
   const auto it = headers.find(name);
