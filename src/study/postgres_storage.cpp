@@ -642,7 +642,7 @@ std::vector<WorkerRow> PostgresStorage::list_workers(StudyId study, std::int64_t
 // the start steps over every one of them: a million-run study's claims slowed from 1,900 to
 // 1,250 pairs/s within its first 100,000 claims, and the server spent 45 % of its time in that
 // walk (_bt_killitems, heap_hot_search_buffer). Runs queued again behind the cursor (a dead
-// worker's, an interrupted one) are found when the look ahead finds nothing, and at least every
+// worker's, an interrupted one) are found when the look ahead finds too few, and at least every
 // kWholeQueueEvery.
 constexpr auto kWholeQueueEvery = std::chrono::seconds(10);
 
@@ -672,15 +672,16 @@ std::vector<RunRecord> PostgresStorage::claim_runs(StudyId study, WorkerId worke
           const auto mine = tx.exec_prepared(postgres_statements::kClaimedWithToken, worker, token);
           if (!mine.empty()) return read(mine);
         }
-        const auto claim_after = [&](RunId after) {
+        const auto claim_after = [&](RunId after, std::int64_t how_many) {
           return step ? tx.exec_prepared(postgres_statements::kClaimOfStep, study, worker, token,
-                                         limit, after, *step)
-                      : tx.exec_prepared(postgres_statements::kClaim, study, worker, token, limit,
-                                         after);
+                                         how_many, after, *step)
+                      : tx.exec_prepared(postgres_statements::kClaim, study, worker, token,
+                                         how_many, after);
         };
-        auto rows = claim_after(claim_after_);
-        if (rows.empty() && claim_after_ != 0) rows = claim_after(0);
-        read(rows);
+        read(claim_after(claim_after_, limit));
+        // Too few ahead: the free slots are filled from the start of the queue.
+        if (claimed.size() < max_runs && claim_after_ != 0)
+          read(claim_after(0, limit - static_cast<std::int64_t>(claimed.size())));
         // Nothing queued at all: an idle worker's next polls look from the start, one
         // statement each.
         claim_after_ = claimed.empty() ? 0 : claimed.back().id;

@@ -117,7 +117,7 @@ class PostgresStorage final : public Storage {
   std::unique_ptr<PostgresConnection> connection_;
   std::int64_t reconnects_ = 0;
   // Where this process's next claim starts looking in the queue: after the last run it claimed,
-  // and from the start when that finds nothing or kWholeQueueEvery has passed (claim_runs).
+  // and from the start for what that does not find or when kWholeQueueEvery has passed.
   RunId claim_after_ = 0;
   std::chrono::steady_clock::time_point whole_queue_at_{};
 };

@@ -261,6 +261,19 @@ TEST(PostgresStorage, ARunQueuedAgainBehindTheLastClaimIsStillClaimed) {
   const auto again = other.claim_runs(study.id, worker.id, 5, std::nullopt);
   ASSERT_EQ(again.size(), 1u);
   EXPECT_EQ(again[0].id, ids[1]);
+  // A claim of several takes those ahead, then fills its other slots from the start.
+  const auto more = storage.enqueue_runs(
+      storage.add_trial(study.id, TrialSpec{"rs", {{"x", 1.0}}, "", {}}).id, specs(2));
+  EXPECT_EQ(storage.claim_run(study.id, worker.id)->id, more[0]);  // the cursor is at more[0]
+  PostgresServer::psql(url, fmt::format("UPDATE runs SET state='queued', worker_id=NULL "
+                                        "WHERE id IN ({}, {})",
+                                        ids[2], ids[3]));
+  const auto several = storage.claim_runs(study.id, worker.id, 3, std::nullopt);
+  ASSERT_EQ(several.size(), 3u);
+  EXPECT_EQ(several[0].id, ids[2]);
+  EXPECT_EQ(several[1].id, ids[3]);
+  EXPECT_EQ(several[2].id, more[1]);
+  EXPECT_TRUE(storage.claim_runs(study.id, worker.id, 3, std::nullopt).empty());
 }
 
 // A step read in pages, the next fetched while the current one is visited: every trial once,
