@@ -139,6 +139,17 @@ CREATE TRIGGER runs_step BEFORE INSERT ON runs FOR EACH ROW EXECUTE FUNCTION sla
 DROP INDEX runs_queued;
 CREATE INDEX runs_queued ON runs(study_id, (id + 0)) WHERE state = 'queued';
 )sql"},
+    // runs_by_state leaves the queued runs to runs_queued. Before any ANALYZE of a study that
+    // queued 100,000 runs faster than autovacuum looks, the planner guesses one queued run (the
+    // default selectivities of study and state, multiplied) and finds a sort of it as cheap as
+    // the queue index: each claim then sorted the whole queue, spilling it to disk, 40 claims
+    // a second for the first minute (storage_throughput). Without queued runs in
+    // runs_by_state, the only other way to the queue is a scan of the whole table, whose size
+    // the planner reads from the file, not from the statistics.
+    {5, R"sql(
+DROP INDEX runs_by_state;
+CREATE INDEX runs_by_state ON runs(study_id, state) WHERE state <> 'queued';
+)sql"},
 };
 static_assert(std::size(kMigrations) > 0 &&
               std::end(kMigrations)[-1].to_version == PostgresStorage::kSchemaVersion);
@@ -778,12 +789,16 @@ std::map<RunState, std::int64_t> PostgresStorage::unfinished_runs(StudyId study)
   return transact<pqxx::nontransaction>(
       "counting unfinished runs", [&](pqxx::transaction_base& tx, bool) {
         std::map<RunState, std::int64_t> out;
-        for (const auto& row :
-             tx.exec_params("SELECT state, count(*) FROM runs WHERE study_id=$1 AND state IN "
-                            "('queued', 'running', 'interrupted') GROUP BY state",
-                            study))
-          if (const auto state = parse_run_state(text(row[0])))
-            out[*state] = row[1].as<std::int64_t>();
+        // One count per state, so each reads its own index: the queued runs are in
+        // runs_queued only, the others in runs_by_state.
+        const auto row = tx.exec_params1(
+            "SELECT (SELECT count(*) FROM runs WHERE study_id=$1 AND state='queued'), "
+            "(SELECT count(*) FROM runs WHERE study_id=$1 AND state='running'), "
+            "(SELECT count(*) FROM runs WHERE study_id=$1 AND state='interrupted')",
+            study);
+        const RunState states[] = {RunState::queued, RunState::running, RunState::interrupted};
+        for (int i = 0; i < 3; ++i)
+          if (const auto n = row[i].as<std::int64_t>(); n > 0) out[states[i]] = n;
         return out;
       });
 }

@@ -43,7 +43,7 @@ class PostgresStorage final : public Storage {
 
   // Version 2 has the tables of SQLite's version 2; version 3 adds each run's step; version 4
   // orders the queue index so that a claim's plan does not depend on the statistics.
-  static constexpr int kSchemaVersion = 4;
+  static constexpr int kSchemaVersion = 5;
 
   std::string url() const override { return url_; }
   int schema_version() const override { return kSchemaVersion; }

@@ -159,9 +159,9 @@ TEST(PostgresStorage, UpgradesASchemaVersion2DatabaseWithItsRuns) {
 
 // The claim's plan reads the queue index, whatever the statistics say, with a custom plan and
 // with the cached generic one: statistics taken while every run was queued (the planner then
-// takes the primary key's first run to be queued, and walks every finished one), or while the
-// table was empty (it then sorts the whole queue on each claim). Autovacuum is off for the
-// table, so no ANALYZE mends the statistics before the plans are made.
+// takes the primary key's first run to be queued, and walks every finished one), while the
+// table was empty, or never (it then sorts the whole queue on each claim). Autovacuum is off
+// for the table, so no ANALYZE mends the statistics before the plans are made.
 TEST(PostgresStorage, AClaimReadsTheQueueIndexWhateverTheStatistics) {
   const auto plans_of_the_claims = [](const std::string& url, StudyId study) {
     pqxx::connection connection(url);
@@ -194,36 +194,42 @@ TEST(PostgresStorage, AClaimReadsTheQueueIndexWhateverTheStatistics) {
     return picks == 4;
   };
 
-  const std::string stale = PostgresServer::fresh_database();
-  ASSERT_FALSE(stale.empty());
-  {
-    PostgresStorage storage(stale);
+  // The three kinds of statistics, by when ANALYZE ran: after every run was queued (and then
+  // most were finished), before any was, or never (a study that queues faster than autovacuum
+  // looks, as storage_throughput's 100,000 runs do: the planner then guesses a handful of
+  // queued runs, and a sort of them looks free).
+  enum class Analyze { after_queueing, before_queueing, never };
+  for (const Analyze when : {Analyze::after_queueing, Analyze::before_queueing, Analyze::never}) {
+    SCOPED_TRACE(static_cast<int>(when));
+    const std::string url = PostgresServer::fresh_database();
+    ASSERT_FALSE(url.empty());
+    PostgresStorage storage(url);
     const auto study = storage.open_study("a", {});
-    PostgresServer::psql(stale, "ALTER TABLE runs SET (autovacuum_enabled = false)");
-    storage.enqueue_runs(storage.add_trial(study.id, TrialSpec{"rs", {}, "", {}}).id, specs(20000));
-    PostgresServer::psql(stale, "ANALYZE runs");
-    PostgresServer::psql(stale,
-                         "UPDATE runs SET state='finished' WHERE id < (SELECT min(id) + 19000 "
-                         "FROM runs)");
-    const auto plans = plans_of_the_claims(stale, study.id);
+    PostgresServer::psql(url, "ALTER TABLE runs SET (autovacuum_enabled = false)");
+    if (when == Analyze::before_queueing) PostgresServer::psql(url, "ANALYZE runs");
+    storage.enqueue_runs(storage.add_trial(study.id, TrialSpec{"rs", {}, "", {}}).id,
+                         specs(when == Analyze::never ? 100000 : 20000));
+    if (when == Analyze::after_queueing) {
+      PostgresServer::psql(url, "ANALYZE runs");
+      PostgresServer::psql(url,
+                           "UPDATE runs SET state='finished' WHERE id < (SELECT min(id) + 19000 "
+                           "FROM runs)");
+    }
+    const auto plans = plans_of_the_claims(url, study.id);
     EXPECT_TRUE(reads_the_queue_index(plans)) << plans;
-  }
-
-  const std::string empty = PostgresServer::fresh_database();
-  ASSERT_FALSE(empty.empty());
-  {
-    PostgresStorage storage(empty);
-    const auto study = storage.open_study("a", {});
-    PostgresServer::psql(empty, "ALTER TABLE runs SET (autovacuum_enabled = false); ANALYZE runs");
-    storage.enqueue_runs(storage.add_trial(study.id, TrialSpec{"rs", {}, "", {}}).id, specs(20000));
-    const auto plans = plans_of_the_claims(empty, study.id);
-    EXPECT_TRUE(reads_the_queue_index(plans)) << plans;
+    // The running runs (what a driver polls for, and re-queues) are still counted through
+    // runs_by_state, which holds every state but queued.
+    const std::string running = PostgresServer::psql(
+        url, fmt::format("EXPLAIN SELECT count(*) FROM runs WHERE study_id={} AND "
+                         "state='running'",
+                         study.id));
+    EXPECT_NE(running.find("runs_by_state"), std::string::npos) << running;
     // And the claim still takes the oldest queued run first.
     const auto worker = storage.register_worker(study.id);
     const auto first = storage.claim_run(study.id, worker.id);
     ASSERT_TRUE(first.has_value());
     EXPECT_EQ(std::to_string(first->id) + "\n",
-              PostgresServer::psql(empty, "SELECT min(id) FROM runs"));
+              PostgresServer::psql(url, "SELECT min(id) FROM runs WHERE state <> 'finished'"));
   }
 }
 

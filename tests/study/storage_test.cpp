@@ -64,7 +64,7 @@ INSTANTIATE_TEST_SUITE_P(Backend, StorageBackends, ::testing::Values("sqlite", "
 TEST_P(StorageBackends, StudiesTrialsAndRunsAreIdempotent) {
   auto storage = open();
   // PostgreSQL: 3 adds runs.step, 4 the queue index in an order of its own.
-  EXPECT_EQ(storage->schema_version(), GetParam() == "sqlite" ? 2 : 4);
+  EXPECT_EQ(storage->schema_version(), GetParam() == "sqlite" ? 2 : 5);
   const StudyInfo study = storage->open_study("a", {{"target", "stvo"}});
   EXPECT_EQ(storage->open_study("a", {{"target", "other"}}).id, study.id);
   EXPECT_EQ(storage->find_study("a")->attributes["target"], "stvo");
