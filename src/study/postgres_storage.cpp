@@ -654,8 +654,7 @@ std::vector<WorkerRow> PostgresStorage::list_workers(StudyId study, std::int64_t
 // 1,250 pairs/s within its first 100,000 claims, and the server spent 45 % of its time in that
 // walk (_bt_killitems, heap_hot_search_buffer). Runs queued again behind the cursor (a dead
 // worker's, an interrupted one) are found when the look ahead finds too few, and at least every
-// kWholeQueueEvery.
-constexpr auto kWholeQueueEvery = std::chrono::seconds(10);
+// options_.whole_queue_every.
 
 std::vector<RunRecord> PostgresStorage::claim_runs(StudyId study, WorkerId worker,
                                                    std::size_t max_runs,
@@ -665,7 +664,7 @@ std::vector<RunRecord> PostgresStorage::claim_runs(StudyId study, WorkerId worke
   const std::string token = claim_token();
   const auto limit = static_cast<std::int64_t>(max_runs);
   const auto now = std::chrono::steady_clock::now();
-  if (now - whole_queue_at_ >= kWholeQueueEvery) {
+  if (now - whole_queue_at_ >= options_.whole_queue_every) {
     claim_after_ = 0;
     whole_queue_at_ = now;
   }

@@ -32,6 +32,10 @@ struct PostgresOptions {
   bool read_only = false;
   // Trials per page of visit_stored_trials (tests make it small to cross pages).
   std::int64_t trial_page_rows = 50'000;
+  // A claim looks after this process's last claim (see claim_runs), and at the whole queue, so
+  // that runs queued again behind that point go first, at least this often. 0: every claim
+  // takes the oldest queued runs.
+  std::chrono::milliseconds whole_queue_every{10'000};
 };
 
 class PostgresStorage final : public Storage {
@@ -41,8 +45,9 @@ class PostgresStorage final : public Storage {
   explicit PostgresStorage(const std::string& url, PostgresOptions options = {});
   ~PostgresStorage() override;
 
-  // Version 2 has the tables of SQLite's version 2; version 3 adds each run's step; version 4
-  // orders the queue index so that a claim's plan does not depend on the statistics.
+  // Version 2 has the tables of SQLite's version 2; version 3 adds each run's step; versions 4
+  // and 5 make the queue index the only one that finds queued runs in order, so that a claim's
+  // plan does not depend on the statistics.
   static constexpr int kSchemaVersion = 5;
 
   std::string url() const override { return url_; }
@@ -117,7 +122,8 @@ class PostgresStorage final : public Storage {
   std::unique_ptr<PostgresConnection> connection_;
   std::int64_t reconnects_ = 0;
   // Where this process's next claim starts looking in the queue: after the last run it claimed,
-  // and from the start for what that does not find or when kWholeQueueEvery has passed.
+  // and from the start for what that does not find or when options_.whole_queue_every has
+  // passed.
   RunId claim_after_ = 0;
   std::chrono::steady_clock::time_point whole_queue_at_{};
 };

@@ -322,7 +322,8 @@ class Storage {
   virtual void unregister_worker(WorkerId worker) = 0;
   // Atomically moves the oldest queued run (of `step` if given) to running for `worker`. The
   // PostgreSQL backend takes the oldest after the last run this process claimed, so a run
-  // queued again behind that one (a dead worker's) waits until too few are ahead, or 10 s.
+  // queued again behind that one (a dead worker's) waits until too few are ahead, or 10 s
+  // (PostgresOptions::whole_queue_every).
   std::optional<RunRecord> claim_run(StudyId study, WorkerId worker,
                                      std::optional<std::string> step = std::nullopt);
   // The same for up to `max_runs` of the oldest queued runs at once, in id order: one round

@@ -235,11 +235,14 @@ TEST(PostgresStorage, AClaimReadsTheQueueIndexWhateverTheStatistics) {
 
 // A claim looks after the last run this process claimed; a run queued again behind that point
 // (here by hand, as requeue_stale_runs does for a dead worker's) is claimed once nothing is
-// left ahead, and every run is claimed exactly once.
+// left ahead, and every run is claimed exactly once. The look at the whole queue is an hour
+// apart here, so a stalled machine cannot change the order.
 TEST(PostgresStorage, ARunQueuedAgainBehindTheLastClaimIsStillClaimed) {
   const std::string url = PostgresServer::fresh_database();
   ASSERT_FALSE(url.empty());
-  PostgresStorage storage(url);
+  PostgresOptions patient;
+  patient.whole_queue_every = std::chrono::hours(1);
+  PostgresStorage storage(url, patient);
   const auto study = storage.open_study("a", {});
   const auto ids =
       storage.enqueue_runs(storage.add_trial(study.id, TrialSpec{"rs", {}, "", {}}).id, specs(6));
@@ -263,7 +266,7 @@ TEST(PostgresStorage, ARunQueuedAgainBehindTheLastClaimIsStillClaimed) {
   PostgresServer::psql(url, fmt::format("UPDATE runs SET state='queued', worker_id=NULL "
                                         "WHERE id={}",
                                         ids[1]));
-  PostgresStorage other(url);
+  PostgresStorage other(url, patient);
   const auto again = other.claim_runs(study.id, worker.id, 5, std::nullopt);
   ASSERT_EQ(again.size(), 1u);
   EXPECT_EQ(again[0].id, ids[1]);
@@ -280,6 +283,27 @@ TEST(PostgresStorage, ARunQueuedAgainBehindTheLastClaimIsStillClaimed) {
   EXPECT_EQ(several[1].id, ids[3]);
   EXPECT_EQ(several[2].id, more[1]);
   EXPECT_TRUE(storage.claim_runs(study.id, worker.id, 3, std::nullopt).empty());
+}
+
+// With the whole queue looked at on every claim, a run queued again behind the last claim is
+// the next one taken: oldest first, as SQLite does.
+TEST(PostgresStorage, ClaimsLookingAtTheWholeQueueTakeTheOldestFirst) {
+  const std::string url = PostgresServer::fresh_database();
+  ASSERT_FALSE(url.empty());
+  PostgresOptions every_claim;
+  every_claim.whole_queue_every = std::chrono::milliseconds(0);
+  PostgresStorage storage(url, every_claim);
+  const auto study = storage.open_study("a", {});
+  const auto ids =
+      storage.enqueue_runs(storage.add_trial(study.id, TrialSpec{"rs", {}, "", {}}).id, specs(4));
+  const auto worker = storage.register_worker(study.id);
+  EXPECT_EQ(storage.claim_run(study.id, worker.id)->id, ids[0]);
+  EXPECT_EQ(storage.claim_run(study.id, worker.id)->id, ids[1]);
+  PostgresServer::psql(url, fmt::format("UPDATE runs SET state='queued', worker_id=NULL "
+                                        "WHERE id={}",
+                                        ids[0]));
+  EXPECT_EQ(storage.claim_run(study.id, worker.id)->id, ids[0]);
+  EXPECT_EQ(storage.claim_run(study.id, worker.id)->id, ids[2]);
 }
 
 // A step read in pages, the next fetched while the current one is visited: every trial once,
