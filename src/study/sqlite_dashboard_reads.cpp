@@ -3,8 +3,11 @@
 // index ranges and at most a page of wide rows.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <future>
 #include <map>
+#include <utility>
+#include <vector>
 
 #include "study/sqlite_rows.hpp"
 #include "study/sqlite_storage.hpp"
@@ -66,13 +69,11 @@ std::string order_by(const TrialQuery& query) {
 
 std::vector<StepSummary> SqliteStorage::step_summaries(StudyId study) {
   std::lock_guard lock(mutex_);
-  // Two passes, each grouped by step straight away: the trials, then the runs joined to their
-  // trial (runs_by_study_trial holds every run column read). Grouping the runs per trial first
-  // and joining that to the trials costs three times as much at 300,000 runs. The trials' pass
-  // runs on a second connection of its own while this one makes the runs' pass: a study of a
-  // million runs takes each about a second. (Each pass reads its own snapshot: a trial added
-  // between them shows in neither's totals or in both, and its runs are left out until the
-  // next call; a file that cannot be opened twice, ":memory:", makes the passes in turn.)
+  // Two passes: the trials grouped by step, then the runs, each counted for its trial's step
+  // (runs_by_study_trial holds every run column read). The trials' pass runs on a second
+  // connection of its own while this one makes the runs' pass. (Each pass reads its own snapshot: a
+  // trial added between them shows in neither's totals or in both, and its runs are left out until
+  // the next call; a file that cannot be opened twice, ":memory:", makes the passes in turn.)
   const auto trial_pass = [&](sqlite::Connection& connection) {
     ReadTransaction snapshot(connection);
     // Through trials_by_step: its rows come in number order, so the table rows it points at
@@ -95,28 +96,70 @@ std::vector<StepSummary> SqliteStorage::step_summaries(StudyId study) {
     }
     return steps;
   };
+  // The runs' pass groups in C++, not with GROUP BY: SQLite sorts a million runs to group them
+  // by step (or by state), 1.9 s of a study's 2 s status, where reading them in the order of
+  // runs_by_study_trial (by trial id, every column read in the index) takes 0.3 s. Each run
+  // finds its trial's step by walking the trials' ids, sorted, alongside.
   const auto run_pass = [&](sqlite::Connection& connection) {
     ReadTransaction snapshot(connection);
-    Statement runs(connection, fmt::format(R"sql(
-SELECT t.step, total(r.state IN ('queued','interrupted')), total(r.state='running'),
-       total(r.state='finished'), total({0}),
-       coalesce(min(CASE WHEN r.started_at > 0 THEN r.started_at END), 0),
-       coalesce(max(r.finished_at), 0), coalesce(max(max(r.queued_at, r.started_at, r.finished_at)), 0)
-FROM runs r{1} JOIN trials t ON t.id = r.trial_id WHERE r.study_id=?1 GROUP BY t.step)sql",
-                                           failed("r."), indexed_by("runs_by_study_trial")));
-    runs.bind(1, study);
-    std::map<std::string, StepSummary> of_step;  // only the run fields are filled
-    while (runs.step()) {
-      auto& s = of_step[runs.text(0)];
-      s.queued = static_cast<std::int64_t>(runs.real(1));
-      s.running = static_cast<std::int64_t>(runs.real(2));
-      s.finished = static_cast<std::int64_t>(runs.real(3));
-      s.failed = static_cast<std::int64_t>(runs.real(4));
-      s.first_started_at = runs.real(5);
-      s.last_finished_at = runs.real(6);
-      s.last_activity_at = runs.real(7);
+    std::vector<std::string> step_names;
+    std::vector<std::pair<TrialId, std::size_t>> step_of_trial;  // (trial id, step_names index)
+    {
+      // trials_by_step gives the trials step by step, so the map is consulted once per step.
+      std::map<std::string, std::size_t, std::less<>> index_of;
+      std::size_t last = 0;
+      Statement trials(connection, fmt::format("SELECT id, step FROM trials{} WHERE study_id=?1",
+                                               indexed_by("trials_by_step")));
+      trials.bind(1, study);
+      while (trials.step()) {
+        const std::string_view step = trials.text_view(1);
+        if (step_names.empty() || step_names[last] != step) {
+          auto found = index_of.find(step);
+          if (found == index_of.end()) {
+            found = index_of.emplace(std::string(step), step_names.size()).first;
+            step_names.emplace_back(step);
+          }
+          last = found->second;
+        }
+        step_of_trial.emplace_back(trials.int64(0), last);
+      }
     }
-    return of_step;
+    std::sort(step_of_trial.begin(), step_of_trial.end());
+    std::vector<StepSummary> of_step(step_names.size());  // only the run fields are filled
+    Statement runs(connection, fmt::format("SELECT trial_id, state, outcome, queued_at, "
+                                           "started_at, finished_at FROM runs{} WHERE "
+                                           "study_id=?1 ORDER BY trial_id",
+                                           indexed_by("runs_by_study_trial")));
+    runs.bind(1, study);
+    auto trial = step_of_trial.begin();
+    while (runs.step()) {
+      const TrialId id = runs.int64(0);
+      while (trial != step_of_trial.end() && trial->first < id) ++trial;
+      // A trial added after the trials were read: its runs wait for the next call.
+      if (trial == step_of_trial.end() || trial->first != id) continue;
+      StepSummary& summary = of_step[trial->second];
+      const std::string_view state = runs.text_view(1);
+      if (state == "queued" || state == "interrupted") {
+        ++summary.queued;
+      } else if (state == "running") {
+        ++summary.running;
+      } else if (state == "finished") {
+        ++summary.finished;
+        const std::string_view outcome = runs.is_null(2) ? "ok" : runs.text_view(2);
+        if (outcome != "ok" && outcome != "interrupted") ++summary.failed;
+      }
+      const double queued_at = runs.real(3), started_at = runs.real(4), finished_at = runs.real(5);
+      if (started_at > 0 &&
+          (summary.first_started_at == 0 || started_at < summary.first_started_at))
+        summary.first_started_at = started_at;
+      summary.last_finished_at = std::max(summary.last_finished_at, finished_at);
+      summary.last_activity_at =
+          std::max({summary.last_activity_at, queued_at, started_at, finished_at});
+    }
+    std::map<std::string, StepSummary> by_name;
+    for (std::size_t i = 0; i < step_names.size(); ++i)
+      by_name.emplace(std::move(step_names[i]), std::move(of_step[i]));
+    return by_name;
   };
   std::vector<StepSummary> steps;
   std::map<std::string, StepSummary> runs_of_step;

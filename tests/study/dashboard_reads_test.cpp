@@ -103,6 +103,33 @@ TEST_P(DashboardReads, StepSummariesCountEveryStepsRuns) {
   EXPECT_GE(steps[1].last_activity_at, steps[1].last_finished_at);
 }
 
+// A step's trials need not be consecutive: a baseline trial added after the train step's counts
+// for the baseline, its running run as running.
+TEST_P(DashboardReads, StepSummariesCountEachRunForItsTrialsStep) {
+  auto s = make_small_study(url());
+  const auto late = s.storage->add_trial(s.study, {"baseline", Config{{"a", 0.5}}, "late", {}});
+  const std::vector<RunSpec> two{{"seq", "/d/seq", 0, 10, 7, 1.0, 0},
+                                 {"seq", "/d/seq", 0, 10, 7, 1.0, 1}};
+  s.storage->enqueue_runs(late.id, two);
+  // The train step's queued run is older: claim it and the first of the late ones.
+  ASSERT_EQ(s.storage->claim_runs(s.study, s.worker, 2, std::nullopt).size(), 2u);
+  const auto steps = s.storage->step_summaries(s.study);
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_EQ(steps[0].step, "baseline");
+  EXPECT_EQ(steps[0].trials, 2);
+  EXPECT_EQ(steps[0].finished, 3);
+  EXPECT_EQ(steps[0].failed, 1);
+  EXPECT_EQ(steps[0].running, 1);
+  EXPECT_EQ(steps[0].queued, 1);
+  EXPECT_EQ(steps[1].step, "train");
+  EXPECT_EQ(steps[1].trials, 10);
+  EXPECT_EQ(steps[1].finished, 9);
+  EXPECT_EQ(steps[1].failed, 1);
+  EXPECT_EQ(steps[1].running, 1);
+  EXPECT_EQ(steps[1].queued, 0);
+  EXPECT_GE(steps[0].last_activity_at, steps[1].last_finished_at);
+}
+
 TEST_P(DashboardReads, FailureCausesAreGroupedAndCounted) {
   auto s = make_small_study(url());
   const auto all = s.storage->failure_causes(s.study, std::nullopt, 10);
