@@ -6,8 +6,8 @@
 //
 // Seeded: OpenCV 4.6's RTrees draws its bootstrap samples and split dimensions from the calling
 // thread's cv::theRNG(), so the fit seeds it (and puts its state back afterwards, for any other
-// OpenCV user in the process). The same seed and points give the same forest; another seed,
-// other bootstrap samples.
+// OpenCV user in the process). The same seed and points give the same forest, on any number of
+// cores; another seed, other bootstrap samples.
 
 #include <cstddef>
 #include <cstdint>
@@ -31,6 +31,9 @@ struct ForestOptions {
   std::size_t max_depth = 25;       // OpenCV's own limit
   std::uint64_t seed = 1;
 };
+
+// Trees grown on one thread, each part of the forest from a seed of its own (see the .cpp).
+inline constexpr std::size_t kTreesPerPart = 8;
 
 // `points` is row-major, points.size() / dimensions rows, each coordinate in [0, 1];
 // `responses` one per row. Throws std::invalid_argument on mismatched sizes or fewer than 2

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "core/random.hpp"
@@ -239,6 +240,35 @@ TEST(ForestAnovaOfAForest, TheSameSeedGivesTheSameForestAndAnotherSeedAnother) {
   EXPECT_EQ(first.main[0].mean, again.main[0].mean);
   EXPECT_EQ(first.interaction[0].std, again.interaction[0].std);
   EXPECT_NE(first.main[0].mean, other.main[0].mean);
+}
+
+// A forest grows in parts of kTreesPerPart trees, each part on a thread with a seed of its own:
+// 20 trees are parts of 8, 8 and 4; the first part is the forest of 8 from the same seed, the
+// second grows other trees, and the whole is the same from one fit to the next.
+TEST(ForestAnovaOfAForest, AForestGrowsInSeededPartsTheSameOnAnyCores) {
+  Rng rng(7);
+  std::vector<double> points(2 * 300), responses(300);
+  for (std::size_t n = 0; n < 300; ++n) {
+    points[2 * n] = draw_unit(rng);
+    points[2 * n + 1] = draw_unit(rng);
+    responses[n] = points[2 * n] * points[2 * n + 1] + 0.2 * draw_normal(rng);
+  }
+  ForestOptions options;
+  options.trees = 20;
+  const auto forest = fit_forest_boxes(points, 2, responses, options);
+  ASSERT_EQ(forest.size(), 20u);
+  const auto again = fit_forest_boxes(points, 2, responses, options);
+  const auto whole = decompose_forest(forest);
+  EXPECT_EQ(whole.main[0].mean, decompose_forest(again).main[0].mean);
+  EXPECT_EQ(whole.interaction[0].std, decompose_forest(again).interaction[0].std);
+  options.trees = kTreesPerPart;
+  const auto eight = decompose_forest(fit_forest_boxes(points, 2, responses, options));
+  const std::span<const TreeBoxes> trees(forest);
+  const auto first_part = decompose_forest(trees.first(kTreesPerPart));
+  EXPECT_EQ(first_part.main[0].mean, eight.main[0].mean);
+  EXPECT_EQ(first_part.main[1].mean, eight.main[1].mean);
+  const auto second_part = decompose_forest(trees.subspan(kTreesPerPart, kTreesPerPart));
+  EXPECT_NE(second_part.main[0].mean, first_part.main[0].mean);
 }
 
 }  // namespace
