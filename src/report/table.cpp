@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iterator>
 #include <stdexcept>
+#include <string>
 
 namespace slamtune::report {
 
@@ -38,18 +39,36 @@ void Table::for_each_generated_row(
   }
 }
 
+namespace {
+
+// Formats into a buffer on the stack, then appends: fmt's back_inserter into a std::string
+// grows the string through a buffer of its own on every call, 7 % of exporting a million-row
+// table (perf). A text longer than the buffer (a precision of dozens of digits) goes the slow
+// way.
+template <class... Args>
+void append_formatted(std::string& out, fmt::format_string<Args...> format, Args&&... args) {
+  char buffer[64];
+  const auto written = fmt::format_to_n(buffer, sizeof buffer, format, args...);
+  if (written.size <= sizeof buffer) {
+    out.append(buffer, written.size);
+  } else {
+    fmt::format_to(std::back_inserter(out), format, args...);
+  }
+}
+
+}  // namespace
+
 void append_cell_text(std::string& out, const Cell& cell, int precision) {
-  auto to = std::back_inserter(out);
   if (const auto* d = std::get_if<double>(&cell)) {
     if (std::isnan(*d)) {
       out += "nan";
     } else if (precision <= 0) {
-      fmt::format_to(to, "{}", *d);  // shortest text that reads back exactly
+      append_formatted(out, "{}", *d);  // shortest text that reads back exactly
     } else {
-      fmt::format_to(to, "{:.{}g}", *d, precision);
+      append_formatted(out, "{:.{}g}", *d, precision);
     }
   } else if (const auto* i = std::get_if<std::int64_t>(&cell)) {
-    fmt::format_to(to, "{}", *i);
+    append_formatted(out, "{}", *i);
   } else if (const auto* s = std::get_if<std::string>(&cell)) {
     out += *s;
   }
