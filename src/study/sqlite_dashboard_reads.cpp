@@ -11,6 +11,7 @@
 
 #include "study/sqlite_rows.hpp"
 #include "study/sqlite_storage.hpp"
+#include "target/outcome.hpp"
 
 namespace slamtune::study {
 namespace {
@@ -145,8 +146,11 @@ std::vector<StepSummary> SqliteStorage::step_summaries(StudyId study) {
         ++summary.running;
       } else if (state == "finished") {
         ++summary.finished;
-        const std::string_view outcome = runs.is_null(2) ? "ok" : runs.text_view(2);
-        if (outcome != "ok" && outcome != "interrupted") ++summary.failed;
+        // As failed() says in SQL: a word that is no outcome counts as a failure too.
+        if (!runs.is_null(2)) {
+          const auto outcome = target::parse_outcome(runs.text_view(2));
+          if (!outcome || target::is_failure(*outcome)) ++summary.failed;
+        }
       }
       const double queued_at = runs.real(3), started_at = runs.real(4), finished_at = runs.real(5);
       if (started_at > 0 &&
