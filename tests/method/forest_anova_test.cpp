@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <vector>
@@ -164,15 +165,26 @@ TEST(ForestAnova, DifferenceArraysMatchBruteForceOnRandomTrees) {
   }
 }
 
+// `count` uniform points of [0,1]^d (row-major) and f at each, plus normal noise of that std.
+struct Sample {
+  std::vector<double> points, responses;
+};
+Sample sampled(std::size_t d, std::size_t count, const std::function<double(const double*)>& f,
+               std::uint64_t seed, double noise = 0.0) {
+  Rng rng(seed);
+  Sample sample{std::vector<double>(count * d), std::vector<double>(count)};
+  for (std::size_t n = 0; n < count; ++n) {
+    for (std::size_t i = 0; i < d; ++i) sample.points[n * d + i] = draw_unit(rng);
+    sample.responses[n] = f(&sample.points[n * d]);
+    if (noise > 0.0) sample.responses[n] += noise * draw_normal(rng);
+  }
+  return sample;
+}
+
 // Fits a forest to `count` uniform points of [0,1]^d through f and decomposes it.
 ForestVariance fitted(std::size_t d, std::size_t count,
                       const std::function<double(const double*)>& f) {
-  Rng rng(11);
-  std::vector<double> points(count * d), responses(count);
-  for (std::size_t n = 0; n < count; ++n) {
-    for (std::size_t i = 0; i < d; ++i) points[n * d + i] = draw_unit(rng);
-    responses[n] = f(&points[n * d]);
-  }
+  const auto [points, responses] = sampled(d, count, f, 11);
   const auto trees = fit_forest_boxes(points, d, responses);
   EXPECT_EQ(trees.size(), ForestOptions{}.trees);
   return decompose_forest(trees);
@@ -225,13 +237,8 @@ TEST(ForestAnovaOfAForest, SobolGFunction) {
 }
 
 TEST(ForestAnovaOfAForest, TheSameSeedGivesTheSameForestAndAnotherSeedAnother) {
-  Rng rng(5);
-  std::vector<double> points(2 * 400), responses(400);
-  for (std::size_t n = 0; n < 400; ++n) {
-    points[2 * n] = draw_unit(rng);
-    points[2 * n + 1] = draw_unit(rng);
-    responses[n] = points[2 * n] + 0.3 * draw_normal(rng);
-  }
+  const auto [points, responses] = sampled(
+      2, 400, [](const double* x) { return x[0]; }, 5, 0.3);
   ForestOptions options;
   const auto first = decompose_forest(fit_forest_boxes(points, 2, responses, options));
   const auto again = decompose_forest(fit_forest_boxes(points, 2, responses, options));
@@ -246,13 +253,8 @@ TEST(ForestAnovaOfAForest, TheSameSeedGivesTheSameForestAndAnotherSeedAnother) {
 // 20 trees are parts of 8, 8 and 4; the first part is the forest of 8 from the same seed, the
 // second grows other trees, and the whole is the same from one fit to the next.
 TEST(ForestAnovaOfAForest, AForestGrowsInSeededPartsTheSameOnAnyCores) {
-  Rng rng(7);
-  std::vector<double> points(2 * 300), responses(300);
-  for (std::size_t n = 0; n < 300; ++n) {
-    points[2 * n] = draw_unit(rng);
-    points[2 * n + 1] = draw_unit(rng);
-    responses[n] = points[2 * n] * points[2 * n + 1] + 0.2 * draw_normal(rng);
-  }
+  const auto [points, responses] = sampled(
+      2, 300, [](const double* x) { return x[0] * x[1]; }, 7, 0.2);
   ForestOptions options;
   options.trees = 20;
   const auto forest = fit_forest_boxes(points, 2, responses, options);

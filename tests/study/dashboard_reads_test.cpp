@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "../target/fixture.hpp"
 #include "core/input_error.hpp"
@@ -80,22 +82,28 @@ class DashboardReads : public ::testing::TestWithParam<std::string> {
 INSTANTIATE_TEST_SUITE_P(Backend, DashboardReads, ::testing::Values("sqlite", "postgresql"),
                          [](const auto& backend) { return backend.param; });
 
+// What a step summary counts: its trials, and its runs by state.
+struct StepCounts {
+  std::int64_t trials, finished, failed, running, queued;
+};
+
+void expect_counts(const StepSummary& summary, const std::string& step, const StepCounts& counts) {
+  SCOPED_TRACE(step);
+  EXPECT_EQ(summary.step, step);
+  EXPECT_EQ(summary.trials, counts.trials);
+  EXPECT_EQ(summary.finished, counts.finished);
+  EXPECT_EQ(summary.failed, counts.failed);
+  EXPECT_EQ(summary.running, counts.running);
+  EXPECT_EQ(summary.queued, counts.queued);
+}
+
 TEST_P(DashboardReads, StepSummariesCountEveryStepsRuns) {
   auto s = make_small_study(url());
   const auto steps = s.storage->step_summaries(s.study);
   ASSERT_EQ(steps.size(), 2u);
-  EXPECT_EQ(steps[0].step, "baseline");
-  EXPECT_EQ(steps[0].trials, 1);
-  EXPECT_EQ(steps[0].finished, 3);
-  EXPECT_EQ(steps[0].failed, 1);
-  EXPECT_EQ(steps[0].queued, 0);
+  expect_counts(steps[0], "baseline", {1, 3, 1, 0, 0});
   EXPECT_FALSE(steps[0].best_objective.has_value());
-  EXPECT_EQ(steps[1].step, "train");
-  EXPECT_EQ(steps[1].trials, 10);
-  EXPECT_EQ(steps[1].finished, 9);
-  EXPECT_EQ(steps[1].failed, 1);
-  EXPECT_EQ(steps[1].queued, 1);
-  EXPECT_EQ(steps[1].running, 0);
+  expect_counts(steps[1], "train", {10, 9, 1, 0, 1});
   ASSERT_TRUE(steps[1].best_objective.has_value());
   EXPECT_DOUBLE_EQ(*steps[1].best_objective, 3.0);
   EXPECT_GT(steps[1].first_started_at, 0.0);
@@ -115,18 +123,8 @@ TEST_P(DashboardReads, StepSummariesCountEachRunForItsTrialsStep) {
   ASSERT_EQ(s.storage->claim_runs(s.study, s.worker, 2, std::nullopt).size(), 2u);
   const auto steps = s.storage->step_summaries(s.study);
   ASSERT_EQ(steps.size(), 2u);
-  EXPECT_EQ(steps[0].step, "baseline");
-  EXPECT_EQ(steps[0].trials, 2);
-  EXPECT_EQ(steps[0].finished, 3);
-  EXPECT_EQ(steps[0].failed, 1);
-  EXPECT_EQ(steps[0].running, 1);
-  EXPECT_EQ(steps[0].queued, 1);
-  EXPECT_EQ(steps[1].step, "train");
-  EXPECT_EQ(steps[1].trials, 10);
-  EXPECT_EQ(steps[1].finished, 9);
-  EXPECT_EQ(steps[1].failed, 1);
-  EXPECT_EQ(steps[1].running, 1);
-  EXPECT_EQ(steps[1].queued, 0);
+  expect_counts(steps[0], "baseline", {2, 3, 1, 1, 1});
+  expect_counts(steps[1], "train", {10, 9, 1, 1, 0});
   EXPECT_GE(steps[0].last_activity_at, steps[1].last_finished_at);
 }
 
