@@ -8,6 +8,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -97,17 +99,27 @@ int main(int argc, char** argv) {
       }
     });
   }
-  // A line every 10 s, so a long run shows it is alive.
+  // A line every 10 s, so a long run shows it is alive, with the rate since the start and over
+  // the last 10 s (where a slowdown shows: autovacuum, a bad plan), flushed so that it shows
+  // in a file too.
   std::atomic<bool> done{false};
   std::thread reporter([&] {
+    std::int64_t pairs_before = 0;
+    double seconds_before = 0;
     while (!done) {
       for (int i = 0; i < 100 && !done; ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
       if (done) break;
       const double s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      fmt::print("  {:>8} pairs after {:.0f} s ({:.0f}/s)\n", pairs.load(), s,
-                 static_cast<double>(pairs.load()) / s);
+      const std::int64_t now_pairs = pairs.load();
+      fmt::print("  {:>8} pairs after {:.0f} s ({:.0f}/s; {:.0f}/s over the last {:.0f} s)\n",
+                 now_pairs, s, static_cast<double>(now_pairs) / s,
+                 static_cast<double>(now_pairs - pairs_before) / (s - seconds_before),
+                 s - seconds_before);
+      std::fflush(stdout);
+      pairs_before = now_pairs;
+      seconds_before = s;
     }
   });
   for (auto& thread : threads) thread.join();
