@@ -117,6 +117,26 @@ CREATE INDEX IF NOT EXISTS trials_by_objective ON trials(study_id, objective, nu
 CREATE INDEX IF NOT EXISTS trials_by_step_objective ON trials(study_id, step, objective, number);
 )sql";
 
+// A run's result, in the column order that both the copy's INSERT and the finish's UPDATE
+// use: outcome, cause, exit_code, signal, metrics, wall_seconds, cpu_seconds, peak_rss_kb,
+// workdir, stdout_log, stderr_log, trajectory, stderr_tail, bound from parameter `first` on.
+constexpr int kResultColumns = 13;
+void bind_result(Statement& statement, int first, const RunResultRecord& result) {
+  statement.bind(first, target::to_string(result.outcome))
+      .bind(first + 1, result.cause)
+      .bind(first + 2, result.exit_code)
+      .bind(first + 3, result.signal)
+      .bind(first + 4, result.metrics.dump())
+      .bind(first + 5, result.wall_seconds)
+      .bind(first + 6, result.cpu_seconds)
+      .bind(first + 7, result.peak_rss_kb)
+      .bind(first + 8, result.workdir)
+      .bind(first + 9, result.stdout_log)
+      .bind(first + 10, result.stderr_log)
+      .bind(first + 11, result.trajectory)
+      .bind(first + 12, result.stderr_tail);
+}
+
 }  // namespace
 
 namespace sqlite_rows {
@@ -537,21 +557,9 @@ RunId SqliteStorage::import_run(TrialId trial, const RunRecord& run) {
       .bind(13, finished ? run.started_at : 0.0)
       .bind(14, finished ? run.finished_at : 0.0);
   if (finished) {
-    insert.bind(15, std::string(target::to_string(r.outcome)))
-        .bind(16, r.cause)
-        .bind(17, r.exit_code)
-        .bind(18, r.signal)
-        .bind(19, r.metrics.dump())
-        .bind(20, r.wall_seconds)
-        .bind(21, r.cpu_seconds)
-        .bind(22, r.peak_rss_kb)
-        .bind(23, r.workdir)
-        .bind(24, r.stdout_log)
-        .bind(25, r.stderr_log)
-        .bind(26, r.trajectory)
-        .bind(27, r.stderr_tail);
+    bind_result(insert, 15, r);
   } else {
-    for (int i = 15; i <= 27; ++i) insert.bind_null(i);
+    for (int i = 15; i < 15 + kResultColumns; ++i) insert.bind_null(i);
   }
   insert.run();
   if (db_.changes() != 1)
@@ -679,24 +687,9 @@ bool SqliteStorage::store_result(RunId id, WorkerId worker, const RunResultRecor
                    "signal=?6, metrics=?7, wall_seconds=?8, cpu_seconds=?9, peak_rss_kb=?10, "
                    "workdir=?11, stdout_log=?12, stderr_log=?13, trajectory=?14, stderr_tail=?15 "
                    "WHERE id=?16 AND state='running' AND worker_id=?17");
-  update.bind(1, to_string(state))
-      .bind(2, state == RunState::finished ? now_unix() : 0.0)
-      .bind(3, target::to_string(result.outcome))
-      .bind(4, result.cause)
-      .bind(5, result.exit_code)
-      .bind(6, result.signal)
-      .bind(7, result.metrics.dump())
-      .bind(8, result.wall_seconds)
-      .bind(9, result.cpu_seconds)
-      .bind(10, result.peak_rss_kb)
-      .bind(11, result.workdir)
-      .bind(12, result.stdout_log)
-      .bind(13, result.stderr_log)
-      .bind(14, result.trajectory)
-      .bind(15, result.stderr_tail)
-      .bind(16, id)
-      .bind(17, worker)
-      .run();
+  update.bind(1, to_string(state)).bind(2, state == RunState::finished ? now_unix() : 0.0);
+  bind_result(update, 3, result);
+  update.bind(16, id).bind(17, worker).run();
   const bool stored = db_.changes() == 1;
   tx.commit();
   return stored;

@@ -2,6 +2,8 @@
 // unfinished runs queued again; a destination that already has the study is refused.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "../target/fixture.hpp"
 #include "core/input_error.hpp"
 #include "postgres_server.hpp"
@@ -38,8 +40,14 @@ StudyId fill(Storage& storage) {
     result.signal = i == 2 ? std::optional<int>(11) : std::nullopt;
     result.exit_code = i == 2 ? std::nullopt : std::optional<int>(0);
     result.metrics = {{"ate_rmse", 0.1 * (i + 1)}};
-    result.wall_seconds = 1.25;
-    result.peak_rss_kb = 1234;
+    // Every field distinct, so that a result column bound in the wrong place shows.
+    result.wall_seconds = 1.25 + i;
+    result.cpu_seconds = 0.75 + i;
+    result.peak_rss_kb = 1234 + i;
+    result.workdir = "/work/run-" + std::to_string(i);
+    result.stdout_log = result.workdir + "/stdout.log";
+    result.stderr_log = result.workdir + "/stderr.log";
+    result.trajectory = result.workdir + "/trajectory.txt";
     result.stderr_tail = "line <b>";
     EXPECT_TRUE(storage.finish_run(run->id, worker.id, result));
   }
@@ -77,6 +85,12 @@ void expect_same(Storage& a, StudyId sa, Storage& b, StudyId sb) {
     EXPECT_EQ(ra[i].result->exit_code, rb[i].result->exit_code);
     EXPECT_EQ(ra[i].result->metrics, rb[i].result->metrics);
     EXPECT_EQ(ra[i].result->peak_rss_kb, rb[i].result->peak_rss_kb);
+    EXPECT_EQ(ra[i].result->wall_seconds, rb[i].result->wall_seconds);
+    EXPECT_EQ(ra[i].result->cpu_seconds, rb[i].result->cpu_seconds);
+    EXPECT_EQ(ra[i].result->workdir, rb[i].result->workdir);
+    EXPECT_EQ(ra[i].result->stdout_log, rb[i].result->stdout_log);
+    EXPECT_EQ(ra[i].result->stderr_log, rb[i].result->stderr_log);
+    EXPECT_EQ(ra[i].result->trajectory, rb[i].result->trajectory);
     EXPECT_EQ(ra[i].result->stderr_tail, rb[i].result->stderr_tail);
   }
 }
@@ -85,6 +99,22 @@ TEST(StorageCopy, AStudyMovesToPostgresAndBackUnchanged) {
   TempDir dir;
   auto laptop = open_storage("sqlite:" + (dir / "laptop.db").string());
   const StudyId original = fill(*laptop);
+  // The laptop holds what its worker stored (the copies below are compared with it).
+  int finished = 0;
+  for (const auto& run : laptop->list_runs(original)) {
+    if (run.state != RunState::finished) continue;
+    ASSERT_TRUE(run.result.has_value());
+    const auto& r = *run.result;
+    const std::string workdir = "/work/run-" + std::to_string(finished++);
+    EXPECT_EQ(r.workdir, workdir);
+    EXPECT_EQ(r.stdout_log, workdir + "/stdout.log");
+    EXPECT_EQ(r.stderr_log, workdir + "/stderr.log");
+    EXPECT_EQ(r.trajectory, workdir + "/trajectory.txt");
+    EXPECT_EQ(r.wall_seconds, 1.25 + (finished - 1));
+    EXPECT_EQ(r.cpu_seconds, 0.75 + (finished - 1));
+    EXPECT_EQ(r.stderr_tail, "line <b>");
+  }
+  EXPECT_EQ(finished, 3);
   const std::string url = slamtune::testing::PostgresServer::fresh_database();
   ASSERT_FALSE(url.empty());
   auto cluster = open_storage(url);
@@ -111,6 +141,7 @@ TEST(StorageCopy, AStudyMovesToPostgresAndBackUnchanged) {
   const auto returned = back->find_study("moved");
   ASSERT_TRUE(returned.has_value());
   EXPECT_EQ(back->list_runs(returned->id).size(), 6u);
+  expect_same(*cluster, copied->id, *back, returned->id);
   EXPECT_EQ(back->counts(returned->id).finished_by_outcome.at(target::Outcome::crashed), 1);
 }
 
