@@ -105,13 +105,14 @@ TEST(StorageCopy, AStudyMovesToPostgresAndBackUnchanged) {
     if (run.state != RunState::finished) continue;
     ASSERT_TRUE(run.result.has_value());
     const auto& r = *run.result;
-    const std::string workdir = "/work/run-" + std::to_string(finished++);
+    const int i = finished++;  // fill()'s i, the runs finish in their order
+    const std::string workdir = "/work/run-" + std::to_string(i);
     EXPECT_EQ(r.workdir, workdir);
     EXPECT_EQ(r.stdout_log, workdir + "/stdout.log");
     EXPECT_EQ(r.stderr_log, workdir + "/stderr.log");
     EXPECT_EQ(r.trajectory, workdir + "/trajectory.txt");
-    EXPECT_EQ(r.wall_seconds, 1.25 + (finished - 1));
-    EXPECT_EQ(r.cpu_seconds, 0.75 + (finished - 1));
+    EXPECT_EQ(r.wall_seconds, 1.25 + i);
+    EXPECT_EQ(r.cpu_seconds, 0.75 + i);
     EXPECT_EQ(r.stderr_tail, "line <b>");
   }
   EXPECT_EQ(finished, 3);
