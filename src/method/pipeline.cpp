@@ -109,16 +109,51 @@ void Pipeline::execute(const std::string& step) {
   if (!executor_.execute(study_, step)) throw PipelineCancelled();
 }
 
-std::vector<study::RunSpec> Pipeline::baseline_family_runs(
-    const std::vector<std::string>& sequences, std::size_t repeats) const {
-  std::vector<study::RunSpec> runs;
-  for (const auto& sequence : sequences) {
-    for (std::size_t r = 0; r < repeats; ++r) {
-      const auto repeat = static_cast<std::int64_t>(r);
-      runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "baseline", repeat)));
+nlohmann::json Pipeline::run_repeats(const std::string& step,
+                                     const std::vector<study::TrialId>& trials,
+                                     const std::vector<std::string>& sequences,
+                                     std::size_t repeats) {
+  const std::size_t pairs = trials.size() * sequences.size();
+  const auto queue = [&](const std::map<study::TrialId, FinishedRuns>& finished) {
+    for (const auto trial : trials) {
+      std::vector<study::RunSpec> runs;
+      const auto it = finished.find(trial);
+      for (const auto& sequence : sequences) {
+        const std::size_t n = it == finished.end() ? std::min<std::size_t>(repeats, 2)
+                                                   : repeats_needed(it->second, sequence, repeats);
+        for (std::size_t r = 0; r < n; ++r) {
+          const auto repeat = static_cast<std::int64_t>(r);
+          runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "baseline", repeat)));
+        }
+      }
+      storage_.enqueue_runs(trial, runs);
     }
+  };
+  queue({});  // the first two repeats (all of them when repeats <= 2)
+  execute(step);
+  if (repeats <= 2) return {{"deterministic_pairs", 0}, {"pairs", pairs}};
+  std::map<study::TrialId, FinishedRuns> finished;
+  study::RunFilter filter;
+  filter.step = step;
+  for (const auto& run : storage_.list_runs(study_, filter)) {
+    if (run.state != study::RunState::finished || !run.result) continue;
+    finished[run.trial][{run.spec.sequence, run.spec.repeat}] = {run.result->ate_rmse(),
+                                                                 stored_digest(*run.result)};
   }
-  return runs;
+  std::size_t copies = 0;
+  for (const auto trial : trials) {
+    for (const auto& sequence : sequences) copies += deterministic_on(finished[trial], sequence);
+  }
+  if (copies > 0) {
+    say(
+        fmt::format("[{}] {} of {} (config, sequence) pairs gave bit-identical trajectories in "
+                    "their first two repeats: deterministic there, so their other {} repeats "
+                    "are copies and are not run\n",
+                    step, copies, pairs, repeats - 2));
+  }
+  queue(finished);
+  execute(step);
+  return {{"deterministic_pairs", copies}, {"pairs", pairs}};
 }
 
 study::RunSpec Pipeline::run_spec(const std::string& sequence, std::int64_t repeat,
@@ -217,8 +252,7 @@ void Pipeline::run_baseline(const BaselineStep& step) {
   // The default config is the empty config: the target's own defaults for everything.
   const auto trial =
       storage_.add_trial(study_, {kBaselineStep, Config{}, kDefaultTrialKey, {{"default", true}}});
-  storage_.enqueue_runs(trial.id, baseline_family_runs(step.sequences, step.repeats));
-  execute(kBaselineStep);
+  const auto copies = run_repeats(kBaselineStep, {trial.id}, step.sequences, step.repeats);
   const auto result = collect_baseline(file_, storage_, study_);
   nlohmann::json summary = nlohmann::json::object();
   for (const auto& [name, seq] : result.sequences) {
@@ -239,6 +273,7 @@ void Pipeline::run_baseline(const BaselineStep& step) {
                      {"runs", s.interval.runs},
                      {"failures", s.interval.failures}};
   }
+  summary["deterministic"] = copies;
   mark_done(kBaselineStep, summary);
 }
 
@@ -649,48 +684,75 @@ void Pipeline::run_validate(const ValidateStep& step) {
     }
   }
   say(fmt::format(
-      "[{}] racing {} candidates against the default on {}; a survivor needs "
-      "Holm-adjusted p < {:.3g} (alpha {} over {} looks)\n",
+      "[{}] racing {} candidates against the default on {}; the sequence is the unit of "
+      "evidence, and a survivor needs Holm-adjusted p < {:.3g} (alpha {} over {} looks)\n",
       step.name, selection.size(), fmt::join(step.sequences, ", "),
       step.alpha / static_cast<double>(step.looks().size()), step.alpha, step.looks().size()));
   ValidationResult result = collect_validation(step, storage_, study_);
+  std::size_t announced_look = 0;
   while (!result.race.finished) {
     // The default and every candidate still in the race run the same seeds of the validation
-    // family on every validation sequence: repeat r of each is paired with the default's.
-    std::vector<study::RunSpec> runs;
-    for (const auto& sequence : step.sequences) {
-      for (std::size_t r = 0; r < result.race.next_repeats; ++r) {
-        const auto repeat = static_cast<std::int64_t>(r);
-        runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "validate", repeat)));
+    // family on every validation sequence: repeat r of each is paired with the default's. A
+    // config runs its first two seeds first, and more only where those were not copies.
+    const auto& needed = result.race.repeats_needed;
+    const auto queue = [&](study::TrialId trial, const std::vector<std::size_t>& repeats) {
+      std::vector<study::RunSpec> runs;
+      for (std::size_t s = 0; s < step.sequences.size(); ++s) {
+        for (std::size_t r = 0; r < repeats[s]; ++r) {
+          const auto repeat = static_cast<std::int64_t>(r);
+          runs.push_back(
+              run_spec(step.sequences[s], repeat, run_seed(file_.seed, "validate", repeat)));
+        }
       }
-    }
-    storage_.enqueue_runs(*result.default_trial, runs);
+      storage_.enqueue_runs(trial, runs);
+    };
+    queue(*result.default_trial, needed.at(0));
     std::size_t racing = 0;
     for (std::size_t i = 0; i < result.candidates.size(); ++i) {
       if (!result.race.candidates[i].in_race()) continue;
-      storage_.enqueue_runs(result.candidates[i].trial, runs);
+      queue(result.candidates[i].trial, needed.at(i + 1));
       ++racing;
     }
-    say(fmt::format("[{}] look {} of {}: {} candidates in the race, {} seeds per sequence\n",
-                    step.name, result.race.looks_done + 1, result.race.looks_planned, racing,
-                    result.race.next_repeats));
+    if (announced_look != result.race.looks_done + 1) {
+      announced_look = result.race.looks_done + 1;
+      say(fmt::format("[{}] look {} of {}: {} candidates in the race, {} seeds per sequence\n",
+                      step.name, announced_look, result.race.looks_planned, racing,
+                      result.race.next_repeats));
+    }
     execute(step.name);
     result = collect_validation(step, storage_, study_);
+  }
+  if (result.race.deterministic) {
+    say(
+        fmt::format("[{}] the target is deterministic: every config's first two repeats on every "
+                    "validation sequence were bit-identical, so each sequence is one "
+                    "observation and no further seeds were run\n",
+                    step.name));
+  } else if (result.race.looks_dropped > 0) {
+    say(
+        fmt::format("[{}] {} look(s) dropped: they would only have added copies of deterministic "
+                    "runs\n",
+                    step.name, result.race.looks_dropped));
   }
   nlohmann::json list = nlohmann::json::array();
   for (std::size_t i = 0; i < result.candidates.size(); ++i) {
     const auto& c = result.candidates[i].config;
     const auto& race = result.race.candidates[i];
-    say(
-        fmt::format("[{}] {}#{}: {} (look {}), {} pairs, error reduction {:.1f} %, p {:.3g}, "
-                    "Holm p {:.3g}\n",
-                    step.name, c.from, c.optimizer_id, to_string(race.state), race.decided_at_look,
-                    race.pairs, race.reduction_percent, race.test.p_greater, race.p_holm));
+    say(fmt::format(
+        "[{}] {}#{}: {}{}, {} sequences ({} runs), error reduction {:.1f} %, "
+        "p {:.3g}, Holm p {:.3g}\n",
+        step.name, c.from, c.optimizer_id, to_string(race.state),
+        race.decided_at_look > 0 ? fmt::format(" (look {})", race.decided_at_look)
+                                 : fmt::format(" after {} looks", result.race.looks_done),
+        race.sequence_log_ratios.size(), race.runs, race.reduction_percent, race.test.p_greater,
+        race.p_holm));
     list.push_back({{"config", to_json(c.config)},
                     {"from", c.from},
                     {"trial", c.optimizer_id},
                     {"state", to_string(race.state)},
-                    {"pairs", race.pairs},
+                    {"sequences", race.sequence_log_ratios.size()},
+                    {"runs", race.runs},
+                    {"deterministic_sequences", race.deterministic_sequences},
                     {"p_value", race.test.p_greater},
                     {"p_holm", race.p_holm},
                     {"error_reduction_percent", race.reduction_percent}});
@@ -701,7 +763,17 @@ void Pipeline::run_validate(const ValidateStep& step) {
                         step.name)
           : fmt::format("[{}] {} survived; best {}#{}\n", step.name, winners.size(),
                         winners.front().from, winners.front().optimizer_id));
-  mark_done(step.name, {{"candidates", list}, {"looks", result.race.looks_done}});
+  std::size_t copies = result.race.default_deterministic_sequences, raced = 1;
+  for (const auto& c : result.race.candidates) {
+    copies += c.deterministic_sequences;
+    raced += c.state != RaceState::not_eligible;
+  }
+  mark_done(step.name,
+            {{"candidates", list},
+             {"looks", result.race.looks_done},
+             {"deterministic_target", result.race.deterministic},
+             {"deterministic",
+              {{"deterministic_pairs", copies}, {"pairs", raced * step.sequences.size()}}}});
 }
 
 void Pipeline::run_ablation(const AblationStep& step) {
@@ -779,22 +851,26 @@ void Pipeline::run_ablation(const AblationStep& step) {
 
 void Pipeline::run_test(const TestStep& step) {
   const auto selection = candidates_for_test(step);
+  std::vector<study::TrialId> trials;
   for (const auto& selected : selection) {
-    const auto trial = storage_.add_trial(
-        study_, {step.name,
-                 selected.config,
-                 selected.key,
-                 {{"from", selected.from}, {"optimizer_id", selected.optimizer_id}}});
-    // The baseline's seeds: repeat r of a candidate meets the noise of the default's run r.
-    storage_.enqueue_runs(trial.id, baseline_family_runs(step.sequences, step.repeats));
+    trials.push_back(
+        storage_
+            .add_trial(study_, {step.name,
+                                selected.config,
+                                selected.key,
+                                {{"from", selected.from}, {"optimizer_id", selected.optimizer_id}}})
+            .id);
   }
-  execute(step.name);
+  // The baseline's seeds: repeat r of a candidate meets the noise of the default's run r.
+  const auto copies = run_repeats(step.name, trials, step.sequences, step.repeats);
   const auto baseline = collect_baseline(file_, storage_, study_);
   const auto result = collect_test(file_, step, baseline, selection, storage_, study_);
   std::vector<CandidateScore> scores;
   for (const auto& c : result.candidates) scores.push_back(c.score);
   if (!scores.empty()) say(rates_text(scores, result.references));
-  mark_done(step.name, rates_json(scores, result.references));
+  auto summary = rates_json(scores, result.references);
+  summary["deterministic"] = copies;
+  mark_done(step.name, summary);
 }
 
 }  // namespace slamtune::method

@@ -72,8 +72,13 @@ class Pipeline {
   void say(const std::string& text) const;
   // Repeats 0..repeats-1 of every sequence with the baseline family's seeds (shared by the
   // baseline and the test steps, so a candidate's run r meets the noise of the default's).
-  std::vector<study::RunSpec> baseline_family_runs(const std::vector<std::string>& sequences,
-                                                   std::size_t repeats) const;
+  // Runs repeats [0, repeats) of each trial on each sequence with the baseline family's seeds,
+  // in two waves when repeats > 2: the first two, then the rest only where those two were not
+  // copies (method/repeat_copies.hpp): a deterministic config's further repeats would be copies
+  // of one observation. Logs how many (trial, sequence) pairs were deterministic.
+  // Returns the step's summary entry {"deterministic_pairs": copies, "pairs": trials x sequences}.
+  nlohmann::json run_repeats(const std::string& step, const std::vector<study::TrialId>& trials,
+                             const std::vector<std::string>& sequences, std::size_t repeats);
   study::RunSpec run_spec(const std::string& sequence, std::int64_t repeat, std::uint64_t seed,
                           double frames_fraction = 1.0) const;
   bool done(const std::string& step) const;

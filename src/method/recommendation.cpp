@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "core/input_error.hpp"
@@ -31,26 +32,59 @@ const ValidationResult* find_validation(const StudyResults& results, const std::
   return nullptr;
 }
 
-// The candidate's runs on `sequence` paired with the default's baseline runs of the same repeat
-// (the same seed), in repeat order.
+// The log ratios log(ATE_default / ATE_candidate) of one test sequence. Runs pair by repeat (the
+// same seed); a deterministic side's one run (repeat 0) meets every run of the other side.
+std::vector<double> held_out_log_ratios(const std::vector<RunView>& candidate_runs,
+                                        bool candidate_deterministic,
+                                        const std::vector<RunView>& default_runs,
+                                        bool default_deterministic) {
+  std::map<std::int64_t, std::optional<double>> default_by_repeat, candidate_by_repeat;
+  for (const auto& run : default_runs) default_by_repeat[run.repeat] = run.ate;
+  for (const auto& run : candidate_runs) candidate_by_repeat[run.repeat] = run.ate;
+  std::vector<std::optional<double>> def, cand;
+  if (default_deterministic && !candidate_deterministic) {
+    for (const auto& [repeat, ate] : candidate_by_repeat) {
+      def.push_back(default_by_repeat.at(0));
+      cand.push_back(ate);
+    }
+  } else if (candidate_deterministic && !default_deterministic) {
+    for (const auto& [repeat, ate] : default_by_repeat) {
+      def.push_back(ate);
+      cand.push_back(candidate_by_repeat.at(0));
+    }
+  } else {
+    for (const auto& [repeat, ate] : candidate_by_repeat) {
+      const auto d = default_by_repeat.find(repeat);
+      if (d == default_by_repeat.end()) continue;
+      def.push_back(d->second);
+      cand.push_back(ate);
+      if (default_deterministic) break;  // both deterministic: one pair is the observation
+    }
+  }
+  return paired_log_ratios(def, cand);
+}
+
 HeldOutSequence held_out(const std::string& sequence, const std::vector<RunView>& candidate_runs,
-                         const BaselineResult& baseline) {
+                         bool candidate_deterministic, const BaselineResult& baseline) {
   HeldOutSequence out;
   out.sequence = sequence;
-  std::map<std::int64_t, std::optional<double>> default_by_repeat;
+  std::vector<RunView> default_runs;
+  bool default_deterministic = false;
   if (const auto it = baseline.sequences.find(sequence); it != baseline.sequences.end()) {
-    for (const auto& run : it->second.runs) default_by_repeat[run.repeat] = run.ate;
+    default_runs = it->second.runs;
+    default_deterministic = it->second.deterministic;
   }
-  std::vector<std::optional<double>> def, cand;
-  for (const auto& run : candidate_runs) {
-    if (!run.ate) ++out.failures;
-    const auto d = default_by_repeat.find(run.repeat);
-    if (d == default_by_repeat.end()) continue;
-    def.push_back(d->second);
-    cand.push_back(run.ate);
+  for (const auto& run : candidate_runs) out.failures += !run.ate;
+  const auto d = held_out_log_ratios(candidate_runs, candidate_deterministic, default_runs,
+                                     default_deterministic);
+  out.pairs = d.size();
+  out.deterministic = candidate_deterministic && default_deterministic;
+  if (out.deterministic) {
+    if (d.size() == 1 && std::isfinite(d.front()))
+      out.exact_reduction_percent = 100.0 * (1.0 - std::exp(-d.front()));
+  } else {
+    out.reduction = paired_reduction(d);
   }
-  out.pairs = def.size();
-  out.reduction = paired_reduction(paired_log_ratios(def, cand));
   return out;
 }
 
@@ -81,14 +115,18 @@ Recommendation recommend(const StudyFile& file, const StudyResults& results, dou
                     step.name, validation && validation->started() ? "finished" : "run",
                     file.path.string()));
   }
+  rec.deterministic = validation->race.deterministic;
   const auto winners = survivors(*validation);
   if (winners.empty()) {
     std::size_t raced = 0;
     for (const auto& c : validation->race.candidates) raced += c.state != RaceState::not_eligible;
     rec.reason = fmt::format(
         "keep the default: no candidate is better with evidence ({} raced on {}; none beat the "
-        "default with Holm-adjusted p < {:.3g})",
-        raced, fmt::join(step.sequences, ", "), validation->race.threshold);
+        "default with Holm-adjusted p < {:.3g} across the {} sequences{})",
+        raced, fmt::join(step.sequences, ", "), validation->race.threshold, step.sequences.size(),
+        rec.deterministic ? "; the target is deterministic: every config's repeats were copies, "
+                            "so each sequence is one observation"
+                          : "");
     return rec;
   }
   rec.candidate = winners.front();
@@ -119,24 +157,31 @@ Recommendation recommend(const StudyFile& file, const StudyResults& results, dou
   }
   rec.test_step = test_result->name;
   std::vector<double> p;
+  std::vector<std::size_t> noisy;  // the test sequences with noise to test: Holm over these
   for (std::size_t s = 0; s < test_result->references.size(); ++s) {
-    rec.test.push_back(
-        held_out(test_result->references[s].sequence, tested->run_views[s], *results.baseline));
+    const bool deterministic = s < tested->deterministic.size() && tested->deterministic[s];
+    rec.test.push_back(held_out(test_result->references[s].sequence, tested->run_views[s],
+                                deterministic, *results.baseline));
+    if (rec.test.back().deterministic) continue;
+    noisy.push_back(s);
     p.push_back(rec.test.back().reduction ? rec.test.back().reduction->p_value : 1.0);
   }
   const auto adjusted = holm_adjust(p);
+  for (std::size_t k = 0; k < noisy.size(); ++k) rec.test[noisy[k]].p_holm = adjusted[k];
   bool any_worse = false;
-  for (std::size_t s = 0; s < rec.test.size(); ++s) {
-    auto& t = rec.test[s];
-    t.p_holm = adjusted[s];
+  for (auto& t : rec.test) {
     if (t.failures > 0) {
       t.verdict = TestVerdict::worse;  // a failed run is worse than any ATE
+    } else if (t.deterministic && t.exact_reduction_percent) {
+      // No noise: the exact value is the verdict.
+      const double r = *t.exact_reduction_percent;
+      t.verdict = r > 0.0 ? TestVerdict::better : r < 0.0 ? TestVerdict::worse : TestVerdict::same;
     } else if (t.reduction && t.p_holm < alpha) {
       t.verdict = t.reduction->reduction_percent > 0 ? TestVerdict::better : TestVerdict::worse;
     }
     // Higher held-out error than the default, significant or not, is never handed out.
-    any_worse = any_worse || t.verdict == TestVerdict::worse || !t.reduction ||
-                t.reduction->reduction_percent < 0.0;
+    const auto reduction = t.reduction_percent();
+    any_worse = any_worse || t.verdict == TestVerdict::worse || !reduction || *reduction < 0.0;
   }
   if (any_worse) {
     rec.reason = fmt::format(
@@ -148,10 +193,21 @@ Recommendation recommend(const StudyFile& file, const StudyResults& results, dou
   rec.use_config = true;
   const auto better = std::count_if(rec.test.begin(), rec.test.end(),
                                     [](const auto& t) { return t.verdict == TestVerdict::better; });
-  rec.reason = fmt::format(
-      "use the config: it beat the default on the validation sequences, and on the held-out test "
-      "sequences it is significantly better on {} of {} (Holm, alpha {}) and worse on none",
-      better, rec.test.size(), alpha);
+  const auto exact = std::count_if(rec.test.begin(), rec.test.end(),
+                                   [](const auto& t) { return t.deterministic; });
+  rec.reason =
+      exact == static_cast<std::ptrdiff_t>(rec.test.size())
+          ? fmt::format(
+                "use the config: it beat the default on the validation sequences, and on the "
+                "held-out test sequences, where the target is deterministic (repeats are copies, "
+                "so each error is exact), it is better on {} of {} and worse on none",
+                better, rec.test.size())
+          : fmt::format(
+                "use the config: it beat the default on the validation sequences, and on the "
+                "held-out test sequences it is better on {} of {} (Holm, alpha {}{}) and worse "
+                "on none",
+                better, rec.test.size(), alpha,
+                exact > 0 ? fmt::format("; exact on the {} deterministic", exact) : "");
   return rec;
 }
 
@@ -166,13 +222,24 @@ nlohmann::ordered_json recommendation_json(const Recommendation& rec) {
                         {"trial", rec.candidate->optimizer_id},
                         {"config", slamtune::to_json(rec.candidate->config)}};
   }
+  // A deterministic target: its repeats were copies in the race and on every test sequence.
+  out["deterministic"] =
+      rec.deterministic &&
+      std::all_of(rec.test.begin(), rec.test.end(), [](const auto& t) { return t.deterministic; });
   out["validate_step"] = rec.validate_step;
   out["test_step"] = rec.test_step;
   nlohmann::ordered_json test = nlohmann::ordered_json::array();
   for (const auto& t : rec.test) {
     nlohmann::ordered_json entry;
     entry["sequence"] = t.sequence;
-    if (t.reduction) {
+    entry["deterministic"] = t.deterministic;
+    if (t.deterministic) {
+      entry["error_reduction_percent"] = t.exact_reduction_percent
+                                             ? nlohmann::ordered_json(*t.exact_reduction_percent)
+                                             : nlohmann::ordered_json(nullptr);
+      entry["ci_percent"] = nullptr;
+      entry["p_value"] = nullptr;
+    } else if (t.reduction) {
       entry["error_reduction_percent"] = t.reduction->reduction_percent;
       entry["ci_percent"] = {t.reduction->lower_percent, t.reduction->upper_percent};
       entry["p_value"] = t.reduction->p_value;
@@ -181,7 +248,8 @@ nlohmann::ordered_json recommendation_json(const Recommendation& rec) {
       entry["ci_percent"] = nullptr;
       entry["p_value"] = nullptr;
     }
-    entry["p_holm"] = t.p_holm;
+    entry["p_holm"] =
+        t.deterministic ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(t.p_holm);
     entry["pairs"] = t.pairs;
     entry["failures"] = t.failures;
     entry["verdict"] = to_string(t.verdict);
@@ -204,6 +272,16 @@ std::vector<std::string> recommendation_lines(const Recommendation& rec) {
   }
   lines.push_back(rec.reason);
   for (const auto& t : rec.test) {
+    if (t.deterministic) {
+      lines.push_back(
+          t.exact_reduction_percent
+              ? fmt::format("  {}: error reduction {:+.1f} % (exact: the target is deterministic "
+                            "there, its repeats are copies): {}",
+                            t.sequence, *t.exact_reduction_percent, to_string(t.verdict))
+              : fmt::format("  {}: no error reduction ({} failed runs): {}", t.sequence, t.failures,
+                            to_string(t.verdict)));
+      continue;
+    }
     lines.push_back(
         t.reduction
             ? fmt::format(

@@ -7,6 +7,11 @@
 // then measures it on test sequences, paired run by run with the default's baseline runs (same
 // sequence, same seed): per sequence the error reduction from the paired log ratios with a
 // Student-t 95 % interval and p-value, Holm-adjusted over the test sequences, and a verdict.
+// A test sequence is a claim about that sequence, so there the seeds are the evidence: they
+// measure the target's noise on it. Where both the candidate and the default gave copies of one
+// run (method/repeat_copies.hpp) there is no noise to test: the error reduction is exact, the
+// verdict is its sign, and no p-value or interval is given. Where only one side is
+// deterministic, its one value meets every run of the other.
 // A config whose held-out error is higher than the default's on any test sequence, or that
 // failed a test run, is never recommended: the answer is then the default, and says why.
 
@@ -27,9 +32,17 @@ struct HeldOutSequence {
   std::string sequence;
   std::size_t pairs = 0;     // candidate runs paired with a default run of the same seed
   std::size_t failures = 0;  // candidate runs that failed
-  std::optional<PairedReduction> reduction;
-  double p_holm = 1.0;
+  std::optional<PairedReduction> reduction;       // with noise to test
+  bool deterministic = false;                     // both gave copies of one run: no noise
+  std::optional<double> exact_reduction_percent;  // when deterministic
+  double p_holm = 1.0;                            // when not deterministic
   TestVerdict verdict = TestVerdict::same;
+  // The error reduction, exact or estimated; nullopt when there is none (failures).
+  std::optional<double> reduction_percent() const {
+    if (exact_reduction_percent) return exact_reduction_percent;
+    if (reduction) return reduction->reduction_percent;
+    return std::nullopt;
+  }
 };
 
 struct Recommendation {
@@ -40,6 +53,7 @@ struct Recommendation {
   std::string test_step;  // "" when no test step has measured the winner
   std::vector<HeldOutSequence> test;
   double alpha = 0.05;
+  bool deterministic = false;  // the race found every config's repeats copies of one run
 };
 
 // From what the study holds. InputError (naming the study file) when the file has no validate
@@ -47,7 +61,9 @@ struct Recommendation {
 Recommendation recommend(const StudyFile& file, const StudyResults& results, double alpha = 0.05);
 
 // {"recommendation": "config"|"default", "config": {...}, "reason": "...", "test": [{"sequence",
-//  "error_reduction_percent", "ci_percent": [lo, hi], "p_value", "verdict"}], ...}
+//  "error_reduction_percent", "ci_percent": [lo, hi], "p_value", "p_holm", "deterministic",
+//  "verdict"}], ...}; ci_percent, p_value and p_holm are null where the sequence is
+//  deterministic.
 nlohmann::ordered_json recommendation_json(const Recommendation& recommendation);
 // The lines a person reads first (the CLI's and the report's opening).
 std::vector<std::string> recommendation_lines(const Recommendation& recommendation);

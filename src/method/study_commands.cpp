@@ -175,6 +175,29 @@ std::string study_status(const std::filesystem::path& study_file, const std::str
                        summary.finished, summary.queued, summary.running,
                        failure_text.empty() ? "-" : failure_text);
   }
+  // Where repeats were copies of one run (method/repeat_copies.hpp), as each step stored it.
+  for (const auto& step : file.steps) {
+    const std::string name = step_name(step);
+    const auto summary = opened->study_value(info->id, done_key(name));
+    if (!summary || !summary->is_object()) continue;
+    if (summary->value("deterministic_target", false)) {
+      out += fmt::format(
+          "{}: the target is deterministic: every config's first two repeats on "
+          "every sequence were bit-identical, so each sequence is one observation "
+          "and no further seeds were run\n",
+          name);
+      continue;
+    }
+    const auto it = summary->find("deterministic");
+    if (it == summary->end() || !it->is_object()) continue;
+    const auto copies = it->value("deterministic_pairs", std::int64_t{0});
+    if (copies > 0) {
+      out += fmt::format(
+          "{}: deterministic on {} of {} (config, sequence) pairs: their first two "
+          "repeats were bit-identical, so their further repeats were not run\n",
+          name, copies, it->value("pairs", std::int64_t{0}));
+    }
+  }
   // Bounded: a long cluster study has had thousands of workers.
   out += workers_table(opened->list_workers(info->id, 1000));
   return out;

@@ -12,6 +12,7 @@
 #include "core/input_error.hpp"
 #include "core/parse_number.hpp"
 #include "dataset/frame_range.hpp"
+#include "method/validation_race.hpp"
 
 namespace slamtune::method {
 
@@ -426,25 +427,23 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
       if (body["alpha"]) s.alpha = r.probability(body["alpha"], "alpha");
       if (body["require_eq_4_1"])
         s.require_eq_4_1 = r.flag(body["require_eq_4_1"], "require_eq_4_1");
-      const std::size_t pairs = s.sequences.size() * s.max_repeats;
-      if (pairs < 2) {
-        r.fail(at, fmt::format("a race needs at least 2 sequences x seeds to pair the candidates "
-                               "with the default; this one has {} (add a validation sequence or "
-                               "raise repeats)",
-                               pairs));
-      }
-      // The smallest p-value n pairs can give is 2^-n; below the threshold a survivor must
-      // meet, the race could only ever say "keep the default".
-      const double threshold =
-          s.alpha / static_cast<double>(s.candidates) / static_cast<double>(s.looks().size());
-      if (std::ldexp(1.0, -static_cast<int>(pairs)) >= threshold) {
-        r.fail(at, fmt::format("with {} sequences x {} seeds = {} pairs the smallest possible "
-                               "p-value is {:.3g}, above the {:.3g} a survivor must reach "
-                               "(alpha {} / {} candidates / {} looks): raise repeats.max or add "
-                               "validation sequences",
-                               s.sequences.size(), s.max_repeats, pairs,
-                               std::ldexp(1.0, -static_cast<int>(pairs)), threshold, s.alpha,
-                               s.candidates, s.looks().size()));
+      // The sequence is the unit of evidence (method/validation_race.hpp): m validation
+      // sequences give a smallest p-value of 2^-m, however many seeds each runs, and below the
+      // threshold a survivor must meet, the race could only ever say "keep the default".
+      const std::size_t m = s.sequences.size();
+      const std::size_t needed = race_sequences_needed(s.candidates, s.looks().size(), s.alpha);
+      if (m < needed) {
+        const double threshold =
+            s.alpha / static_cast<double>(s.candidates) / static_cast<double>(s.looks().size());
+        r.fail(at, fmt::format(
+                       "a race on {} validation sequence{} cannot succeed: the sequence is the "
+                       "unit of evidence (seeds only reduce each sequence's noise), and {} "
+                       "sequences give a smallest possible p-value of 2^-{} = {:.3g}, not below "
+                       "the {:.3g} a survivor must reach (alpha {} / {} candidates / {} looks); "
+                       "this race needs at least {} validation sequences: add sequences the "
+                       "tuning never saw, or race fewer candidates or looks",
+                       m, m == 1 ? "" : "s", m, m, std::ldexp(1.0, -static_cast<int>(m)), threshold,
+                       s.alpha, s.candidates, s.looks().size(), needed));
       }
       spec = s;
     } else if (kind == "ablation") {

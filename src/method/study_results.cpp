@@ -62,8 +62,15 @@ RunView run_view(const study::RunRecord& run) {
     view.cause = run.result->cause;
     view.wall_seconds = run.result->wall_seconds;
     view.trajectory = run.result->trajectory;
+    view.digest = stored_digest(*run.result);
   }
   return view;
+}
+
+bool deterministic_runs(const std::vector<RunView>& runs) {
+  FinishedRuns by_repeat;
+  for (const auto& run : runs) by_repeat[{run.sequence, run.repeat}] = {run.ate, run.digest};
+  return !runs.empty() && deterministic_on(by_repeat, runs.front().sequence);
 }
 
 namespace {
@@ -118,6 +125,7 @@ BaselineResult collect_baseline(const StudyFile& file, study::Storage& storage,
       if (a) entry.ates.push_back(*a);
     }
     entry.runs = views[sequence];
+    entry.deterministic = deterministic_runs(entry.runs);
     result.sequences.emplace(sequence, std::move(entry));
   }
   return result;
@@ -459,6 +467,7 @@ TestResult collect_test(const StudyFile& file, const TestStep& step, const Basel
       candidate.runs.push_back(ok.size());
       candidate.failures.push_back(failures);
       candidate.welch_p.push_back(p);
+      candidate.deterministic.push_back(deterministic_runs(views));
       candidate.run_views.push_back(std::move(views));
     }
     candidate.score = score_candidate(fmt::format("{}#{}", selected.from, selected.optimizer_id),
@@ -524,8 +533,8 @@ ValidationResult collect_validation(const ValidateStep& step, study::Storage& st
     index_of[trial.id] = result.candidates.size();
     result.candidates.push_back(std::move(c));
   }
-  RaceRuns default_runs;
-  std::vector<RaceRuns> candidate_runs(result.candidates.size());
+  FinishedRuns default_runs;
+  std::vector<FinishedRuns> candidate_runs(result.candidates.size());
   study::RunFilter filter;
   filter.step = step.name;
   for (const auto& run : storage.list_runs(study, filter)) {
@@ -535,11 +544,11 @@ ValidationResult collect_validation(const ValidateStep& step, study::Storage& st
     }
     ++result.runs;
     const auto key = std::make_pair(run.spec.sequence, run.spec.repeat);
-    const auto ate = run.result->ate_rmse();
+    const FinishedRun finished{run.result->ate_rmse(), stored_digest(*run.result)};
     if (result.default_trial && run.trial == *result.default_trial) {
-      default_runs[key] = ate;
+      default_runs[key] = finished;
     } else if (const auto it = index_of.find(run.trial); it != index_of.end()) {
-      candidate_runs[it->second][key] = ate;
+      candidate_runs[it->second][key] = finished;
     }
   }
   std::vector<bool> eligible;

@@ -34,6 +34,7 @@ struct RunView {
   double wall_seconds = 0.0;
   double finished_at = 0.0;  // unix seconds
   std::string trajectory;    // estimate file of the run (may be gone)
+  std::string digest;        // of its trajectory ("" when unknown): equal digests are copies
   std::int64_t first_frame = 0;
   std::int64_t end_frame = 0;
 };
@@ -42,6 +43,7 @@ struct BaselineSequence {
   RepeatSummary summary;
   std::vector<double> ates;  // successful runs, for Welch tests and plots
   std::vector<RunView> runs;
+  bool deterministic = false;  // its first two repeats were copies (method/repeat_copies.hpp)
 };
 
 struct BaselineResult {
@@ -128,6 +130,7 @@ struct TestCandidate {
   std::vector<std::size_t> failures;
   std::vector<std::optional<double>> welch_p;
   std::vector<std::vector<RunView>> run_views;
+  std::vector<bool> deterministic;  // per test sequence: its first two repeats were copies
 };
 
 struct TestResult {
@@ -216,6 +219,9 @@ TestResult collect_test(const StudyFile& file, const TestStep& step, const Basel
                         study::StudyId study);
 
 RunView run_view(const study::RunRecord& run);
+// Whether the runs of one config on one sequence hold repeats 0 and 1, both successful, with
+// bit-identical trajectories: the config is deterministic there, and its runs are one value.
+bool deterministic_runs(const std::vector<RunView>& runs);
 
 // The validate step's race as storage holds it (its entrants are its trials).
 ValidationResult collect_validation(const ValidateStep& step, study::Storage& storage,

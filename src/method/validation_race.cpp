@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace slamtune::method {
 
@@ -23,19 +24,59 @@ std::string to_string(RaceState state) {
   return "?";
 }
 
+std::size_t race_sequences_needed(std::size_t candidates, std::size_t looks, double alpha) {
+  const double threshold = alpha / static_cast<double>(std::max<std::size_t>(looks, 1));
+  std::size_t m = 1;
+  while (static_cast<double>(std::max<std::size_t>(candidates, 1)) *
+             std::ldexp(1.0, -static_cast<int>(m)) >=
+         threshold)
+    ++m;
+  return m;
+}
+
 namespace {
 
-// The runs of repeats [0, n) on every sequence, in a fixed order; nullopt when one is missing
-// (not finished yet).
-std::optional<std::vector<std::optional<double>>> runs_up_to(
-    const RaceRuns& runs, const std::vector<std::string>& sequences, std::size_t n) {
-  std::vector<std::optional<double>> out;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// One config at one look: per validation sequence the mean log ATE over the runs the look uses
+// (+inf when one of them failed), or nothing when a run the look needs has not finished.
+struct LookValues {
+  std::vector<double> mean_log_ate;
+  std::vector<std::size_t> repeats_needed;
+  std::size_t runs = 0;
+  std::size_t failures = 0;
+  std::size_t deterministic_sequences = 0;
+  bool ready = true;
+};
+
+LookValues look_values(const FinishedRuns& runs, const std::vector<std::string>& sequences,
+                       std::size_t n) {
+  LookValues out;
   for (const auto& sequence : sequences) {
-    for (std::size_t r = 0; r < n; ++r) {
+    const std::size_t needed = repeats_needed(runs, sequence, n);
+    out.repeats_needed.push_back(needed);
+    // While the first two repeats are unknown, `needed` is 2 for a look of more seeds, and the
+    // look is not ready (a run of [0, n) is missing) until they are in and say how many more
+    // it needs.
+    const bool copies = n >= 2 && deterministic_on(runs, sequence);
+    const std::size_t used = copies ? 1 : n;
+    double sum = 0.0;
+    for (std::size_t r = 0; r < used; ++r) {
       const auto it = runs.find({sequence, static_cast<std::int64_t>(r)});
-      if (it == runs.end()) return std::nullopt;
-      out.push_back(it->second);
+      if (it == runs.end()) {
+        out.ready = false;
+        break;
+      }
+      ++out.runs;
+      if (!it->second.ate) {
+        ++out.failures;
+        sum = kInfinity;
+      } else if (std::isfinite(sum)) {
+        sum += std::log(std::max(*it->second.ate, 1e-12));
+      }
     }
+    out.deterministic_sequences += copies;
+    out.mean_log_ate.push_back(sum / static_cast<double>(used));
   }
   return out;
 }
@@ -52,10 +93,18 @@ double mean_of_finite(const std::vector<double>& values) {
   return n == 0 ? 0.0 : sum / static_cast<double>(n);
 }
 
+// a - b per sequence, where +inf - +inf (both failed) is no difference.
+std::vector<double> differences(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> out;
+  for (std::size_t s = 0; s < a.size(); ++s)
+    out.push_back(std::isinf(a[s]) && std::isinf(b[s]) ? 0.0 : a[s] - b[s]);
+  return out;
+}
+
 }  // namespace
 
-RaceOutcome decide_race(const ValidateStep& step, const RaceRuns& default_runs,
-                        const std::vector<RaceRuns>& candidates,
+RaceOutcome decide_race(const ValidateStep& step, const FinishedRuns& default_runs,
+                        const std::vector<FinishedRuns>& candidates,
                         const std::vector<bool>& eligible) {
   RaceOutcome outcome;
   const auto looks = step.looks();
@@ -72,34 +121,35 @@ RaceOutcome decide_race(const ValidateStep& step, const RaceRuns& default_runs,
   for (std::size_t look = 0; look < looks.size(); ++look) {
     if (!any_undecided()) break;
     const std::size_t n = looks[look];
-    const auto def = runs_up_to(default_runs, step.sequences, n);
-    if (!def) {
-      outcome.next_repeats = n;
-      return outcome;
-    }
-    std::vector<std::vector<std::optional<double>>> cand(candidates.size());
+    const auto def = look_values(default_runs, step.sequences, n);
+    std::vector<LookValues> cand(candidates.size());
+    bool ready = def.ready;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       if (!outcome.candidates[i].in_race()) continue;
-      auto runs = runs_up_to(candidates[i], step.sequences, n);
-      if (!runs) {
-        outcome.next_repeats = n;
-        return outcome;
-      }
-      cand[i] = std::move(*runs);
+      cand[i] = look_values(candidates[i], step.sequences, n);
+      ready = ready && cand[i].ready;
     }
-    // Tests against the default.
-    std::vector<double> log_ratio_means(candidates.size(), 0.0);
+    if (!ready) {
+      outcome.next_repeats = n;
+      outcome.repeats_needed.assign(candidates.size() + 1, {});
+      outcome.repeats_needed[0] = def.repeats_needed;
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        if (outcome.candidates[i].in_race()) outcome.repeats_needed[i + 1] = cand[i].repeats_needed;
+      }
+      return outcome;
+    }
+    outcome.default_deterministic_sequences = def.deterministic_sequences;
+    // Tests against the default, across the sequences.
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       auto& c = outcome.candidates[i];
       if (!c.in_race()) continue;
-      const auto d = paired_log_ratios(*def, cand[i]);
-      c.pairs = d.size();
-      c.failures = static_cast<std::size_t>(
-          std::count_if(cand[i].begin(), cand[i].end(), [](const auto& v) { return !v; }));
-      c.test = wilcoxon_signed_rank(d);
-      c.mean_log_ratio = mean_of_finite(d);
+      c.sequence_log_ratios = differences(def.mean_log_ate, cand[i].mean_log_ate);
+      c.runs = cand[i].runs;
+      c.failures = cand[i].failures;
+      c.deterministic_sequences = cand[i].deterministic_sequences;
+      c.test = wilcoxon_signed_rank(c.sequence_log_ratios);
+      c.mean_log_ratio = mean_of_finite(c.sequence_log_ratios);
       c.reduction_percent = 100.0 * (1.0 - std::exp(-c.mean_log_ratio));
-      log_ratio_means[i] = c.mean_log_ratio;
       if (c.failures > 0) {  // also for a survivor: a config that crashes is never recommended
         c.state = RaceState::failed;
       } else if (c.state == RaceState::undecided && c.test.p_less < step.alpha) {
@@ -110,15 +160,15 @@ RaceOutcome decide_race(const ValidateStep& step, const RaceRuns& default_runs,
     // Against the best candidate still in the race (none of them failed a run).
     std::optional<std::size_t> best;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
-      if (outcome.candidates[i].in_race() && (!best || log_ratio_means[i] > log_ratio_means[*best]))
+      const auto& c = outcome.candidates[i];
+      if (c.in_race() && (!best || c.mean_log_ratio > outcome.candidates[*best].mean_log_ratio))
         best = i;
     }
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       auto& c = outcome.candidates[i];
       if (c.state != RaceState::undecided || !best || i == *best) continue;
-      std::vector<double> behind;  // log(ATE_candidate / ATE_best) > 0: behind the best
-      for (std::size_t k = 0; k < cand[i].size(); ++k)
-        behind.push_back(std::log(std::max(*cand[i][k], 1e-12) / std::max(*cand[*best][k], 1e-12)));
+      // log(ATE_candidate / ATE_best) per sequence > 0: behind the best.
+      const auto behind = differences(cand[i].mean_log_ate, cand[*best].mean_log_ate);
       if (wilcoxon_signed_rank(behind).p_greater < step.alpha) {
         c.state = RaceState::worse_than_best;
         c.decided_at_look = look + 1;
@@ -141,14 +191,32 @@ RaceOutcome decide_race(const ValidateStep& step, const RaceRuns& default_runs,
       }
     }
     outcome.looks_done = look + 1;
+    // A next look that would run nothing new cannot change a decision: drop it and the rest.
+    if (any_undecided() && look + 1 < looks.size()) {
+      bool adds_runs = def.deterministic_sequences < step.sequences.size();
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        if (outcome.candidates[i].in_race())
+          adds_runs = adds_runs || cand[i].deterministic_sequences < step.sequences.size();
+      }
+      if (!adds_runs) {
+        outcome.looks_dropped = looks.size() - outcome.looks_done;
+        break;
+      }
+    }
   }
   outcome.finished = true;
+  bool all_copies = outcome.default_deterministic_sequences == step.sequences.size();
+  bool any_ran = false;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const auto& c = outcome.candidates[i];
+    if (c.state == RaceState::not_eligible) continue;
+    any_ran = true;
+    all_copies = all_copies && c.deterministic_sequences == step.sequences.size();
     if (c.state == RaceState::survived &&
         (!outcome.winner || c.mean_log_ratio > outcome.candidates[*outcome.winner].mean_log_ratio))
       outcome.winner = i;
   }
+  outcome.deterministic = all_copies && any_ran && outcome.looks_done > 0;
   return outcome;
 }
 

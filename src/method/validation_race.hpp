@@ -2,18 +2,34 @@
 // The validation race (the decision part of the validate step), from finished runs alone, so
 // the pipeline, a resumed study, the report and `slamtune recommend` replay the same decisions.
 //
+// The claim a survivor makes is "better on sequences the tuning never saw": a claim about
+// sequences, so the validation sequence is the unit of evidence. Seeds within a sequence only
+// measure and reduce the target's noise there; they never add sequences. (Pooling sequences x
+// seeds into one test, as slamtune once did, counts 12 copies of a deterministic run as 12
+// observations, and lets many seeds on a few sequences turn "better on these" into "better
+// anywhere": an effect that helps on one street and hurts on another survived such a race in
+// 19 % of whole pipelines where 5 % were promised.)
+//
 // At each look (seeds per sequence: ValidateStep::looks()), for every candidate still in the
-// race, the paired log ratios d = log(ATE_default / ATE_candidate) over validation sequences x
-// seeds (same seed, same sequence: the pair shares its noise) are tested with Wilcoxon's
-// signed-rank test:
+// race and every validation sequence s, the sequence's log ratio is
+//   d_s = mean_r log ATE_default(s, r) - mean_r log ATE_candidate(s, r),
+// over the look's seeds (the same seeds for both, so common noise cancels; a config whose first
+// two repeats on s were copies, method/repeat_copies.hpp, contributes its one value). Across the
+// m sequences, Wilcoxon's signed-rank test asks whether the d_s lean above zero (the per-sequence
+// effects are symmetric about zero under the null: a config no better on average). Then:
 // - a candidate with a failed run is out (a config that crashes is never recommended);
 // - one significantly worse than the default (one-sided p < alpha), or than the best candidate
-//   still in the race, is out: eliminations only save runs, they cannot admit a config;
+//   still in the race (the same test on its sequences' log ratios to the best's), is out:
+//   eliminations only save runs, they cannot admit a config;
 // - one that beats the default with Holm-adjusted p < alpha / looks survives (Holm over every
-//   candidate that entered, Bonferroni over the looks, so the chance that a config with no real
-//   gain survives is <= alpha in total).
-// The race ends when no candidate is undecided, or after the last look. The winner is the
-// survivor with the largest mean log ratio (the geometric-mean ATE ratio) on the last look.
+//   candidate that entered, Bonferroni over the looks planned, so the chance that a config with
+//   no real gain on average over sequences survives is <= alpha in total).
+// The smallest p m sequences can give is 2^-m, whatever the seeds: the study file refuses a race
+// whose sequences cannot reach its threshold (race_sequences_needed).
+// A look that would run nothing new (every config still racing gave copies on every sequence)
+// is dropped: its data would be the last look's. The race ends when no candidate is undecided,
+// or after the last look. The winner is the survivor with the largest mean log ratio over the
+// sequences (the geometric-mean ATE ratio).
 
 #include <cstddef>
 #include <map>
@@ -23,11 +39,13 @@
 #include <vector>
 
 #include "core/paired_tests.hpp"
+#include "method/repeat_copies.hpp"
 #include "method/study_file.hpp"
 
 namespace slamtune::method {
 
-// Finished runs of one config: (sequence, repeat) -> ATE, nullopt when the run failed.
+// Finished runs of one config as the ablation path reads them: (sequence, repeat) -> ATE,
+// nullopt when the run failed.
 using RaceRuns = std::map<std::pair<std::string, std::int64_t>, std::optional<double>>;
 
 enum class RaceState {
@@ -43,12 +61,16 @@ std::string to_string(RaceState state);
 struct RaceCandidate {
   RaceState state = RaceState::undecided;
   std::size_t decided_at_look = 0;  // 1-based look of the decision (0: none)
-  std::size_t pairs = 0;            // pairs in its last test
+  std::size_t runs = 0;             // its validation runs its last test used
   std::size_t failures = 0;
-  WilcoxonTest test;               // against the default, at its last look
-  double p_holm = 1.0;             // Holm-adjusted one-sided p at its last look
-  double mean_log_ratio = 0.0;     // over pairs where both runs succeeded
-  double reduction_percent = 0.0;  // 100 (1 - exp(-mean_log_ratio))
+  WilcoxonTest test;    // across the validation sequences, against the default, at its last look
+  double p_holm = 1.0;  // Holm-adjusted one-sided p at its last look
+  // d_s per validation sequence (the step's order) at its last look; +inf where the default
+  // failed and it did not.
+  std::vector<double> sequence_log_ratios;
+  double mean_log_ratio = 0.0;              // over the sequences' finite d_s
+  double reduction_percent = 0.0;           // 100 (1 - exp(-mean_log_ratio))
+  std::size_t deterministic_sequences = 0;  // where its first two repeats were copies
   bool in_race() const { return state == RaceState::undecided || state == RaceState::survived; }
 };
 
@@ -56,14 +78,29 @@ struct RaceOutcome {
   std::vector<RaceCandidate> candidates;
   std::size_t looks_done = 0;
   std::size_t looks_planned = 0;
+  std::size_t looks_dropped = 0;  // left out: they would only have added copies
   bool finished = false;
-  std::size_t next_repeats = 0;  // seeds per sequence the next look needs (when not finished)
-  double threshold = 0.0;        // what a Holm-adjusted p must be below: alpha / looks
+  std::size_t next_repeats = 0;  // seeds per sequence of the look waiting for runs
+  // Runs the waiting look needs: repeats [0, n) per config (index 0 the default, i + 1
+  // candidate i; empty for a config out of the race) per validation sequence (the step's
+  // order). A config first runs 2 seeds per sequence, and more only where those were not copies.
+  std::vector<std::vector<std::size_t>> repeats_needed;
+  double threshold = 0.0;  // what a Holm-adjusted p must be below: alpha / looks planned
+  std::size_t default_deterministic_sequences = 0;
   std::optional<std::size_t> winner;
+  // Whether the default and every candidate that ran gave copies on every validation sequence:
+  // a deterministic target, whose seeds add nothing.
+  bool deterministic = false;
 };
 
 // `eligible[i]`: candidate i may race (false: not_eligible).
-RaceOutcome decide_race(const ValidateStep& step, const RaceRuns& default_runs,
-                        const std::vector<RaceRuns>& candidates, const std::vector<bool>& eligible);
+RaceOutcome decide_race(const ValidateStep& step, const FinishedRuns& default_runs,
+                        const std::vector<FinishedRuns>& candidates,
+                        const std::vector<bool>& eligible);
+
+// The fewest validation sequences with which `candidates` candidates raced over `looks` looks
+// at family-wise `alpha` can have a survivor: the smallest m with candidates x 2^-m below
+// alpha / looks (all m sequences better, Holm's first step).
+std::size_t race_sequences_needed(std::size_t candidates, std::size_t looks, double alpha);
 
 }  // namespace slamtune::method

@@ -73,6 +73,8 @@ caption{caption-side:top;text-align:left;font-weight:bold;padding:4px 0}
 figure{margin:1em 0}
 figure svg,figure img{max-width:100%;height:auto;border:1px solid #ddd}
 figcaption{font-size:13px;color:#555}
+.figure-row{display:flex;flex-wrap:wrap;gap:1em}
+.figure-row figure{flex:1 1 320px;min-width:0}
 .subtitle{color:#555}
 )";
 
@@ -152,6 +154,7 @@ std::string inline_svg(const std::string& svg, const std::string& id_prefix) {
 std::string render_section_body(const Section& section, std::size_t& figure_count) {
   std::string out;
   for (const auto& p : section.paragraphs) out += "<p>" + html_escape(p) + "</p>\n";
+  if (section.figures_in_a_row && !section.figures.empty()) out += "<div class=\"figure-row\">";
   for (const auto& figure : section.figures) {
     out += "<figure>";
     if (!figure.svg.empty()) {
@@ -166,6 +169,7 @@ std::string render_section_body(const Section& section, std::size_t& figure_coun
     }
     out += "</figure>\n";
   }
+  if (section.figures_in_a_row && !section.figures.empty()) out += "</div>\n";
   for (const auto& table : section.tables) out += render_table(table);
   return out;
 }

@@ -21,6 +21,7 @@ struct Section {
   std::vector<std::string> paragraphs;  // plain text, escaped
   std::vector<Table> tables;
   std::vector<Figure> figures;
+  bool figures_in_a_row = false;  // side by side (wrapping on a narrow screen), not stacked
 };
 
 struct HtmlPage {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -206,11 +207,98 @@ Section importance_section(const method::TrainResult& train, const method::Study
 
 }  // namespace
 
-Section recommendation_section(const method::StudyFile& file, const method::StudyResults& results) {
+namespace {
+
+// The test step `rec` was measured on, and the recommended config's place in it.
+std::optional<std::pair<const method::TestResult*, std::size_t>> tested_recommendation(
+    const method::StudyResults& results, const method::Recommendation& rec) {
+  if (!rec.use_config || !rec.candidate || rec.test_step.empty()) return std::nullopt;
+  for (const auto& test : results.tests) {
+    if (test.name != rec.test_step) continue;
+    for (std::size_t c = 0; c < test.candidates.size(); ++c) {
+      if (test.candidates[c].config.key == rec.candidate->key) return std::pair{&test, c};
+    }
+  }
+  return std::nullopt;
+}
+
+// Per test sequence: the ground truth against the default's first baseline run and the
+// recommended config's first test run (the same seed), side by side.
+void add_held_out_trajectories(const method::StudyFile& file, const method::StudyResults& results,
+                               const method::Recommendation& rec, const FigureFiles& files,
+                               Section& section) {
+  const auto tested = tested_recommendation(results, rec);
+  if (!tested || !results.baseline) return;
+  const auto& [test, index] = *tested;
+  const auto& candidate = test->candidates[index];
+  std::vector<std::string> missing;
+  for (std::size_t i = 0; i < test->references.size(); ++i) {
+    const auto& sequence = test->references[i].sequence;
+    std::vector<TopViewRun> runs;
+    const auto b = results.baseline->sequences.find(sequence);
+    if (b != results.baseline->sequences.end() && !b->second.runs.empty())
+      runs.push_back({"default", &b->second.runs.front()});
+    if (i < candidate.run_views.size() && !candidate.run_views[i].empty())
+      runs.push_back({"recommended " + candidate.score.name, &candidate.run_views[i].front()});
+    auto drawn = top_view_figure(file, sequence, runs, files);
+    if (auto* f = std::get_if<Figure>(&drawn)) {
+      f->caption = fmt::format(
+          "Held-out test sequence {}: ground truth, the default and the "
+          "recommended config (first seed, SE(3)-aligned)",
+          sequence);
+      section.figures.push_back(std::move(*f));
+    } else {
+      missing.push_back(fmt::format("{}: {}", sequence, std::get<std::string>(drawn)));
+    }
+  }
+  section.figures_in_a_row = true;
+  if (!missing.empty())
+    section.paragraphs.push_back(
+        fmt::format("Trajectories not drawn: {}.", fmt::join(missing, "; ")));
+}
+
+}  // namespace
+
+namespace {
+
+std::vector<std::string> validation_paragraphs(const method::ValidationResult& validation) {
+  const auto& race = validation.race;
+  std::vector<std::string> out = {fmt::format(
+      "{} look(s) of {} done{}; each candidate still in the race and the default run the same "
+      "seeds on {}. The claim is about sequences, so the sequence is the unit of evidence: per "
+      "sequence the mean log ratio of the default's ATE to the candidate's over the seeds, and "
+      "Wilcoxon's signed-rank test across the {} sequences (the smallest p they can give is "
+      "2^-{}); seeds only reduce each sequence's noise.",
+      race.looks_done, race.looks_planned, validation.done ? "" : " (not finished)",
+      fmt::join(validation.sequences, ", "), validation.sequences.size(),
+      validation.sequences.size())};
+  if (race.deterministic) {
+    out.push_back(
+        "The target is deterministic: every config's first two repeats on every validation "
+        "sequence gave bit-identical trajectories, so each sequence is one observation; further "
+        "seeds were not run.");
+  } else if (race.default_deterministic_sequences > 0 || race.looks_dropped > 0) {
+    out.push_back(fmt::format(
+        "The default was deterministic on {} of {} sequences (its first two repeats were "
+        "copies; further repeats not run){}.",
+        race.default_deterministic_sequences, validation.sequences.size(),
+        race.looks_dropped > 0
+            ? fmt::format("; {} look(s) dropped, as they would only have added copies",
+                          race.looks_dropped)
+            : ""));
+  }
+  return out;
+}
+
+}  // namespace
+
+Section recommendation_section(const method::StudyFile& file, const method::StudyResults& results,
+                               const FigureFiles* trajectories) {
   Section answer{"Recommendation", {}, {}, {}};
   try {
     const auto rec = method::recommend(file, results);
     answer.paragraphs = method::recommendation_lines(rec);
+    if (trajectories) add_held_out_trajectories(file, results, rec, *trajectories, answer);
   } catch (const InputError& e) {
     answer.paragraphs.push_back(
         "No recommendation: no config has been shown to be better than the default on "
@@ -255,10 +343,59 @@ Figure convergence_figure(const method::StudyFile& file, const method::StudyResu
                      [&](const auto& f) { plot_convergence(results.trains, file.workers, f); });
 }
 
-Section test_section(const method::StudyFile& file, const method::TestResult& test,
-                     const FigureFiles& files) {
-  Section s{fmt::format("Test '{}' ({} run{} per sequence)", test.name, test.repeats,
-                        test.repeats == 1 ? "" : "s"),
+std::string why_nothing_was_tested(const method::StudyFile& file,
+                                   const method::StudyResults& results,
+                                   const method::TestResult& test) {
+  // The validate step before this test step, if any: its survivors are what the test tests.
+  const method::ValidateStep* validate = nullptr;
+  bool found = false;
+  for (const auto& step : file.steps) {
+    if (const auto* t = std::get_if<method::TestStep>(&step); t && t->name == test.name) {
+      found = true;
+      break;
+    }
+    if (const auto* v = std::get_if<method::ValidateStep>(&step)) validate = v;
+  }
+  if (!found) return fmt::format("the study file has no test step '{}'", test.name);
+  if (validate) {
+    for (const auto& v : results.validations) {
+      if (v.name != validate->name) continue;
+      if (!v.done) {
+        return fmt::format(
+            "the validation race '{}' before it has not finished; the survivors "
+            "it finds are what this step tests",
+            v.name);
+      }
+      return fmt::format(
+          "nothing was tested: the validation race '{}' kept the default (no candidate beat it "
+          "with evidence across its {} sequences), so there is no candidate to measure on "
+          "these sequences; the default's own runs on them are in the baseline table",
+          v.name, v.sequences.size());
+    }
+    return fmt::format("the validation race '{}' before it has not run", validate->name);
+  }
+  if (results.selection && results.selection->empty()) {
+    return "nothing was tested: no trained config passed eq. 4.1 (training ATE <= l_d on every "
+           "training sequence, no failed run), and the select step has no 'fallback: best'";
+  }
+  return "the step has not run yet";
+}
+
+Section test_section(const method::StudyFile& file, const method::StudyResults& results,
+                     const method::TestResult& test, const FigureFiles& files) {
+  const std::string heading = fmt::format("Test '{}' ({} run{} per sequence)", test.name,
+                                          test.repeats, test.repeats == 1 ? "" : "s");
+  if (test.candidates.empty()) {
+    // Empty tables would look like a result; say what happened instead.
+    const auto why = why_nothing_was_tested(file, results, test);
+    return {heading,
+            {fmt::format("{}{}.",
+                         static_cast<char>(std::toupper(static_cast<unsigned char>(why.front()))),
+                         why.substr(1))},
+            {},
+            {}};
+  }
+  Section s{heading,
             {"optimal: candidate (CI) below the default's lower bound; under-performing: above "
              "its upper bound; proximal otherwise; failure counted apart."},
             {rates_table(test), error_reduction_table(test), test_runs_table(test)},
@@ -296,7 +433,9 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
   // The study's answer comes first: one config, or keep the default, with the held-out
   // evidence. Without a race nothing has been shown to beat the default, and the page says so
   // before any trained config appears.
-  page.sections.push_back(recommendation_section(file, results));
+  const FigureFiles held_out_figures{figures, true};
+  page.sections.push_back(
+      recommendation_section(file, results, options.trajectories ? &held_out_figures : nullptr));
 
   Section summary{"Summary", {}, {}, {}};
   if (results.sensitivity && results.sensitivity->placebo_significant) {
@@ -400,11 +539,7 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
   for (const auto& validation : results.validations) {
     page.sections.push_back(
         {fmt::format("Validation '{}': the race against the default", validation.name),
-         {fmt::format("{} look(s) of {} done{}; each candidate still in the race and the default "
-                      "run the same seeds on {}.",
-                      validation.race.looks_done, validation.race.looks_planned,
-                      validation.done ? "" : " (not finished)",
-                      fmt::join(validation.sequences, ", "))},
+         validation_paragraphs(validation),
          {validation_table(validation)},
          {}});
   }
@@ -433,9 +568,11 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
     page.sections.push_back(std::move(s));
   }
   for (const auto& test : results.tests) {
-    page.sections.push_back(test_section(file, test, {figures, true}));
+    page.sections.push_back(test_section(file, results, test, {figures, true}));
   }
-  if (options.trajectories && !results.tests.empty() && results.baseline) {
+  // When the first section drew the recommended config's held-out runs, this would repeat it.
+  const bool drawn_first = !page.sections.front().figures.empty();
+  if (options.trajectories && !drawn_first && !results.tests.empty() && results.baseline) {
     Section s{"Trajectories", {}, {}, {}};
     const auto& test = results.tests.front();
     for (std::size_t i = 0; i < test.references.size(); ++i) {

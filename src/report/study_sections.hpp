@@ -28,7 +28,10 @@ Figure draw_figure(const FigureFiles& files, const std::string& name, const std:
                    const std::function<void(const std::filesystem::path&)>& draw);
 
 // Which config to use, or why there is no answer yet (the study's last validate/test steps).
-Section recommendation_section(const method::StudyFile& file, const method::StudyResults& results);
+// With `trajectories`, a recommended config's held-out evidence is also drawn there: per test
+// sequence the ground truth against the default's and the config's estimates, side by side.
+Section recommendation_section(const method::StudyFile& file, const method::StudyResults& results,
+                               const FigureFiles* trajectories = nullptr);
 // Spearman's rho per parameter, failing values, the rho and sweep figures; nullopt without a
 // sensitivity step with results.
 std::optional<Section> sensitivity_section(const method::StudyResults& results,
@@ -36,9 +39,15 @@ std::optional<Section> sensitivity_section(const method::StudyResults& results,
 // Best objective so far of every train step, against runs and run time.
 Figure convergence_figure(const method::StudyFile& file, const method::StudyResults& results,
                           const FigureFiles& files);
-// A test step's rates, error reductions and runs, with the CI figure.
-Section test_section(const method::StudyFile& file, const method::TestResult& test,
-                     const FigureFiles& files);
+// A test step's rates, error reductions and runs, with the CI figure; a step with no candidate
+// says why instead of showing empty tables (why_nothing_was_tested).
+Section test_section(const method::StudyFile& file, const method::StudyResults& results,
+                     const method::TestResult& test, const FigureFiles& files);
+// Why a test step holds no candidate, in one sentence: the race before it kept the default, the
+// selection was empty, or it has not run.
+std::string why_nothing_was_tested(const method::StudyFile& file,
+                                   const method::StudyResults& results,
+                                   const method::TestResult& test);
 
 // One run to draw in a top view, under a label.
 struct TopViewRun {

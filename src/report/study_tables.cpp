@@ -1,6 +1,7 @@
 #include "report/study_tables.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -206,20 +207,53 @@ Table selection_table(const std::vector<method::SelectedConfig>& selection) {
 }
 
 Table validation_table(const method::ValidationResult& validation) {
+  std::vector<std::string> columns = {"from",
+                                      "trial",
+                                      "state",
+                                      "look",
+                                      "sequences",
+                                      "runs",
+                                      "deterministic_sequences",
+                                      "failures",
+                                      "w_plus",
+                                      "p_value",
+                                      "p_holm",
+                                      "error_reduction_percent"};
+  // Each validation sequence's own reduction: the observations the test counts.
+  for (const auto& sequence : validation.sequences)
+    columns.push_back(fmt::format("{}_reduction_percent", sequence));
+  columns.push_back("config");
   Table t{validation.name,
-          fmt::format("Validation race on {} against the default (Wilcoxon signed-rank on paired "
-                      "log ratios; survivor: Holm-adjusted p < {:.3g})",
-                      fmt::join(validation.sequences, ", "), validation.race.threshold),
-          {"from", "trial", "state", "look", "pairs", "failures", "w_plus", "p_value", "p_holm",
-           "error_reduction_percent", "config"},
+          fmt::format("Validation race on {} against the default (the sequence is the unit: per "
+                      "sequence the mean log ratio over its seeds, Wilcoxon signed-rank across "
+                      "the {} sequences; survivor: Holm-adjusted p < {:.3g})",
+                      fmt::join(validation.sequences, ", "), validation.sequences.size(),
+                      validation.race.threshold),
+          columns,
           {}};
   for (std::size_t i = 0; i < validation.candidates.size(); ++i) {
     const auto& c = validation.candidates[i].config;
     const auto& race = validation.race.candidates[i];
-    t.add_row({text(c.from), Cell{c.optimizer_id}, text(method::to_string(race.state)),
-               count(race.decided_at_look), count(race.pairs), count(race.failures),
-               race.test.w_plus, race.test.p_greater, race.p_holm, race.reduction_percent,
-               text(c.key)});
+    std::vector<Cell> row = {text(c.from),
+                             Cell{c.optimizer_id},
+                             text(method::to_string(race.state)),
+                             count(race.decided_at_look),
+                             count(race.sequence_log_ratios.size()),
+                             count(race.runs),
+                             count(race.deterministic_sequences),
+                             count(race.failures),
+                             race.test.w_plus,
+                             race.test.p_greater,
+                             race.p_holm,
+                             race.reduction_percent};
+    for (std::size_t s = 0; s < validation.sequences.size(); ++s) {
+      const bool known =
+          s < race.sequence_log_ratios.size() && std::isfinite(race.sequence_log_ratios[s]);
+      row.emplace_back(known ? Cell{100.0 * (1.0 - std::exp(-race.sequence_log_ratios[s]))}
+                             : Cell{std::monostate{}});
+    }
+    row.push_back(text(c.key));
+    t.add_row(std::move(row));
   }
   return t;
 }

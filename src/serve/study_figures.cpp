@@ -135,7 +135,7 @@ FigureSnapshot StudyFigures::draw(const Entry& entry, const std::string& token) 
     }
     Json tests = Json::array();
     for (const auto& test : results.tests) {
-      out.html += section_html(report::test_section(*entry.file, test, files), figures);
+      out.html += section_html(report::test_section(*entry.file, results, test, files), figures);
       Json candidates = Json::array();
       for (const auto& c : test.candidates) {
         candidates.push_back(Json{{"name", c.score.name},

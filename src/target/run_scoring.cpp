@@ -5,6 +5,7 @@
 #include "core/input_error.hpp"
 #include "target/pose_frames.hpp"
 #include "traj/ape.hpp"
+#include "traj/trajectory_digest.hpp"
 #include "traj/trajectory_io.hpp"
 
 namespace slamtune::target {
@@ -25,7 +26,10 @@ void score_run(RunResult& result, const SequenceRef& sequence, GroundTruthCache&
   if (result.frames_expected > 0)
     result.metrics["tracked_fraction"] =
         static_cast<double>(result.frames_tracked) / static_cast<double>(result.frames_expected);
-  if (result.outcome != Outcome::ok || !result.trajectory || !sequence.ground_truth) return;
+  if (result.outcome != Outcome::ok || !result.trajectory) return;
+  // Two repeats with the same digest are copies: a deterministic target (method/determinism).
+  result.metrics["trajectory_digest"] = traj::trajectory_digest(*result.trajectory);
+  if (!sequence.ground_truth) return;
 
   const auto truth = truths.get(*sequence.ground_truth);
   const traj::Trajectory reference = ground_truth_of_frames(*truth, sequence, result.frame_of);

@@ -29,7 +29,8 @@ class GroundTruthCache {
 };
 
 // Fills result.metrics (ate_rmse, ate_mean, ate_median, ate_std, ate_min, ate_max, ate_n,
-// frames_tracked, frames_expected, tracked_fraction) for an ok run with ground truth. A run
+// frames_tracked, frames_expected, tracked_fraction) for an ok run with ground truth, and
+// trajectory_digest (traj/trajectory_digest.hpp) for every ok run with a trajectory. A run
 // whose ATE is not finite becomes invalid_trajectory. Throws InputError when the ground truth
 // is unreadable or shorter than the frame range (a problem of the sequence, not of the run).
 void score_run(RunResult& result, const SequenceRef& sequence, GroundTruthCache& truths,

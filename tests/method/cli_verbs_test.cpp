@@ -177,7 +177,9 @@ class CliStudy : public CliVerbs {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     int seed = 21;
-    for (const char* name : {"train", "val-a", "val-b", "test-a"}) {
+    // Five validation sequences: the sequence is the race's unit, and one candidate on one
+    // look needs 2^-5 < 0.05.
+    for (const char* name : {"train", "val-a", "val-b", "val-c", "val-d", "val-e", "test-a"}) {
       const auto out = run("synth --preset small --frames 10 --quiet --seed " +
                            std::to_string(seed++) + " --out " + (dir / name).string());
       ASSERT_EQ(out.exit_code, 0) << out.text;
@@ -196,6 +198,9 @@ sequences:
   train: train
   val-a: val-a
   val-b: val-b
+  val-c: val-c
+  val-d: val-d
+  val-e: val-e
   test-a: test-a
 space:
   noise: {type: float, min: 0.001, max: 0.25, log: true}
@@ -204,7 +209,7 @@ steps:
   - train: {name: rs, sequences: [train], optimizer: {kind: random}, budget: {runs: 4},
             parameters: space}
   - select: {top: 1, fallback: best}
-  - validate: {sequences: [val-a, val-b], candidates: 1, repeats: 5}
+  - validate: {sequences: [val-a, val-b, val-c, val-d, val-e], candidates: 1, repeats: 5}
   - test: {name: test-full, sequences: [test-a], repeats: 4}
 )";
   }
