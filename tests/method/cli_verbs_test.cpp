@@ -249,6 +249,27 @@ TEST_F(CliStudy, StepLinesArriveInOrderThroughAPipeAndRecommendAnswers) {
   std::stringstream text;
   text << written.rdbuf();
   EXPECT_NE(text.str().find("noise"), std::string::npos) << text.str();
+
+  // The report opens with the answer and the held-out evidence: the test sequence's ground
+  // truth against the default's and the recommended config's estimates, in a row of figures.
+  const auto report = run("report " + study + " --out " + (dir / "report").string());
+  ASSERT_EQ(report.exit_code, 0) << report.text;
+  std::ifstream page_file(dir / "report" / "index.html");
+  std::stringstream page_text;
+  page_text << page_file.rdbuf();
+  const std::string page = page_text.str();
+  const auto first = page.find("<h2>Recommendation</h2>");
+  ASSERT_NE(first, std::string::npos);
+  const std::string section = page.substr(first, page.find("<h2>", first + 4) - first);
+  EXPECT_NE(section.find("Recommendation: use "), std::string::npos) << section;
+  EXPECT_NE(section.find("<div class=\"figure-row\">"), std::string::npos) << section;
+  EXPECT_NE(section.find("Held-out test sequence test-a: ground truth, the default and the "
+                         "recommended config"),
+            std::string::npos)
+      << section;
+  EXPECT_NE(section.find("<svg"), std::string::npos);
+  // Drawn once: the later trajectories section would repeat it.
+  EXPECT_EQ(page.find("<h2>Trajectories</h2>"), std::string::npos);
 }
 
 }  // namespace
