@@ -272,4 +272,53 @@ TEST_F(CliStudy, StepLinesArriveInOrderThroughAPipeAndRecommendAnswers) {
   EXPECT_EQ(page.find("<h2>Trajectories</h2>"), std::string::npos);
 }
 
+// A target that ignores the seed (here fake_slam without --seed: every run is a copy) is
+// deterministic: the baseline, the race and the test step run 2 repeats per config and
+// sequence, not the 4 or 5 asked for; study status and recommend say so, and the held-out error
+// reduction is exact, with no p-value.
+TEST_F(CliStudy, ADeterministicTargetRunsNoCopiesAndSaysSo) {
+  std::ifstream in(dir / "study.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string study_text = text.str();
+  const std::string seed_option = R"(--output, "{output}", --seed, "{seed}",)";
+  ASSERT_NE(study_text.find(seed_option), std::string::npos);
+  study_text.replace(study_text.find(seed_option), seed_option.size(), R"(--output, "{output}",)");
+  study_text.replace(study_text.find("study: cli"), 10, "study: cli-deterministic");
+  const auto study = (dir / "deterministic.yaml").string();
+  std::ofstream(study) << study_text;
+  const auto out = run("study run " + study + " --work " + (dir / "runs-d").string());
+  ASSERT_EQ(out.exit_code, 0) << out.text;
+  EXPECT_NE(out.text.find("[baseline] 2 of 2 (config, sequence) pairs gave bit-identical "
+                          "trajectories in their first two repeats"),
+            std::string::npos)
+      << out.text;
+  EXPECT_NE(out.text.find("[validate] the target is deterministic"), std::string::npos) << out.text;
+  const auto storage =
+      slamtune::study::open_storage_read_only("sqlite:" + (dir / "cli-deterministic.db").string());
+  const auto info = storage->find_study("cli-deterministic");
+  ASSERT_TRUE(info);
+  // baseline 2 sequences x 2, training 4, the race (default + 1) x 5 sequences x 2, test 1 x 2.
+  EXPECT_EQ(storage->counts(info->id).runs(), 4 + 4 + 20 + 2);
+  const auto status = run("study status " + study);
+  ASSERT_EQ(status.exit_code, 0) << status.text;
+  EXPECT_NE(status.text.find("baseline: deterministic on 2 of 2 (config, sequence) pairs"),
+            std::string::npos)
+      << status.text;
+  EXPECT_NE(status.text.find("validate: the target is deterministic"), std::string::npos)
+      << status.text;
+  const auto answer = run("recommend " + study + " --json");
+  ASSERT_EQ(answer.exit_code, 0) << answer.text;
+  const auto j = nlohmann::json::parse(answer.text.substr(
+      answer.text.find('{'), answer.text.rfind('}') - answer.text.find('{') + 1));
+  EXPECT_EQ(j["recommendation"], "config") << answer.text;
+  EXPECT_TRUE(j["deterministic"].get<bool>()) << answer.text;
+  ASSERT_EQ(j["test"].size(), 1u);
+  EXPECT_TRUE(j["test"][0]["deterministic"].get<bool>());
+  EXPECT_TRUE(j["test"][0]["p_value"].is_null());
+  EXPECT_EQ(j["test"][0]["pairs"], 1);
+  EXPECT_GT(j["test"][0]["error_reduction_percent"].get<double>(), 50.0);
+  EXPECT_EQ(j["test"][0]["verdict"], "better");
+}
+
 }  // namespace
