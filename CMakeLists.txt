@@ -12,6 +12,23 @@ endif()
 option(SLAMTUNE_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(SLAMTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SLAMTUNE_BUILD_BENCH "Build the benchmark programs in bench/" ON)
+# Sanitizers for every target, e.g. "address,undefined" or "thread" (a build folder of its own:
+# scripts/build-sanitized.sh). With SLAMTUNE_FUZZ (clang only) the code is also instrumented for
+# libFuzzer and tests/fuzz builds the fuzzing programs.
+set(SLAMTUNE_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target")
+option(SLAMTUNE_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang)" OFF)
+if(SLAMTUNE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SLAMTUNE_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(SLAMTUNE_SANITIZE)
+  # Frame pointers and no recovery: a report names its stack and fails the test that caused it.
+  add_compile_options(-fsanitize=${SLAMTUNE_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SLAMTUNE_SANITIZE})
+endif()
 
 include(cmake/warnings.cmake)
 include(cmake/dependencies.cmake)

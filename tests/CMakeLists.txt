@@ -4,6 +4,8 @@ foreach(layer IN LISTS SLAMTUNE_LAYERS ITEMS cli)
     add_subdirectory(${layer})
   endif()
 endforeach()
+# Every parser's fuzz harness, replayed over its corpus in every build (tests/fuzz/README.md).
+add_subdirectory(fuzz)
 
 # A real PostgreSQL server for the storage, worker and cluster tests (scripts/postgres-private.sh):
 # started once before the tests that name the 'postgres' fixture, stopped after the last one.

@@ -311,7 +311,7 @@ std::string appended_lines(SettingsFormat format, const Config& missing, std::st
       case SettingsFormat::yaml:
         out += key + ": " + format_value(format, value) + "\n";
         break;
-      case SettingsFormat::ini:
+      case SettingsFormat::ini:  // placed by ini_with_missing_keys instead
       case SettingsFormat::key_value:
         out += key + "=" + format_value(format, value) + "\n";
         break;
@@ -320,6 +320,53 @@ std::string appended_lines(SettingsFormat format, const Config& missing, std::st
     }
   }
   return out;
+}
+
+// INI: a missing key goes where reading it back finds it. "section.key" into the block of a
+// [section] the file has (the longest that prefixes the key), before the next header; any other
+// key into the part before the first header, which is read without a section. Appended at the
+// end, as other formats are, it would land in the last section and be another key.
+std::string ini_with_missing_keys(std::string text, const Config& missing) {
+  struct Block {
+    std::string section;
+    std::size_t end = 0;  // where the next header starts (or the end of the text)
+  };
+  std::vector<Block> blocks = {{"", text.size()}};
+  for (const Line& line : split_lines(text)) {
+    const std::string_view body = trim(line.text);
+    if (body.size() < 2 || body.front() != '[' || body.back() != ']') continue;
+    if (blocks.size() == 1) blocks.front().end = line.offset;
+    if (blocks.size() > 1) blocks.back().end = line.offset;
+    blocks.push_back({std::string(trim(body.substr(1, body.size() - 2))), text.size()});
+  }
+  std::vector<std::pair<std::size_t, std::string>> inserts;  // offset, lines
+  for (const auto& [key, value] : missing) {
+    const Block* into = &blocks.front();
+    std::string name = key;
+    for (const auto& block : blocks) {
+      if (block.section.empty() || !key.starts_with(block.section + ".")) continue;
+      if (into->section.size() < block.section.size()) {
+        into = &block;
+        name = key.substr(block.section.size() + 1);
+      }
+    }
+    std::string line = std::move(name);
+    line += '=';
+    line += format_value(SettingsFormat::ini, value);
+    line += '\n';
+    inserts.emplace_back(into->end, std::move(line));
+  }
+  // From the last offset back, so that earlier offsets stay valid; keys of one block in order.
+  std::stable_sort(inserts.begin(), inserts.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (auto it = inserts.begin(); it != inserts.end();) {
+    const std::size_t at = it->first;
+    // A key after a last line without its newline starts a line of its own.
+    std::string lines(at > 0 && text[at - 1] != '\n' ? 1 : 0, '\n');
+    for (; it != inserts.end() && it->first == at; ++it) lines += it->second;
+    text.insert(at, lines);
+  }
+  return text;
 }
 
 }  // namespace
@@ -445,6 +492,7 @@ std::string patch_settings(std::string_view template_text, SettingsFormat format
     out += "\n";
   }
   out.append(template_text.substr(copied));
+  if (format == SettingsFormat::ini && !missing.empty()) return ini_with_missing_keys(out, missing);
   if (format != SettingsFormat::json && !missing.empty())
     out += appended_lines(format, missing, out);
   return out;

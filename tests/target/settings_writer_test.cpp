@@ -156,5 +156,25 @@ TEST(SettingsWriter, FreshFilesAndValueSpelling) {
   EXPECT_THROW(parse_settings_format("toml", "x"), InputError);
 }
 
+// An INI key the template lacks goes where reading the file back finds it: "section.key" into
+// that [section], any other key before the first header. Appended at the end it landed in the
+// last section, as another key, and every later patch appended it again (found by the settings
+// fuzz harness: patching was not idempotent).
+TEST(SettingsWriter, MissingIniKeysGoWhereTheyAreReadBack) {
+  const std::string text = "top = 1\n[section]\nkey = 1\n; comment\n[other]\na = 2\n";
+  const Config values = {{"section.new", std::int64_t{3}},
+                         {"global", std::int64_t{4}},
+                         {"other.a", std::int64_t{5}},
+                         {"fresh.key", std::int64_t{6}}};
+  const auto once = patch_settings(text, SettingsFormat::ini, values, "t.ini", {true});
+  EXPECT_EQ(once,
+            "top = 1\nfresh.key=6\nglobal=4\n[section]\nkey = 1\n; comment\nnew=3\n[other]\n"
+            "a = 5\n");
+  EXPECT_EQ(patch_settings(once, SettingsFormat::ini, values, "t.ini", {true}), once);
+  // Without a section header, and without a last newline, keys follow the last line.
+  EXPECT_EQ(patch_settings("a = 1", SettingsFormat::ini, {{"b", std::int64_t{2}}}, "t.ini", {true}),
+            "a = 1\nb=2\n");
+}
+
 }  // namespace
 }  // namespace slamtune::target

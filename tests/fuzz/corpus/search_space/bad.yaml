@@ -1,0 +1,4 @@
+space:
+  a: {type: float, min: 2, max: 1}
+  b: {type: wat}
+  c: {rule: thesis}
