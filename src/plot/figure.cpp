@@ -481,8 +481,11 @@ struct AxesRenderer {
       const double pad = 0.04 * (r.hi - r.lo);
       return std::array{r.lo - pad, r.hi + pad};
     };
-    auto [x0, x1] = finish(xr, axes.xlim_);
-    auto [y0, y1] = finish(yr, axes.ylim_);
+    // Plain names rather than structured bindings: the lambdas below capture them, which clang
+    // before 16 refuses (the fuzzing and sanitizer builds use Debian's clang 14).
+    const auto xlim = finish(xr, axes.xlim_);
+    const auto ylim = finish(yr, axes.ylim_);
+    double x0 = xlim[0], x1 = xlim[1], y0 = ylim[0], y1 = ylim[1];
 
     // Layout: room for tick labels, axis labels, title and colour bar.
     double left = axes.ylabel_.empty() ? 58.0 : 74.0;

@@ -216,7 +216,15 @@ class JsonScanner {
       }
       if (text_[pos_] == '"') {
         ++pos_;
-        return nlohmann::json::parse(text_.substr(begin, pos_ - begin)).get<std::string>();
+        // A string JSON does not allow (a control character, a bad escape, bytes that are not
+        // UTF-8) is the template's fault: say where, rather than let the parser's own error out.
+        const auto token = text_.substr(begin, pos_ - begin);
+        nlohmann::json parsed = nlohmann::json::parse(token, nullptr, false);
+        if (parsed.is_discarded() || !parsed.is_string())
+          fail("the string " + std::string(token.substr(0, 40)) + (token.size() > 40 ? "..." : "") +
+               " is not valid JSON (control characters, a bad escape, or bytes that are not "
+               "UTF-8)");
+        return parsed.get<std::string>();
       }
     }
     fail("unterminated string");
@@ -475,6 +483,11 @@ std::string patch_settings(std::string_view template_text, SettingsFormat format
   for (const auto& [span, text] : edits) {
     out.append(template_text.substr(copied, span.begin - copied));
     out += text;
+    // An empty value right before a comment (`key: ;note`, `key: #note`) gets a space after
+    // the new value, or the comment would be read as part of the value the next time.
+    if (span.begin == span.end && span.end < template_text.size() &&
+        !std::isspace(static_cast<unsigned char>(template_text[span.end])))
+      out += ' ';
     copied = span.end;
   }
   if (format == SettingsFormat::json && !missing.empty()) {

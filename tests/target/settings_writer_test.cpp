@@ -176,5 +176,31 @@ TEST(SettingsWriter, MissingIniKeysGoWhereTheyAreReadBack) {
             "a = 1\nb=2\n");
 }
 
+// A JSON template with a string that is not valid JSON (here bytes that are not UTF-8) is
+// rejected naming its line; it crashed slamtune with nlohmann's uncaught parse_error before (found
+// by the settings fuzz harness).
+TEST(SettingsWriter, AJsonStringThatIsNotValidJsonIsAnErrorNamingItsLine) {
+  const std::string text = "{\"a\": 1,\n \"b\\xff\xfe\": 2}\n";
+  try {
+    patch_settings(text, SettingsFormat::json, {{"a", std::int64_t{2}}}, "t.json");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2u);
+    EXPECT_NE(std::string(e.what()).find("is not valid JSON"), std::string::npos) << e.what();
+  }
+}
+
+// An empty value right before a comment: the new value is kept apart from the comment, so that
+// patching again finds the same value (before, `Camera.fx: ;note` became `718.856;note`, which
+// the next patch read as one value and cut; found by the settings fuzz harness).
+TEST(SettingsWriter, AnEmptyValueBeforeACommentStaysApartFromIt) {
+  const Config values = {{"Camera.fx", 718.856}};
+  const auto ini = patch_settings("Camera.fx: ;note\n", SettingsFormat::ini, values, "t.ini");
+  EXPECT_EQ(ini, "Camera.fx: 718.856 ;note\n");
+  EXPECT_EQ(patch_settings(ini, SettingsFormat::ini, values, "t.ini"), ini);
+  const auto kv = patch_settings("Camera.fx=#note\n", SettingsFormat::key_value, values, "t.txt");
+  EXPECT_EQ(patch_settings(kv, SettingsFormat::key_value, values, "t.txt"), kv);
+}
+
 }  // namespace
 }  // namespace slamtune::target
