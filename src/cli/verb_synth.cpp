@@ -18,6 +18,7 @@ struct SynthArguments {
   std::string textures;
   bool quiet = false;
   slamtune::synth::SynthOptions options;
+  slamtune::synth::PhotonTransfer photon_transfer;  // used when --light is given
 };
 
 const slamtune::cli::VerbRegistrar reg{
@@ -45,14 +46,39 @@ const slamtune::cli::VerbRegistrar reg{
                       "amplitude of slow exposure changes (0.2 = +-20 %)")
           ->capture_default_str();
       sub->add_flag("--motion-blur", o.motion_blur, "average 4 sub-frames over a 20 ms shutter");
+      auto& p = args->photon_transfer;
+      auto* light = sub->add_option(
+          "--light", p.light,
+          "low light: fraction (0, 1] of the clean render's light reaching the sensor; adds "
+          "photon shot noise, read noise and analogue gain");
+      auto* per_level =
+          sub->add_option("--electrons-per-level", p.electrons_per_level,
+                          "with --light: electrons per grey level at gain 1 (full well 255x)")
+              ->capture_default_str();
+      auto* read_noise =
+          sub->add_option("--read-noise", p.read_noise, "with --light: read noise, electrons")
+              ->capture_default_str();
+      auto* gain = sub->add_option("--gain", p.gain,
+                                   "with --light: analogue gain (1: the image is as dark as "
+                                   "its light)")
+                       ->capture_default_str();
       sub->add_option("--edge-samples", o.edge_samples,
                       "anti-aliasing samples at geometric edges (1 = off)")
           ->capture_default_str();
       sub->add_option("--threads", o.threads, "rendering threads (output does not depend on it)")
           ->capture_default_str();
       sub->add_flag("--quiet", args->quiet, "no progress line");
-      sub->callback([args, &exit_code] {
+      sub->callback([args, &exit_code, light, per_level, read_noise, gain] {
         auto options = args->options;
+        if (light->count() > 0) {
+          options.photon_transfer = args->photon_transfer;
+        } else {
+          for (const CLI::Option* sensor : {per_level, read_noise, gain})
+            if (sensor->count() > 0)
+              throw slamtune::InputError(sensor->get_name(), 0,
+                                         "describes the camera in low light: give --light F "
+                                         "(the fraction of the light, (0, 1]) with it");
+        }
         options.trajectory = slamtune::synth::trajectory_kind_from_string(args->trajectory);
         options.textures_dir = args->textures;
         const bool quiet = args->quiet;

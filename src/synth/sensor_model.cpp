@@ -24,8 +24,12 @@ std::uint64_t mix(std::uint64_t x) {
 }  // namespace
 
 SensorModel::SensorModel(const StereoRig& rig, double noise_sigma, double exposure_drift,
-                         std::uint64_t seed)
-    : rig_(rig), noise_sigma_(noise_sigma), exposure_drift_(exposure_drift), seed_(seed) {
+                         std::uint64_t seed, std::optional<PhotonTransfer> photon_transfer)
+    : rig_(rig),
+      noise_sigma_(noise_sigma),
+      exposure_drift_(exposure_drift),
+      seed_(seed),
+      photon_transfer_(photon_transfer) {
   Rng rng(derive_seed(seed, 0x73656e736f72ULL));
   std::uniform_real_distribution<double> unit(0.0, 2.0 * std::numbers::pi);
   for (double& p : phase_) p = unit(rng);
@@ -60,8 +64,13 @@ void SensorModel::expose(const std::vector<float>& radiance, double time, int fr
   image.resize(radiance.size());
   const std::uint64_t base =
       mix(seed_ ^ mix(static_cast<std::uint64_t>(frame) * 2 + static_cast<std::uint64_t>(camera)));
+  // The photon noise has its own stream, so adding it leaves the Gaussian noise's values as
+  // they were.
+  const std::uint64_t photon_base = mix(base ^ 0x70686f746f6e73ULL);
   for (std::size_t i = 0; i < radiance.size(); ++i) {
+    // Exposure and vignetting change how much light arrives, so they act before the shot noise.
     float value = radiance[i] * gain * vignetting_[i];
+    if (photon_transfer_) value = sample_grey(*photon_transfer_, value, mix(photon_base + i));
     if (sigma > 0.0f) value += sigma * gaussian_[mix(base + i) >> 48];
     image[i] = static_cast<std::uint8_t>(std::clamp(value, 0.0f, 255.0f) + 0.5f);  // round
   }

@@ -69,6 +69,14 @@ std::string options_yaml(const SynthOptions& options, const StereoRig& rig) {
   y << "noise: " << number(options.noise_sigma) << "\n";
   y << "exposure_drift: " << number(options.exposure_drift) << "\n";
   y << "motion_blur: " << (options.motion_blur ? "true" : "false") << "\n";
+  if (options.photon_transfer) {
+    const PhotonTransfer& p = *options.photon_transfer;
+    y << "low_light:  # grey = gain * (Poisson(light * K * v) + Normal(0, read_noise)) / K\n";
+    y << "  light: " << number(p.light) << "\n";
+    y << "  electrons_per_level: " << number(p.electrons_per_level) << "\n";
+    y << "  read_noise_electrons: " << number(p.read_noise) << "\n";
+    y << "  gain: " << number(p.gain) << "\n";
+  }
   y << "edge_samples: " << options.edge_samples << "\n";
   y << "threads: " << options.threads << "  # does not change the output\n";
   y << "frame_rate: " << number(kFrameRate) << "\n";
@@ -107,7 +115,8 @@ SequenceSummary generate_sequence(const SynthOptions& options, const std::filesy
   if (!options.textures_dir.empty()) layout.photos = load_photo_textures(options.textures_dir);
   const StreetWorld world = build_street_world(trajectory.path(), std::move(layout));
   const RayCaster caster(world, rig, RenderSettings{options.edge_samples, options.threads});
-  const SensorModel sensor(rig, options.noise_sigma, options.exposure_drift, options.seed);
+  const SensorModel sensor(rig, options.noise_sigma, options.exposure_drift, options.seed,
+                           options.photon_transfer);
 
   SequenceSummary summary;
   summary.rig = rig;

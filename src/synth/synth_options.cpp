@@ -44,6 +44,7 @@ void validate(const SynthOptions& options) {
       options.exposure_drift > 0.8)
     throw InputError("--exposure-drift", 0,
                      "amplitude must be between 0 (off) and 0.8 (+-80 % exposure)");
+  if (options.photon_transfer) validate(*options.photon_transfer);
   if (options.threads < 1 || options.threads > 256)
     throw InputError("--threads", 0, "must be between 1 and 256");
   if (options.edge_samples < 1 || options.edge_samples > 16)

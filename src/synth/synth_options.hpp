@@ -4,7 +4,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
+
+#include "synth/photon_transfer.hpp"
 
 namespace slamtune::synth {
 
@@ -25,7 +28,9 @@ struct SynthOptions {
   double noise_sigma = 1.0;     // Gaussian sensor noise, grey levels (0 = none)
   double exposure_drift = 0.0;  // relative amplitude of slow exposure changes (0.2 = +-20 %)
   bool motion_blur = false;     // average sub-frames over the exposure time
-  int threads = 1;              // rendering threads; the output does not depend on it
+  // A camera in poor light (--light and the sensor's figures); none = the clean render's light.
+  std::optional<PhotonTransfer> photon_transfer;
+  int threads = 1;  // rendering threads; the output does not depend on it
   // Supersampling at geometric edges (samples per edge pixel: 1 disables anti-aliasing).
   int edge_samples = 4;
 };
