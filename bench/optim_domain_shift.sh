@@ -19,7 +19,7 @@
 #   confirm_runs CONFIRM_RUNS), random search, grid search and Hyperband (OTHER_RUNS each).
 # Re-running continues the stored studies; the held-out runs are cached in heldout-*.json.
 #
-# Held-out quality of a config: on each of val-a, val-b, test-a, test-b, test-c, its mean ATE
+# Held-out quality of a config: on each of val-1, val-2, test-a, test-b, test-c, its mean ATE
 # over HELDOUT seeds divided by the default's mean on the same seeds (paired), averaged over
 # the five (1 = the default; lower is better; a config that fails a held-out run counts as
 # infinitely bad). The goal: TPE or BOHB reaches the thesis GA's final held-out quality in <= 25
@@ -110,7 +110,7 @@ echo "kind: stvo" > "$out/target.yaml"
 python3 - "$out" "$slamtune" "$heldout" "$thesis_runs" "$seeds" <<'PY'
 import csv, json, math, os, statistics, subprocess, sys
 out, slamtune, heldout, thesis_runs, seeds = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5].split()
-sequences = ["val-a", "val-b", "test-a", "test-b", "test-c"]
+sequences = ["val-1", "val-2", "test-a", "test-b", "test-c"]
 cache_file = f"{out}/heldout-{heldout}.json"
 cache = json.load(open(cache_file)) if os.path.exists(cache_file) else {}
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The first command of a fresh clone: installs the dependencies, builds slamtune, then runs the
-# main job: synthesises a training and two test sequences and runs the whole thesis pipeline
-# on the embedded stereo SLAM (examples/main-job.yaml), ending with the HTML report.
+# main job: synthesises two training, eight validation and four test sequences of a camera in
+# poor light and runs the whole thesis pipeline on the embedded stereo SLAM
+# (examples/main-job.yaml), ending with the HTML report and the recommendation.
 # Re-running continues the stored study; delete build/main-job to start afresh.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job after the build: synthesises two training, two validation and three test
+# The main job after the build: synthesises two training, eight validation and four test
 # sequences of one domain, runs the whole pipeline on stvo (examples/main-job.yaml), writes the
 # HTML report and the spreadsheet, prints the recommendation (and writes it as an stvo parameter
 # file), and says where everything is. Re-running continues the stored study (--resume);
@@ -20,7 +20,7 @@ mkdir -p "$out/data"
 cp "$root/examples/main-job.yaml" "$out/main-job.yaml"
 start=$(date +%s)
 
-# The seven sequences of the main job's domain (examples/main-job.yaml).
+# The fourteen sequences of the main job's domain (examples/main-job.yaml).
 bash "$root/scripts/synth-main-job-sequences.sh" "$slamtune" "$out/data"
 
 echo "== study run"
