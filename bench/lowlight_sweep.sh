@@ -6,6 +6,8 @@
 #   bench/lowlight_sweep.sh BUILD_DIR OUT_DIR SEQUENCE_DIR...
 #   SEEDS="1 2 3" CONFIGS="default: ; fast10:ORBextractor.iniThFAST=10,ORBextractor.minThFAST=4"
 # CONFIGS is a ';'-separated list of NAME:KEY=VALUE,...; the first one is the reference.
+# METRIC=rpe scores each run by its frame-to-frame RPE (translation RMSE over 1-frame pairs,
+# `slamtune rpe --delta 1 --unit frames`) instead of the ATE.
 set -euo pipefail
 [ $# -ge 3 ] || { echo "usage: $0 BUILD_DIR OUT_DIR SEQUENCE_DIR..." >&2; exit 2; }
 build=$1 out=$2
@@ -34,7 +36,12 @@ for sequence in "$@"; do
         --stats "$stats" --quiet 2> /dev/null; then
         tracked=$(grep -o '"tracked_frames": *[0-9]*' "$stats" | grep -o '[0-9]*$')
         if [ "$((tracked * 10))" -ge "$((frames * 9))" ]; then
-          ate=$("$build/bin/slamtune" ape "$sequence/poses.txt" "$est" --align se3 --json |
+          if [ "${METRIC:-ate}" = rpe ]; then
+            score=(rpe "$sequence/poses.txt" "$est" --delta 1 --unit frames --json)
+          else
+            score=(ape "$sequence/poses.txt" "$est" --align se3 --json)
+          fi
+          ate=$("$build/bin/slamtune" "${score[@]}" |
             grep -o '"rmse": *[0-9.e+-]*' | head -1 | grep -o '[0-9.e+-]*$')
         fi
       fi
@@ -43,7 +50,7 @@ for sequence in "$@"; do
   done
 done
 echo
-echo "geometric-mean ATE over the seeds / the reference's (${config_list[0]%%:*}); fails in ()"
+echo "geometric-mean ${METRIC:-ate} over the seeds / the reference's (${config_list[0]%%:*}); fails in ()"
 awk -F'\t' -v ref="$(echo "${config_list[0]%%:*}" | xargs)" '
   { key = $1 SUBSEP $2; if (!($1 in seen_s)) { seen_s[$1]; seq[++ns] = $1 }
     if (!($2 in seen_c)) { seen_c[$2]; cfg[++nc] = $2 }
