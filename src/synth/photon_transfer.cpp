@@ -30,6 +30,48 @@ class PixelStream {
   std::uint64_t state_;
 };
 
+// A uniform number in (0, 1), never 0 or 1 (the samplers take its logarithm).
+double open_unit(PixelStream& stream) {
+  return (static_cast<double>(stream() >> 11) + 0.5) * 0x1p-53;
+}
+
+// An exact Poisson sample. Every pixel has its own mean, so the sampler must be cheap to set
+// up: libstdc++'s std::poisson_distribution spends two lgamma calls per pixel (~120 ns; a 50-frame
+// small sequence took 2.5 s instead of 1.05). Below a mean of 10: Knuth's product of uniforms
+// (at most ~mean + 1 uniforms). From 10: Hormann's transformed rejection with squeeze (PTRS,
+// "The transformed rejection method for generating Poisson random variables", 1993), which
+// accepts about 86 % of the samples without the logarithm of a factorial.
+long long poisson(double mean, PixelStream& stream) {
+  if (mean <= 0.0) return 0;
+  if (mean < 10.0) {
+    const double limit = std::exp(-mean);
+    long long k = 0;
+    double product = open_unit(stream);
+    while (product > limit) {
+      ++k;
+      product *= open_unit(stream);
+    }
+    return k;
+  }
+  const double root = std::sqrt(mean);
+  const double log_mean = std::log(mean);
+  const double b = 0.931 + 2.53 * root;
+  const double a = -0.059 + 0.02483 * b;
+  const double inverse_alpha = 1.1239 + 1.1328 / (b - 3.4);
+  const double v_r = 0.9277 - 3.6224 / (b - 2.0);
+  for (;;) {
+    const double u = open_unit(stream) - 0.5;
+    const double v = open_unit(stream);
+    const double us = 0.5 - std::abs(u);
+    const double k = std::floor((2.0 * a / us + b) * u + mean + 0.43);
+    if (us >= 0.07 && v <= v_r) return static_cast<long long>(k);
+    if (k < 0.0 || (us < 0.013 && v > us)) continue;
+    if (std::log(v) + std::log(inverse_alpha) - std::log(a / (us * us) + b) <=
+        -mean + k * log_mean - std::lgamma(k + 1.0))
+      return static_cast<long long>(k);
+  }
+}
+
 bool within(double value, double low, double high) {
   return std::isfinite(value) && value >= low && value <= high;
 }
@@ -59,13 +101,7 @@ float sample_grey(const PhotonTransfer& model, float grey_at_full_light, std::ui
   PixelStream stream(key);
   const double mean_electrons =
       model.light * model.electrons_per_level * std::max(0.0, double{grey_at_full_light});
-  double electrons = 0.0;
-  if (mean_electrons > 0.0) {
-    // libstdc++'s Poisson sampler is exact (inversion below a mean of 12, Devroye's rejection
-    // above); a fresh distribution per pixel keeps each pixel's draw independent of the others.
-    std::poisson_distribution<long long> shot(mean_electrons);
-    electrons = static_cast<double>(shot(stream));
-  }
+  auto electrons = static_cast<double>(poisson(mean_electrons, stream));
   if (model.read_noise > 0.0) {
     std::normal_distribution<double> read(0.0, model.read_noise);
     electrons += read(stream);

@@ -25,9 +25,10 @@ struct PhotonTransfer {
 // and the range to use.
 void validate(const PhotonTransfer& model);
 
-// One sample of the model for a pixel whose full-light grey level is `grey_at_full_light`, in
-// grey levels before rounding. The random numbers are a pure function of `key`, so the same
-// key gives the same value whatever the order in which pixels are drawn.
+// One sample of the model for a pixel (exact Poisson shot noise: photon_transfer.cpp says how)
+// whose full-light grey level is `grey_at_full_light`, in grey levels before rounding. The random
+// numbers are a pure function of `key`, so the same key gives the same value whatever the order in
+// which pixels are drawn.
 float sample_grey(const PhotonTransfer& model, float grey_at_full_light, std::uint64_t key);
 
 }  // namespace slamtune::synth

@@ -113,6 +113,74 @@ TEST(PhotonTransfer, SampleIsAPureFunctionOfItsKey) {
   EXPECT_EQ(sample_grey({0.3, 4.0, 0.0, 1.0}, 0.0f, 7), 0.0f);
 }
 
+// With full light, 1 electron per level, no read noise and gain 1, a sample is the Poisson
+// count itself.
+double poisson_sample(double mean, std::uint64_t key) {
+  return sample_grey({1.0, 1.0, 0.0, 1.0}, static_cast<float>(mean), key);
+}
+
+TEST(PhotonTransfer, ShotNoiseIsPoissonOnBothSidesOfTheSamplersSwitch) {
+  // The sampler changes method at a mean of 10 (photon_transfer.cpp); below, at and above it,
+  // and far above, the counts have the Poisson's mean and variance (both = the mean).
+  constexpr int n = 200000;
+  for (double mean : {0.7, 4.0, 9.9, 10.0, 30.0, 500.0, 20000.0}) {
+    double sum = 0.0, square = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double k = poisson_sample(mean, 1000003ULL * static_cast<std::uint64_t>(i) + 17);
+      ASSERT_EQ(k, std::floor(k));
+      sum += k;
+      square += k * k;
+    }
+    const double sample_mean = sum / n;
+    const double sample_variance = (square - n * sample_mean * sample_mean) / (n - 1);
+    // Standard errors: sqrt(mean / n) of the mean, sqrt((mean + 2 mean^2) / n) of the variance.
+    EXPECT_NEAR(sample_mean, mean, 5.0 * std::sqrt(mean / n)) << mean;
+    EXPECT_NEAR(sample_variance, mean, 5.0 * std::sqrt((mean + 2.0 * mean * mean) / n)) << mean;
+  }
+}
+
+TEST(PhotonTransfer, ShotNoiseCountsFollowThePoissonProbabilities) {
+  // Pearson's chi-square of the counts' histogram against the Poisson probabilities, bins with
+  // an expected count >= 20, the tails lumped into the outer bins. The bound is the chi-square
+  // quantile at p = 1e-4 (Wilson-Hilferty), so a correct sampler fails 1 in 10,000 seeds
+  // and these are fixed.
+  constexpr int n = 200000;
+  for (double mean : {3.0, 9.0, 12.0, 40.0}) {
+    std::vector<double> observed(400, 0.0);
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(
+          poisson_sample(mean, 7919ULL * static_cast<std::uint64_t>(i) + 5));
+      observed[std::min<std::size_t>(k, observed.size() - 1)] += 1.0;
+    }
+    std::vector<double> pmf(observed.size());
+    pmf[0] = std::exp(-mean);
+    for (std::size_t k = 1; k < pmf.size(); ++k)
+      pmf[k] = pmf[k - 1] * mean / static_cast<double>(k);
+    // Lump neighbouring counts into bins of expected >= 20; the last bin takes the tail.
+    double chi2 = 0.0;
+    int bins = 0;
+    double expected = 0.0, seen = 0.0, tail = 1.0;
+    for (std::size_t k = 0; k < pmf.size(); ++k) {
+      expected += n * pmf[k];
+      seen += observed[k];
+      tail -= pmf[k];
+      if (expected >= 20.0 && n * tail >= 20.0) {
+        chi2 += (seen - expected) * (seen - expected) / expected;
+        ++bins;
+        expected = seen = 0.0;
+      }
+    }
+    expected = std::max(expected, 1e-9);
+    chi2 += (seen - expected) * (seen - expected) / expected;
+    ++bins;
+    const double df = bins - 1;
+    const double z = 3.719;  // upper 1e-4 quantile of the standard normal
+    const double bound = df * std::pow(1.0 - 2.0 / (9.0 * df) + z * std::sqrt(2.0 / (9.0 * df)), 3);
+    EXPECT_LT(chi2, bound) << "mean " << mean << ", " << bins << " bins";
+    EXPECT_GE(bins, 8) << mean;
+  }
+}
+
 std::string file_bytes(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::ostringstream s;
