@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The optimiser benchmark on the main job's domain-shift problem (issue 14, part 4): grid,
 # random, the thesis GA, Hyperband, TPE and BOHB tune stvo on the main job's two training
-# sequences (a noisy, slow-shutter camera with drifting exposure), and every incumbent is judged
-# on the five sequences the tuning never saw, never on its training value.
+# sequences (a camera in poor light, `slamtune synth --light 0.25`; before 2026-12-24 a noisy,
+# slow-shutter camera with drifting exposure), and every incumbent is judged on five sequences
+# the tuning never saw, never on its training value.
 #
 #   bench/optim_domain_shift.sh [BUILD_DIR] [OUT_DIR]     (defaults: build, /tmp/optim-shift)
 #   SEEDS="1 2" GA_POP=20 GA_GENS=5 MODEL_RUNS=120 OTHER_RUNS=60 bench/optim_domain_shift.sh
 #
 # The problem is the main job's (examples/main-job.yaml, scripts/run-main-job-study.sh): the
-# same seven sequences (same synth options and seeds), the same four parameters (7 values each),
+# same sequences (same synth options and seeds), the same four parameters (7 values each),
 # the same training objective (each config's mean ATE over the default's, averaged over
 # train-a and train-b; a trial is one run on each, so 2 SLAM runs).
 #
@@ -43,7 +44,7 @@ slamtune=$build/bin/slamtune
 [ -x "$slamtune" ] && [ -x "$build/bin/stvo" ] || { echo "build slamtune and stvo first" >&2; exit 2; }
 mkdir -p "$out/data" "$out/csv"
 
-# The main job's seven sequences, made by the script the main job uses.
+# The main job's sequences, made by the script the main job uses.
 bash "$root/scripts/synth-main-job-sequences.sh" "$slamtune" "$out/data"
 
 # study NAME SEED: the common head (no placebo: nothing here is chosen by sensitivity).
