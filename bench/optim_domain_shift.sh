@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The optimiser benchmark on the main job's domain-shift problem (issue 14, part 4): grid,
 # random, the thesis GA, Hyperband, TPE and BOHB tune stvo on the main job's two training
-# sequences (a noisy, slow-shutter camera with drifting exposure), and every incumbent is judged
-# on the five sequences the tuning never saw, never on its training value.
+# sequences (a camera in poor light, `slamtune synth --light 0.25`; before 2026-12-24 a noisy,
+# slow-shutter camera with drifting exposure), and every incumbent is judged on five sequences
+# the tuning never saw, never on its training value.
 #
 #   bench/optim_domain_shift.sh [BUILD_DIR] [OUT_DIR]     (defaults: build, /tmp/optim-shift)
 #   SEEDS="1 2" GA_POP=20 GA_GENS=5 MODEL_RUNS=120 OTHER_RUNS=60 bench/optim_domain_shift.sh
 #
 # The problem is the main job's (examples/main-job.yaml, scripts/run-main-job-study.sh): the
-# same seven sequences (same synth options and seeds), the same four parameters (7 values each),
+# same sequences (same synth options and seeds), the same four parameters (7 values each),
 # the same training objective (each config's mean ATE over the default's, averaged over
 # train-a and train-b; a trial is one run on each, so 2 SLAM runs).
 #
@@ -19,7 +20,7 @@
 #   confirm_runs CONFIRM_RUNS), random search, grid search and Hyperband (OTHER_RUNS each).
 # Re-running continues the stored studies; the held-out runs are cached in heldout-*.json.
 #
-# Held-out quality of a config: on each of val-a, val-b, test-a, test-b, test-c, its mean ATE
+# Held-out quality of a config: on each of val-1, val-2, test-a, test-b, test-c, its mean ATE
 # over HELDOUT seeds divided by the default's mean on the same seeds (paired), averaged over
 # the five (1 = the default; lower is better; a config that fails a held-out run counts as
 # infinitely bad). The goal: TPE or BOHB reaches the thesis GA's final held-out quality in <= 25
@@ -43,7 +44,7 @@ slamtune=$build/bin/slamtune
 [ -x "$slamtune" ] && [ -x "$build/bin/stvo" ] || { echo "build slamtune and stvo first" >&2; exit 2; }
 mkdir -p "$out/data" "$out/csv"
 
-# The main job's seven sequences, made by the script the main job uses.
+# The main job's sequences, made by the script the main job uses.
 bash "$root/scripts/synth-main-job-sequences.sh" "$slamtune" "$out/data"
 
 # study NAME SEED: the common head (no placebo: nothing here is chosen by sensitivity).
@@ -110,7 +111,7 @@ echo "kind: stvo" > "$out/target.yaml"
 python3 - "$out" "$slamtune" "$heldout" "$thesis_runs" "$seeds" <<'PY'
 import csv, json, math, os, statistics, subprocess, sys
 out, slamtune, heldout, thesis_runs, seeds = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5].split()
-sequences = ["val-a", "val-b", "test-a", "test-b", "test-c"]
+sequences = ["val-1", "val-2", "test-a", "test-b", "test-c"]
 cache_file = f"{out}/heldout-{heldout}.json"
 cache = json.load(open(cache_file)) if os.path.exists(cache_file) else {}
 
