@@ -62,12 +62,14 @@ ParamValue param_value_from_json(const nlohmann::json& j) {
   if (j.is_number_integer()) return j.get<std::int64_t>();
   if (j.is_number_float()) return j.get<double>();
   if (j.is_string()) return j.get<std::string>();
-  throw std::invalid_argument("parameter value must be a bool, number or string, got " + j.dump());
+  throw std::invalid_argument("parameter value must be a bool, number or string, got " +
+                              j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
 
 Config config_from_json(const nlohmann::json& j) {
   if (!j.is_object())
-    throw std::invalid_argument("a config must be a JSON object, got " + j.dump());
+    throw std::invalid_argument("a config must be a JSON object, got " +
+                                j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   Config config;
   for (const auto& [name, value] : j.items()) config[name] = param_value_from_json(value);
   return config;

@@ -37,7 +37,9 @@ ParameterListing parse_parameter_listing(const nlohmann::json& json, const std::
   ParameterListing listing;
   for (const auto& entry : json["parameters"]) {
     if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string()) {
-      fail(source, "every entry needs a string \"name\", got " + entry.dump());
+      // dump() with `replace`: a string that is not UTF-8 must not turn the message into a throw.
+      fail(source, "every entry needs a string \"name\", got " +
+                       entry.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     }
     ParameterInfo info;
     info.name = entry["name"].get<std::string>();

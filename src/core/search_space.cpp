@@ -172,13 +172,12 @@ Parameter Parameter::values(std::string name, ParamType type, std::vector<ParamV
       throw std::invalid_argument(fmt::format("log scale needs positive values, got {}", p.min_));
     }
   }
-  for (std::size_t i = 1; i < values.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (values[i] == values[j]) {
-        throw std::invalid_argument(fmt::format("value {} is listed twice", describe(values[i])));
-      }
-    }
-  }
+  // Sorted, a value listed twice sits next to itself: n log n, where comparing every pair took
+  // hours for the million grid points a range may have (found by the search-space fuzz harness).
+  std::vector<ParamValue> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  if (const auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
+    throw std::invalid_argument(fmt::format("value {} is listed twice", describe(*twice)));
   p.values_ = std::move(values);
   p.default_ = std::move(default_value);
   p.finish();

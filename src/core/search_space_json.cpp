@@ -28,10 +28,14 @@ nlohmann::json parameter_json(const Parameter& p) {
 }
 
 Parameter parameter_from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw std::invalid_argument("a parameter must be a JSON object: " + j.dump());
+  if (!j.is_object())
+    throw std::invalid_argument("a parameter must be a JSON object: " +
+                                j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   const auto name = j.at("name").get<std::string>();
   const auto type = param_type_from_string(j.at("type").get<std::string>());
-  if (!type) throw std::invalid_argument("parameter " + name + ": unknown type " + j.dump());
+  if (!type)
+    throw std::invalid_argument("parameter " + name + ": unknown type " +
+                                j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   const bool log = j.value("log", false);
   std::optional<ParamValue> default_value;
   if (const auto d = j.find("default"); d != j.end()) default_value = param_value_from_json(*d);
@@ -60,7 +64,8 @@ nlohmann::json to_json(const SearchSpace& space) {
 
 SearchSpace search_space_from_json(const nlohmann::json& j) {
   if (!j.is_array())
-    throw std::invalid_argument("a search space must be a JSON array: " + j.dump());
+    throw std::invalid_argument("a search space must be a JSON array: " +
+                                j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   SearchSpace space;
   try {
     for (const auto& p : j) space.add(parameter_from_json(p));

@@ -66,6 +66,11 @@ class Reader {
   void only_keys(const YAML::Node& map, const std::string& what,
                  const std::set<std::string>& allowed) const {
     for (const auto& entry : map) {
+      // `{a: 1, {b: 2}}` makes a mapping a key: say so instead of yaml-cpp's bad conversion.
+      if (!entry.first.IsScalar())
+        fail(entry.first, fmt::format("a key in {} must be a name, not a list or mapping (is "
+                                      "a ':' or a 'name:' missing?)",
+                                      what));
       const auto key = entry.first.as<std::string>();
       if (!allowed.contains(key)) {
         std::string list;
@@ -173,7 +178,10 @@ bool sequences_overlap(const SequenceEntry& a, const SequenceEntry& b) {
 
 }  // namespace
 
-StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::path& path) {
+namespace {
+
+// parse_study_file without its last guard (below).
+StudyFile read_study_file(const std::string& yaml_text, const std::filesystem::path& path) {
   const std::string source = path.string();
   const Reader r(source);
   YAML::Node root;
@@ -588,6 +596,21 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
     }
   }
   return study;
+}
+
+}  // namespace
+
+StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::path& path) {
+  try {
+    return read_study_file(yaml_text, path);
+  } catch (const YAML::Exception& e) {
+    // A node of another kind than the reader asked for (a list or mapping where one value
+    // belongs, as `{a: 1, {b: 2}}` makes), wherever it is: the node's own line, not a crash.
+    throw InputError(path.string(), static_cast<std::size_t>(e.mark.line + 1),
+                     "cannot read this value as a single name or number: is a list or mapping "
+                     "where one value belongs, or a ':' missing? (" +
+                         e.msg + ")");
+  }
 }
 
 StudyFile load_study_file(const std::filesystem::path& path) {

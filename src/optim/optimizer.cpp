@@ -89,7 +89,8 @@ std::vector<Event> events_from_json(const nlohmann::json& json) {
         e.outcome = Outcome::failure(j.value("failure", std::string()));
       }
     } else {
-      throw std::invalid_argument("an event must have \"ask\" or \"tell\": " + j.dump());
+      throw std::invalid_argument("an event must have \"ask\" or \"tell\": " +
+                                  j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     }
     events.push_back(std::move(e));
   }

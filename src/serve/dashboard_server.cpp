@@ -308,7 +308,9 @@ struct DashboardServer::Impl {
   static void send_error(httplib::Response& res, int status, const std::string& message, bool api) {
     res.status = status;
     if (api) {
-      res.set_content(Json{{"error", message}, {"status", status}}.dump(), "application/json");
+      res.set_content(Json{{"error", message}, {"status", status}}.dump(
+                          -1, ' ', false, Json::error_handler_t::replace),
+                      "application/json");
     } else {
       res.set_content(page_html(fmt::format("{} {}", status, status_text(status)),
                                 "<p>" + report::html_escape(message) + "</p>", ""),

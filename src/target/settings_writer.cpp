@@ -64,7 +64,16 @@ std::size_t value_end(std::string_view line, std::size_t begin, bool hash_commen
         ++i;
         continue;
       }
-      if (line[i] == quote) return i + 1;
+      if (line[i] != quote) continue;
+      // After the closing quote only spaces and a comment may follow: `key = "a" b` is no value
+      // a reader agrees on, and patching it would drop the quotes and keep " b" (npos: the
+      // caller rejects the line).
+      std::size_t rest = i + 1;
+      while (rest < line.size() && (is_space(line[rest]) || line[rest] == '\r')) ++rest;
+      const bool comment = rest < line.size() && ((hash_comments && line[rest] == '#') ||
+                                                  (semicolon_comments && line[rest] == ';'));
+      if (rest < line.size() && !comment) return std::string_view::npos;
+      return i + 1;
     }
     return line.size();
   }
@@ -78,6 +87,12 @@ std::size_t value_end(std::string_view line, std::size_t begin, bool hash_commen
   }
   while (end > begin && (is_space(line[end - 1]) || line[end - 1] == '\r')) --end;
   return end;
+}
+
+[[noreturn]] void throw_text_after_quote(const std::string& source, std::size_t line) {
+  throw InputError(source, line,
+                   "text follows the closing quote of the value: quote the whole value, or put a "
+                   "comment after a space");
 }
 
 bool yaml_key_char(char c) {
@@ -132,6 +147,7 @@ std::vector<Span> scan_yaml(std::string_view text, const std::string& source) {
     for (const auto& [parent_indent, parent_key] : parents) path += parent_key + ".";
     path += key;
     const std::size_t end = value_end(s, pos, true, false);
+    if (end == std::string_view::npos) throw_text_after_quote(source, line_number);
     const std::string_view value = s.substr(pos, end - pos);
     if (value.empty() || value.starts_with("!!") || value.starts_with("&")) {
       parents.emplace_back(indent, key);  // a nested mapping (or a tagged block) follows
@@ -173,6 +189,7 @@ std::vector<Span> scan_ini(std::string_view text, const std::string& source, boo
     std::size_t pos = separator + 1;
     while (pos < s.size() && is_space(s[pos])) ++pos;
     const std::size_t end = value_end(s, pos, true, sections);
+    if (end == std::string_view::npos) throw_text_after_quote(source, line_number);
     spans.push_back(
         {line.offset + pos, line.offset + end, section.empty() ? key : section + "." + key});
   }
@@ -307,7 +324,12 @@ class JsonScanner {
 };
 
 std::string quoted(const std::string& s) {
-  return nlohmann::json(s).dump();
+  try {
+    return nlohmann::json(s).dump();
+  } catch (const nlohmann::json::type_error&) {  // not UTF-8: no settings format can quote it
+    throw InputError("config", 0,
+                     "the value '" + s + "' is not UTF-8 text; a settings file cannot hold it");
+  }
 }
 
 std::string appended_lines(SettingsFormat format, const Config& missing, std::string_view text) {

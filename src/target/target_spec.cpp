@@ -221,8 +221,11 @@ ParameterListing import_parameter_listing(const std::string& executable,
   return parse_parameter_listing(json, source + " (listing of " + executable + ")");
 }
 
-TargetSpec parse_target_spec(const std::string& yaml_text, const std::string& source,
-                             const std::filesystem::path& base_dir) {
+namespace {
+
+// parse_target_spec without its last guard (below).
+TargetSpec read_target_spec(const std::string& yaml_text, const std::string& source,
+                            const std::filesystem::path& base_dir) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -424,6 +427,21 @@ TargetSpec parse_target_spec(const std::string& yaml_text, const std::string& so
                                                source + ":" + std::to_string(line_of(from)));
   }
   return spec;
+}
+
+}  // namespace
+
+TargetSpec parse_target_spec(const std::string& yaml_text, const std::string& source,
+                             const std::filesystem::path& base_dir) {
+  try {
+    return read_target_spec(yaml_text, source, base_dir);
+  } catch (const YAML::Exception& e) {
+    // A node of another kind than the reader asked for, wherever it is: its line, not a crash.
+    throw InputError(source, static_cast<std::size_t>(e.mark.line + 1),
+                     "cannot read this value as a single name or number: is a list or mapping "
+                     "where one value belongs, or a ':' missing? (" +
+                         e.msg + ")");
+  }
 }
 
 TargetSpec load_target_spec(const std::filesystem::path& file) {

@@ -223,5 +223,28 @@ TEST(ParameterListing, BadListingsAreInputErrors) {
   bad(R"({"parameters": [{"name": "a", "type": "int"}]})");
 }
 
+// A grid of a million values (the most `points:` allows) is checked for values listed twice in
+// n log n: comparing every pair took hours (a 100,002-point range timed out the search-space
+// fuzz harness). A value listed twice is still refused, categorical ones too.
+TEST(Parameter, AMillionValuesAreCheckedForDuplicatesQuickly) {
+  const auto grid = evenly_spaced_values(ParamType::kFloat, 0.0, 1.0, 1000000);
+  EXPECT_EQ(Parameter::values("x", ParamType::kFloat, grid).values().size(), 1000000u);
+  EXPECT_THROW(Parameter::values("x", ParamType::kInt,
+                                 {ParamValue{std::int64_t{3}}, ParamValue{std::int64_t{1}},
+                                  ParamValue{std::int64_t{3}}}),
+               std::invalid_argument);
+  EXPECT_THROW(Parameter::values("c", ParamType::kCategorical,
+                                 {ParamValue{std::string("a")}, ParamValue{std::string("b")},
+                                  ParamValue{std::string("a")}}),
+               std::invalid_argument);
+}
+
+// A listing entry without a name whose text is not UTF-8 is an InputError; the message's own
+// JSON dump threw nlohmann's type_error before (found by the target-file fuzz harness).
+TEST(ParameterListing, AnEntryThatIsNotUtf8IsAnInputError) {
+  nlohmann::json listing = {{"parameters", nlohmann::json::array({{{"nam", "\xff\xfe"}}})}};
+  EXPECT_THROW(parse_parameter_listing(listing, "t.yaml"), InputError);
+}
+
 }  // namespace
 }  // namespace slamtune

@@ -74,6 +74,14 @@ TEST(StudyFile, UnknownKeysAreNamedWithTheirLine) {
   expect_error(replace(kValid, "- select:", "- choose:"), 15, "unknown step 'choose'");
 }
 
+// A mapping where a key should be (`{name: rs, {kind: random}}`, a forgotten `optimizer:`) is
+// an error naming the line; it ended slamtune with yaml-cpp's uncaught bad conversion (found by
+// the study-file fuzz harness).
+TEST(StudyFile, AMappingInPlaceOfAKeyIsNamedWithItsLine) {
+  expect_error(replace(kValid, "- select:", "- select: {{kind: random}: 1}\n  - choose:"), 15,
+               "a key in");
+}
+
 TEST(StudyFile, EmptyTestSetAndZeroBudgetAreRefused) {
   expect_error(replace(kValid, "test: {sequences: [test-a]}", "test: {sequences: []}"), 16,
                "'sequences' is empty");

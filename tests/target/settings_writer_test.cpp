@@ -202,5 +202,26 @@ TEST(SettingsWriter, AnEmptyValueBeforeACommentStaysApartFromIt) {
   EXPECT_EQ(patch_settings(kv, SettingsFormat::key_value, values, "t.txt"), kv);
 }
 
+// Text after a quoted value (`a = "x" y`) is no value readers agree on: rejected naming the line,
+// in INI and YAML alike. Patched, it lost its quotes and kept the text, and the next patch
+// replaced a different value (found by the settings fuzz harness).
+TEST(SettingsWriter, TextAfterAQuotedValueIsAnErrorNamingItsLine) {
+  for (const auto& [text, format] :
+       {std::pair{std::string("b = 1\na=\"x\": {y}\n"), SettingsFormat::ini},
+        std::pair{std::string("b: 1\na: \"x\" y\n"), SettingsFormat::yaml}}) {
+    try {
+      patch_settings(text, format, {{"b", std::int64_t{2}}}, "t");
+      FAIL() << "expected InputError for " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 2u);
+      EXPECT_NE(std::string(e.what()).find("text follows the closing quote"), std::string::npos);
+    }
+  }
+  // A comment after the quote is fine.
+  EXPECT_EQ(
+      patch_settings("a = \"x\" ; note\n", SettingsFormat::ini, {{"a", std::string("y")}}, "t"),
+      "a = y ; note\n");
+}
+
 }  // namespace
 }  // namespace slamtune::target

@@ -291,5 +291,21 @@ TEST(CommandTemplate, ExpandsPlaceholdersInsideArguments) {
   EXPECT_THROW(expand_command({"{param:nope}"}, context, "t"), InputError);
 }
 
+// A list where a name belongs (here a parameter's key) is an InputError naming its line; it ended
+// slamtune with yaml-cpp's uncaught bad conversion (found by the target-file fuzz harness).
+TEST(TargetSpecInput, AListWhereANameBelongsIsAnErrorNamingItsLine) {
+  try {
+    parse_target_spec(
+        "kind: command\nexecutable: /bin/true\ncommand: [\"{executable}\"]\nparameters:\n"
+        "  - {name: a, type: float, default: 1}\n  - {[a, b]: 1}\n",
+        "t.yaml", "/tmp");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), "t.yaml");
+    EXPECT_EQ(e.line(), 6u);
+    EXPECT_NE(std::string(e.what()).find("cannot read this value"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace slamtune::target
