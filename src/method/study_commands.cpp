@@ -69,6 +69,8 @@ int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log)
   if (options.jobs > 0) file.workers = options.jobs;
   // Every check that needs the target or the data happens here, before any run.
   const PreparedStudy prepared = prepare_study(file);
+  // Runs here need the program here; workers elsewhere check it where they run.
+  if (options.executor == "local") require_startable_target(file, prepared);
   auto storage = study::open_storage(storage_url(file, options.storage));
   study::ExecutorOptions executor_options;
   executor_options.jobs = file.workers;

@@ -7,10 +7,13 @@
 
 #include "core/input_error.hpp"
 #include "core/parameter_listing.hpp"
+#include "core/random.hpp"
 #include "dataset/frame_range.hpp"
 #include "dataset/stereo_sequence.hpp"
+#include "optim/factory.hpp"
 #include "target/process.hpp"
 #include "target/settings_writer.hpp"
+#include "target/startable_program.hpp"
 
 #include <stdlib.h>
 #include <nlohmann/json.hpp>
@@ -164,8 +167,21 @@ PreparedStudy prepare_study(const StudyFile& file, const PathMap& paths) {
                                             ref.end_frame, ref.total_frames};
     prepared.sequences.emplace(entry.name, std::move(ref));
   }
+  prepared.target_spec = spec;
   prepared.target = target::make_target(std::move(spec));
   return prepared;
+}
+
+void require_startable_target(const StudyFile& file, const PreparedStudy& prepared) {
+  if (file.target_source != file.path.string()) {
+    target::require_startable_program(prepared.target_spec, file.target_source,
+                                      prepared.target_spec.executable_line);
+    return;
+  }
+  // An inline target was re-emitted for parsing: name the study file's own line.
+  const auto executable = file.target["executable"];
+  target::require_startable_program(prepared.target_spec, file.path.string(),
+                                    line_of(executable ? executable : file.target));
 }
 
 study::RunContext resolve_run(const PreparedStudy& prepared, const study::RunRecord& run,

@@ -12,10 +12,12 @@
 #include "method/study_file.hpp"
 #include "study/executor.hpp"
 #include "target/target.hpp"
+#include "target/target_spec.hpp"
 
 namespace slamtune::method {
 
 struct PreparedStudy {
+  target::TargetSpec target_spec;  // what `target` was made from (paths mapped)
   std::unique_ptr<target::Target> target;
   PipelineSetup setup;
   std::map<std::string, target::SequenceRef> sequences;  // the full frame range of each
@@ -23,6 +25,10 @@ struct PreparedStudy {
 
 // `paths` rewrites every path the study names, for a worker that mounts them elsewhere.
 PreparedStudy prepare_study(const StudyFile& file, const PathMap& paths = {});
+
+// Throws InputError naming the study (or target) file's `executable:` line when the target's
+// program cannot be started here: called before the first run of a study run on this machine.
+void require_startable_target(const StudyFile& file, const PreparedStudy& prepared);
 
 // What the executor needs to run a stored run of a prepared study: its target, its sequence
 // (a multi-fidelity run uses a prefix of the range) and its trial's config. Throws InputError

@@ -8,6 +8,7 @@
 #include "core/parse_number.hpp"
 #include "core/random.hpp"
 #include "dataset/stereo_sequence.hpp"
+#include "target/startable_program.hpp"
 #include "traj/alignment.hpp"
 
 namespace slamtune::study {
@@ -63,7 +64,13 @@ std::pair<std::string, ParamValue> parse_assignment(const std::string& text,
 
 RunJobResult run_job(const RunJobOptions& options) {
   if (options.repeats < 1) throw InputError("--repeats", 0, "must be at least 1");
-  const target::TargetSpec spec = target::load_target_spec(options.target_file);
+  target::TargetSpec spec = target::load_target_spec(options.target_file);
+  target::require_startable_program(spec, spec.source.string(), spec.executable_line);
+  if (!spec.parameters && spec.kind == target::TargetKind::stvo && !options.assignments.empty()) {
+    // stvo lists its own parameters: asked once, so that --set is checked before any run.
+    spec.parameters = target::import_parameter_listing(
+        spec.executable, {"--print-params", "--json"}, spec.source.string());
+  }
   const auto target = target::make_target(spec);
   Config config;
   for (const auto& assignment : options.assignments) {

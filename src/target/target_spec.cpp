@@ -40,9 +40,11 @@ struct Reader {
     if (text == "false" || text == "no") return false;
     fail(node, "'" + key + "' must be true or false, got '" + text + "'");
   }
+  // Relative to the target file's folder, made absolute now: the program runs in its own
+  // workdir, where a relative path would name something else.
   std::filesystem::path path(const YAML::Node& node, const std::string& key) const {
     std::filesystem::path p = scalar(node, key);
-    return p.is_absolute() ? p : base_dir / p;
+    return p.is_absolute() ? p : std::filesystem::absolute(base_dir / p).lexically_normal();
   }
   std::vector<std::string> strings(const YAML::Node& node, const std::string& key) const {
     if (!node.IsSequence())
@@ -272,7 +274,9 @@ TargetSpec parse_target_spec(const std::string& yaml_text, const std::string& so
     read.fail(root["kind"], "unknown kind '" + kind + "'; use stvo, command or orbslam2");
 
   if (const auto node = root["executable"]) {
+    // A path (it has a '/') is relative to this file; a bare name is a program on PATH.
     const std::string exe = read.scalar(node, "executable");
+    spec.executable_line = line_of(node);
     spec.executable =
         exe.find('/') == std::string::npos ? exe : read.path(node, "executable").string();
   } else if (spec.kind == TargetKind::stvo) {

@@ -3,7 +3,7 @@
 // how much memory it may use, where its trajectory appears and which parameters it has.
 //
 //   kind: command                       # stvo | command | orbslam2
-//   executable: bin/my_slam             # relative paths: to this file's folder
+//   executable: bin/my_slam             # with a '/': relative to this file; bare: on PATH
 //   command: ["{executable}", "--settings", "{config}", "--seq", "{sequence}",
 //             "--out", "{output}", "--seed", "{seed}", "--ratio", "{param:matcher.ratio}"]
 //   settings: {template: my_slam.yaml, format: yaml, file: settings.yaml}
@@ -37,6 +37,7 @@ struct TargetSpec {
   TargetKind kind = TargetKind::command;
   std::filesystem::path source;      // the YAML file (or "" when built in code)
   std::string executable;            // path or bare name (PATH); stvo: beside slamtune
+  std::size_t executable_line = 0;   // its line in the target file (0: not given there)
   std::vector<std::string> command;  // argv template; empty: the kind's preset
   // Settings file written per run: patched from a template, or written fresh.
   std::optional<std::filesystem::path> settings_template;
