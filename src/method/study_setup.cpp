@@ -81,6 +81,13 @@ ParameterListing stvo_listing(const std::string& executable) {
   return parse_parameter_listing(json, source);
 }
 
+// The sensitivity step's placebo (a control, never tuned); "" without one.
+std::string placebo_name(const StudyFile& file) {
+  for (const auto& step : file.steps)
+    if (const auto* sensitivity = std::get_if<SensitivityStep>(&step)) return sensitivity->placebo;
+  return "";
+}
+
 }  // namespace
 
 PreparedStudy prepare_study(const StudyFile& file, const PathMap& paths) {
@@ -123,12 +130,25 @@ PreparedStudy prepare_study(const StudyFile& file, const PathMap& paths) {
   for (std::size_t i = 0; i < file.steps.size(); ++i) {
     const auto* train = std::get_if<TrainStep>(&file.steps[i]);
     if (!train) continue;
+    SearchSpace tuned;
     for (const auto& name : train->parameters) {
-      if (!prepared.setup.space.find(name)) {
+      const auto* parameter = prepared.setup.space.find(name);
+      if (!parameter) {
         throw InputError(file.path.string(), file.step_lines[i],
                          fmt::format("train parameter '{}' is not in 'space:'", name));
       }
+      tuned.add(*parameter);
     }
+    if (train->parameters.empty()) {
+      for (const auto& parameter : prepared.setup.space.parameters())
+        if (parameter.name() != placebo_name(file)) tuned.add(parameter);
+    }
+    // The optimiser is built once now and dropped: an unknown kind or key, or a setting it
+    // refuses, is reported before the baseline's first run, not after hours of baseline runs.
+    // The train step builds it again on the space it then tunes (the sensitivity's top k).
+    if (tuned.size() > 0)
+      (void)optim::make_optimizer(train->optimizer, file.path.string(), tuned,
+                                  derive_seed(file.seed, 7));
   }
 
   // Every sequence a step uses is opened now; each needs ground truth (every step scores ATE).
