@@ -42,12 +42,27 @@ std::pair<std::string, ParamValue> parse_assignment(const std::string& text,
   const ParameterInfo* info = listing ? listing->find(name) : nullptr;
   if (listing && !info) throw InputError(option, 0, "the target has no parameter '" + name + "'");
   if (!info) return {name, infer_value(value)};
+  // A value the target does not accept would only fail every run (stored as crashed, the
+  // reason in a log); the listing's bounds refuse it here, as a study's space: entries are.
+  const auto within_range = [&](double number) {
+    if ((info->min && number < *info->min) || (info->max && number > *info->max))
+      throw InputError(option, 0,
+                       fmt::format("{}={} is outside the range the target accepts, [{}, {}]", name,
+                                   value, info->min ? fmt::format("{}", *info->min) : "-inf",
+                                   info->max ? fmt::format("{}", *info->max) : "inf"));
+  };
   switch (info->type) {
     case ParamType::kInt:
-      if (const auto i = parse_int64(value)) return {name, *i};
+      if (const auto i = parse_int64(value)) {
+        within_range(static_cast<double>(*i));
+        return {name, *i};
+      }
       throw InputError(option, 0, "'" + name + "' is an integer parameter; got '" + value + "'");
     case ParamType::kFloat:
-      if (const auto d = parse_finite_double(value)) return {name, *d};
+      if (const auto d = parse_finite_double(value)) {
+        within_range(*d);
+        return {name, *d};
+      }
       throw InputError(option, 0, "'" + name + "' is a number parameter; got '" + value + "'");
     case ParamType::kBool:
       if (value == "true" || value == "1") return {name, true};
