@@ -4,7 +4,7 @@
 #   core and traj only (no cairo, SQLite, OpenCV ...), see below.
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cli/version.hpp @ONLY)
 set(cli_lean_only lean_main.cpp top_view_figure_elsewhere.cpp)
-set(cli_shared run_app.cpp verb_registry.cpp verb_ape.cpp verb_rpe.cpp verb_drift.cpp
+set(cli_shared run_app.cpp option_errors.cpp verb_registry.cpp verb_ape.cpp verb_rpe.cpp verb_drift.cpp
                verb_traj.cpp)
 file(GLOB cli_sources RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

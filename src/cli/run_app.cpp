@@ -6,6 +6,7 @@
 #include <exception>
 #include <iostream>
 
+#include "cli/option_errors.hpp"
 #include "cli/verb_registry.hpp"
 #include "cli/version.hpp"
 #include "core/input_error.hpp"
@@ -33,14 +34,14 @@ int run_app(int argc, char** argv) {
             [](const auto& a, const auto& b) { return a.order < b.order; });
   int exit_code = kExitOk;
   for (const auto& verb : verbs) verb.add(app, exit_code);
+  refuse_negative_unsigned_options(app);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
     // CLI11 uses 0 for --help/--version and its own codes for usage errors; usage errors are
     // bad input, which every slamtune program reports with exit code 2.
-    return code == 0 ? 0 : kExitBadInput;
+    return report_parse_error(app, e, "slamtune");
   } catch (const InputError& e) {
     std::cerr << "slamtune: error: " << e.what() << "\n";
     return kExitBadInput;

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli/option_errors.hpp"
 #include "core/input_error.hpp"
 #include "dataset/stereo_sequence.hpp"
 #include "traj/trajectory_io.hpp"
@@ -50,11 +51,11 @@ int run(int argc, char** argv) {
   app.add_flag("--print-params", print_params, "list every parameter with default, range, meaning");
   app.add_flag("--json", json, "with --print-params: machine-readable JSON");
   app.add_flag("--quiet", quiet, "no progress summary on stderr");
+  slamtune::cli::refuse_negative_unsigned_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : slamtune::kExitBadInput;
+    return slamtune::cli::report_parse_error(app, e, "stvo");
   }
 
   if (print_params) {
