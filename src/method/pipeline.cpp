@@ -215,6 +215,45 @@ bool Pipeline::continues_with_raised_budget(const TrainStep& step, std::size_t i
   return true;
 }
 
+namespace {
+
+// What makes one ablation: stored with its target, compared when it is asked for again.
+nlohmann::json ablation_settings(const StudyFile& file, const AblationStep& step) {
+  return {{"to", step.to_recommended ? nlohmann::json("recommended") : to_json(step.to)},
+          {"sequences", ablation_sequences(file, step)},
+          {"repeats", step.repeats}};
+}
+
+}  // namespace
+
+void Pipeline::refuse_changed_ablation(const AblationStep& step) const {
+  const auto stored = storage_.study_value(study_, ablation_target_key(step.name));
+  // Ablations stored by an older slamtune kept no settings: nothing to compare.
+  if (!stored || !stored->contains("settings")) return;
+  const auto wanted = ablation_settings(file_, step);
+  if (stored->at("settings") == wanted) return;
+  throw InputError(file_.path.string(), step.line,
+                   fmt::format("ablation '{}' is stored with {}; {} would be another ablation: "
+                               "give it another name (slamtune ablation --name NAME)",
+                               step.name, stored->at("settings").dump(), wanted.dump()));
+}
+
+void Pipeline::refuse_validate_after_stored_tests(std::size_t index) const {
+  const auto& validate = std::get<ValidateStep>(file_.steps[index]);
+  std::vector<std::string> stale;
+  for (std::size_t i = index + 1; i < file_.steps.size(); ++i) {
+    if (std::holds_alternative<TestStep>(file_.steps[i]) && done(step_name(file_.steps[i])))
+      stale.push_back(step_name(file_.steps[i]));
+  }
+  if (stale.empty()) return;
+  throw InputError(
+      file_.path.string(), file_.step_lines[index],
+      fmt::format("validate '{}' is new, but {} stored results of the candidates before any race; "
+                  "a race now would leave those results stale: remove the validate step, or start "
+                  "a new study (another 'study:' name)",
+                  validate.name, fmt::join(stale, ", ")));
+}
+
 void Pipeline::run(const std::string& only) {
   bool matched = only.empty();
   for (std::size_t index = 0; index < file_.steps.size(); ++index) {
@@ -222,6 +261,9 @@ void Pipeline::run(const std::string& only) {
     const std::string name = step_name(step);
     if (!only.empty() && name != only) continue;
     matched = true;
+    if (const auto* ablation = std::get_if<AblationStep>(&step)) refuse_changed_ablation(*ablation);
+    if (std::holds_alternative<ValidateStep>(step) && !done(name))
+      refuse_validate_after_stored_tests(index);
     if (done(name)) {
       const auto* train = std::get_if<TrainStep>(&step);
       if (!train || !continues_with_raised_budget(*train, index)) {
@@ -806,7 +848,9 @@ void Pipeline::run_ablation(const AblationStep& step) {
         value = static_cast<double>(std::get<std::int64_t>(value));
     }
     storage_.set_study_value(study_, ablation_target_key(step.name),
-                             {{"config", to_json(target)}, {"from", from}});
+                             {{"config", to_json(target)},
+                              {"from", from},
+                              {"settings", ablation_settings(file_, step)}});
   }
   const auto sequences = ablation_sequences(file_, step);
   say(fmt::format("[{}] greedy path from the default on {}, {} seeds each\n", step.name,

@@ -87,6 +87,12 @@ class Pipeline {
   // step continues (its trials replay, then new ones run). Throws InputError when a later
   // select or test step was stored from the shorter training.
   bool continues_with_raised_budget(const TrainStep& step, std::size_t index) const;
+  // A stored ablation asked for again with another target, sequences or seeds would print the
+  // old answer as the new one: InputError asking for another step name.
+  void refuse_changed_ablation(const AblationStep& step) const;
+  // A validate step added to a study whose later test steps are stored would race candidates
+  // those tests did not get: InputError naming the validate step's line.
+  void refuse_validate_after_stored_tests(std::size_t index) const;
   SearchSpace train_space(const TrainStep& step) const;
   // `parameter` narrowed to the swept values at which no sensitivity run failed, when the
   // sensitivity step says drop_failing_values (logged); else unchanged.
