@@ -875,6 +875,14 @@ void Pipeline::run_ablation(const AblationStep& step) {
   const auto& path = *result.path;
   for (std::size_t i = 0; i < path.stages.size(); ++i) {
     const auto& stage = path.stages[i];
+    if (!std::isfinite(stage.mean_ate)) {
+      // Failed runs are outcomes, never numbers: no mean, gain or p-value for this config.
+      say(fmt::format(
+          "[{}] stage {}: {}={} (of {} tried): every run of this config failed, no "
+          "ATE\n",
+          step.name, i + 1, stage.parameter, slamtune::to_string(stage.value), stage.candidates));
+      continue;
+    }
     say(fmt::format(
         "[{}] stage {}: {}={} (of {} tried, {} raced out), mean ATE {:.5f}, gain {:+.1f} %, "
         "Holm p {:.3g}{}\n",
@@ -890,7 +898,15 @@ void Pipeline::run_ablation(const AblationStep& step) {
                     path.without_passengers_mean_ate.value_or(0.0),
                     path.without_passengers_vs_target->reduction_percent));
   }
-  mark_done(step.name, {{"stages", path.stages.size()}});
+  const bool target_fails = !path.stages.empty() && !std::isfinite(path.stages.back().mean_ate);
+  if (target_fails) {
+    target_config_failed_ = true;
+    say(
+        fmt::format("[{}] the target config {} fails: every run of it failed, so there is no "
+                    "gain to ablate (see the runs' causes with 'slamtune study status')\n",
+                    step.name, config_key(path.target)));
+  }
+  mark_done(step.name, {{"stages", path.stages.size()}, {"target_fails", target_fails}});
 }
 
 void Pipeline::run_test(const TestStep& step) {

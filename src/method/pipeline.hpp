@@ -58,6 +58,9 @@ class Pipeline {
   study::StudyId study_id() const { return study_; }
   // Every step in file order, or only the step named `only` (its earlier steps must be done).
   void run(const std::string& only = "");
+  // True when a step's answer is that its config fails (an ablation whose target config
+  // failed every run): the verb then exits 1, as `run` does when no run succeeded.
+  bool found_failing_config() const { return target_config_failed_; }
 
  private:
   void run_baseline(const BaselineStep& step);
@@ -108,6 +111,7 @@ class Pipeline {
   RunExecutor& executor_;
   std::ostream& log_;
   study::StudyId study_ = 0;
+  bool target_config_failed_ = false;
 };
 
 // The parameters the sensitivity step sweeps: its list, or the whole space (plus the placebo).

@@ -130,11 +130,13 @@ int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log)
     log << fmt::format("study '{}': {}\n", file.name, e.what()) << std::flush;
     return kExitFailure;
   }
-  return kExitOk;
+  return pipeline.found_failing_config() ? kExitFailure : kExitOk;
 }
 
+// The reading verbs (status, export, report, recommend, importance) open the storage read-only,
+// as serve does: a storage that does not exist is an error, never created empty.
 StudyResults load_study_results(const StudyFile& file, const std::string& storage) {
-  auto opened = study::open_storage(storage_url(file, storage));
+  auto opened = study::open_storage_read_only(storage_url(file, storage));
   if (!opened->find_study(file.name)) {
     throw InputError(file.path.string(), 1,
                      fmt::format("storage {} holds no study '{}' (run 'slamtune study run {}' "
