@@ -299,10 +299,16 @@ void Pipeline::run_baseline(const BaselineStep& step) {
   nlohmann::json summary = nlohmann::json::object();
   for (const auto& [name, seq] : result.sequences) {
     const auto& s = seq.summary;
-    say(fmt::format(
-        "[baseline] {}: {} runs, {} failed, mean {:.5f}, std {:.5f}, CI [{:.5f}, {:.5f}]\n", name,
-        s.interval.runs, s.interval.failures, s.interval.mean, s.std_sample, s.interval.lower,
-        s.interval.upper));
+    if (s.interval.runs == 0) {
+      // No run gave an ATE: there is no mean, std or CI to print, not even zeros.
+      say(fmt::format("[baseline] {}: 0 runs, {} failed: no ATE, every default run failed\n", name,
+                      s.interval.failures));
+    } else {
+      say(fmt::format(
+          "[baseline] {}: {} runs, {} failed, mean {:.5f}, std {:.5f}, CI [{:.5f}, {:.5f}]\n", name,
+          s.interval.runs, s.interval.failures, s.interval.mean, s.std_sample, s.interval.lower,
+          s.interval.upper));
+    }
     if (s.interval.runs == 0) {
       throw InputError(file_.path.string(), 0,
                        fmt::format("every default run failed on '{}': no reference CI (see the "
