@@ -190,7 +190,7 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
   const auto base = std::filesystem::absolute(path).parent_path();
   StudyFile study;
   study.path = path;
-  for (const char* key : {"study", "target", "sequences", "space", "steps"}) {
+  for (const char* key : {"study", "target", "sequences", "steps"}) {
     if (!root[key]) throw InputError(source, 1, fmt::format("missing key '{}'", key));
   }
   study.name = r.text(root["study"], "study");
@@ -250,10 +250,13 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
   }
   if (study.sequences.empty()) r.fail(root["sequences"], "'sequences' is empty");
 
-  r.require_map(root["space"], "'space'");
-  if (root["space"].size() == 0)
-    r.fail(root["space"], "'space' is empty: name a parameter to tune");
-  study.space = root["space"];
+  // Only the steps that tune need a space: a study of the default's baseline alone has none.
+  if (root["space"]) {
+    r.require_map(root["space"], "'space'");
+    if (root["space"].size() == 0)
+      r.fail(root["space"], "'space' is empty: name a parameter to tune");
+    study.space = root["space"];
+  }
 
   if (const auto objective = root["objective"]) {
     r.require_map(objective, "'objective'");
@@ -585,6 +588,19 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
                                        seq));
         }
       }
+    }
+  }
+  for (std::size_t i = 0; i < study.steps.size() && !study.space.IsMap(); ++i) {
+    const auto& step = study.steps[i];
+    if (std::holds_alternative<SensitivityStep>(step) || std::holds_alternative<TrainStep>(step) ||
+        std::holds_alternative<AblationStep>(step)) {
+      throw InputError(source, study.step_lines[i],
+                       fmt::format("{} '{}' changes parameters: add 'space:', the parameters to "
+                                   "tune (only a study of baseline steps has none)",
+                                   std::holds_alternative<SensitivityStep>(step) ? "sensitivity"
+                                   : std::holds_alternative<TrainStep>(step)     ? "train"
+                                                                                 : "ablation",
+                                   step_name(step)));
     }
   }
   return study;

@@ -105,7 +105,8 @@ PreparedStudy prepare_study(const StudyFile& file, const PathMap& paths) {
     spec.parameters = stvo_listing(spec.executable);
   }
   const ParameterListing* listing = spec.parameters ? &*spec.parameters : nullptr;
-  prepared.setup.space = search_space_from_yaml(file.space, file.path.string(), listing);
+  if (file.space.IsMap())
+    prepared.setup.space = search_space_from_yaml(file.space, file.path.string(), listing);
 
   for (std::size_t i = 0; i < file.steps.size(); ++i) {
     const auto* sensitivity = std::get_if<SensitivityStep>(&file.steps[i]);
