@@ -493,6 +493,13 @@ DashboardServer::~DashboardServer() {
 int DashboardServer::bind() {
   auto& s = impl_->server;
   const auto& o = impl_->options;
+  // cpp-httplib sets SO_REUSEPORT by default, with which a second server binds the same port and
+  // the kernel shares the connections between the two. SO_REUSEADDR alone only allows a restart
+  // while old connections linger in TIME_WAIT; a port another server holds stays refused.
+  s.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  });
   const std::string host = o.host == "[::1]" ? "::1" : o.host;
   if (o.port == 0) {
     impl_->port = s.bind_to_any_port(host);
