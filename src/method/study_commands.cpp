@@ -8,6 +8,7 @@
 #include "method/pipeline.hpp"
 #include "method/study_setup.hpp"
 #include "method/worker_pool_executor.hpp"
+#include "method/worker_processes.hpp"
 #include "study/executor.hpp"
 
 namespace slamtune::method {
@@ -26,35 +27,37 @@ std::string self_executable() {
   return ec ? std::string("slamtune") : self.string();
 }
 
-// Who worked on the study: the live workers first, then the most recent stopped ones (a long
-// study on a cluster has had hundreds).
-std::string workers_table(std::vector<study::WorkerRow> workers) {
-  if (workers.empty()) return "";
-  std::reverse(workers.begin(), workers.end());  // registration order
+// Who worked on the study, one row per process (worker_processes): the live ones first, then
+// the most recent stopped ones (a long study on a cluster has had hundreds).
+std::string workers_table(std::vector<study::WorkerRow> rows) {
+  if (rows.empty()) return "";
+  std::reverse(rows.begin(), rows.end());  // registration order
+  const auto processes = worker_processes(rows);
   const double now =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  std::vector<const study::WorkerRow*> shown;
-  for (const auto& w : workers)
-    if (!w.stopped_at) shown.push_back(&w);
+  std::vector<const WorkerProcess*> shown;
+  for (const auto& p : processes)
+    if (!p.row.stopped_at) shown.push_back(&p);
   constexpr std::size_t kStoppedShown = 10;
   std::size_t stopped = 0;
-  for (auto it = workers.rbegin(); it != workers.rend(); ++it) {
-    if (!it->stopped_at) continue;
+  for (auto it = processes.rbegin(); it != processes.rend(); ++it) {
+    if (!it->row.stopped_at) continue;
     if (++stopped <= kStoppedShown) shown.push_back(&*it);
   }
   std::string out = fmt::format(
-      "\nworkers ({} in all)\n{:>6} {:<20} {:>8} {:<12} {:>9} {:>7} "
-      "{:>14}  {}\n",
-      workers.size(), "id", "host", "pid", "job", "runs done", "running", "last heartbeat",
-      "state");
-  for (const auto* w : shown) {
-    out += fmt::format(
-        "{:>6} {:<20} {:>8} {:<12} {:>9} {:>7} {:>12.0f} s  {}\n", w->worker.id, w->worker.host,
-        w->worker.pid, w->worker.job_id.empty() ? "-" : w->worker.job_id, w->finished, w->running,
-        std::max(0.0, now - w->worker.heartbeat_at), w->stopped_at ? "stopped" : "working");
+      "\nworker processes ({} in all)\n{:>6} {:<20} {:>8} {:<12} {:>9} {:>7} "
+      "{:>14}  {:<8} {}\n",
+      processes.size(), "id", "host", "pid", "job", "runs done", "running", "last heartbeat",
+      "state", "batches");
+  for (const auto* p : shown) {
+    const auto& w = p->row;
+    out += fmt::format("{:>6} {:<20} {:>8} {:<12} {:>9} {:>7} {:>12.0f} s  {:<8} {}\n", w.worker.id,
+                       w.worker.host, w.worker.pid, w.worker.job_id.empty() ? "-" : w.worker.job_id,
+                       w.finished, w.running, std::max(0.0, now - w.worker.heartbeat_at),
+                       w.stopped_at ? "stopped" : "working", p->registrations);
   }
   if (stopped > kStoppedShown)
-    out += fmt::format("... and {} more stopped workers\n", stopped - kStoppedShown);
+    out += fmt::format("... and {} more stopped worker processes\n", stopped - kStoppedShown);
   return out;
 }
 
@@ -148,7 +151,7 @@ StudyResults load_study_results(const StudyFile& file, const std::string& storag
 
 std::string study_status(const std::filesystem::path& study_file, const std::string& storage) {
   const auto file = load_study_file(study_file);
-  auto opened = study::open_storage(storage_url(file, storage));
+  auto opened = study::open_storage_read_only(storage_url(file, storage));
   const auto info = opened->find_study(file.name);
   std::string out = fmt::format("study '{}' in {}\n", file.name, opened->url());
   if (!info) return out + "not started\n";

@@ -1,9 +1,16 @@
 #include "serve/dashboard_json.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <chrono>
 #include <set>
+#include <variant>
 
+#include "core/input_error.hpp"
+#include "method/recommendation.hpp"
 #include "method/study_results.hpp"
+#include "method/worker_processes.hpp"
 #include "serve/html_views.hpp"
 #include "serve/run_files.hpp"
 
@@ -108,6 +115,23 @@ std::vector<StepProgress> ordered_steps(study::Storage& storage, const study::St
   return steps;
 }
 
+// The study's answer as `slamtune recommend` gives it: the training's best objective is not
+// one (a study whose candidates all lose says "keep the default" whatever training found).
+std::string study_answer(study::Storage& storage, const method::StudyFile* file) {
+  if (!file) return "unknown (the study file is not readable here)";
+  const bool validates = std::any_of(file->steps.begin(), file->steps.end(), [](const auto& s) {
+    return std::holds_alternative<method::ValidateStep>(s);
+  });
+  if (!validates) return "none (the study has no validate step)";
+  try {
+    const auto rec = method::recommend(*file, method::collect_results(*file, storage));
+    if (!rec.use_config) return "keep the default";
+    return fmt::format("use {}#{}", rec.candidate->from, rec.candidate->optimizer_id);
+  } catch (const InputError&) {
+    return "not yet (validation has not run)";
+  }
+}
+
 Json study_summary_json(study::Storage& storage, const study::StudyInfo& info,
                         const method::StudyFile* file, double now) {
   Json steps = Json::array();
@@ -130,6 +154,7 @@ Json study_summary_json(study::Storage& storage, const study::StudyInfo& info,
   const auto file_attribute = info.attributes.find("study_file");
   return Json{
       {"name", info.name},
+      {"answer", study_answer(storage, file)},
       {"id", info.id},
       {"created_at", info.created_at},
       {"study_file", file_attribute != info.attributes.end() && file_attribute->is_string()
@@ -161,7 +186,10 @@ Json study_detail_json(study::Storage& storage, const study::StudyInfo& info,
   }
   out["failure_causes"] = std::move(causes);
   Json workers = Json::array();
-  for (const auto& w : storage.list_workers(info.id, 20)) {
+  // One entry per process: a local run registers once per batch (method/worker_processes).
+  for (const auto& process : method::worker_processes(storage.list_workers(info.id, 200))) {
+    const auto& w = process.row;
+    if (workers.size() == 20) break;
     workers.push_back(Json{{"id", w.worker.id},
                            {"host", w.worker.host},
                            {"pid", w.worker.pid},
@@ -169,7 +197,8 @@ Json study_detail_json(study::Storage& storage, const study::StudyInfo& info,
                            {"heartbeat_at", w.worker.heartbeat_at},
                            {"stopped_at", optional_number(w.stopped_at)},
                            {"running", w.running},
-                           {"finished", w.finished}});
+                           {"finished", w.finished},
+                           {"batches", process.registrations}});
   }
   out["workers"] = std::move(workers);
   return out;

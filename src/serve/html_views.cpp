@@ -243,7 +243,7 @@ std::string studies_body(const Json& studies) {
     out +=
         "<div class=\"table-scroll\"><table id=\"studies-table\"><thead><tr><th>study</th>"
         "<th>steps</th><th>trials</th><th>runs done</th><th>queued</th><th>running</th>"
-        "<th>failed</th><th>best objective</th><th>last activity</th></tr></thead><tbody>";
+        "<th>failed</th><th>answer</th><th>last activity</th></tr></thead><tbody>";
     for (const auto& s : studies) {
       const auto name = s["name"].get<std::string>();
       std::string steps;
@@ -257,7 +257,8 @@ std::string studies_body(const Json& studies) {
              esc(study_link(name)) + "\">" + esc(name) + "</a></td><td class=\"text\">" +
              esc(steps) + "</td>" + cell(s["trials"]) + "<td class=\"runs-finished\">" +
              esc(text_of(runs["finished"])) + "</td>" + cell(runs["queued"]) +
-             cell(runs["running"]) + cell(runs["failed"]) + cell(s["best_objective"]) + "<td>" +
+             cell(runs["running"]) + cell(runs["failed"]) + "<td class=\"text answer\">" +
+             esc(text_of(s["answer"])) + "</td><td>" +
              time_text(s["last_activity_at"].get<double>()) + "</td></tr>";
     }
     out += "</tbody></table></div>";
@@ -272,13 +273,13 @@ std::string study_body(const Json& study, const std::string& figures_html, const
   out += fmt::format(
       "<p id=\"study-counts\" data-finished=\"{}\" data-queued=\"{}\" data-running=\"{}\" "
       "data-failed=\"{}\">{} trials; runs: {} finished ({} failed), {} queued, {} running. "
-      "Best objective {}; last activity {}.</p>",
+      "Answer: {}; best training objective {}; last activity {}.</p>",
       runs["finished"].get<std::int64_t>(), runs["queued"].get<std::int64_t>(),
       runs["running"].get<std::int64_t>(), runs["failed"].get<std::int64_t>(),
       study["trials"].get<std::int64_t>(), runs["finished"].get<std::int64_t>(),
       runs["failed"].get<std::int64_t>(), runs["queued"].get<std::int64_t>(),
-      runs["running"].get<std::int64_t>(), esc(text_of(study["best_objective"])),
-      time_text(study["last_activity_at"].get<double>()));
+      runs["running"].get<std::int64_t>(), esc(text_of(study["answer"])),
+      esc(text_of(study["best_objective"])), time_text(study["last_activity_at"].get<double>()));
   if (study["study_file"].is_string()) {
     out += "<p class=\"muted\">study file " + esc(study["study_file"].get<std::string>()) + "</p>";
   }
