@@ -152,6 +152,16 @@ RunJobResult run_job(const RunJobOptions& options) {
       });
   for (const RunId id : ids) result.runs.push_back(storage->run(id));
   result.statistics = summarize_runs(result.runs, 0.95, options.interval);
+  // Nothing of an in-memory study outlives the process: its temporary workdirs go with it,
+  // unless a failed run's logs are worth reading (the summary names them and the folder).
+  result.work_root_is_temporary =
+      options.work_root.empty() &&
+      executor_options.work_root.string().starts_with(
+          (std::filesystem::temp_directory_path() / "slamtune-run-").string());
+  if (result.work_root_is_temporary && result.statistics.failed == 0 && !result.report.cancelled) {
+    std::error_code ec;
+    std::filesystem::remove_all(result.work_root, ec);
+  }
   return result;
 }
 
@@ -238,10 +248,17 @@ std::string format_summary(const RunJobResult& r) {
         out += "          ... (--json lists all)\n";
         break;
       }
-      out += fmt::format("          repeat {} seed {}: {} - {} (log {})\n", run.spec.repeat,
-                         run.spec.seed, target::to_string(run.result->outcome), run.result->cause,
-                         run.result->stderr_log);
+      // A run that never started wrote no log: name none that does not exist.
+      std::error_code ec;
+      const bool has_log =
+          !run.result->stderr_log.empty() && std::filesystem::exists(run.result->stderr_log, ec);
+      out += fmt::format("          repeat {} seed {}: {} - {}{}\n", run.spec.repeat, run.spec.seed,
+                         target::to_string(run.result->outcome), run.result->cause,
+                         has_log ? " (log " + run.result->stderr_log + ")" : "");
     }
+    if (r.work_root_is_temporary)
+      out += fmt::format("          their workdirs and logs are kept in {} (delete it when done)\n",
+                         r.work_root.string());
   }
   if (r.report.cancelled) out += "interrupted: run again with --resume to finish the rest\n";
   return out;

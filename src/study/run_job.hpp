@@ -41,6 +41,9 @@ struct RunJobResult {
   target::SequenceRef sequence;
   std::string target_kind;
   std::filesystem::path work_root;
+  // The workdirs went to a temporary folder (the storage is in memory): removed after the runs
+  // unless a run failed, whose logs the summary then points to.
+  bool work_root_is_temporary = false;
   ExecutorReport report;
   std::vector<RunRecord> runs;  // of this trial, in repeat order
   RunStatistics statistics;
