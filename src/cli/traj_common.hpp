@@ -5,10 +5,13 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include <cctype>
+#include <filesystem>
 #include <future>
 #include <optional>
 #include <string>
 
+#include "core/input_error.hpp"
 #include "traj/ape.hpp"
 #include "traj/trajectory_io.hpp"
 
@@ -44,12 +47,23 @@ inline void add_evaluation_options(CLI::App* sub, TrajPairOptions& o) {
                   "none, se3 (Umeyama), sim3 (with scale), scale (scale only, evo -s) or origin")
       ->capture_default_str();
   sub->add_option("--n-to-align", o.n_to_align,
-                  "align on the first N associated poses only (default: all)");
+                  "align on the first N associated poses only (default: all)")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            return value == "0" ? "must be 1 or more (leave it out to align on all poses)" : "";
+          },
+          ""));
   sub->add_option("--ref-times", o.ref_times, "KITTI reference: file of timestamps, one per pose");
   sub->add_option("--est-times", o.est_times, "KITTI estimate: file of timestamps, one per pose");
-  sub->add_option(
-      "--max-diff", o.max_diff,
-      "max timestamp difference for association, seconds (default: evo 0.01, tum 0.02)");
+  sub->add_option("--max-diff", o.max_diff,
+                  "max timestamp difference for association, seconds (default: evo 0.01, tum 0.02)")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            return !value.empty() && value.front() == '-'
+                       ? "must be 0 or more seconds, got '" + value + "'"
+                       : "";
+          },
+          ""));
   sub->add_option("--offset", o.offset, "seconds added to the estimate's timestamps")
       ->capture_default_str();
   sub->add_option("--assoc", o.assoc,
@@ -61,6 +75,16 @@ inline void add_evaluation_options(CLI::App* sub, TrajPairOptions& o) {
   sub->add_option(
       "--plot", o.plot,
       "write a top view of reference and aligned estimate coloured by error (.svg or .png)");
+}
+
+// A figure format is checked before any work, not after the table has been printed.
+inline void check_plot_file(const std::string& plot) {
+  if (plot.empty()) return;
+  std::string ext = std::filesystem::path(plot).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".svg" && ext != ".png")
+    throw InputError("--plot", 0,
+                     "'" + plot + "': unknown plot format; name the file .svg or .png");
 }
 
 struct TrajPair {

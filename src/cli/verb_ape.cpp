@@ -21,6 +21,7 @@ void add_ape(CLI::App& app, int& exit_code) {
   sub->callback([options, &exit_code] {
     namespace traj = slamtune::traj;
     const auto& o = *options;
+    slamtune::cli::check_plot_file(o.plot);
     traj::ApeOptions ape;
     ape.alignment = traj::parse_alignment(o.align, "--align");
     ape.n_to_align = o.n_to_align;

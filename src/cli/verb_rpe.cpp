@@ -34,6 +34,7 @@ void add_rpe(CLI::App& app, int& exit_code) {
   sub->callback([options, &exit_code] {
     namespace traj = slamtune::traj;
     const auto& o = options->pair;
+    slamtune::cli::check_plot_file(o.plot);
     traj::RpeOptions rpe;
     rpe.delta = options->delta;
     rpe.unit = traj::parse_delta_unit(options->unit, "--unit");

@@ -29,6 +29,10 @@ class BlockLineReader {
   // `block` bounds the memory; a smaller file gets a buffer of its own size.
   explicit BlockLineReader(const std::filesystem::path& file, std::size_t block = kBlockSize)
       : file_name_(file.string()) {
+    // fopen opens a folder too, and its first read fails with a bare "read error".
+    std::error_code folder_ec;
+    if (std::filesystem::is_directory(file, folder_ec))
+      throw InputError(file_name_, 0, "is a folder, not a trajectory file; name the file in it");
     handle_.reset(std::fopen(file_name_.c_str(), "rb"));
     if (!handle_) {
       throw InputError(
