@@ -95,6 +95,13 @@ void add_traj(CLI::App& app, int& exit_code) {
   convert->add_option("--times-out", o->times_out, "KITTI output: also write the stamps here");
   convert->callback([o, &exit_code] {
     const traj::Trajectory t = read_one(o->input, o->format, o->times);
+    // TUM lines start with a time stamp; a KITTI file has none, and inventing 0, 1, 2 s would
+    // make a file that associates wrongly with any real one.
+    if (!t.has_stamps() && traj::parse_format(o->to, "--to") == traj::TrajectoryFormat::tum)
+      throw slamtune::InputError(
+          o->input, 0,
+          "has no time stamps (KITTI poses), and TUM needs one per pose: give the sequence's "
+          "stamps with --times FILE (its times.txt)");
     write_as(t, o->output, o->to);
     if (!o->times_out.empty()) traj::write_times(t, o->times_out);
     exit_code = slamtune::kExitOk;
