@@ -1,5 +1,7 @@
 // slamtune synth: renders a synthetic rectified stereo sequence of a street with exact ground
 // truth, in the KITTI odometry layout (see docs/usage/synth.md).
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include <iostream>
@@ -56,12 +58,18 @@ const slamtune::cli::VerbRegistrar reg{
         options.trajectory = slamtune::synth::trajectory_kind_from_string(args->trajectory);
         options.textures_dir = args->textures;
         const bool quiet = args->quiet;
-        const auto summary =
-            slamtune::synth::generate_sequence(options, args->out, [quiet](int frame, int frames) {
+        // On a terminal one line redrawn in place; in a log (not a terminal) no '\r', only the
+        // last line.
+        const bool terminal = ::isatty(STDERR_FILENO) == 1;
+        const auto summary = slamtune::synth::generate_sequence(
+            options, args->out, [quiet, terminal](int frame, int frames) {
               if (quiet) return;
-              if (frame + 1 == frames || (frame + 1) % 10 == 0)
+              const bool last = frame + 1 == frames;
+              if (terminal && (last || (frame + 1) % 10 == 0))
                 std::cerr << fmt::format("\rslamtune synth: frame {}/{}", frame + 1, frames)
-                          << (frame + 1 == frames ? "\n" : "") << std::flush;
+                          << (last ? "\n" : "") << std::flush;
+              else if (!terminal && last)
+                std::cerr << fmt::format("slamtune synth: frame {}/{}\n", frame + 1, frames);
             });
         std::cout << fmt::format(
             "wrote {} stereo pairs ({}x{}, {:.1f} m of street, {} objects) to {} in {:.2f} s "

@@ -476,7 +476,16 @@ void Pipeline::run_train(const TrainStep& step) {
     }
   }
   std::size_t used_runs = 0;
-  double used_seconds = 0.0;
+  double used_seconds = 0.0;    // the runs' wall time / the batch: what a time budget counts
+  double summed_seconds = 0.0;  // the runs' wall time summed, as the report shows it
+  // Both times, each named: with runs in parallel they differ by the batch.
+  const auto time_text = [&] {
+    if (batch <= 1) return fmt::format("{:.0f} s of run time summed over the runs", summed_seconds);
+    return fmt::format(
+        "{:.0f} s of run time summed over the runs ({:.0f} s with {} in parallel, "
+        "as the time budget counts it)",
+        summed_seconds, used_seconds, batch);
+  };
   std::size_t trials = 0;
   // The optimiser's incumbent whenever it changes (config or mean), with the runs spent so far:
   // the anytime curve of what the step would hand out. Rebuilt in order on resume (the asks and
@@ -574,6 +583,7 @@ void Pipeline::run_train(const TrainStep& step) {
       for (const auto& run : runs) {
         ++used_runs;
         if (run.result) {
+          summed_seconds += run.result->wall_seconds;
           used_seconds +=
               run.result->wall_seconds / static_cast<double>(std::max<std::size_t>(batch, 1));
         }
@@ -617,14 +627,14 @@ void Pipeline::run_train(const TrainStep& step) {
     // Once per batch, not once per change: the list is the whole curve.
     if (incumbent_changed) storage_.set_study_value(study_, incumbents_key(step.name), incumbents);
     if (trials % std::max<std::size_t>(batch * 5, 10) < requests.size()) {
-      say(fmt::format("[{}] {} trials, {} runs, {:.0f} s of run time, incumbent {}\n", step.name,
-                      trials, used_runs, used_seconds, incumbent_text()));
+      say(fmt::format("[{}] {} trials, {} runs, {}, incumbent {}\n", step.name, trials, used_runs,
+                      time_text(), incumbent_text()));
     }
   }
   // Stored, so that a raised budget continues the step (continues_with_raised_budget).
   const bool budget_spent = !optimizer->finished() && step.budget.spent(used_runs, used_seconds);
-  say(fmt::format("[{}] finished: {} trials, {} runs, {:.0f} s of run time, incumbent {}{}\n",
-                  step.name, trials, used_runs, used_seconds, incumbent_text(),
+  say(fmt::format("[{}] finished: {} trials, {} runs, {}, incumbent {}{}\n", step.name, trials,
+                  used_runs, time_text(), incumbent_text(),
                   budget_spent ? " (budget spent)" : " (optimiser done)"));
   mark_done(step.name, {{"trials", trials},
                         {"runs", used_runs},

@@ -94,6 +94,12 @@ std::string sensitivity_text(const std::vector<ParameterInfluence>& influences) 
       "{:>4}  {:<{}}  {:>8} {:>4} {:>9} {:>7}  {:>19}  {:>6}  {:>8}  {}\n", "rank", "parameter", w,
       "rho", "sign", "p", "method", "95% bootstrap CI", "values", "rho_fail", "verdict");
   for (const auto& p : influences) {
+    if (!p.rho_defined()) {
+      out += fmt::format("{:>4}  {:<{}}  {:>8} {:>4} {:>9} {:>7}  {:>19}  {:>6}  {:>8}  {}{}\n",
+                         p.rank, p.parameter, w, "-", "-", "-", "-", "-", p.points.size(), "-",
+                         p.verdict(), p.selected ? "" : " (not in top k)");
+      continue;
+    }
     const char* sign = p.sign() > 0 ? "+" : (p.sign() < 0 ? "-" : "0");
     out += fmt::format(
         "{:>4}  {:<{}}  {:>8.5f} {:>4} {:>9.4g} {:>7}  [{:>8.4f}, {:>8.4f}]  {:>6}  {:>8.5f}  "
@@ -127,7 +133,12 @@ nlohmann::json sensitivity_json(const std::vector<ParameterInfluence>& influence
                    {"ci_level", p.interval.level},
                    {"significant", p.significant},
                    {"selected", p.selected},
+                   {"verdict", p.verdict()},
                    {"points", points}});
+    if (!p.rho_defined()) {
+      for (const char* key : {"rho", "abs_rho", "sign", "p_value", "ci_lower", "ci_upper"})
+        out.back()[key] = nullptr;
+    }
   }
   return out;
 }

@@ -15,6 +15,9 @@ std::string ParameterInfluence::verdict() const {
     return "fails at " + std::to_string(failing_values) + " of " + std::to_string(values.size()) +
            " values";
   }
+  if (!rho_defined())
+    return "rho undefined: " + std::to_string(points.size()) +
+           " values with an ATE (Spearman needs 3)";
   return significant ? "significant" : "not significant";
 }
 

@@ -64,6 +64,9 @@ struct ParameterInfluence {
   bool selected = false;  // within the top k
   std::size_t rank = 0;   // 1 = largest |rho|
   int sign() const { return test.rho > 0 ? 1 : (test.rho < 0 ? -1 : 0); }
+  // A rank correlation of fewer than 3 points says nothing (rho of 2 points is +-1 or 0 by
+  // construction, with no p-value): then it is undefined, and shown as such, not as 0.
+  bool rho_defined() const { return points.size() >= 3; }
   // "significant", "not significant", or "fails at 2 of 5 values" when a value failed: a
   // parameter that breaks the SLAM is sensitive whatever rho says.
   std::string verdict() const;

@@ -515,9 +515,10 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
     Section s{"Training", {}, {}, {}};
     s.figures.push_back(convergence_figure(file, results, {figures, true}));
     for (const auto& train : results.trains) {
-      s.paragraphs.push_back(fmt::format(
-          "{} ({}): {} trials, {} runs, {:.0f} s of run time{}.", train.name, train.optimizer,
-          train.trials.size(), train.runs, train.run_seconds, train.done ? "" : " (not finished)"));
+      s.paragraphs.push_back(
+          fmt::format("{} ({}): {} trials, {} runs, {:.0f} s of run time summed over the runs{}.",
+                      train.name, train.optimizer, train.trials.size(), train.runs,
+                      train.run_seconds, train.done ? "" : " (not finished)"));
       // The page shows the best trials first; the exports keep the optimiser's order.
       s.tables.push_back(best_trials_table(train, options.max_rows_in_page));
       if (train.trials.size() > options.max_rows_in_page) {
