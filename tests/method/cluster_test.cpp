@@ -183,7 +183,7 @@ TEST_F(Cluster, TwoWorkersRunAStudyTheDriverOnlyDrives) {
   int status = 0;
   const auto shown = run_command(kSlamtune + " study status " + study_file, &status);
   ASSERT_EQ(status, 0) << shown;
-  EXPECT_NE(shown.find("workers (2 in all)"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("worker processes (2 in all)"), std::string::npos) << shown;
   auto storage = study::open_storage(url);
   const auto workers = storage->list_workers(storage->find_study(name)->id, 100);
   ASSERT_EQ(workers.size(), 2u);
