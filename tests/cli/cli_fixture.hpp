@@ -84,6 +84,20 @@ class CliTest : public ::testing::Test {
     EXPECT_EQ(out.exit_code, 0) << out.text;
     return dir / name;
   }
+  // Five validation sequences val-1 .. val-5 (a race needs 5 at alpha 0.05 for one candidate:
+  // the sequence is its unit of evidence); returns their study-file entries "v1: val-1, ...".
+  std::string validation_sequences() const {
+    std::string entries;
+    for (int i = 1; i <= 5; ++i) {
+      const std::string name = "val-" + std::to_string(i);
+      sequence(name, 100 + i);
+      entries += i > 1 ? ", v" : "v";
+      entries += std::to_string(i);
+      entries += ": ";
+      entries += name;
+    }
+    return entries;
+  }
   // A command target running fake_slam in `mode` (good: every frame tracked with small noise).
   std::string fake_target(const std::string& executable, const std::string& mode = "good") const {
     return "kind: command\nexecutable: " + executable +

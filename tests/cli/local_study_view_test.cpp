@@ -42,21 +42,24 @@ using LocalStudyView = CliTest;
 
 TEST_F(LocalStudyView, StatusShowsOneProcessAndTheDashboardShowsTheAnswer) {
   sequence("train", 1);
-  sequence("val", 2);
+  const std::string validation = validation_sequences();
   sequence("test", 3);
   write_file(dir / "t.yaml", fake_target((kBin / "fake_slam").string()));
   // Every trained noise is at or above the default's 0.1: no candidate beats the default.
-  write_file(dir / "study.yaml",
-             "study: s\nworkers: 2\ntarget: t.yaml\n"
-             "sequences: {train: train, val: val, test: test}\nspace:\n"
-             "  noise: {type: float, min: 0.1, max: 0.6}\nsteps:\n"
-             "  - baseline: {sequences: [train, test], repeats: 2}\n"
-             "  - train: {sequences: [train], optimizer: {kind: random}, budget: {runs: 6},\n"
-             "            parameters: space}\n"
-             "  - select: {top: 1, fallback: best}\n"
-             "  - validate: {sequences: [val], candidates: 1, require_eq_4_1: false,\n"
-             "               repeats: 5}\n"
-             "  - test: {sequences: [test], repeats: 2}\n");
+  write_file(
+      dir / "study.yaml",
+      "study: s\nworkers: 2\ntarget: t.yaml\n"
+      "sequences: {train: train, test: test, " +
+          validation +
+          "}\nspace:\n"
+          "  noise: {type: float, min: 0.1, max: 0.6}\nsteps:\n"
+          "  - baseline: {sequences: [train, test], repeats: 2}\n"
+          "  - train: {sequences: [train], optimizer: {kind: random}, budget: {runs: 6},\n"
+          "            parameters: space}\n"
+          "  - select: {top: 1, fallback: best}\n"
+          "  - validate: {sequences: [v1, v2, v3, v4, v5], candidates: 1, require_eq_4_1: false,\n"
+          "               repeats: 2}\n"
+          "  - test: {sequences: [test], repeats: 2}\n");
   const auto run = slamtune("study run study.yaml");
   ASSERT_EQ(run.exit_code, 0) << run.text;
 

@@ -59,11 +59,12 @@ TEST_F(StudyChecks, ABaselineWhoseRunsAllFailedPrintsNoNumbers) {
 // unraced, so the new race would leave it stale. Refused, as a raised train budget is.
 TEST_F(StudyChecks, AValidateStepAddedBeforeAStoredTestIsRefusedNamingItsLine) {
   sequence("train", 1);
-  sequence("val", 2);
+  const std::string validation = validation_sequences();
   sequence("test", 3);
   write_file(dir / "t.yaml", fake_target((kBin / "fake_slam").string()));
   const std::string head =
-      "study: s\ntarget: t.yaml\nsequences: {train: train, val: val, test: test}\nspace:\n"
+      "study: s\ntarget: t.yaml\nsequences: {train: train, test: test, " + validation +
+      "}\nspace:\n"
       "  noise: {type: float, min: 0.01, max: 0.2}\nsteps:\n"
       "  - baseline: {sequences: [train, test], repeats: 2}\n"
       "  - train: {sequences: [train], optimizer: {kind: random}, budget: {runs: 2},\n"
@@ -73,8 +74,9 @@ TEST_F(StudyChecks, AValidateStepAddedBeforeAStoredTestIsRefusedNamingItsLine) {
   write_file(dir / "study.yaml", head + test);
   const auto first = slamtune("study run study.yaml");
   ASSERT_EQ(first.exit_code, 0) << first.text;
-  write_file(dir / "study.yaml",
-             head + "  - validate: {sequences: [val], candidates: 1, repeats: 5}\n" + test);
+  write_file(
+      dir / "study.yaml",
+      head + "  - validate: {sequences: [v1, v2, v3, v4, v5], candidates: 1, repeats: 2}\n" + test);
   const auto again = slamtune("study run study.yaml --resume");
   EXPECT_EQ(again.exit_code, 2) << again.text;
   EXPECT_TRUE(
