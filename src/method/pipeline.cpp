@@ -215,6 +215,45 @@ bool Pipeline::continues_with_raised_budget(const TrainStep& step, std::size_t i
   return true;
 }
 
+namespace {
+
+// What makes one ablation: stored with its target, compared when it is asked for again.
+nlohmann::json ablation_settings(const StudyFile& file, const AblationStep& step) {
+  return {{"to", step.to_recommended ? nlohmann::json("recommended") : to_json(step.to)},
+          {"sequences", ablation_sequences(file, step)},
+          {"repeats", step.repeats}};
+}
+
+}  // namespace
+
+void Pipeline::refuse_changed_ablation(const AblationStep& step) const {
+  const auto stored = storage_.study_value(study_, ablation_target_key(step.name));
+  // Ablations stored by an older slamtune kept no settings: nothing to compare.
+  if (!stored || !stored->contains("settings")) return;
+  const auto wanted = ablation_settings(file_, step);
+  if (stored->at("settings") == wanted) return;
+  throw InputError(file_.path.string(), step.line,
+                   fmt::format("ablation '{}' is stored with {}; {} would be another ablation: "
+                               "give it another name (slamtune ablation --name NAME)",
+                               step.name, stored->at("settings").dump(), wanted.dump()));
+}
+
+void Pipeline::refuse_validate_after_stored_tests(std::size_t index) const {
+  const auto& validate = std::get<ValidateStep>(file_.steps[index]);
+  std::vector<std::string> stale;
+  for (std::size_t i = index + 1; i < file_.steps.size(); ++i) {
+    if (std::holds_alternative<TestStep>(file_.steps[i]) && done(step_name(file_.steps[i])))
+      stale.push_back(step_name(file_.steps[i]));
+  }
+  if (stale.empty()) return;
+  throw InputError(
+      file_.path.string(), file_.step_lines[index],
+      fmt::format("validate '{}' is new, but {} stored results of the candidates before any race; "
+                  "a race now would leave those results stale: remove the validate step, or start "
+                  "a new study (another 'study:' name)",
+                  validate.name, fmt::join(stale, ", ")));
+}
+
 void Pipeline::run(const std::string& only) {
   bool matched = only.empty();
   for (std::size_t index = 0; index < file_.steps.size(); ++index) {
@@ -222,6 +261,9 @@ void Pipeline::run(const std::string& only) {
     const std::string name = step_name(step);
     if (!only.empty() && name != only) continue;
     matched = true;
+    if (const auto* ablation = std::get_if<AblationStep>(&step)) refuse_changed_ablation(*ablation);
+    if (std::holds_alternative<ValidateStep>(step) && !done(name))
+      refuse_validate_after_stored_tests(index);
     if (done(name)) {
       const auto* train = std::get_if<TrainStep>(&step);
       if (!train || !continues_with_raised_budget(*train, index)) {
@@ -257,10 +299,16 @@ void Pipeline::run_baseline(const BaselineStep& step) {
   nlohmann::json summary = nlohmann::json::object();
   for (const auto& [name, seq] : result.sequences) {
     const auto& s = seq.summary;
-    say(fmt::format(
-        "[baseline] {}: {} runs, {} failed, mean {:.5f}, std {:.5f}, CI [{:.5f}, {:.5f}]\n", name,
-        s.interval.runs, s.interval.failures, s.interval.mean, s.std_sample, s.interval.lower,
-        s.interval.upper));
+    if (s.interval.runs == 0) {
+      // No run gave an ATE: there is no mean, std or CI to print, not even zeros.
+      say(fmt::format("[baseline] {}: 0 runs, {} failed: no ATE, every default run failed\n", name,
+                      s.interval.failures));
+    } else {
+      say(fmt::format(
+          "[baseline] {}: {} runs, {} failed, mean {:.5f}, std {:.5f}, CI [{:.5f}, {:.5f}]\n", name,
+          s.interval.runs, s.interval.failures, s.interval.mean, s.std_sample, s.interval.lower,
+          s.interval.upper));
+    }
     if (s.interval.runs == 0) {
       throw InputError(file_.path.string(), 0,
                        fmt::format("every default run failed on '{}': no reference CI (see the "
@@ -428,7 +476,16 @@ void Pipeline::run_train(const TrainStep& step) {
     }
   }
   std::size_t used_runs = 0;
-  double used_seconds = 0.0;
+  double used_seconds = 0.0;    // the runs' wall time / the batch: what a time budget counts
+  double summed_seconds = 0.0;  // the runs' wall time summed, as the report shows it
+  // Both times, each named: with runs in parallel they differ by the batch.
+  const auto time_text = [&] {
+    if (batch <= 1) return fmt::format("{:.0f} s of run time summed over the runs", summed_seconds);
+    return fmt::format(
+        "{:.0f} s of run time summed over the runs ({:.0f} s with {} in parallel, "
+        "as the time budget counts it)",
+        summed_seconds, used_seconds, batch);
+  };
   std::size_t trials = 0;
   // The optimiser's incumbent whenever it changes (config or mean), with the runs spent so far:
   // the anytime curve of what the step would hand out. Rebuilt in order on resume (the asks and
@@ -526,6 +583,7 @@ void Pipeline::run_train(const TrainStep& step) {
       for (const auto& run : runs) {
         ++used_runs;
         if (run.result) {
+          summed_seconds += run.result->wall_seconds;
           used_seconds +=
               run.result->wall_seconds / static_cast<double>(std::max<std::size_t>(batch, 1));
         }
@@ -569,14 +627,14 @@ void Pipeline::run_train(const TrainStep& step) {
     // Once per batch, not once per change: the list is the whole curve.
     if (incumbent_changed) storage_.set_study_value(study_, incumbents_key(step.name), incumbents);
     if (trials % std::max<std::size_t>(batch * 5, 10) < requests.size()) {
-      say(fmt::format("[{}] {} trials, {} runs, {:.0f} s of run time, incumbent {}\n", step.name,
-                      trials, used_runs, used_seconds, incumbent_text()));
+      say(fmt::format("[{}] {} trials, {} runs, {}, incumbent {}\n", step.name, trials, used_runs,
+                      time_text(), incumbent_text()));
     }
   }
   // Stored, so that a raised budget continues the step (continues_with_raised_budget).
   const bool budget_spent = !optimizer->finished() && step.budget.spent(used_runs, used_seconds);
-  say(fmt::format("[{}] finished: {} trials, {} runs, {:.0f} s of run time, incumbent {}{}\n",
-                  step.name, trials, used_runs, used_seconds, incumbent_text(),
+  say(fmt::format("[{}] finished: {} trials, {} runs, {}, incumbent {}{}\n", step.name, trials,
+                  used_runs, time_text(), incumbent_text(),
                   budget_spent ? " (budget spent)" : " (optimiser done)"));
   mark_done(step.name, {{"trials", trials},
                         {"runs", used_runs},
@@ -806,7 +864,9 @@ void Pipeline::run_ablation(const AblationStep& step) {
         value = static_cast<double>(std::get<std::int64_t>(value));
     }
     storage_.set_study_value(study_, ablation_target_key(step.name),
-                             {{"config", to_json(target)}, {"from", from}});
+                             {{"config", to_json(target)},
+                              {"from", from},
+                              {"settings", ablation_settings(file_, step)}});
   }
   const auto sequences = ablation_sequences(file_, step);
   say(fmt::format("[{}] greedy path from the default on {}, {} seeds each\n", step.name,
@@ -831,6 +891,14 @@ void Pipeline::run_ablation(const AblationStep& step) {
   const auto& path = *result.path;
   for (std::size_t i = 0; i < path.stages.size(); ++i) {
     const auto& stage = path.stages[i];
+    if (!std::isfinite(stage.mean_ate)) {
+      // Failed runs are outcomes, never numbers: no mean, gain or p-value for this config.
+      say(fmt::format(
+          "[{}] stage {}: {}={} (of {} tried): every run of this config failed, no "
+          "ATE\n",
+          step.name, i + 1, stage.parameter, slamtune::to_string(stage.value), stage.candidates));
+      continue;
+    }
     say(fmt::format(
         "[{}] stage {}: {}={} (of {} tried, {} raced out), mean ATE {:.5f}, gain {:+.1f} %, "
         "Holm p {:.3g}{}\n",
@@ -846,7 +914,15 @@ void Pipeline::run_ablation(const AblationStep& step) {
                     path.without_passengers_mean_ate.value_or(0.0),
                     path.without_passengers_vs_target->reduction_percent));
   }
-  mark_done(step.name, {{"stages", path.stages.size()}});
+  const bool target_fails = !path.stages.empty() && !std::isfinite(path.stages.back().mean_ate);
+  if (target_fails) {
+    target_config_failed_ = true;
+    say(
+        fmt::format("[{}] the target config {} fails: every run of it failed, so there is no "
+                    "gain to ablate (see the runs' causes with 'slamtune study status')\n",
+                    step.name, config_key(path.target)));
+  }
+  mark_done(step.name, {{"stages", path.stages.size()}, {"target_fails", target_fails}});
 }
 
 void Pipeline::run_test(const TestStep& step) {

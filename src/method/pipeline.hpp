@@ -58,6 +58,9 @@ class Pipeline {
   study::StudyId study_id() const { return study_; }
   // Every step in file order, or only the step named `only` (its earlier steps must be done).
   void run(const std::string& only = "");
+  // True when a step's answer is that its config fails (an ablation whose target config
+  // failed every run): the verb then exits 1, as `run` does when no run succeeded.
+  bool found_failing_config() const { return target_config_failed_; }
 
  private:
   void run_baseline(const BaselineStep& step);
@@ -87,6 +90,12 @@ class Pipeline {
   // step continues (its trials replay, then new ones run). Throws InputError when a later
   // select or test step was stored from the shorter training.
   bool continues_with_raised_budget(const TrainStep& step, std::size_t index) const;
+  // A stored ablation asked for again with another target, sequences or seeds would print the
+  // old answer as the new one: InputError asking for another step name.
+  void refuse_changed_ablation(const AblationStep& step) const;
+  // A validate step added to a study whose later test steps are stored would race candidates
+  // those tests did not get: InputError naming the validate step's line.
+  void refuse_validate_after_stored_tests(std::size_t index) const;
   SearchSpace train_space(const TrainStep& step) const;
   // `parameter` narrowed to the swept values at which no sensitivity run failed, when the
   // sensitivity step says drop_failing_values (logged); else unchanged.
@@ -102,6 +111,7 @@ class Pipeline {
   RunExecutor& executor_;
   std::ostream& log_;
   study::StudyId study_ = 0;
+  bool target_config_failed_ = false;
 };
 
 // The parameters the sensitivity step sweeps: its list, or the whole space (plus the placebo).

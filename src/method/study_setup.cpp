@@ -7,10 +7,13 @@
 
 #include "core/input_error.hpp"
 #include "core/parameter_listing.hpp"
+#include "core/random.hpp"
 #include "dataset/frame_range.hpp"
 #include "dataset/stereo_sequence.hpp"
+#include "optim/factory.hpp"
 #include "target/process.hpp"
 #include "target/settings_writer.hpp"
+#include "target/startable_program.hpp"
 
 #include <stdlib.h>
 #include <nlohmann/json.hpp>
@@ -78,6 +81,13 @@ ParameterListing stvo_listing(const std::string& executable) {
   return parse_parameter_listing(json, source);
 }
 
+// The sensitivity step's placebo (a control, never tuned); "" without one.
+std::string placebo_name(const StudyFile& file) {
+  for (const auto& step : file.steps)
+    if (const auto* sensitivity = std::get_if<SensitivityStep>(&step)) return sensitivity->placebo;
+  return "";
+}
+
 }  // namespace
 
 PreparedStudy prepare_study(const StudyFile& file, const PathMap& paths) {
@@ -95,7 +105,8 @@ PreparedStudy prepare_study(const StudyFile& file, const PathMap& paths) {
     spec.parameters = stvo_listing(spec.executable);
   }
   const ParameterListing* listing = spec.parameters ? &*spec.parameters : nullptr;
-  prepared.setup.space = search_space_from_yaml(file.space, file.path.string(), listing);
+  if (file.space.IsMap())
+    prepared.setup.space = search_space_from_yaml(file.space, file.path.string(), listing);
 
   for (std::size_t i = 0; i < file.steps.size(); ++i) {
     const auto* sensitivity = std::get_if<SensitivityStep>(&file.steps[i]);
@@ -120,12 +131,25 @@ PreparedStudy prepare_study(const StudyFile& file, const PathMap& paths) {
   for (std::size_t i = 0; i < file.steps.size(); ++i) {
     const auto* train = std::get_if<TrainStep>(&file.steps[i]);
     if (!train) continue;
+    SearchSpace tuned;
     for (const auto& name : train->parameters) {
-      if (!prepared.setup.space.find(name)) {
+      const auto* parameter = prepared.setup.space.find(name);
+      if (!parameter) {
         throw InputError(file.path.string(), file.step_lines[i],
                          fmt::format("train parameter '{}' is not in 'space:'", name));
       }
+      tuned.add(*parameter);
     }
+    if (train->parameters.empty()) {
+      for (const auto& parameter : prepared.setup.space.parameters())
+        if (parameter.name() != placebo_name(file)) tuned.add(parameter);
+    }
+    // The optimiser is built once now and dropped: an unknown kind or key, or a setting it
+    // refuses, is reported before the baseline's first run, not after hours of baseline runs.
+    // The train step builds it again on the space it then tunes (the sensitivity's top k).
+    if (tuned.size() > 0)
+      (void)optim::make_optimizer(train->optimizer, file.path.string(), tuned,
+                                  derive_seed(file.seed, 7));
   }
 
   // Every sequence a step uses is opened now; each needs ground truth (every step scores ATE).
@@ -164,8 +188,21 @@ PreparedStudy prepare_study(const StudyFile& file, const PathMap& paths) {
                                             ref.end_frame, ref.total_frames};
     prepared.sequences.emplace(entry.name, std::move(ref));
   }
+  prepared.target_spec = spec;
   prepared.target = target::make_target(std::move(spec));
   return prepared;
+}
+
+void require_startable_target(const StudyFile& file, const PreparedStudy& prepared) {
+  if (file.target_source != file.path.string()) {
+    target::require_startable_program(prepared.target_spec, file.target_source,
+                                      prepared.target_spec.executable_line);
+    return;
+  }
+  // An inline target was re-emitted for parsing: name the study file's own line.
+  const auto executable = file.target["executable"];
+  target::require_startable_program(prepared.target_spec, file.path.string(),
+                                    line_of(executable ? executable : file.target));
 }
 
 study::RunContext resolve_run(const PreparedStudy& prepared, const study::RunRecord& run,

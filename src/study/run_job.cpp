@@ -8,6 +8,7 @@
 #include "core/parse_number.hpp"
 #include "core/random.hpp"
 #include "dataset/stereo_sequence.hpp"
+#include "target/startable_program.hpp"
 #include "traj/alignment.hpp"
 
 namespace slamtune::study {
@@ -41,12 +42,27 @@ std::pair<std::string, ParamValue> parse_assignment(const std::string& text,
   const ParameterInfo* info = listing ? listing->find(name) : nullptr;
   if (listing && !info) throw InputError(option, 0, "the target has no parameter '" + name + "'");
   if (!info) return {name, infer_value(value)};
+  // A value the target does not accept would only fail every run (stored as crashed, the
+  // reason in a log); the listing's bounds refuse it here, as a study's space: entries are.
+  const auto within_range = [&](double number) {
+    if ((info->min && number < *info->min) || (info->max && number > *info->max))
+      throw InputError(option, 0,
+                       fmt::format("{}={} is outside the range the target accepts, [{}, {}]", name,
+                                   value, info->min ? fmt::format("{}", *info->min) : "-inf",
+                                   info->max ? fmt::format("{}", *info->max) : "inf"));
+  };
   switch (info->type) {
     case ParamType::kInt:
-      if (const auto i = parse_int64(value)) return {name, *i};
+      if (const auto i = parse_int64(value)) {
+        within_range(static_cast<double>(*i));
+        return {name, *i};
+      }
       throw InputError(option, 0, "'" + name + "' is an integer parameter; got '" + value + "'");
     case ParamType::kFloat:
-      if (const auto d = parse_finite_double(value)) return {name, *d};
+      if (const auto d = parse_finite_double(value)) {
+        within_range(*d);
+        return {name, *d};
+      }
       throw InputError(option, 0, "'" + name + "' is a number parameter; got '" + value + "'");
     case ParamType::kBool:
       if (value == "true" || value == "1") return {name, true};
@@ -63,7 +79,13 @@ std::pair<std::string, ParamValue> parse_assignment(const std::string& text,
 
 RunJobResult run_job(const RunJobOptions& options) {
   if (options.repeats < 1) throw InputError("--repeats", 0, "must be at least 1");
-  const target::TargetSpec spec = target::load_target_spec(options.target_file);
+  target::TargetSpec spec = target::load_target_spec(options.target_file);
+  target::require_startable_program(spec, spec.source.string(), spec.executable_line);
+  if (!spec.parameters && spec.kind == target::TargetKind::stvo && !options.assignments.empty()) {
+    // stvo lists its own parameters: asked once, so that --set is checked before any run.
+    spec.parameters = target::import_parameter_listing(
+        spec.executable, {"--print-params", "--json"}, spec.source.string());
+  }
   const auto target = target::make_target(spec);
   Config config;
   for (const auto& assignment : options.assignments) {
@@ -130,6 +152,16 @@ RunJobResult run_job(const RunJobOptions& options) {
       });
   for (const RunId id : ids) result.runs.push_back(storage->run(id));
   result.statistics = summarize_runs(result.runs, 0.95, options.interval);
+  // Nothing of an in-memory study outlives the process: its temporary workdirs go with it,
+  // unless a failed run's logs are worth reading (the summary names them and the folder).
+  result.work_root_is_temporary =
+      options.work_root.empty() &&
+      executor_options.work_root.string().starts_with(
+          (std::filesystem::temp_directory_path() / "slamtune-run-").string());
+  if (result.work_root_is_temporary && result.statistics.failed == 0 && !result.report.cancelled) {
+    std::error_code ec;
+    std::filesystem::remove_all(result.work_root, ec);
+  }
   return result;
 }
 
@@ -216,10 +248,17 @@ std::string format_summary(const RunJobResult& r) {
         out += "          ... (--json lists all)\n";
         break;
       }
-      out += fmt::format("          repeat {} seed {}: {} - {} (log {})\n", run.spec.repeat,
-                         run.spec.seed, target::to_string(run.result->outcome), run.result->cause,
-                         run.result->stderr_log);
+      // A run that never started wrote no log: name none that does not exist.
+      std::error_code ec;
+      const bool has_log =
+          !run.result->stderr_log.empty() && std::filesystem::exists(run.result->stderr_log, ec);
+      out += fmt::format("          repeat {} seed {}: {} - {}{}\n", run.spec.repeat, run.spec.seed,
+                         target::to_string(run.result->outcome), run.result->cause,
+                         has_log ? " (log " + run.result->stderr_log + ")" : "");
     }
+    if (r.work_root_is_temporary)
+      out += fmt::format("          their workdirs and logs are kept in {} (delete it when done)\n",
+                         r.work_root.string());
   }
   if (r.report.cancelled) out += "interrupted: run again with --resume to finish the rest\n";
   return out;
