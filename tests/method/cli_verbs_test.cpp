@@ -173,7 +173,10 @@ class CliStudy : public CliVerbs {
     if (IsSkipped()) return;
     const std::string fake = std::string(SLAMTUNE_BINARY_DIR) + "/bin/fake_slam";
     if (!std::filesystem::exists(fake)) GTEST_SKIP() << "no " << fake;
-    dir = std::filesystem::path(SLAMTUNE_BINARY_DIR) / "test-scratch" / "method" / "cli-study";
+    // A folder per test: ctest runs the tests of this fixture in parallel.
+    dir = std::filesystem::path(SLAMTUNE_BINARY_DIR) / "test-scratch" / "method" /
+          (std::string("cli-study-") +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     int seed = 21;
