@@ -36,7 +36,9 @@ const slamtune::cli::VerbRegistrar reg{
                       "started elsewhere), slurm (a job array of workers)")
           ->check(CLI::IsMember({"local", "workers", "slurm"}))
           ->capture_default_str();
-      run->add_option("--workers", args->run.workers, "slurm: worker tasks kept alive")
+      run->add_option("--workers", args->run.workers,
+                      "workers, slurm: how many workers run the runs (slurm: the tasks kept "
+                      "alive); the driver keeps at least that many runs queued")
           ->check(CLI::PositiveNumber)
           ->capture_default_str();
       run->add_option("--sbatch-args", args->run.sbatch_args,

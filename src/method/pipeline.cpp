@@ -453,9 +453,11 @@ void Pipeline::run_train(const TrainStep& step) {
       optim::make_optimizer(step.optimizer, file_.path.string(), space, derive_seed(file_.seed, 7));
   // The batch (how many trials are asked at once) shapes some optimisers' order (Hyperband
   // starts brackets as workers free up), so it is fixed when the step first starts; a resumed
-  // step replays the same asks even with another worker count.
+  // step replays the same asks even with another worker count. External workers (Slurm tasks,
+  // `slamtune worker`s) are counted too: a file without `workers:` must not queue one trial at
+  // a time for a cluster.
   const std::string batch_key = "batch:" + step.name;
-  std::size_t batch = file_.workers;
+  std::size_t batch = std::max(file_.workers, executor_.slots(study_));
   if (const auto stored = storage_.study_value(study_, batch_key)) {
     batch = stored->get<std::size_t>();
   } else {

@@ -35,6 +35,10 @@ class RunExecutor {
   // Runs every queued run of the trials of `step` and returns when none is left. Returns false
   // when it was cancelled (Ctrl-C): the pipeline then stops where it is.
   virtual bool execute(study::StudyId study, const std::string& step) = 0;
+  // How many runs it can have going at once (all workers' slots), 0 when that is the study
+  // file's `workers:`. A train step asks at least this many trials at once, so that no slot
+  // waits while another runs the only queued trial.
+  virtual std::size_t slots(study::StudyId /*study*/) { return 0; }
 };
 
 struct PipelineSetup {

@@ -90,9 +90,10 @@ int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log)
     executor = std::make_unique<ProcessRunExecutor>(*storage, prepared, executor_options);
     who_runs = fmt::format("{} parallel runs", file.workers);
   } else if (options.executor == "workers" || options.executor == "slurm") {
+    if (options.workers < 1) throw InputError("--workers", 0, "must be at least 1");
     WorkerPoolOptions pool;
+    pool.workers = options.workers;
     if (options.executor == "slurm") {
-      if (options.workers < 1) throw InputError("--workers", 0, "must be at least 1");
       if (storage->url().starts_with("sqlite:")) {
         log << "warning: SQLite storage is safe only when every worker runs on this machine; "
                "on a cluster use postgresql://USER@HOST:PORT/DB\n";
@@ -102,7 +103,6 @@ int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log)
       slurm.log_dir = executor_options.work_root / "slurm";
       slurm.sbatch_args = study::split_arguments(options.sbatch_args);
       pool.slurm = slurm;
-      pool.workers = options.workers;
       pool.command = {self_executable(), "worker",
                       "--storage",       storage_url(file, options.storage),
                       "--study",         file.name,
@@ -112,7 +112,7 @@ int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log)
       who_runs =
           fmt::format("{} Slurm workers (output in {})", options.workers, slurm.log_dir.string());
     } else {
-      who_runs = "external workers";
+      who_runs = fmt::format("external workers (runs queued for {} at least)", options.workers);
     }
     executor = std::make_unique<WorkerPoolExecutor>(*storage, pool, log);
   } else {

@@ -58,6 +58,16 @@ void WorkerPoolExecutor::keep_slurm_workers(study::StudyId study, std::int64_t q
        << std::flush;
 }
 
+std::size_t WorkerPoolExecutor::slots(study::StudyId study) {
+  const auto asked = static_cast<std::size_t>(std::max(options_.workers, 1)) *
+                     static_cast<std::size_t>(std::max(options_.jobs_per_worker, 1));
+  // A worker row does not say how many slots it has: each working one counts as one.
+  std::size_t working = 0;
+  for (const auto& worker : storage_.list_workers(study, 10 * options_.workers + 100))
+    if (!worker.stopped_at) ++working;
+  return std::max(asked, working);
+}
+
 bool WorkerPoolExecutor::execute(study::StudyId study, const std::string& step) {
   const auto& cancel = study::interrupt_flag();
   auto next_status = std::chrono::steady_clock::now();

@@ -29,7 +29,10 @@ struct WorkerPoolOptions {
   std::chrono::seconds status_every{10};  // a progress line this often
   // Slurm only (none: external workers started by the user).
   std::optional<study::SlurmArrayOptions> slurm;
-  int workers = 2;                   // array tasks kept alive while runs remain
+  // Slurm: array tasks kept alive while runs remain. Both: with `jobs_per_worker`, the run
+  // slots the driver keeps queued for (a train step asks that many trials at once).
+  int workers = 2;
+  int jobs_per_worker = 1;
   std::vector<std::string> command;  // the worker's argv (slamtune worker --storage ...)
   int max_resubmits = 0;             // 0: 10 x workers tasks in all, then fail
 };
@@ -39,6 +42,8 @@ class WorkerPoolExecutor : public RunExecutor {
   WorkerPoolExecutor(study::Storage& storage, WorkerPoolOptions options, std::ostream& log);
   ~WorkerPoolExecutor() override;
   bool execute(study::StudyId study, const std::string& step) override;
+  // The asked slots, or those of the workers registered and working now if they are more.
+  std::size_t slots(study::StudyId study) override;
 
  private:
   void keep_slurm_workers(study::StudyId study, std::int64_t queued);

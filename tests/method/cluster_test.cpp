@@ -152,9 +152,37 @@ steps:
     study_file = (dir / "study.yaml").string();
   }
 
-  std::string worker_args(double idle_exit = 4) const {
-    return "worker --storage " + url + " --study " + name + " --jobs 2 --idle-exit " +
-           std::to_string(idle_exit) + " --work " + (dir / "runs").string();
+  // The study file without its `workers: 2` line: the driver then learns the parallelism from
+  // the executor alone (--workers, the workers that registered).
+  void drop_workers_line() {
+    std::string text = read_file(study_file);
+    const auto line = text.find("workers: 2\n");
+    ASSERT_NE(line, std::string::npos);
+    text.erase(line, std::string("workers: 2\n").size());
+    std::ofstream(study_file) << text;
+  }
+
+  // Two train runs of different workers that were running at the same moment.
+  bool train_runs_overlap() const {
+    auto storage = study::open_storage(url);
+    const auto info = storage->find_study(name);
+    if (!info) return false;
+    std::map<study::TrialId, bool> train;
+    for (const auto& trial : storage->list_trials(info->id)) train[trial.id] = trial.step == "rs";
+    std::vector<study::RunRecord> runs;
+    for (auto& run : storage->list_runs(info->id))
+      if (train[run.trial] && run.state == study::RunState::finished) runs.push_back(run);
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      for (std::size_t j = i + 1; j < runs.size(); ++j)
+        if (runs[i].worker != runs[j].worker && runs[i].started_at < runs[j].finished_at &&
+            runs[j].started_at < runs[i].finished_at)
+          return true;
+    return false;
+  }
+
+  std::string worker_args(double idle_exit = 4, int jobs = 2) const {
+    return "worker --storage " + url + " --study " + name + " --jobs " + std::to_string(jobs) +
+           " --idle-exit " + std::to_string(idle_exit) + " --work " + (dir / "runs").string();
   }
 
   std::filesystem::path dir;
@@ -189,6 +217,25 @@ TEST_F(Cluster, TwoWorkersRunAStudyTheDriverOnlyDrives) {
   ASSERT_EQ(workers.size(), 2u);
   EXPECT_EQ(workers[0].finished + workers[1].finished, static_cast<std::int64_t>(kStudyRuns));
   for (const auto& w : workers) EXPECT_TRUE(w.stopped_at.has_value()) << "worker " << w.worker.id;
+}
+
+// A file without `workers:`: the driver still queues a train step's trials for both workers at
+// once (before, it asked one trial at a time and the workers took turns).
+TEST_F(Cluster, TwoWorkersRunTrainRunsAtOnceWithoutWorkersInTheFile) {
+  drop_workers_line();
+  const pid_t driver = start("study run " + study_file + " --executor workers --workers 2 " +
+                                 "--quiet --work " + (dir / "runs").string(),
+                             dir / "driver.log");
+  // One slot each: a worker with two would run both queued trials alone.
+  const pid_t a = start(worker_args(4, 1), dir / "worker-a.log");
+  const pid_t b = start(worker_args(4, 1), dir / "worker-b.log");
+  ASSERT_EQ(wait_exit(driver, std::chrono::seconds(240)), 0) << read_file(dir / "driver.log");
+  EXPECT_EQ(wait_exit(a, std::chrono::seconds(60)), 0) << read_file(dir / "worker-a.log");
+  EXPECT_EQ(wait_exit(b, std::chrono::seconds(60)), 0) << read_file(dir / "worker-b.log");
+  ExactlyOnce check(url, name);
+  check.check_final(kStudyRuns);
+  EXPECT_EQ(check.runs(), kStudyRuns);
+  EXPECT_TRUE(train_runs_overlap()) << read_file(dir / "driver.log");
 }
 
 TEST_F(Cluster, AWorkerKilledTenTimesLosesAndRepeatsNothing) {
@@ -296,6 +343,20 @@ TEST_F(SlurmCluster, ScancelOfOneWorkerMidRunLosesAndRepeatsNothing) {
   for (int i = 0; i < 50 && !tasks().empty(); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_TRUE(tasks().empty());
+}
+
+TEST_F(SlurmCluster, TwoTasksRunTrainRunsAtOnceWithoutWorkersInTheFile) {
+  drop_workers_line();
+  const pid_t driver = start("study run " + study_file +
+                                 " --executor slurm --workers 2 --worker-idle-exit 30 "
+                                 "--quiet --work " +
+                                 (dir / "runs").string(),
+                             dir / "driver.log");
+  ASSERT_EQ(wait_exit(driver, std::chrono::seconds(300)), 0) << read_file(dir / "driver.log");
+  ExactlyOnce check(url, name);
+  check.check_final(kStudyRuns);
+  EXPECT_EQ(check.runs(), kStudyRuns);
+  EXPECT_TRUE(train_runs_overlap()) << read_file(dir / "driver.log");
 }
 
 TEST_F(SlurmCluster, ScancelOfTheWholeArrayIsResubmittedAndLosesNothing) {
