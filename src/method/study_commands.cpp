@@ -10,6 +10,7 @@
 #include "method/worker_pool_executor.hpp"
 #include "method/worker_processes.hpp"
 #include "study/executor.hpp"
+#include "study/postgres_password.hpp"
 
 namespace slamtune::method {
 
@@ -102,9 +103,18 @@ int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log)
       slurm.job_name = "slamtune-" + file.name;
       slurm.log_dir = executor_options.work_root / "slurm";
       slurm.sbatch_args = study::split_arguments(options.sbatch_args);
+      // The password stays off the tasks' command lines (`ps` shows them to every user) and
+      // out of their world-readable scripts: a 0600 pgpass file beside the logs holds it.
+      const auto secret = study::separate_password(storage_url(file, options.storage));
+      if (secret.password) {
+        std::filesystem::create_directories(slurm.log_dir);
+        const auto pgpass = slurm.log_dir / "worker.pgpass";
+        study::write_private_file(pgpass, secret.pgpass_line + "\n");
+        slurm.environment.emplace_back("PGPASSFILE", pgpass.string());
+      }
       pool.slurm = slurm;
       pool.command = {self_executable(), "worker",
-                      "--storage",       storage_url(file, options.storage),
+                      "--storage",       secret.url,
                       "--study",         file.name,
                       "--work",          executor_options.work_root.string(),
                       "--idle-exit",     fmt::format("{}", options.worker_idle_exit),

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/input_error.hpp"
+#include "study/postgres_password.hpp"
 #include "target/process.hpp"
 
 namespace slamtune::study {
@@ -84,12 +85,12 @@ std::string SlurmArray::run(const std::vector<std::string>& argv, int* exit_code
 std::string SlurmArray::submit(int tasks, const std::vector<std::string>& command) {
   // A batch script of its own per submission: the user can read exactly what ran.
   const auto script = options_.log_dir / fmt::format("worker-{}.sbatch", scripts_++);
-  {
-    std::ofstream out(script);
-    out << "#!/bin/sh\n# Written by slamtune study run --executor slurm.\nexec";
-    for (const auto& word : command) out << ' ' << shell_quote(word);
-    out << '\n';
-  }
+  std::string text = "#!/bin/sh\n# Written by slamtune study run --executor slurm.\n";
+  for (const auto& [name, value] : options_.environment)
+    text += "export " + name + "=" + shell_quote(value) + "\n";
+  text += "exec";
+  for (const auto& word : command) text += ' ' + shell_quote(word);
+  write_private_file(script, text + '\n');
   std::vector<std::string> argv{"sbatch", "--parsable", fmt::format("--array=0-{}", tasks - 1),
                                 "--job-name=" + options_.job_name,
                                 "--output=" + (options_.log_dir / "slurm-%A_%a.out").string()};

@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace slamtune::study {
@@ -17,6 +18,9 @@ struct SlurmArrayOptions {
   std::string job_name = "slamtune";
   std::filesystem::path log_dir;         // batch scripts and the tasks' output: slurm-%A_%a.out
   std::vector<std::string> sbatch_args;  // passed to sbatch as they are (--partition, --time ...)
+  // Exported by the batch script before it starts the worker (PGPASSFILE), whatever sbatch's
+  // --export; the script is written at mode 0600.
+  std::vector<std::pair<std::string, std::string>> environment;
   std::chrono::seconds command_timeout{60};
 };
 

@@ -359,6 +359,64 @@ TEST_F(SlurmCluster, TwoTasksRunTrainRunsAtOnceWithoutWorkersInTheFile) {
   EXPECT_TRUE(train_runs_overlap()) << read_file(dir / "driver.log");
 }
 
+// Every process's command line, as `ps` shows it to any user of the machine.
+std::string all_command_lines() {
+  std::string out;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string pid = entry.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string line = read_file(entry.path() / "cmdline");
+    for (char& c : line)
+      if (c == '\0') c = ' ';
+    out += line + "\n";
+  }
+  return out;
+}
+
+// A URL with a password: the tasks connect without it on their command line, and no file of
+// the study's folders that holds it is readable by anyone but its owner.
+TEST_F(SlurmCluster, ThePasswordIsInNoWorkersArgvAndNoFileWiderThan0600) {
+  const std::string secret = "pw-" + name;
+  const auto at = url.find('@');
+  ASSERT_NE(at, std::string::npos);
+  const std::string with_password = url.substr(0, at) + ":" + secret + url.substr(at);
+  const pid_t driver = start("study run " + study_file + " --storage '" + with_password +
+                                 "' --executor slurm --workers 2 --worker-idle-exit 30 "
+                                 "--quiet --work " +
+                                 (dir / "runs").string(),
+                             dir / "driver.log");
+  ASSERT_TRUE(wait_for_running_tasks(2)) << read_file(dir / "driver.log");
+  bool saw_worker = false;
+  while (waitpid(driver, nullptr, WNOHANG) == 0) {
+    const std::string lines = all_command_lines();
+    saw_worker = saw_worker || lines.find(" worker --storage") != std::string::npos;
+    // The driver's own command line is the user's choice; only slamtune's children count.
+    std::istringstream each(lines);
+    for (std::string line; std::getline(each, line);) {
+      if (line.find("study run") != std::string::npos) continue;
+      ASSERT_EQ(line.find(secret), std::string::npos) << line;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  EXPECT_TRUE(saw_worker);
+  ExactlyOnce check(url, name);
+  check.check_final(kStudyRuns);
+  bool pgpass_found = false;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    if (read_file(entry.path()).find(secret) == std::string::npos) continue;
+    const auto perms = entry.status().permissions();
+    EXPECT_EQ(perms & (std::filesystem::perms::group_all | std::filesystem::perms::others_all),
+              std::filesystem::perms::none)
+        << entry.path() << " holds the password";
+    pgpass_found = pgpass_found || entry.path().filename() == "worker.pgpass";
+  }
+  EXPECT_TRUE(pgpass_found);
+  const std::string script = read_file(dir / "runs" / "slurm" / "worker-0.sbatch");
+  EXPECT_EQ(script.find(secret), std::string::npos) << script;
+  EXPECT_NE(script.find("PGPASSFILE"), std::string::npos) << script;
+}
+
 TEST_F(SlurmCluster, ScancelOfTheWholeArrayIsResubmittedAndLosesNothing) {
   const pid_t driver = start("study run " + study_file +
                                  " --executor slurm --workers 2 --worker-idle-exit 30 "
