@@ -11,7 +11,10 @@ namespace slamtune::method {
 WorkerPoolExecutor::WorkerPoolExecutor(study::Storage& storage, WorkerPoolOptions options,
                                        std::ostream& log)
     : storage_(storage), options_(std::move(options)), log_(log) {
-  if (options_.slurm) slurm_ = std::make_unique<study::SlurmArray>(*options_.slurm);
+  if (options_.slurm) {
+    slurm_ = std::make_unique<study::SlurmArray>(*options_.slurm);
+    slurm_->check(options_.workers, options_.command);
+  }
   if (options_.max_resubmits == 0) options_.max_resubmits = 10 * options_.workers;
 }
 

@@ -4,6 +4,7 @@
 #include <wordexp.h>
 
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -73,16 +74,30 @@ std::string SlurmArray::run(const std::vector<std::string>& argv, int* exit_code
   process.stderr_file = options_.log_dir / ".slurm-command.err";
   process.timeout = options_.command_timeout;
   const auto result = target::run_process(process);
-  std::ifstream out(process.stdout_file), err(process.stderr_file);
-  std::stringstream text;
-  text << out.rdbuf() << err.rdbuf();
+  // Each file is read on its own: streaming an empty rdbuf() sets the failbit, and sbatch's
+  // stdout is empty exactly when it refuses, so its reason (on stderr) was dropped.
+  const auto whole = [](const std::filesystem::path& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
   *exit_code = result.termination == target::Termination::exited ? result.exit_code : -1;
   if (result.termination == target::Termination::failed_to_start)
     return argv.front() + ": " + result.start_error;
-  return text.str();
+  return whole(process.stdout_file) + whole(process.stderr_file);
 }
 
-std::string SlurmArray::submit(int tasks, const std::vector<std::string>& command) {
+std::vector<std::string> SlurmArray::sbatch_argv(int tasks, const std::filesystem::path& script,
+                                                 bool test_only) const {
+  std::vector<std::string> argv{"sbatch", "--parsable", fmt::format("--array=0-{}", tasks - 1),
+                                "--job-name=" + options_.job_name,
+                                "--output=" + (options_.log_dir / "slurm-%A_%a.out").string()};
+  if (test_only) argv.push_back("--test-only");
+  argv.insert(argv.end(), options_.sbatch_args.begin(), options_.sbatch_args.end());
+  argv.push_back(script.string());
+  return argv;
+}
+
+std::filesystem::path SlurmArray::write_script(const std::vector<std::string>& command) {
   // A batch script of its own per submission: the user can read exactly what ran.
   const auto script = options_.log_dir / fmt::format("worker-{}.sbatch", scripts_++);
   std::string text = "#!/bin/sh\n# Written by slamtune study run --executor slurm.\n";
@@ -91,14 +106,32 @@ std::string SlurmArray::submit(int tasks, const std::vector<std::string>& comman
   text += "exec";
   for (const auto& word : command) text += ' ' + shell_quote(word);
   write_private_file(script, text + '\n');
-  std::vector<std::string> argv{"sbatch", "--parsable", fmt::format("--array=0-{}", tasks - 1),
-                                "--job-name=" + options_.job_name,
-                                "--output=" + (options_.log_dir / "slurm-%A_%a.out").string()};
-  argv.insert(argv.end(), options_.sbatch_args.begin(), options_.sbatch_args.end());
-  argv.push_back(script.string());
+  return script;
+}
+
+void SlurmArray::check(int tasks, const std::vector<std::string>& command) {
+  const auto script = options_.log_dir / "check.sbatch";
+  std::string text = "#!/bin/sh\nexec";
+  for (const auto& word : command) text += ' ' + shell_quote(word);
+  write_private_file(script, text + '\n');
   int code = 0;
-  const std::string out = trim(run(argv, &code));
-  if (code != 0) throw std::runtime_error("sbatch refused the workers: " + out);
+  const std::string out = trim(run(sbatch_argv(tasks, script, true), &code));
+  std::filesystem::remove(script);
+  if (code != 0)
+    throw InputError("--sbatch-args", 0,
+                     fmt::format("sbatch refuses the workers: {}; fix --sbatch-args (or "
+                                 "SLURM_CONF) and run again",
+                                 out.empty() ? fmt::format("exit code {}", code) : out));
+}
+
+std::string SlurmArray::submit(int tasks, const std::vector<std::string>& command) {
+  const auto script = write_script(command);
+  int code = 0;
+  const std::string out = trim(run(sbatch_argv(tasks, script, false), &code));
+  if (code != 0)
+    throw std::runtime_error(
+        "sbatch refused the workers: " + (out.empty() ? fmt::format("exit code {}", code) : out) +
+        "; the study is stored: run the same command with --resume once sbatch accepts them");
   // --parsable prints "JOBID" or "JOBID;CLUSTER".
   const std::string job = out.substr(0, out.find(';'));
   if (job.empty() || job.find_first_not_of("0123456789") != std::string::npos)

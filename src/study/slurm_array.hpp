@@ -39,6 +39,10 @@ class SlurmArray {
   // Submits `tasks` array tasks, each running `command` (argv, quoted for the batch shell).
   // Returns the job id; throws std::runtime_error with sbatch's own message when it refuses.
   std::string submit(int tasks, const std::vector<std::string>& command);
+  // Asks sbatch whether it would take such an array (--test-only: nothing is queued), so that
+  // a bad --sbatch-args or Slurm set-up fails before the study starts. Throws InputError with
+  // sbatch's reason.
+  void check(int tasks, const std::vector<std::string>& command);
   // Tasks of our jobs that squeue still lists (pending or running). A task that was listed (or
   // submitted) and is no longer is returned once by ended() instead.
   std::set<std::string> live();
@@ -49,6 +53,9 @@ class SlurmArray {
 
  private:
   std::string run(const std::vector<std::string>& argv, int* exit_code);
+  std::vector<std::string> sbatch_argv(int tasks, const std::filesystem::path& script,
+                                       bool test_only) const;
+  std::filesystem::path write_script(const std::vector<std::string>& command);
   void refresh();
 
   SlurmArrayOptions options_;

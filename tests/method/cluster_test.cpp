@@ -359,6 +359,23 @@ TEST_F(SlurmCluster, TwoTasksRunTrainRunsAtOnceWithoutWorkersInTheFile) {
   EXPECT_TRUE(train_runs_overlap()) << read_file(dir / "driver.log");
 }
 
+// sbatch's own reason reaches the user, before the study is stored (nothing to resume).
+TEST_F(SlurmCluster, ARefusedSbatchSaysWhyAndStartsNoStudy) {
+  for (const std::string& args :
+       {std::string("--partition=no-such-partition"), std::string("--no-such-option")}) {
+    int status = 0;
+    const std::string out = run_command(kSlamtune + " study run " + study_file +
+                                            " --executor slurm --workers 2 --sbatch-args '" + args +
+                                            "' --quiet --work " + (dir / "runs").string(),
+                                        &status);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << out;
+    EXPECT_NE(out.find(args.starts_with("--partition") ? "invalid partition" : "unrecognized"),
+              std::string::npos)
+        << out;
+    EXPECT_FALSE(study::open_storage(url)->find_study(name).has_value()) << out;
+  }
+}
+
 // Every process's command line, as `ps` shows it to any user of the machine.
 std::string all_command_lines() {
   std::string out;
