@@ -47,15 +47,19 @@ std::string workers_table(std::vector<study::WorkerRow> rows) {
   }
   std::string out = fmt::format(
       "\nworker processes ({} in all)\n{:>6} {:<20} {:>8} {:<12} {:>9} {:>7} "
-      "{:>14}  {:<8} {}\n",
+      "{:>14}  {:<14} {}\n",
       processes.size(), "id", "host", "pid", "job", "runs done", "running", "last heartbeat",
       "state", "batches");
   for (const auto* p : shown) {
     const auto& w = p->row;
-    out += fmt::format("{:>6} {:<20} {:>8} {:<12} {:>9} {:>7} {:>12.0f} s  {:<8} {}\n", w.worker.id,
-                       w.worker.host, w.worker.pid, w.worker.job_id.empty() ? "-" : w.worker.job_id,
-                       w.finished, w.running, std::max(0.0, now - w.worker.heartbeat_at),
-                       w.stopped_at ? "stopped" : "working", p->registrations);
+    out +=
+        fmt::format("{:>6} {:<20} {:>8} {:<12} {:>9} {:>7} {:>12.0f} s  {:<14} {}\n", w.worker.id,
+                    w.worker.host, w.worker.pid, w.worker.job_id.empty() ? "-" : w.worker.job_id,
+                    w.finished, w.running, std::max(0.0, now - w.worker.heartbeat_at),
+                    w.lost()       ? "stopped (lost)"
+                    : w.stopped_at ? "stopped"
+                                   : "working",
+                    p->registrations);
   }
   if (stopped > kStoppedShown)
     out += fmt::format("... and {} more stopped worker processes\n", stopped - kStoppedShown);

@@ -37,7 +37,7 @@ void WorkerPoolExecutor::keep_slurm_workers(study::StudyId study, std::int64_t q
     for (const auto& task : ended) {
       for (const auto& worker : workers) {
         if (worker.worker.job_id == task.task && !worker.stopped_at) {
-          storage_.unregister_worker(worker.worker.id);
+          storage_.mark_worker_lost(worker.worker.id);
           if (worker.running > 0)
             log_ << fmt::format("slurm: task {} ended{} holding {} run(s); re-queued\n", task.task,
                                 task.state.empty() ? "" : " (" + task.state + ")", worker.running)

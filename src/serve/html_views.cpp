@@ -311,13 +311,15 @@ std::string study_body(const Json& study, const std::string& figures_html, const
   } else {
     out +=
         "<div class=\"table-scroll\"><table><thead><tr><th>worker</th><th>host</th><th>pid</th>"
-        "<th>running</th><th>finished</th><th>heartbeat</th><th>stopped</th></tr></thead><tbody>";
+        "<th>job</th><th>running</th><th>finished</th><th>heartbeat</th><th>stopped</th></tr></"
+        "thead><tbody>";
     for (const auto& w : study["workers"]) {
-      out += "<tr>" + cell(w["id"]) + cell(w["host"]) + cell(w["pid"]) + cell(w["running"]) +
-             cell(w["finished"]) + "<td>" + time_text(w["heartbeat_at"].get<double>()) +
-             "</td><td>" +
+      const std::string job = w["job"].get<std::string>();
+      out += "<tr>" + cell(w["id"]) + cell(w["host"]) + cell(w["pid"]) + "<td>" +
+             esc(job.empty() ? "-" : job) + "</td>" + cell(w["running"]) + cell(w["finished"]) +
+             "<td>" + time_text(w["heartbeat_at"].get<double>()) + "</td><td>" +
              (w["stopped_at"].is_number() ? time_text(w["stopped_at"].get<double>()) : "-") +
-             "</td></tr>";
+             (w["lost"].get<bool>() ? " (lost)" : "") + "</td></tr>";
     }
     out += "</tbody></table></div>";
   }

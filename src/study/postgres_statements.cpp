@@ -62,7 +62,7 @@ std::string text_of(std::string_view name) {
   if (name == kFinish) return result_statement(kNow, true);
   if (name == kInterrupt) return result_statement("0", false);
   if (name == kHeartbeat)
-    return fmt::format("UPDATE workers SET heartbeat_at={} WHERE id=$1", kNow);
+    return fmt::format("UPDATE workers SET heartbeat_at={}, stopped_at=NULL WHERE id=$1", kNow);
   if (name == kTrialById)
     return fmt::format("SELECT {} FROM trials WHERE id=$1", postgres_rows::kTrialColumns);
   throw std::logic_error(fmt::format("no prepared statement is named '{}'", name));

@@ -615,6 +615,18 @@ void PostgresStorage::heartbeat(WorkerId worker) {
 void PostgresStorage::unregister_worker(WorkerId worker) {
   std::lock_guard lock(mutex_);
   transact<pqxx::nontransaction>("stopping a worker", [&](pqxx::transaction_base& tx, bool) {
+    // One clock reading for both: a stop at the last heartbeat is what tells it from a loss.
+    tx.exec_params(fmt::format("UPDATE workers SET stopped_at=t.now, heartbeat_at=t.now FROM "
+                               "(SELECT {} AS now) t WHERE id=$1 AND stopped_at IS NULL",
+                               kNow),
+                   worker);
+    return 0;
+  });
+}
+
+void PostgresStorage::mark_worker_lost(WorkerId worker) {
+  std::lock_guard lock(mutex_);
+  transact<pqxx::nontransaction>("marking a worker lost", [&](pqxx::transaction_base& tx, bool) {
     tx.exec_params(
         std::string("UPDATE workers SET stopped_at=coalesce(stopped_at, ") + kNow + ") WHERE id=$1",
         worker);
@@ -748,6 +760,10 @@ std::int64_t PostgresStorage::requeue_stale_runs(StudyId study, std::chrono::sec
       const RunHolder holder{text(row[1]), row[2].as<std::int64_t>(), text(row[3]),
                              row[4].as<bool>(), row[5].as<bool>()};
       if (!holder_is_dead(holder, host)) continue;
+      // Its runs go back, so it is no longer "working": stopped (lost) from now on.
+      tx.exec_params(std::string("UPDATE workers SET stopped_at=coalesce(stopped_at, ") + kNow +
+                         ") WHERE id=$1",
+                     row[0].as<std::int64_t>());
       requeued += tx.exec_params(
                         "UPDATE runs SET state='queued', worker_id=NULL, outcome=NULL, "
                         "claim_token=NULL WHERE study_id=$1 AND state='running' AND worker_id=$2",

@@ -630,7 +630,7 @@ WorkerInfo SqliteStorage::register_worker(StudyId study) {
 void SqliteStorage::heartbeat(WorkerId worker) {
   std::lock_guard lock(mutex_);
   WriteTransaction tx(db_);
-  Statement update(db_, "UPDATE workers SET heartbeat_at=? WHERE id=?");
+  Statement update(db_, "UPDATE workers SET heartbeat_at=?, stopped_at=NULL WHERE id=?");
   update.bind(1, now_unix()).bind(2, worker).run();
   tx.commit();
 }
@@ -638,7 +638,17 @@ void SqliteStorage::heartbeat(WorkerId worker) {
 void SqliteStorage::unregister_worker(WorkerId worker) {
   std::lock_guard lock(mutex_);
   WriteTransaction tx(db_);
-  Statement update(db_, "UPDATE workers SET stopped_at=? WHERE id=?");
+  Statement update(db_,
+                   "UPDATE workers SET stopped_at=?1, heartbeat_at=?1 WHERE id=?2 AND stopped_at "
+                   "IS NULL");
+  update.bind(1, now_unix()).bind(2, worker).run();
+  tx.commit();
+}
+
+void SqliteStorage::mark_worker_lost(WorkerId worker) {
+  std::lock_guard lock(mutex_);
+  WriteTransaction tx(db_);
+  Statement update(db_, "UPDATE workers SET stopped_at=coalesce(stopped_at, ?) WHERE id=?");
   update.bind(1, now_unix()).bind(2, worker).run();
   tx.commit();
 }
@@ -724,6 +734,12 @@ std::int64_t SqliteStorage::requeue_stale_runs(StudyId study, std::chrono::secon
     if (holder_is_dead(holder, host)) dead.insert(holders.int64(0));
   }
   std::int64_t requeued = 0;
+  // Their runs go back, so they are no longer "working": stopped (lost) from now on.
+  Statement mark_lost(db_, "UPDATE workers SET stopped_at=coalesce(stopped_at, ?) WHERE id=?");
+  for (const WorkerId worker : dead) {
+    mark_lost.reset();
+    mark_lost.bind(1, now_unix()).bind(2, worker).run();
+  }
   Statement requeue_running(db_,
                             "UPDATE runs SET state='queued', worker_id=NULL, outcome=NULL "
                             "WHERE study_id=? AND state='running' AND worker_id=?");

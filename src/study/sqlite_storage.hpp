@@ -48,6 +48,7 @@ class SqliteStorage final : public Storage {
   WorkerInfo register_worker(StudyId study) override;
   void heartbeat(WorkerId worker) override;
   void unregister_worker(WorkerId worker) override;
+  void mark_worker_lost(WorkerId worker) override;
   std::vector<RunRecord> claim_runs(StudyId study, WorkerId worker, std::size_t max_runs,
                                     std::optional<std::string> step) override;
   bool finish_run(RunId id, WorkerId worker, const RunResultRecord& result) override;

@@ -237,9 +237,12 @@ struct TrialPage {
 
 struct WorkerRow {
   WorkerInfo worker;
-  std::optional<double> stopped_at;  // set by unregister_worker()
+  std::optional<double> stopped_at;  // set by unregister_worker() or mark_worker_lost()
   std::int64_t running = 0;          // runs it holds now (state running)
   std::int64_t finished = 0;         // runs it finished
+  // Stopped without saying so: declared dead by the heartbeat rule or its batch job's end. A
+  // worker that stops itself stops at its last heartbeat; a lost one heartbeat before that.
+  bool lost() const { return stopped_at && *stopped_at > worker.heartbeat_at; }
 };
 
 class Storage {
@@ -316,10 +319,16 @@ class Storage {
   // --- work distribution
   virtual WorkerInfo register_worker(StudyId study) = 0;
   // Refreshes the worker's heartbeat (covers all runs it holds).
+  // A heartbeat also clears a stop mark: a worker declared lost that was only silent (a
+  // network blip) is working again, and its new claims must not count as a dead worker's.
   virtual void heartbeat(WorkerId worker) = 0;
-  // Marks the worker stopped: its held runs count as stale at the next requeue_stale_runs().
-  // Also how a driver declares dead a worker whose batch job ended (scancel, node failure).
+  // The worker stops itself (its last heartbeat is now): its held runs count as stale at the
+  // next requeue_stale_runs().
   virtual void unregister_worker(WorkerId worker) = 0;
+  // Marks stopped a worker that is dead without having said so (its batch job ended:
+  // scancel, node failure), keeping its last heartbeat. requeue_stale_runs() does the same for
+  // every worker whose runs it puts back.
+  virtual void mark_worker_lost(WorkerId worker) = 0;
   // Atomically moves the oldest queued run (of `step` if given) to running for `worker`. The
   // PostgreSQL backend takes the oldest after the last run this process claimed, so a run
   // queued again behind that one (a dead worker's) waits until too few are ahead, or 10 s

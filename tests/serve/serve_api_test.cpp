@@ -120,7 +120,10 @@ TEST_F(ServeApi, StudiesTrialsAndRunsAnswerWithTheStoredNumbers) {
   EXPECT_EQ(detail["outcomes"]["crashed"], 1);
   ASSERT_EQ(detail["failure_causes"].size(), 1u);
   EXPECT_EQ(detail["failure_causes"][0]["cause"], std::string("exit 3 ") + kScript);
-  EXPECT_EQ(detail["workers"].size(), 1u);
+  ASSERT_EQ(detail["workers"].size(), 1u);
+  // Not lost; its batch job is named, as in `study status`.
+  EXPECT_EQ(detail["workers"][0]["lost"], false);
+  EXPECT_EQ(detail["workers"][0]["job"], "");
   EXPECT_FALSE(detail["token"].get<std::string>().empty());
 
   const auto page = json("/api/studies/api/trials?sort=objective&order=asc&offset=1&limit=2");

@@ -369,6 +369,55 @@ TEST_P(StorageBackends, RunOfAKilledWorkerIsRequeuedAndItsLateResultRefused) {
   EXPECT_EQ(storage->requeue_stale_runs(study.id, std::chrono::seconds(3600)), 1);
 }
 
+// The worker whose runs the heartbeat rule put back is stopped (lost) from then on, not
+// "working" forever; one that stops itself is stopped, not lost; a lost one that heartbeats
+// again (it was only silent) is working again.
+TEST_P(StorageBackends, AWorkerWhoseRunsAreRequeuedIsMarkedStoppedAndLost) {
+  auto storage = open();
+  const auto study = storage->open_study("a");
+  const auto trial = storage->add_trial(study.id, TrialSpec{"", {}, "", {}});
+  storage->enqueue_runs(trial.id, repeats(3));
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    auto own = open_storage(url());
+    const auto worker = own->register_worker(study.id);
+    _exit(own->claim_run(study.id, worker.id) ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  const auto worker_row = [&](WorkerId id) {
+    for (const auto& row : storage->list_workers(study.id, 10))
+      if (row.worker.id == id) return row;
+    ADD_FAILURE() << "no worker " << id;
+    return WorkerRow{};
+  };
+  const WorkerId dead = storage->list_workers(study.id, 10).front().worker.id;
+  EXPECT_FALSE(worker_row(dead).stopped_at.has_value());
+  EXPECT_EQ(storage->requeue_stale_runs(study.id, std::chrono::seconds(3600)), 1);
+  EXPECT_TRUE(worker_row(dead).stopped_at.has_value());
+  EXPECT_TRUE(worker_row(dead).lost());
+
+  const auto me = storage->register_worker(study.id);
+  ASSERT_TRUE(storage->claim_run(study.id, me.id).has_value());
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // Silent past a stale limit of 0 s: its run goes back and it is lost...
+  EXPECT_EQ(storage->requeue_stale_runs(study.id, std::chrono::seconds(0)), 1);
+  EXPECT_TRUE(worker_row(me.id).lost());
+  // ... until it heartbeats again.
+  storage->heartbeat(me.id);
+  EXPECT_FALSE(worker_row(me.id).stopped_at.has_value());
+  storage->unregister_worker(me.id);
+  EXPECT_TRUE(worker_row(me.id).stopped_at.has_value());
+  EXPECT_FALSE(worker_row(me.id).lost());
+  // A batch job that ended: stopped, lost.
+  const auto other = storage->register_worker(study.id);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  storage->mark_worker_lost(other.id);
+  EXPECT_TRUE(worker_row(other.id).lost());
+}
+
 TEST_P(StorageBackends, TwoProcessesWritingAtOnceNeverSeeDatabaseLocked) {
   constexpr int kRuns = 300;
   StudyId study_id = 0;
