@@ -111,7 +111,9 @@ ExecutorReport Executor::drain(StudyId study, const RunResolver& resolve) {
   const bool bar = options_.progress == ProgressMode::bar ||
                    (options_.progress == ProgressMode::automatic && ::isatty(STDERR_FILENO));
   std::optional<Progress> progress;
-  if (options_.progress != ProgressMode::none) progress.emplace(bar, total);
+  // A worker that waits for more (idle_exit) serves a queue that grows: no total to count to.
+  if (options_.progress != ProgressMode::none)
+    progress.emplace(bar, options_.idle_exit ? Progress::kUnknownTotal : total);
 
   TrialCache trials(storage_);
   target::GroundTruthCache truths;
@@ -236,6 +238,7 @@ ExecutorReport Executor::drain(StudyId study, const RunResolver& resolve) {
         }
       }
       if (progress && stored) progress->run_finished(run, record);
+      if (progress && !stored) progress->run_refused(run, record);
       touch();
       --busy;
     }

@@ -33,9 +33,23 @@ void Progress::run_finished(const RunRecord& run, const RunResultRecord& result)
   if (const auto ate = result.ate_rmse()) what += fmt::format(" ate_rmse={:.6g}", *ate);
   if (!result.cause.empty() && result.outcome != target::Outcome::ok)
     what += " (" + result.cause + ")";
-  fmt::print(out_, "slamtune: run {}/{} id={} {} frames {}:{} seed={} repeat={}: {} [{:.2f} s]\n",
-             done_, total_, run.id, run.spec.sequence, run.spec.first_frame, run.spec.end_frame,
+  const std::string count =
+      total_ == kUnknownTotal ? fmt::format("{}", done_) : fmt::format("{}/{}", done_, total_);
+  fmt::print(out_, "slamtune: run {} id={} {} frames {}:{} seed={} repeat={}: {} [{:.2f} s]\n",
+             count, run.id, run.spec.sequence, run.spec.first_frame, run.spec.end_frame,
              run.spec.seed, run.spec.repeat, what, result.wall_seconds);
+  std::fflush(out_);
+}
+
+void Progress::run_refused(const RunRecord& run, const RunResultRecord& result) {
+  std::lock_guard lock(mutex_);
+  if (bar_ && drawn_) fmt::print(out_, "\n");
+  fmt::print(out_,
+             "slamtune: run id={} {} seed={} repeat={}: result refused ({} after {:.2f} s): "
+             "this worker lost its claim (silent past the heartbeat limit, or declared dead), "
+             "so the run went back to the queue and another attempt counts\n",
+             run.id, run.spec.sequence, run.spec.seed, run.spec.repeat,
+             target::to_string(result.outcome), result.wall_seconds);
   std::fflush(out_);
 }
 
@@ -48,7 +62,7 @@ void Progress::draw_bar_locked() {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0 ? static_cast<double>(done_) / elapsed : 0.0;
-  const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : NAN;
+  const double eta = rate > 0 && total_ >= 0 ? static_cast<double>(total_ - done_) / rate : NAN;
   constexpr int kWidth = 28;
   const int filled =
       total_ > 0 ? static_cast<int>(kWidth * std::min<std::int64_t>(done_, total_) / total_) : 0;

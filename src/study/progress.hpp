@@ -14,9 +14,15 @@ namespace slamtune::study {
 
 class Progress {
  public:
-  // `bar` true: redraw a bar; false: plain lines. `total` runs are expected in this drain.
+  // `bar` true: redraw a bar; false: plain lines. `total` runs are expected in this drain;
+  // kUnknownTotal for a worker, whose queue grows while it runs (lines then count without a
+  // total: "run 7", not "run 7/6").
+  static constexpr std::int64_t kUnknownTotal = -1;
   Progress(bool bar, std::int64_t total, std::FILE* out = stderr);
   void run_finished(const RunRecord& run, const RunResultRecord& result);
+  // A result storage refused: this worker had lost its claim (it was declared dead and the run
+  // went back to the queue), so another worker's result counts.
+  void run_refused(const RunRecord& run, const RunResultRecord& result);
   void redraw();  // refreshes the bar (rate and ETA move even when nothing finishes)
   void finish();
 
