@@ -121,8 +121,7 @@ int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log)
                       "--storage",       secret.url,
                       "--study",         file.name,
                       "--work",          executor_options.work_root.string(),
-                      "--idle-exit",     fmt::format("{}", options.worker_idle_exit),
-                      "--quiet"};
+                      "--idle-exit",     fmt::format("{}", options.worker_idle_exit)};
       who_runs =
           fmt::format("{} Slurm workers (output in {})", options.workers, slurm.log_dir.string());
     } else {

@@ -357,6 +357,16 @@ TEST_F(SlurmCluster, TwoTasksRunTrainRunsAtOnceWithoutWorkersInTheFile) {
   check.check_final(kStudyRuns);
   EXPECT_EQ(check.runs(), kStudyRuns);
   EXPECT_TRUE(train_runs_overlap()) << read_file(dir / "driver.log");
+  // The tasks' logs show the runs they did (the workers were started with --quiet before).
+  std::size_t logged = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "runs" / "slurm")) {
+    if (!entry.path().filename().string().starts_with("slurm-")) continue;
+    const std::string log = read_file(entry.path());
+    for (auto at = log.find("slamtune: run "); at != std::string::npos;
+         at = log.find("slamtune: run ", at + 1))
+      ++logged;
+  }
+  EXPECT_EQ(logged, kStudyRuns);
 }
 
 // sbatch's own reason reaches the user, before the study is stored (nothing to resume).
