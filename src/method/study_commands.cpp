@@ -98,6 +98,8 @@ int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log)
     if (options.workers < 1) throw InputError("--workers", 0, "must be at least 1");
     WorkerPoolOptions pool;
     pool.workers = options.workers;
+    pool.quiet = options.quiet_progress;
+    pool.study_name = file.name;
     if (options.executor == "slurm") {
       if (storage->url().starts_with("sqlite:")) {
         log << "warning: SQLite storage is safe only when every worker runs on this machine; "

@@ -73,7 +73,7 @@ std::size_t WorkerPoolExecutor::slots(study::StudyId study) {
 
 bool WorkerPoolExecutor::execute(study::StudyId study, const std::string& step) {
   const auto& cancel = study::interrupt_flag();
-  auto next_status = std::chrono::steady_clock::now();
+  if (!next_status_) next_status_ = std::chrono::steady_clock::now() + options_.status_every;
   auto poll = options_.poll_min;
   std::int64_t last_unfinished = -1;
   auto next_requeue = std::chrono::steady_clock::now();
@@ -102,13 +102,15 @@ bool WorkerPoolExecutor::execute(study::StudyId study, const std::string& step) 
       told_how_to_start_ = true;
       log_ << fmt::format(
                   "[{}] {} runs wait for workers: start some with 'slamtune worker "
-                  "--storage {} --study NAME' on machines that see the sequences\n",
-                  step, queued, storage_.url())
+                  "--storage {} --study {}' on machines that see the sequences\n",
+                  step, queued, storage_.url(),
+                  options_.study_name.empty() ? "NAME" : options_.study_name)
            << std::flush;
     }
-    if (std::chrono::steady_clock::now() >= next_status) {
-      log_ << fmt::format("[{}] {} running, {} queued\n", step, running, queued) << std::flush;
-      next_status = std::chrono::steady_clock::now() + options_.status_every;
+    if (std::chrono::steady_clock::now() >= *next_status_) {
+      if (!options_.quiet)
+        log_ << fmt::format("[{}] {} running, {} queued\n", step, running, queued) << std::flush;
+      next_status_ = std::chrono::steady_clock::now() + options_.status_every;
     }
     // Fast while runs are finishing, slower while nothing changes.
     poll = queued + running != last_unfinished ? options_.poll_min

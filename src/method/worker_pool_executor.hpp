@@ -26,7 +26,9 @@ struct WorkerPoolOptions {
   std::chrono::milliseconds poll_min{5};
   std::chrono::milliseconds poll_max{500};
   std::chrono::seconds stale_after{60};
-  std::chrono::seconds status_every{10};  // a progress line this often
+  std::chrono::seconds status_every{10};  // a progress line this often (the first after it)
+  bool quiet = false;                     // no progress lines (study run --quiet)
+  std::string study_name;                 // for the hint of how to start workers
   // Slurm only (none: external workers started by the user).
   std::optional<study::SlurmArrayOptions> slurm;
   // Slurm: array tasks kept alive while runs remain. Both: with `jobs_per_worker`, the run
@@ -53,6 +55,9 @@ class WorkerPoolExecutor : public RunExecutor {
   std::ostream& log_;
   std::unique_ptr<study::SlurmArray> slurm_;
   bool told_how_to_start_ = false;
+  // Kept across steps and batches: each train batch is an execute() of its own, and a line at
+  // the start of each said "0 running" before the workers had had a moment to claim.
+  std::optional<std::chrono::steady_clock::time_point> next_status_;
 };
 
 }  // namespace slamtune::method

@@ -217,6 +217,10 @@ TEST_F(Cluster, TwoWorkersRunAStudyTheDriverOnlyDrives) {
   ASSERT_EQ(workers.size(), 2u);
   EXPECT_EQ(workers[0].finished + workers[1].finished, static_cast<std::int64_t>(kStudyRuns));
   for (const auto& w : workers) EXPECT_TRUE(w.stopped_at.has_value()) << "worker " << w.worker.id;
+  // The hint names the study; --quiet keeps the driver's progress lines out of the log.
+  const std::string log = read_file(dir / "driver.log");
+  EXPECT_NE(log.find("--study " + name + "'"), std::string::npos) << log;
+  EXPECT_EQ(log.find(" running, "), std::string::npos) << log;
 }
 
 // A file without `workers:`: the driver still queues a train step's trials for both workers at
