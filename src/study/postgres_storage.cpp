@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "core/input_error.hpp"
+#include "study/postgres_connection_hint.hpp"
 #include "study/postgres_rows.hpp"
 #include "study/postgres_statements.hpp"
 #include "study/postgres_transact.hpp"
@@ -199,16 +200,7 @@ PostgresStorage::PostgresStorage(const std::string& url, PostgresOptions options
       }
     }
     while (!why.empty() && why.back() == ' ') why.pop_back();
-    std::string hint = "check the URL (postgresql://USER@HOST:PORT/DATABASE)";
-    if (why.find("refused") != std::string::npos || why.find("timeout") != std::string::npos)
-      hint =
-          "is the server running and listening there? (scripts/postgres-private.sh up DIR "
-          "starts one)";
-    else if (why.find("does not exist") != std::string::npos)
-      hint = "create it first (createdb), or name an existing database";
-    else if (why.find("authentication") != std::string::npos)
-      hint = "check the user and password (or ~/.pgpass)";
-    throw InputError(url_, 0, fmt::format("cannot connect: {}; {}", why, hint));
+    throw InputError(url_, 0, fmt::format("cannot connect: {}; {}", why, connection_hint(why)));
   }
   create_or_check_schema();
 }

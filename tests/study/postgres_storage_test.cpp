@@ -16,6 +16,7 @@
 #include "../target/fixture.hpp"
 #include "core/input_error.hpp"
 #include "postgres_server.hpp"
+#include "study/postgres_connection_hint.hpp"
 #include "study/postgres_statements.hpp"
 #include "study/postgres_storage.hpp"
 #include "study/storage.hpp"
@@ -49,6 +50,21 @@ std::string message_of(const std::string& url) {
   return "";
 }
 
+// The private test server trusts every local user, so the password cases are libpq's own
+// messages.
+TEST(PostgresStorage, AMissingOrWrongPasswordIsToldWhereToKeepIt) {
+  const auto missing = slamtune::study::connection_hint(
+      "connection to server at \"db\" (10.0.0.1), port 5432 failed: fe_sendauth: no password "
+      "supplied");
+  EXPECT_NE(missing.find(".pgpass"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("PGPASSWORD"), std::string::npos) << missing;
+  const auto wrong = slamtune::study::connection_hint(
+      "connection to server at \"db\", port 5432 failed: FATAL:  password authentication "
+      "failed for user \"me\"");
+  EXPECT_NE(wrong.find("check the user and password"), std::string::npos) << wrong;
+  EXPECT_NE(wrong.find(".pgpass"), std::string::npos) << wrong;
+}
+
 TEST(PostgresStorage, RefusesWhatIsNotAUsableSlamtuneDatabase) {
   const std::string base = PostgresServer::base_url();
   ASSERT_FALSE(base.empty());
@@ -57,7 +73,20 @@ TEST(PostgresStorage, RefusesWhatIsNotAUsableSlamtuneDatabase) {
   // Nobody listens on port 1.
   const auto refused = message_of("postgresql://slamtune@127.0.0.1:1/slamtune");
   EXPECT_NE(refused.find("cannot connect"), std::string::npos) << refused;
-  EXPECT_NE(refused.find("is the server running"), std::string::npos) << refused;
+  // The hint is said once: libpq asks "Is the server running ...?" itself.
+  std::string lower = refused;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto asked = lower.find("is the server running");
+  EXPECT_NE(asked, std::string::npos) << refused;
+  EXPECT_EQ(lower.find("is the server running", asked + 1), std::string::npos) << refused;
+  EXPECT_NE(refused.find("postgres-private.sh up"), std::string::npos) << refused;
+
+  // An unknown role is told to create a role, not a database.
+  const auto role =
+      message_of("postgresql://no_such_role@" + server.substr(server.find('@') + 1) + "slamtune");
+  EXPECT_NE(role.find("does not exist"), std::string::npos) << role;
+  EXPECT_NE(role.find("createuser"), std::string::npos) << role;
+  EXPECT_EQ(role.find("createdb"), std::string::npos) << role;
 
   const auto missing = message_of(server + "no_such_database");
   EXPECT_NE(missing.find("does not exist"), std::string::npos) << missing;
