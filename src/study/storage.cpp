@@ -154,7 +154,7 @@ std::unique_ptr<Storage> open_storage_read_only(std::string_view url) {
       throw InputError("--storage", 0, "'sqlite:' needs the path of an existing study file");
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
-      throw InputError(path, 0, "no such study file (a read-only open creates nothing)");
+      throw InputError(path, 0, "no such SQLite storage file (a read-only open creates nothing)");
     try {
       return std::make_unique<SqliteStorage>(path, sqlite::Access::read_only);
     } catch (const InputError&) {

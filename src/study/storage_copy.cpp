@@ -8,7 +8,7 @@
 
 namespace slamtune::study {
 
-CopyReport copy_studies(Storage& from, Storage& to, const std::optional<std::string>& name) {
+std::vector<StudyInfo> studies_to_copy(Storage& from, const std::optional<std::string>& name) {
   std::vector<StudyInfo> studies;
   if (name) {
     const auto found = from.find_study(*name);
@@ -24,6 +24,11 @@ CopyReport copy_studies(Storage& from, Storage& to, const std::optional<std::str
   } else {
     studies = from.list_studies();
   }
+  return studies;
+}
+
+CopyReport copy_studies(Storage& from, Storage& to, const std::optional<std::string>& name) {
+  const std::vector<StudyInfo> studies = studies_to_copy(from, name);
   // Every check before the first write: a half-copied set of studies helps nobody.
   for (const auto& study : studies) {
     if (const auto existing = to.find_study(study.name);

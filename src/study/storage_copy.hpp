@@ -21,6 +21,11 @@ struct CopyReport {
   std::int64_t requeued = 0;  // runs that were running or interrupted in the source
 };
 
+// The studies a copy takes: the named one (InputError when `from` lacks it, naming those it
+// holds), or all. Called before the destination is opened, so that a mistyped name does not
+// leave a new, empty SQLite file behind.
+std::vector<StudyInfo> studies_to_copy(Storage& from, const std::optional<std::string>& name);
+
 // Copies one study (or every study when `name` is empty). Throws InputError, before writing
 // anything, when a study is missing from `from` or already holds trials in `to`.
 CopyReport copy_studies(Storage& from, Storage& to, const std::optional<std::string>& name);
