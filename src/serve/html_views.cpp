@@ -3,6 +3,7 @@
 #include <fmt/chrono.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 
@@ -248,9 +249,13 @@ std::string studies_body(const Json& studies) {
       const auto name = s["name"].get<std::string>();
       std::string steps;
       for (const auto& step : s["steps"]) {
+        // Out of the runs the step will have, as the study page and the API count its progress
+        // (a running train step has stored only its current batch).
+        std::int64_t runs = step["runs"].get<std::int64_t>();
+        if (step["planned_runs"].is_number())
+          runs = std::max(runs, step["planned_runs"].get<std::int64_t>());
         steps += (steps.empty() ? "" : ", ") + step["step"].get<std::string>() + " " +
-                 std::to_string(step["finished"].get<std::int64_t>()) + "/" +
-                 std::to_string(step["runs"].get<std::int64_t>());
+                 std::to_string(step["finished"].get<std::int64_t>()) + "/" + std::to_string(runs);
       }
       const auto& runs = s["runs"];
       out += "<tr class=\"study\" data-name=\"" + esc(name) + "\"><td><a href=\"" +
