@@ -154,6 +154,9 @@ std::chrono::milliseconds parse_duration(std::string_view text, const std::strin
   if (!value || *value < 0)
     throw InputError(source, line,
                      "'" + std::string(text) + "' is not a duration; write e.g. 120s, 500ms, 2m");
+  // Beyond about 30,000 years a duration is a typo, and beyond 2^63 ms it has no value at all.
+  if (*value * factor > 1e15)
+    throw InputError(source, line, "'" + std::string(text) + "' is too long a duration");
   return std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(*value * factor)));
 }
 
@@ -180,6 +183,10 @@ std::uintmax_t parse_byte_size(std::string_view text, const std::string& source,
   if (!value || *value <= 0)
     throw InputError(source, line,
                      "'" + std::string(text) + "' is not a size; write e.g. 4GiB, 512MiB");
+  // Converting a double beyond the integer's range is undefined (found by the target-file fuzz
+  // harness under UBSan); no machine has an exbibyte to limit.
+  if (*value * factor >= 0x1p60)
+    throw InputError(source, line, "'" + std::string(text) + "' is too large a size");
   return static_cast<std::uintmax_t>(*value * factor);
 }
 

@@ -307,5 +307,14 @@ TEST(TargetSpecInput, AListWhereANameBelongsIsAnErrorNamingItsLine) {
   }
 }
 
+// A size or a duration too large for its integer is refused; the size's conversion was
+// undefined behaviour (found by the target-file fuzz harness under UBSan).
+TEST(TargetSpecInput, SizesAndDurationsTooLargeForTheirIntegersAreRefused) {
+  EXPECT_THROW(parse_byte_size("2.5e101GiB", "t.yaml", 3), InputError);
+  EXPECT_THROW(parse_duration("1e300s", "t.yaml", 3), InputError);
+  EXPECT_EQ(parse_byte_size("2GiB", "t.yaml", 3), 2147483648u);
+  EXPECT_EQ(parse_duration("2m", "t.yaml", 3), std::chrono::minutes(2));
+}
+
 }  // namespace
 }  // namespace slamtune::target
