@@ -16,11 +16,11 @@ TEST_F(StorageFiles, ReadingVerbsRefuseAStorageThatDoesNotExistAndCreateNone) {
              "  - baseline: {sequences: [a], repeats: 2}\n");
   const auto status = slamtune("study status study.yaml --storage sqlite:missing.db");
   EXPECT_EQ(status.exit_code, 2) << status.text;
-  EXPECT_TRUE(status.has("missing.db: no such study file")) << status.text;
+  EXPECT_TRUE(status.has("missing.db: no such SQLite storage file")) << status.text;
   EXPECT_FALSE(std::filesystem::exists(dir / "missing.db"));
   const auto exported = slamtune("export study.yaml --format csv --out out");
   EXPECT_EQ(exported.exit_code, 2) << exported.text;
-  EXPECT_TRUE(exported.has("s.db: no such study file")) << exported.text;
+  EXPECT_TRUE(exported.has("s.db: no such SQLite storage file")) << exported.text;
   EXPECT_FALSE(std::filesystem::exists(dir / "s.db"));
 }
 
