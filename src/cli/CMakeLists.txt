@@ -40,7 +40,10 @@ add_executable(slamtune ${cli_lean_only} ${cli_shared})
 target_include_directories(slamtune PRIVATE ${SLAMTUNE_SOURCE_ROOT}
                                             ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(slamtune PRIVATE CLI11::CLI11 slamtune_lean_layers Threads::Threads)
-target_link_options(slamtune PRIVATE -static)
+# The sanitizers' runtimes cannot be linked statically: a sanitized build links it dynamically.
+if(NOT SLAMTUNE_SANITIZE)
+  target_link_options(slamtune PRIVATE -static)
+endif()
 # `slamtune` execs slamtune-full for every other verb. The two stay separate targets (no
 # dependency between them): whoever builds one by name builds both (scripts/main-job.sh does).
 slamtune_set_warnings(slamtune)
