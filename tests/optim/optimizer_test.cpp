@@ -165,7 +165,9 @@ TEST(Factory, UnknownKindsKeysAndBadValuesNameTheLine) {
 // Failure-awareness: after the start, TPE and BOHB propose far fewer configs in the failing
 // region (n >= 16) than uniform sampling would.
 TEST(FailureAwareness, TpeAndBohbAvoidARegionThatFails) {
-  const auto& n_values = mixed_space().find("n")->values();
+  // The space outlives the reference into it (a temporary's values dangled: AddressSanitizer).
+  const auto space = mixed_space();
+  const auto& n_values = space.find("n")->values();
   const double region = static_cast<double>(std::count_if(
                             n_values.begin(), n_values.end(),
                             [](const ParamValue& v) { return std::get<std::int64_t>(v) >= 16; })) /
