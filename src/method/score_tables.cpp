@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <map>
 #include <optional>
 
@@ -108,7 +109,9 @@ std::vector<DefaultInterval> read_default_intervals(const std::string& path, Int
                                               : 0.5 * (interval.lower + interval.upper);
     } else {
       const double n = number_at(file, row, column["n"], "n");
-      if (n < 1 || n != static_cast<double>(static_cast<std::size_t>(n))) {
+      // Compared before converting: a double beyond size_t's range has no conversion (undefined;
+      // found by the score-tables fuzz harness under UBSan).
+      if (!(n >= 1 && n <= 1e15) || n != std::floor(n)) {
         throw InputError(path, row.line, "n must be a positive whole number of runs");
       }
       const double sd = number_at(file, row, column["std"], "std");

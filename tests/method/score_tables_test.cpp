@@ -56,6 +56,15 @@ TEST(DefaultTable, BadCellsNameFileAndLine) {
                         0, "cannot open");
 }
 
+// A run count too large for an integer is refused before it is converted (the conversion was
+// undefined; found by the score-tables fuzz harness under UBSan).
+TEST(DefaultTable, ARunCountBeyondAnIntegerIsRefused) {
+  const auto huge = write_temp("huge_n.csv", "sequence,mean,std,n\nA,0.5,0.1,3.3e19\n");
+  expect_input_error_at([&] { read_default_intervals(huge); }, huge, 2, "positive whole number");
+  const auto fraction = write_temp("fraction_n.csv", "sequence,mean,std,n\nA,0.5,0.1,2.5\n");
+  expect_input_error_at([&] { read_default_intervals(fraction); }, fraction, 2, "whole number");
+}
+
 TEST(CandidateTable, TriplesEmptyCellsAndUnknownSequences) {
   const auto refs = read_default_intervals(write_temp("d.csv", "A,0.9,1.1\nB,1.9,2.1\n"));
   const auto path = write_temp("c.csv", "config,B,A\nc1,1.5/1.4/1.6,\nc2,failed,0.95\n");
