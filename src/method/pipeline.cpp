@@ -131,7 +131,8 @@ nlohmann::json Pipeline::run_repeats(const std::string& step,
   };
   queue({});  // the first two repeats (all of them when repeats <= 2)
   execute(step);
-  if (repeats <= 2) return {{"deterministic_pairs", 0}, {"pairs", pairs}};
+  // One run per config and sequence has no second to compare with.
+  if (repeats < 2) return {{"deterministic_pairs", 0}, {"pairs", pairs}};
   std::map<study::TrialId, FinishedRuns> finished;
   study::RunFilter filter;
   filter.step = step;
@@ -144,15 +145,19 @@ nlohmann::json Pipeline::run_repeats(const std::string& step,
   for (const auto trial : trials) {
     for (const auto& sequence : sequences) copies += deterministic_on(finished[trial], sequence);
   }
-  if (copies > 0) {
+  // Two repeats were all the step asks for: they still say where the target is deterministic
+  // (study status, the summary), but there is no second wave to save.
+  if (copies > 0 && repeats > 2) {
     say(
         fmt::format("[{}] {} of {} (config, sequence) pairs gave bit-identical trajectories in "
                     "their first two repeats: deterministic there, so their other {} repeats "
                     "are copies and are not run\n",
                     step, copies, pairs, repeats - 2));
   }
-  queue(finished);
-  execute(step);
+  if (repeats > 2) {
+    queue(finished);
+    execute(step);
+  }
   return {{"deterministic_pairs", copies}, {"pairs", pairs}};
 }
 
