@@ -15,21 +15,21 @@
 #include <vector>
 
 #include "bench_cli.hpp"
+#include "exec/worker_pool_executor.hpp"
 #include "method/pipeline.hpp"
-#include "method/study_file.hpp"
-#include "method/worker_pool_executor.hpp"
 #include "private_postgres.hpp"
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
+#include "studyfile/study_file.hpp"
 
 using namespace slamtune;
 
 namespace {
 // Splits the driver's time: waiting for workers (execute) against everything else (asks,
 // tells, trials and runs written, results read).
-class TimedExecutor : public method::RunExecutor {
+class TimedExecutor : public exec::RunExecutor {
  public:
-  explicit TimedExecutor(method::RunExecutor& inner) : inner_(inner) {}
-  bool execute(study::StudyId study, const std::string& step) override {
+  explicit TimedExecutor(exec::RunExecutor& inner) : inner_(inner) {}
+  bool execute(storage::StudyId study, const std::string& step) override {
     const auto start = std::chrono::steady_clock::now();
     const bool ok = inner_.execute(study, step);
     waiting += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -40,7 +40,7 @@ class TimedExecutor : public method::RunExecutor {
   int rounds = 0;
 
  private:
-  method::RunExecutor& inner_;
+  exec::RunExecutor& inner_;
 };
 }  // namespace
 
@@ -73,18 +73,18 @@ steps:
   - train: {{name: rs, sequences: [train], optimizer: {{kind: {}}}, budget: {{runs: {}}}}}
 )",
                                        name, workers, optimizer, runs);
-  const auto file = method::parse_study_file(text, "/tmp/driver-loop.yaml");
-  method::PipelineSetup setup;
+  const auto file = studyfile::parse_study_file(text, "/tmp/driver-loop.yaml");
+  exec::StudyInputs setup;
   setup.space.add(Parameter::thesis("a", ParamType::kFloat, ParamValue{1.0}));
   setup.space.add(Parameter::thesis("b", ParamType::kFloat, ParamValue{1.0}));
   setup.space.add(Parameter::thesis("c", ParamType::kFloat, ParamValue{1.0}));
   setup.sequences["train"] = {"train", "/data/train", 0, 100, 100};
 
-  auto storage = study::open_storage(url);
-  method::WorkerPoolOptions pool;
+  auto storage = storage::open_storage(url);
+  exec::WorkerPoolOptions pool;
   pool.status_every = std::chrono::seconds(3600);
   std::ostringstream log;
-  method::WorkerPoolExecutor pool_executor(*storage, pool, log);
+  exec::WorkerPoolExecutor pool_executor(*storage, pool, log);
   TimedExecutor executor(pool_executor);
   method::Pipeline pipeline(file, setup, *storage, executor, log, false);
   const auto study_id = storage->find_study(name)->id;
@@ -94,7 +94,7 @@ steps:
   std::vector<std::thread> threads;
   for (int w = 0; w < workers; ++w) {
     threads.emplace_back([&] {
-      auto own = study::open_storage(url);
+      auto own = storage::open_storage(url);
       const auto worker = own->register_worker(study_id);
       // An idle worker backs off as the real one does (Executor's poll), up to 50 ms.
       auto idle = std::chrono::milliseconds(1);
@@ -108,7 +108,7 @@ steps:
         idle = std::chrono::milliseconds(1);
         const auto trial = own->trial(run->trial);
         const double a = to_double(trial.config.at("a"));
-        study::RunResultRecord result;
+        storage::RunResultRecord result;
         result.outcome = target::Outcome::ok;
         result.metrics = {{"ate_rmse", 0.1 + 0.2 * (a - 0.7) * (a - 0.7)}};
         own->finish_run(run->id, worker.id, result);

@@ -40,7 +40,7 @@ sources_of() {
   case "$1" in
     trajectory) echo src/traj/trajectory_io.cpp ;;
     kitti_sequence) echo src/dataset/stereo_sequence.cpp src/dataset/stereo_calibration.cpp ;;
-    study_file) echo src/method/study_file.cpp ;;
+    study_file) echo src/studyfile/study_file.cpp ;;
     target_spec) echo src/target/target_spec.cpp ;;
     search_space) echo src/core/search_space_yaml.cpp src/core/search_space_json.cpp ;;
     settings) echo src/target/settings_writer.cpp ;;

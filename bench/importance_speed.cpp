@@ -25,7 +25,7 @@
 #include "bench_cli.hpp"
 #include "core/random_draw.hpp"
 #include "core/search_space.hpp"
-#include "method/importance.hpp"
+#include "method/step_importance.hpp"
 
 using namespace slamtune;
 
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
   Rng rng(seed);
   const auto space = bench_space(parameters);
   const auto train = bench_trials(space, trials, rng);
-  method::StepImportance importance;
+  analysis::StepImportance importance;
   double best_cpu = 1e300, best_wall = 1e300;
   for (std::size_t r = 0; r < repeats; ++r) {
     const double cpu0 = process_cpu_seconds();
@@ -125,10 +125,10 @@ int main(int argc, char** argv) {
       "importance of %zu trials x %zu parameters (%zu failed; two %zu-tree forests trained and "
       "decomposed, %zu main effects and %zu pairs each): best %.3f s CPU, %.3f s wall; goal "
       "<= 2 s on one core: %s\n",
-      importance.trials, parameters, importance.failed, method::ForestOptions{}.trees,
+      importance.trials, parameters, importance.failed, analysis::ForestOptions{}.trees,
       importance.ate.main_effects.size(), importance.ate.interactions.size(), best_cpu, best_wall,
       best_cpu <= 2.0 ? "met" : "NOT met");
-  for (const auto& line : method::importance_lines(importance, 0.01)) {
+  for (const auto& line : analysis::importance_lines(importance, 0.01)) {
     std::printf("%s\n", line.c_str());
   }
   return 0;

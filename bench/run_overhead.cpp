@@ -12,8 +12,8 @@
 #include <cstdlib>
 
 #include "bench_cli.hpp"
+#include "exec/executor.hpp"
 #include "run_bench_common.hpp"
-#include "study/executor.hpp"
 
 using namespace slamtune;
 using Clock = std::chrono::steady_clock;
@@ -73,27 +73,27 @@ int main(int argc, char** argv) {
 
   // Through slamtune: one study, `runs` repeats, one job.
   const auto target = target::make_target(spec);
-  auto storage = study::open_storage("sqlite:" + (dir / "bench.db").string());
+  auto storage = storage::open_storage("sqlite:" + (dir / "bench.db").string());
   const auto info = storage->open_study("overhead");
   const auto trial =
-      storage->add_trial(info.id, study::TrialSpec{"run", {{"noise", 0.05}}, "", {}});
-  std::vector<study::RunSpec> specs;
+      storage->add_trial(info.id, storage::TrialSpec{"run", {{"noise", 0.05}}, "", {}});
+  std::vector<storage::RunSpec> specs;
   for (int i = 0; i < runs; ++i)
-    specs.push_back(study::RunSpec{"seq", sequence.path.string(), 0,
-                                   static_cast<std::int64_t>(frames), static_cast<std::uint64_t>(i),
-                                   1.0, i});
+    specs.push_back(storage::RunSpec{"seq", sequence.path.string(), 0,
+                                     static_cast<std::int64_t>(frames),
+                                     static_cast<std::uint64_t>(i), 1.0, i});
   storage->enqueue_runs(trial.id, specs);
-  study::ExecutorOptions options;
+  exec::ExecutorOptions options;
   options.jobs = 1;
   options.work_root = dir / "runs";
-  options.progress = study::ProgressMode::none;
+  options.progress = exec::ProgressMode::none;
   std::atomic<bool> never{false};
   options.cancel = &never;
-  study::Executor executor(*storage, options);
+  exec::Executor executor(*storage, options);
   const auto tuned_start = Clock::now();
   const auto report =
-      executor.drain(info.id, [&](const study::RunRecord&, const study::TrialRecord& t) {
-        return study::RunContext{target.get(), sequence, t.config};
+      executor.drain(info.id, [&](const storage::RunRecord&, const storage::TrialRecord& t) {
+        return exec::RunContext{target.get(), sequence, t.config};
       });
   const double tuned = std::chrono::duration<double>(Clock::now() - tuned_start).count();
 

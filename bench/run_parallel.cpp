@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "bench_cli.hpp"
+#include "exec/executor.hpp"
 #include "run_bench_common.hpp"
-#include "study/executor.hpp"
 
 using namespace slamtune;
 
@@ -19,24 +19,24 @@ double throughput(std::size_t jobs, int runs, int iterations, const std::filesys
   const auto target = target::make_target(bench::fake_target(
       sequence, {"--mode", "spin", "--iterations", std::to_string(iterations)}, 10));
   auto storage =
-      study::open_storage("sqlite:" + (dir / ("j" + std::to_string(jobs) + ".db")).string());
+      storage::open_storage("sqlite:" + (dir / ("j" + std::to_string(jobs) + ".db")).string());
   const auto info = storage->open_study("parallel");
-  const auto trial = storage->add_trial(info.id, study::TrialSpec{"run", {}, "", {}});
-  std::vector<study::RunSpec> specs;
+  const auto trial = storage->add_trial(info.id, storage::TrialSpec{"run", {}, "", {}});
+  std::vector<storage::RunSpec> specs;
   for (int i = 0; i < runs; ++i)
-    specs.push_back(study::RunSpec{"seq", sequence.path.string(), 0, 10,
-                                   static_cast<std::uint64_t>(i), 1.0, i});
+    specs.push_back(storage::RunSpec{"seq", sequence.path.string(), 0, 10,
+                                     static_cast<std::uint64_t>(i), 1.0, i});
   storage->enqueue_runs(trial.id, specs);
-  study::ExecutorOptions options;
+  exec::ExecutorOptions options;
   options.jobs = jobs;
   options.work_root = dir / ("runs" + std::to_string(jobs));
-  options.progress = study::ProgressMode::none;
+  options.progress = exec::ProgressMode::none;
   std::atomic<bool> never{false};
   options.cancel = &never;
   const auto report =
-      study::Executor(*storage, options)
-          .drain(info.id, [&](const study::RunRecord&, const study::TrialRecord& t) {
-            return study::RunContext{target.get(), sequence, t.config};
+      exec::Executor(*storage, options)
+          .drain(info.id, [&](const storage::RunRecord&, const storage::TrialRecord& t) {
+            return exec::RunContext{target.get(), sequence, t.config};
           });
   return static_cast<double>(report.finished) / report.seconds;
 }

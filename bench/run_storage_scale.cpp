@@ -10,8 +10,8 @@
 #include <cstdlib>
 
 #include "bench_cli.hpp"
-#include "study/sqlite_connection.hpp"
-#include "study/storage.hpp"
+#include "storage/sqlite_connection.hpp"
+#include "storage/storage.hpp"
 
 using namespace slamtune;
 using Clock = std::chrono::steady_clock;
@@ -39,21 +39,21 @@ int main(int argc, char** argv) {
     std::filesystem::remove(db + "-shm");
     const auto build_start = Clock::now();
     {
-      auto storage = study::open_storage("sqlite:" + db);
+      auto storage = storage::open_storage("sqlite:" + db);
       const auto info = storage->open_study("big");
       const int per_trial = 100;  // 1000 trials x 100 repeats
       for (int t = 0; t * per_trial < runs; ++t) {
         const auto trial = storage->add_trial(
-            info.id, study::TrialSpec{"train", {{"x", static_cast<std::int64_t>(t)}}, "", {}});
-        std::vector<study::RunSpec> specs;
+            info.id, storage::TrialSpec{"train", {{"x", static_cast<std::int64_t>(t)}}, "", {}});
+        std::vector<storage::RunSpec> specs;
         for (int r = 0; r < per_trial && t * per_trial + r < runs; ++r)
-          specs.push_back(study::RunSpec{"04m", "/data/04", 0, 120,
-                                         static_cast<std::uint64_t>(t * per_trial + r), 1.0, r});
+          specs.push_back(storage::RunSpec{"04m", "/data/04", 0, 120,
+                                           static_cast<std::uint64_t>(t * per_trial + r), 1.0, r});
         storage->enqueue_runs(trial.id, specs);
       }
       // Mark them finished with realistic result columns in one statement (what finish_run
       // writes, without 100,000 separate commits).
-      study::sqlite::Connection connection(db);
+      storage::sqlite::Connection connection(db);
       connection.exec(
           "UPDATE runs SET state='finished', outcome='ok', cause='', exit_code=0, "
           "metrics='{\"ate_rmse\":0.123,\"ate_mean\":0.11,\"frames_tracked\":120}', "
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
                 static_cast<double>(std::filesystem::file_size(db)) / 1e6);
 
     const auto t0 = Clock::now();
-    auto storage = study::open_storage("sqlite:" + db);
+    auto storage = storage::open_storage("sqlite:" + db);
     const double open_ms = ms_since(t0);
     const auto study_info = storage->find_study("big");
     const auto t1 = Clock::now();

@@ -24,7 +24,7 @@
 #include "method/study_results.hpp"
 #include "serve/dashboard_server.hpp"
 #include "serve/html_views.hpp"
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 using namespace slamtune;
 using Clock = std::chrono::steady_clock;
@@ -50,8 +50,8 @@ steps:
 }
 
 // What a real run stores: the metrics and file names of a scored run.
-study::RunResultRecord result_of(std::int64_t trial, int sequence, bool failed) {
-  study::RunResultRecord r;
+storage::RunResultRecord result_of(std::int64_t trial, int sequence, bool failed) {
+  storage::RunResultRecord r;
   const std::string dir = "/work/runs/run-" + std::to_string(trial * 3 + sequence);
   r.workdir = dir;
   r.stdout_log = dir + "/stdout.log";
@@ -78,7 +78,7 @@ study::RunResultRecord result_of(std::int64_t trial, int sequence, bool failed) 
 }
 
 void build_study(const std::string& db, std::int64_t trials, int runs_per_trial) {
-  auto storage = study::open_storage("sqlite:" + db);
+  auto storage = storage::open_storage("sqlite:" + db);
   const auto study =
       storage
           ->open_study(
@@ -91,7 +91,7 @@ void build_study(const std::string& db, std::int64_t trials, int runs_per_trial)
                         {"window", static_cast<std::int64_t>(1 + i % 50)}};
     const auto trial = storage->add_trial(
         study, {"rs", config, method::train_trial_key(i), {{"optimizer_id", i}}});
-    std::vector<study::RunSpec> specs;
+    std::vector<storage::RunSpec> specs;
     for (int s = 0; s < runs_per_trial; ++s) {
       specs.push_back({"seq-a", "/data/seq-a", 0, 1200, static_cast<std::uint64_t>(s), 1.0, s});
     }
@@ -105,9 +105,9 @@ void build_study(const std::string& db, std::int64_t trials, int runs_per_trial)
       storage->finish_run(run->id, worker, r);
     }
     if (failed) {
-      storage->set_trial_state(trial.id, study::TrialState::failed);
+      storage->set_trial_state(trial.id, storage::TrialState::failed);
     } else {
-      storage->set_trial_state(trial.id, study::TrialState::complete, sum / runs_per_trial);
+      storage->set_trial_state(trial.id, storage::TrialState::complete, sum / runs_per_trial);
     }
     if ((i + 1) % 10000 == 0) std::fprintf(stderr, "  %lld trials stored\n", (long long)(i + 1));
   }
@@ -189,7 +189,7 @@ int main(int argc, char** argv) {
                 static_cast<double>(std::filesystem::file_size(db)) / 1e6);
   }
   // A writer's open adds the dashboard indexes to a file built before them (--reuse).
-  study::open_storage("sqlite:" + db).reset();
+  storage::open_storage("sqlite:" + db).reset();
   const long rss_before = rss_kb("VmRSS:");
 
   serve::ServeOptions options;
@@ -261,7 +261,7 @@ int main(int argc, char** argv) {
 
   // A finished run appearing: a writer stores one while a page long-polls the token.
   std::printf("\nnew finished run until the page knows (long poll) and has fetched it:\n");
-  auto writer = study::open_storage("sqlite:" + db);
+  auto writer = storage::open_storage("sqlite:" + db);
   const auto info = writer->find_study("bench");
   const auto worker = writer->register_worker(info->id).id;
   std::vector<double> appear, after_change;
@@ -277,7 +277,7 @@ int main(int argc, char** argv) {
       const auto key = "late-" + std::to_string(::getpid()) + "-" + std::to_string(k);
       const auto trial = writer->add_trial(
           info->id, {"rs", Config{{"noise", 0.3 + k}}, key, nlohmann::json::object()});
-      const study::RunSpec spec{"seq-a", "/data/seq-a", 0, 1200, 0, 1.0, 0};  // a new trial
+      const storage::RunSpec spec{"seq-a", "/data/seq-a", 0, 1200, 0, 1.0, 0};  // a new trial
       writer->enqueue_runs(trial.id, std::span(&spec, 1));
       const auto run = writer->claim_run(info->id, worker);
       writer->finish_run(run->id, worker, result_of(k, 0, false));

@@ -17,7 +17,7 @@
 
 #include "bench_cli.hpp"
 #include "private_postgres.hpp"
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 using namespace slamtune;
 
@@ -40,20 +40,20 @@ int main(int argc, char** argv) {
 
   std::optional<bench::PrivatePostgres> server;
   if (url.empty()) url = server.emplace().url();
-  study::StudyId study_id = 0;
+  storage::StudyId study_id = 0;
   {
-    auto storage = study::open_storage(url);
+    auto storage = storage::open_storage(url);
     const auto info = storage->open_study(fmt::format("throughput-{}", ::getpid()));
     study_id = info.id;
     const auto enqueue_start = std::chrono::steady_clock::now();
     // Trials of 1,000 runs each, as a study's trials have their repeats.
     for (long first = 0; first < runs; first += 1000) {
       const auto trial = storage->add_trial(
-          study_id, study::TrialSpec{"bench", {{"x", static_cast<std::int64_t>(first)}}, "", {}});
-      std::vector<study::RunSpec> specs;
+          study_id, storage::TrialSpec{"bench", {{"x", static_cast<std::int64_t>(first)}}, "", {}});
+      std::vector<storage::RunSpec> specs;
       for (long i = first; i < std::min(runs, first + 1000); ++i)
-        specs.push_back(study::RunSpec{"seq", "/data/seq", 0, 10, static_cast<std::uint64_t>(i),
-                                       1.0, i - first});
+        specs.push_back(storage::RunSpec{"seq", "/data/seq", 0, 10, static_cast<std::uint64_t>(i),
+                                         1.0, i - first});
       storage->enqueue_runs(trial.id, specs);
     }
     fmt::print(
@@ -66,21 +66,22 @@ int main(int argc, char** argv) {
   std::vector<std::atomic<std::uint8_t>> claims(static_cast<std::size_t>(runs) + 1);
   std::atomic<std::int64_t> first_id{-1}, pairs{0}, errors{0}, refused{0};
   {
-    auto storage = study::open_storage(url);
-    first_id = storage
-                   ->list_runs(study_id, study::RunFilter{storage->list_trials(study_id).front().id,
-                                                          std::nullopt, std::nullopt})
-                   .front()
-                   .id;
+    auto storage = storage::open_storage(url);
+    first_id =
+        storage
+            ->list_runs(study_id, storage::RunFilter{storage->list_trials(study_id).front().id,
+                                                     std::nullopt, std::nullopt})
+            .front()
+            .id;
   }
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> threads;
   for (int w = 0; w < workers; ++w) {
     threads.emplace_back([&] {
       try {
-        auto storage = study::open_storage(url);
+        auto storage = storage::open_storage(url);
         const auto worker = storage->register_worker(study_id);
-        study::RunResultRecord result;
+        storage::RunResultRecord result;
         result.outcome = target::Outcome::ok;
         result.metrics = {{"ate_rmse", 0.1}};
         for (;;) {
@@ -132,10 +133,10 @@ int main(int argc, char** argv) {
     if (claims[i] > 1) ++twice;
     if (claims[i] == 0) ++never;
   }
-  auto storage = study::open_storage(url);
+  auto storage = storage::open_storage(url);
   const auto counts = storage->counts(study_id);
-  const auto finished = counts.runs_by_state.count(study::RunState::finished)
-                            ? counts.runs_by_state.at(study::RunState::finished)
+  const auto finished = counts.runs_by_state.count(storage::RunState::finished)
+                            ? counts.runs_by_state.at(storage::RunState::finished)
                             : 0;
   fmt::print(
       "{} workers claiming {} at a time, {} claim+finish pairs in {:.1f} s: {:.0f} pairs/s\n",

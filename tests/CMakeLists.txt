@@ -4,6 +4,10 @@ foreach(layer IN LISTS SLAMTUNE_LAYERS ITEMS cli)
     add_subdirectory(${layer})
   endif()
 endforeach()
+# The layering of docs/architecture.md, checked on every include under src/, and the check itself
+# shown to refuse an include that runs back up.
+add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layering.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME layering_refuses_upward_include COMMAND bash ${CMAKE_SOURCE_DIR}/tests/layering_test.sh)
 # Every parser's fuzz harness, replayed over its corpus in every build (tests/fuzz/README.md).
 add_subdirectory(fuzz)
 

@@ -1,5 +1,5 @@
 // slamtune ablation: which of the changes from the default to a config carry its gain (the
-// greedy ablation path, method/ablation_path.hpp). Runs the study file's ablation step, or one
+// greedy ablation path, analysis/ablation_path.hpp). Runs the study file's ablation step, or one
 // made from the options; the options override the step's settings.
 #include <iostream>
 #include <memory>
@@ -8,6 +8,8 @@
 #include "core/input_error.hpp"
 #include "core/parse_number.hpp"
 #include "method/study_commands.hpp"
+
+namespace studyfile = slamtune::studyfile;
 
 namespace {
 
@@ -46,17 +48,18 @@ const slamtune::cli::VerbRegistrar reg{
           throw slamtune::InputError("--from", 0,
                                      "'" + args->from + "': only 'default' is a source config");
         }
-        auto file = method::load_study_file(args->file);
-        method::AblationStep* step = nullptr;
+        auto file = studyfile::load_study_file(args->file);
+        studyfile::AblationStep* step = nullptr;
         for (auto& s : file.steps) {
-          if (auto* a = std::get_if<method::AblationStep>(&s); a && a->name == args->name) step = a;
+          if (auto* a = std::get_if<studyfile::AblationStep>(&s); a && a->name == args->name)
+            step = a;
         }
         if (!step) {
-          method::AblationStep added;
+          studyfile::AblationStep added;
           added.name = args->name;
           file.steps.push_back(added);
           file.step_lines.push_back(0);
-          step = &std::get<method::AblationStep>(file.steps.back());
+          step = &std::get<studyfile::AblationStep>(file.steps.back());
         }
         // "validation" names the last validate step's sequences (the step's default).
         if (args->sequences == std::vector<std::string>{"validation"}) args->sequences.clear();

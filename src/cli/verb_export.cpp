@@ -22,7 +22,7 @@ const slamtune::cli::VerbRegistrar reg{
       sub->add_option("--storage", args->storage, "storage URL (default: the file's storage:)");
       sub->callback([args, &exit_code] {
         const auto format = slamtune::report::parse_export_format(args->format);
-        const auto file = slamtune::method::load_study_file(args->file);
+        const auto file = slamtune::studyfile::load_study_file(args->file);
         const auto results = slamtune::method::load_study_results(file, args->storage);
         for (const auto& path : slamtune::report::export_study(results, format, args->out)) {
           std::cout << path << "\n";

@@ -5,8 +5,11 @@
 
 #include "cli/verb_registry.hpp"
 #include "core/input_error.hpp"
-#include "method/importance.hpp"
+#include "method/step_importance.hpp"
 #include "method/study_commands.hpp"
+
+namespace studyfile = slamtune::studyfile;
+namespace analysis = slamtune::analysis;
 
 namespace {
 
@@ -28,17 +31,17 @@ const slamtune::cli::VerbRegistrar reg{
       sub->add_flag("--json", args->json, "print one JSON object with every effect");
       sub->callback([args, &exit_code] {
         namespace method = slamtune::method;
-        const auto file = method::load_study_file(args->file);
+        const auto file = studyfile::load_study_file(args->file);
         const auto results = method::load_study_results(file, args->storage);
         const auto importance = method::study_importance(file, results, args->step);
-        const auto verdicts = method::importance_verdicts(
-            importance, results.sensitivity ? &*results.sensitivity : nullptr);
+        const auto verdicts =
+            analysis::importance_verdicts(importance, method::sensitivity_influences(results));
         if (args->json) {
-          auto j = method::to_json(importance);
+          auto j = analysis::to_json(importance);
           j["against_spearman"] = verdicts;
           std::cout << j.dump(2) << "\n";
         } else {
-          for (const auto& line : method::importance_lines(importance)) std::cout << line << "\n";
+          for (const auto& line : analysis::importance_lines(importance)) std::cout << line << "\n";
           if (!verdicts.empty()) std::cout << "against Spearman's one-at-a-time rho:\n";
           for (const auto& line : verdicts) std::cout << "  " << line << "\n";
         }

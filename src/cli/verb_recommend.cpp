@@ -6,9 +6,12 @@
 
 #include "cli/verb_registry.hpp"
 #include "core/input_error.hpp"
+#include "exec/study_setup.hpp"
 #include "method/recommendation.hpp"
 #include "method/study_commands.hpp"
-#include "method/study_setup.hpp"
+
+namespace studyfile = slamtune::studyfile;
+namespace exec = slamtune::exec;
 
 namespace {
 
@@ -31,7 +34,7 @@ const slamtune::cli::VerbRegistrar reg{
                       "file (ORB-SLAM2: its template patched; stvo: a parameter file)");
       sub->callback([args, &exit_code] {
         namespace method = slamtune::method;
-        const auto file = method::load_study_file(args->file);
+        const auto file = studyfile::load_study_file(args->file);
         const auto results = method::load_study_results(file, args->storage);
         const auto rec = method::recommend(file, results);
         if (args->json) {
@@ -40,7 +43,7 @@ const slamtune::cli::VerbRegistrar reg{
           for (const auto& line : method::recommendation_lines(rec)) std::cout << line << "\n";
         }
         if (!args->write.empty()) {
-          const auto prepared = method::prepare_study(file);
+          const auto prepared = exec::prepare_study(file);
           const slamtune::Config values =
               rec.use_config && rec.candidate ? rec.candidate->config : slamtune::Config{};
           const std::string text = prepared.target->settings_text(values);

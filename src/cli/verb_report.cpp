@@ -22,7 +22,7 @@ const slamtune::cli::VerbRegistrar reg{
       sub->add_option("--storage", args->storage, "storage URL (default: the file's storage:)");
       sub->add_flag("--no-trajectories", args->no_trajectories, "skip the trajectory top views");
       sub->callback([args, &exit_code] {
-        const auto file = slamtune::method::load_study_file(args->file);
+        const auto file = slamtune::studyfile::load_study_file(args->file);
         const auto results = slamtune::method::load_study_results(file, args->storage);
         slamtune::report::ReportOptions options;
         options.trajectories = !args->no_trajectories;

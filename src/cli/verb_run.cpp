@@ -8,12 +8,12 @@
 #include "cli/verb_registry.hpp"
 #include "core/input_error.hpp"
 #include "core/statistics.hpp"
-#include "study/run_job.hpp"
+#include "exec/run_job.hpp"
 
 namespace {
 
 struct RunVerbOptions {
-  slamtune::study::RunJobOptions job;
+  slamtune::exec::RunJobOptions job;
   bool json = false;
   std::string progress = "auto";
   std::string interval = "log-t";
@@ -54,7 +54,7 @@ const slamtune::cli::VerbRegistrar reg{
           ->default_val("auto");
       sub->add_flag("--json", options->json, "print the result as JSON");
       sub->callback([options, &exit_code] {
-        using slamtune::study::ProgressMode;
+        using slamtune::exec::ProgressMode;
         auto& job_options = options->job;
         const auto interval = slamtune::parse_interval_kind(options->interval);
         if (!interval) {
@@ -74,12 +74,12 @@ const slamtune::cli::VerbRegistrar reg{
         else
           throw slamtune::InputError("--progress", 0, "use auto, bar, lines or none");
         if (options->json && p == "auto") job_options.progress = ProgressMode::none;
-        slamtune::study::InterruptGuard interrupts;
-        const auto result = slamtune::study::run_job(job_options);
+        slamtune::exec::InterruptGuard interrupts;
+        const auto result = slamtune::exec::run_job(job_options);
         if (options->json)
-          std::cout << slamtune::study::to_json(result).dump(2) << "\n";
+          std::cout << slamtune::exec::to_json(result).dump(2) << "\n";
         else
-          std::cout << slamtune::study::format_summary(result);
+          std::cout << slamtune::exec::format_summary(result);
         if (result.report.cancelled)
           exit_code = 130;  // interrupted, as a shell reports Ctrl-C
         else

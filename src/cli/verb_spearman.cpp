@@ -14,7 +14,7 @@ namespace {
 struct SpearmanOptions {
   std::string file;
   bool json = false;
-  slamtune::method::SensitivityOptions analysis;
+  slamtune::analysis::SensitivityOptions analysis;
 };
 
 const slamtune::cli::VerbRegistrar reg{
@@ -38,7 +38,7 @@ const slamtune::cli::VerbRegistrar reg{
       sub->add_option("--seed", options->analysis.seed, "bootstrap seed")->capture_default_str();
       sub->callback([options, &exit_code] {
         const auto runs = slamtune::method::read_sweep(options->file);
-        const auto influences = slamtune::method::analyse_sensitivity(runs, options->analysis);
+        const auto influences = slamtune::analysis::analyse_sensitivity(runs, options->analysis);
         if (options->json) {
           std::cout << slamtune::method::sensitivity_json(influences).dump(2) << "\n";
         } else {

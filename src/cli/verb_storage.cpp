@@ -5,8 +5,8 @@
 
 #include "cli/verb_registry.hpp"
 #include "core/input_error.hpp"
-#include "study/storage.hpp"
-#include "study/storage_copy.hpp"
+#include "storage/storage.hpp"
+#include "storage/storage_copy.hpp"
 
 namespace {
 
@@ -30,13 +30,13 @@ const slamtune::cli::VerbRegistrar reg{
       copy->add_option("--study", args->study, "only this study (default: all)");
       copy->callback([args, &exit_code] {
         // The source is only read: a mistyped sqlite: path is an error, not a new empty file.
-        auto from = slamtune::study::open_storage_read_only(args->from);
+        auto from = slamtune::storage::open_storage_read_only(args->from);
         const auto only =
             args->study.empty() ? std::nullopt : std::optional<std::string>(args->study);
         // Checked before the destination exists: `--study nope` leaves no empty file behind.
-        slamtune::study::studies_to_copy(*from, only);
-        auto to = slamtune::study::open_storage(args->to);
-        const auto report = slamtune::study::copy_studies(*from, *to, only);
+        slamtune::storage::studies_to_copy(*from, only);
+        auto to = slamtune::storage::open_storage(args->to);
+        const auto report = slamtune::storage::copy_studies(*from, *to, only);
         std::string names;
         for (const auto& name : report.studies) names += (names.empty() ? "" : ", ") + name;
         std::cout << fmt::format(

@@ -5,7 +5,7 @@
 #include "cli/verb_registry.hpp"
 #include "core/input_error.hpp"
 #include "method/study_commands.hpp"
-#include "method/study_file.hpp"
+#include "studyfile/study_file.hpp"
 
 namespace {
 

@@ -2,13 +2,13 @@
 #include <iostream>
 
 #include "cli/verb_registry.hpp"
-#include "method/worker_command.hpp"
+#include "exec/worker_command.hpp"
 
 namespace {
 
 const slamtune::cli::VerbRegistrar reg{
     48, "worker", [](CLI::App& app, int& exit_code) {
-      auto options = std::make_shared<slamtune::method::WorkerOptions>();
+      auto options = std::make_shared<slamtune::exec::WorkerOptions>();
       auto study = std::make_shared<std::string>();
       auto* sub = app.add_subcommand(
           "worker",
@@ -30,7 +30,7 @@ const slamtune::cli::VerbRegistrar reg{
       sub->add_flag("--quiet", options->quiet, "no line per finished run");
       sub->callback([options, study, &exit_code] {
         if (!study->empty()) options->study = *study;
-        exit_code = slamtune::method::run_worker(*options, std::cout);
+        exit_code = slamtune::exec::run_worker(*options, std::cout);
       });
     }};
 

@@ -13,6 +13,7 @@
 #include "core/input_error.hpp"
 #include "core/random.hpp"
 #include "method/objective.hpp"
+#include "method/optimizer_check.hpp"
 #include "method/recommendation.hpp"
 #include "method/score_output.hpp"
 #include "method/trial_run_summary.hpp"
@@ -36,8 +37,8 @@ double value_as_number(const Parameter& parameter, const ParamValue& value) {
 
 }  // namespace
 
-std::vector<Parameter> sensitivity_parameters(const SensitivityStep& step,
-                                              const PipelineSetup& setup) {
+std::vector<Parameter> sensitivity_parameters(const studyfile::SensitivityStep& step,
+                                              const exec::StudyInputs& setup) {
   std::vector<Parameter> out;
   if (step.parameters.empty()) {
     out = setup.space.parameters();
@@ -65,9 +66,11 @@ std::vector<Parameter> sensitivity_parameters(const SensitivityStep& step,
   return out;
 }
 
-Pipeline::Pipeline(const StudyFile& file, PipelineSetup setup, study::Storage& storage,
-                   RunExecutor& executor, std::ostream& log, bool resume)
+Pipeline::Pipeline(const studyfile::StudyFile& file, exec::StudyInputs setup,
+                   storage::Storage& storage, exec::RunExecutor& executor, std::ostream& log,
+                   bool resume)
     : file_(file), setup_(std::move(setup)), storage_(storage), executor_(executor), log_(log) {
+  check_train_optimizers(file_, setup_.space);
   if (const auto existing = storage_.find_study(file_.name)) {
     const auto runs = storage_.counts(existing->id).runs();
     if (!resume && runs > 0) {
@@ -110,13 +113,13 @@ void Pipeline::execute(const std::string& step) {
 }
 
 nlohmann::json Pipeline::run_repeats(const std::string& step,
-                                     const std::vector<study::TrialId>& trials,
+                                     const std::vector<storage::TrialId>& trials,
                                      const std::vector<std::string>& sequences,
                                      std::size_t repeats) {
   const std::size_t pairs = trials.size() * sequences.size();
-  const auto queue = [&](const std::map<study::TrialId, FinishedRuns>& finished) {
+  const auto queue = [&](const std::map<storage::TrialId, FinishedRuns>& finished) {
     for (const auto trial : trials) {
-      std::vector<study::RunSpec> runs;
+      std::vector<storage::RunSpec> runs;
       const auto it = finished.find(trial);
       for (const auto& sequence : sequences) {
         const std::size_t n = it == finished.end() ? std::min<std::size_t>(repeats, 2)
@@ -133,11 +136,11 @@ nlohmann::json Pipeline::run_repeats(const std::string& step,
   execute(step);
   // One run per config and sequence has no second to compare with.
   if (repeats < 2) return {{"deterministic_pairs", 0}, {"pairs", pairs}};
-  std::map<study::TrialId, FinishedRuns> finished;
-  study::RunFilter filter;
+  std::map<storage::TrialId, FinishedRuns> finished;
+  storage::RunFilter filter;
   filter.step = step;
   for (const auto& run : storage_.list_runs(study_, filter)) {
-    if (run.state != study::RunState::finished || !run.result) continue;
+    if (run.state != storage::RunState::finished || !run.result) continue;
     finished[run.trial][{run.spec.sequence, run.spec.repeat}] = {run.result->ate_rmse(),
                                                                  stored_digest(*run.result)};
   }
@@ -161,10 +164,10 @@ nlohmann::json Pipeline::run_repeats(const std::string& step,
   return {{"deterministic_pairs", copies}, {"pairs", pairs}};
 }
 
-study::RunSpec Pipeline::run_spec(const std::string& sequence, std::int64_t repeat,
-                                  std::uint64_t seed, double frames_fraction) const {
+storage::RunSpec Pipeline::run_spec(const std::string& sequence, std::int64_t repeat,
+                                    std::uint64_t seed, double frames_fraction) const {
   const auto& info = setup_.sequences.at(sequence);
-  study::RunSpec spec;
+  storage::RunSpec spec;
   spec.sequence = sequence;
   spec.sequence_path = info.path.string();
   spec.first_frame = static_cast<std::int64_t>(info.first_frame);
@@ -181,7 +184,8 @@ study::RunSpec Pipeline::run_spec(const std::string& sequence, std::int64_t repe
   return spec;
 }
 
-bool Pipeline::continues_with_raised_budget(const TrainStep& step, std::size_t index) const {
+bool Pipeline::continues_with_raised_budget(const studyfile::TrainStep& step,
+                                            std::size_t index) const {
   const auto summary = storage_.study_value(study_, done_key(step.name));
   // Summaries from before the stop reason was stored say nothing: such a step stays done.
   if (!summary || summary->value("stopped", "") != "budget") return false;
@@ -195,12 +199,12 @@ bool Pipeline::continues_with_raised_budget(const TrainStep& step, std::size_t i
   bool selected_from = false;
   for (std::size_t i = index + 1; i < file_.steps.size(); ++i) {
     const auto& later = file_.steps[i];
-    if (const auto* select = std::get_if<SelectStep>(&later)) {
+    if (const auto* select = std::get_if<studyfile::SelectStep>(&later)) {
       selected_from = selected_from || select->from.empty() ||
                       std::ranges::find(select->from, step.name) != select->from.end();
     }
-    const bool uses_training =
-        std::holds_alternative<SelectStep>(later) || std::holds_alternative<TestStep>(later);
+    const bool uses_training = std::holds_alternative<studyfile::SelectStep>(later) ||
+                               std::holds_alternative<studyfile::TestStep>(later);
     if (selected_from && uses_training && done(step_name(later))) {
       stale.push_back(step_name(later));
     }
@@ -223,7 +227,8 @@ bool Pipeline::continues_with_raised_budget(const TrainStep& step, std::size_t i
 namespace {
 
 // What makes one ablation: stored with its target, compared when it is asked for again.
-nlohmann::json ablation_settings(const StudyFile& file, const AblationStep& step) {
+nlohmann::json ablation_settings(const studyfile::StudyFile& file,
+                                 const studyfile::AblationStep& step) {
   return {{"to", step.to_recommended ? nlohmann::json("recommended") : to_json(step.to)},
           {"sequences", ablation_sequences(file, step)},
           {"repeats", step.repeats}};
@@ -231,7 +236,7 @@ nlohmann::json ablation_settings(const StudyFile& file, const AblationStep& step
 
 }  // namespace
 
-void Pipeline::refuse_changed_ablation(const AblationStep& step) const {
+void Pipeline::refuse_changed_ablation(const studyfile::AblationStep& step) const {
   const auto stored = storage_.study_value(study_, ablation_target_key(step.name));
   // Ablations stored by an older slamtune kept no settings: nothing to compare.
   if (!stored || !stored->contains("settings")) return;
@@ -244,10 +249,11 @@ void Pipeline::refuse_changed_ablation(const AblationStep& step) const {
 }
 
 void Pipeline::refuse_validate_after_stored_tests(std::size_t index) const {
-  const auto& validate = std::get<ValidateStep>(file_.steps[index]);
+  const auto& validate = std::get<studyfile::ValidateStep>(file_.steps[index]);
   std::vector<std::string> stale;
   for (std::size_t i = index + 1; i < file_.steps.size(); ++i) {
-    if (std::holds_alternative<TestStep>(file_.steps[i]) && done(step_name(file_.steps[i])))
+    if (std::holds_alternative<studyfile::TestStep>(file_.steps[i]) &&
+        done(step_name(file_.steps[i])))
       stale.push_back(step_name(file_.steps[i]));
   }
   if (stale.empty()) return;
@@ -266,11 +272,12 @@ void Pipeline::run(const std::string& only) {
     const std::string name = step_name(step);
     if (!only.empty() && name != only) continue;
     matched = true;
-    if (const auto* ablation = std::get_if<AblationStep>(&step)) refuse_changed_ablation(*ablation);
-    if (std::holds_alternative<ValidateStep>(step) && !done(name))
+    if (const auto* ablation = std::get_if<studyfile::AblationStep>(&step))
+      refuse_changed_ablation(*ablation);
+    if (std::holds_alternative<studyfile::ValidateStep>(step) && !done(name))
       refuse_validate_after_stored_tests(index);
     if (done(name)) {
-      const auto* train = std::get_if<TrainStep>(&step);
+      const auto* train = std::get_if<studyfile::TrainStep>(&step);
       if (!train || !continues_with_raised_budget(*train, index)) {
         say(fmt::format("[{}] done (stored in {})\n", name, storage_.url()));
         continue;
@@ -280,13 +287,13 @@ void Pipeline::run(const std::string& only) {
     std::visit(
         [&](const auto& s) {
           using T = std::decay_t<decltype(s)>;
-          if constexpr (std::is_same_v<T, BaselineStep>) run_baseline(s);
-          if constexpr (std::is_same_v<T, SensitivityStep>) run_sensitivity(s);
-          if constexpr (std::is_same_v<T, TrainStep>) run_train(s);
-          if constexpr (std::is_same_v<T, SelectStep>) run_select(s);
-          if constexpr (std::is_same_v<T, ValidateStep>) run_validate(s);
-          if constexpr (std::is_same_v<T, AblationStep>) run_ablation(s);
-          if constexpr (std::is_same_v<T, TestStep>) run_test(s);
+          if constexpr (std::is_same_v<T, studyfile::BaselineStep>) run_baseline(s);
+          if constexpr (std::is_same_v<T, studyfile::SensitivityStep>) run_sensitivity(s);
+          if constexpr (std::is_same_v<T, studyfile::TrainStep>) run_train(s);
+          if constexpr (std::is_same_v<T, studyfile::SelectStep>) run_select(s);
+          if constexpr (std::is_same_v<T, studyfile::ValidateStep>) run_validate(s);
+          if constexpr (std::is_same_v<T, studyfile::AblationStep>) run_ablation(s);
+          if constexpr (std::is_same_v<T, studyfile::TestStep>) run_test(s);
         },
         step);
   }
@@ -295,7 +302,7 @@ void Pipeline::run(const std::string& only) {
   }
 }
 
-void Pipeline::run_baseline(const BaselineStep& step) {
+void Pipeline::run_baseline(const studyfile::BaselineStep& step) {
   // The default config is the empty config: the target's own defaults for everything.
   const auto trial =
       storage_.add_trial(study_, {kBaselineStep, Config{}, kDefaultTrialKey, {{"default", true}}});
@@ -330,7 +337,7 @@ void Pipeline::run_baseline(const BaselineStep& step) {
   mark_done(kBaselineStep, summary);
 }
 
-void Pipeline::run_sensitivity(const SensitivityStep& step) {
+void Pipeline::run_sensitivity(const studyfile::SensitivityStep& step) {
   const auto parameters = sensitivity_parameters(step, setup_);
   std::size_t queued = 0;
   for (const auto& parameter : parameters) {
@@ -341,7 +348,7 @@ void Pipeline::run_sensitivity(const SensitivityStep& step) {
       const auto trial =
           storage_.add_trial(study_, {kSensitivityStep, Config{{parameter.name(), value}},
                                       sensitivity_trial_key(parameter.name(), value), attributes});
-      std::vector<study::RunSpec> runs;
+      std::vector<storage::RunSpec> runs;
       for (std::size_t r = 0; r < step.repeats; ++r) {
         const auto repeat = static_cast<std::int64_t>(r);
         runs.push_back(
@@ -370,7 +377,7 @@ void Pipeline::run_sensitivity(const SensitivityStep& step) {
              {"placebo_significant", result->placebo_significant.value_or(false)}});
 }
 
-SearchSpace Pipeline::train_space(const TrainStep& step) const {
+SearchSpace Pipeline::train_space(const studyfile::TrainStep& step) const {
   std::vector<std::string> names = step.parameters;
   if (step.parameters_from_sensitivity && step.parameters.empty()) {
     // The sensitivity step's top k; without one (or before it ran), the whole space.
@@ -379,7 +386,8 @@ SearchSpace Pipeline::train_space(const TrainStep& step) const {
   }
   std::string placebo;
   for (const auto& s : file_.steps) {
-    if (const auto* sensitivity = std::get_if<SensitivityStep>(&s)) placebo = sensitivity->placebo;
+    if (const auto* sensitivity = std::get_if<studyfile::SensitivityStep>(&s))
+      placebo = sensitivity->placebo;
   }
   std::vector<Parameter> chosen;
   if (names.empty()) {
@@ -403,10 +411,10 @@ SearchSpace Pipeline::train_space(const TrainStep& step) const {
 }
 
 Parameter Pipeline::without_failing_values(const Parameter& parameter,
-                                           const TrainStep& step) const {
-  const SensitivityStep* sensitivity_step = nullptr;
+                                           const studyfile::TrainStep& step) const {
+  const studyfile::SensitivityStep* sensitivity_step = nullptr;
   for (const auto& s : file_.steps) {
-    if (const auto* p = std::get_if<SensitivityStep>(&s)) sensitivity_step = p;
+    if (const auto* p = std::get_if<studyfile::SensitivityStep>(&s)) sensitivity_step = p;
   }
   if (!sensitivity_step || !sensitivity_step->drop_failing_values || !parameter.is_numeric())
     return parameter;
@@ -445,7 +453,7 @@ Parameter Pipeline::without_failing_values(const Parameter& parameter,
   return parameter;
 }
 
-void Pipeline::run_train(const TrainStep& step) {
+void Pipeline::run_train(const studyfile::TrainStep& step) {
   const SearchSpace space = train_space(step);
   std::vector<std::string> tuned;
   for (const auto& p : space.parameters()) tuned.push_back(p.name());
@@ -519,7 +527,7 @@ void Pipeline::run_train(const TrainStep& step) {
     // The batch is written, and its results read, in a few storage calls (one round trip each
     // on PostgreSQL), not a few per trial: with many workers and quick runs the driver's
     // per-trial round trips, not the runs, set the pace of a study (bench/driver_loop).
-    std::vector<study::TrialSpec> specs;
+    std::vector<storage::TrialSpec> specs;
     std::vector<std::size_t> repeats_of;  // runs per sequence of each request
     specs.reserve(requests.size());
     for (const auto& request : requests) {
@@ -534,8 +542,8 @@ void Pipeline::run_train(const TrainStep& step) {
       specs.push_back({step.name, request.config,
                        train_trial_key(static_cast<std::int64_t>(request.id)), attributes});
     }
-    const std::vector<study::TrialRecord> records = storage_.add_trials(study_, specs);
-    std::vector<study::TrialRuns> batches;
+    const std::vector<storage::TrialRecord> records = storage_.add_trials(study_, specs);
+    std::vector<storage::TrialRuns> batches;
     batches.reserve(requests.size());
     for (std::size_t i = 0; i < requests.size(); ++i) {
       const auto& request = requests[i];
@@ -548,7 +556,7 @@ void Pipeline::run_train(const TrainStep& step) {
       }
       const std::size_t repeats = repeats_of[i];
       std::int64_t& earlier = earlier_runs_of_config[config_key(request.config)];
-      std::vector<study::RunSpec> runs;
+      std::vector<storage::RunSpec> runs;
       for (const auto& sequence : step.sequences) {
         for (std::size_t r = 0; r < repeats; ++r) {
           const auto repeat = static_cast<std::int64_t>(r);
@@ -561,12 +569,12 @@ void Pipeline::run_train(const TrainStep& step) {
     }
     storage_.enqueue_runs_of_trials(batches);
     execute(step.name);
-    std::vector<study::TrialId> trial_ids;
+    std::vector<storage::TrialId> trial_ids;
     for (const auto& record : records) trial_ids.push_back(record.id);
-    std::map<study::TrialId, std::vector<study::RunRecord>> runs_by_trial;
+    std::map<storage::TrialId, std::vector<storage::RunRecord>> runs_by_trial;
     for (auto& run : storage_.runs_of_trials(study_, trial_ids))
       runs_by_trial[run.trial].push_back(std::move(run));
-    std::vector<study::TrialStateChange> changes;
+    std::vector<storage::TrialStateChange> changes;
     changes.reserve(requests.size());
     // Results are told after the states are stored, in ask order, as one trial at a time did.
     std::vector<std::pair<std::size_t, optim::Outcome>> outcomes;
@@ -604,11 +612,11 @@ void Pipeline::run_train(const TrainStep& step) {
       const auto objective = training_objective(scores, default_means);
       if (objective.value) {
         changes.push_back(
-            {records[i].id, study::TrialState::complete, objective.value, std::move(attributes)});
+            {records[i].id, storage::TrialState::complete, objective.value, std::move(attributes)});
         outcomes.emplace_back(i, optim::Outcome::success(*objective.value));
       } else {
         changes.push_back(
-            {records[i].id, study::TrialState::failed, std::nullopt, std::move(attributes)});
+            {records[i].id, storage::TrialState::failed, std::nullopt, std::move(attributes)});
         outcomes.emplace_back(i,
                               optim::Outcome::failure(cause.empty() ? objective.failure : cause));
       }
@@ -652,17 +660,17 @@ void Pipeline::run_train(const TrainStep& step) {
 std::vector<SelectedConfig> Pipeline::current_selection() const {
   const auto baseline = collect_baseline(file_, storage_, study_);
   std::vector<TrainResult> trains;
-  const SelectStep* select = nullptr;
+  const studyfile::SelectStep* select = nullptr;
   for (const auto& s : file_.steps) {
-    if (const auto* t = std::get_if<TrainStep>(&s))
+    if (const auto* t = std::get_if<studyfile::TrainStep>(&s))
       trains.push_back(collect_train(*t, storage_, study_));
-    if (const auto* p = std::get_if<SelectStep>(&s)) select = p;
+    if (const auto* p = std::get_if<studyfile::SelectStep>(&s)) select = p;
   }
   if (!select) return {};
   return select_configs(file_, *select, baseline, trains);
 }
 
-void Pipeline::run_select(const SelectStep& step) {
+void Pipeline::run_select(const studyfile::SelectStep& step) {
   const auto selection = current_selection();
   nlohmann::json list = nlohmann::json::array();
   const bool fell_back = !selection.empty() && !selection.front().passed;
@@ -672,10 +680,10 @@ void Pipeline::run_select(const SelectStep& step) {
     const auto baseline = collect_baseline(file_, storage_, study_);
     IntervalKind rule = IntervalKind::student_t;
     for (const auto& s : file_.steps) {
-      if (const auto* b = std::get_if<BaselineStep>(&s)) rule = b->interval;
+      if (const auto* b = std::get_if<studyfile::BaselineStep>(&s)) rule = b->interval;
     }
     for (const auto& t : file_.steps) {
-      const auto* train = std::get_if<TrainStep>(&t);
+      const auto* train = std::get_if<studyfile::TrainStep>(&t);
       if (!train) continue;
       for (const auto& sequence : train->sequences) {
         const auto it = baseline.sequences.find(sequence);
@@ -717,17 +725,17 @@ void Pipeline::run_select(const SelectStep& step) {
   mark_done("select", {{"selected", list}});
 }
 
-std::vector<SelectedConfig> Pipeline::candidates_for_test(const TestStep& step) const {
-  const ValidateStep* validate = nullptr;
+std::vector<SelectedConfig> Pipeline::candidates_for_test(const studyfile::TestStep& step) const {
+  const studyfile::ValidateStep* validate = nullptr;
   for (const auto& s : file_.steps) {
-    if (const auto* t = std::get_if<TestStep>(&s); t && t->name == step.name) break;
-    if (const auto* v = std::get_if<ValidateStep>(&s)) validate = v;
+    if (const auto* t = std::get_if<studyfile::TestStep>(&s); t && t->name == step.name) break;
+    if (const auto* v = std::get_if<studyfile::ValidateStep>(&s)) validate = v;
   }
   if (!validate) return current_selection();
   return survivors(collect_validation(*validate, storage_, study_));
 }
 
-void Pipeline::run_validate(const ValidateStep& step) {
+void Pipeline::run_validate(const studyfile::ValidateStep& step) {
   auto selection = current_selection();
   if (selection.size() > step.candidates) selection.resize(step.candidates);
   storage_.add_trial(study_, {step.name, Config{}, kDefaultTrialKey, {{"default", true}}});
@@ -760,8 +768,8 @@ void Pipeline::run_validate(const ValidateStep& step) {
     // family on every validation sequence: repeat r of each is paired with the default's. A
     // config runs its first two seeds first, and more only where those were not copies.
     const auto& needed = result.race.repeats_needed;
-    const auto queue = [&](study::TrialId trial, const std::vector<std::size_t>& repeats) {
-      std::vector<study::RunSpec> runs;
+    const auto queue = [&](storage::TrialId trial, const std::vector<std::size_t>& repeats) {
+      std::vector<storage::RunSpec> runs;
       for (std::size_t s = 0; s < step.sequences.size(); ++s) {
         for (std::size_t r = 0; r < repeats[s]; ++r) {
           const auto repeat = static_cast<std::int64_t>(r);
@@ -841,7 +849,7 @@ void Pipeline::run_validate(const ValidateStep& step) {
               {{"deterministic_pairs", copies}, {"pairs", raced * step.sequences.size()}}}});
 }
 
-void Pipeline::run_ablation(const AblationStep& step) {
+void Pipeline::run_ablation(const studyfile::AblationStep& step) {
   // The target config is fixed when the step first starts, so a resumed path is the same one.
   if (!storage_.study_value(study_, ablation_target_key(step.name))) {
     Config target = step.to;
@@ -883,7 +891,7 @@ void Pipeline::run_ablation(const AblationStep& step) {
     for (const auto& request : result.path->to_run) {
       const auto trial =
           storage_.add_trial(study_, {step.name, request.config, config_key(request.config), {}});
-      std::vector<study::RunSpec> runs;
+      std::vector<storage::RunSpec> runs;
       for (const auto& sequence : sequences) {
         for (std::size_t r = 0; r < request.repeats; ++r) {
           const auto repeat = static_cast<std::int64_t>(r);
@@ -932,9 +940,9 @@ void Pipeline::run_ablation(const AblationStep& step) {
   mark_done(step.name, {{"stages", path.stages.size()}, {"target_fails", target_fails}});
 }
 
-void Pipeline::run_test(const TestStep& step) {
+void Pipeline::run_test(const studyfile::TestStep& step) {
   const auto selection = candidates_for_test(step);
-  std::vector<study::TrialId> trials;
+  std::vector<storage::TrialId> trials;
   for (const auto& selected : selection) {
     trials.push_back(
         storage_

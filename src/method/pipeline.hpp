@@ -1,11 +1,11 @@
 #pragma once
 // The thesis pipeline as resumable steps over a Storage: baseline, sensitivity, train, select,
 // test. Each step creates its trials and runs idempotently (storage returns what it already
-// holds), lets a RunExecutor drain what is still queued, and reads its answer back from
+// holds), lets a exec::RunExecutor drain what is still queued, and reads its answer back from
 // storage; so a killed study, run again with --resume, redoes nothing it had finished.
 //
-// The pipeline knows nothing about processes: a RunExecutor runs queued runs (the study
-// layer's Executor in production, a model of a SLAM system in tests).
+// The pipeline knows nothing about processes: an exec::RunExecutor runs queued runs (the exec
+// layer's executors in production, a model of a SLAM system in tests).
 
 #include <filesystem>
 #include <map>
@@ -14,38 +14,13 @@
 #include <string>
 
 #include "core/search_space.hpp"
-#include "method/study_file.hpp"
+#include "exec/run_executor.hpp"
+#include "exec/study_inputs.hpp"
 #include "method/study_results.hpp"
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
+#include "studyfile/study_file.hpp"
 
 namespace slamtune::method {
-
-// A sequence as the pipeline needs it: where it is and which frames a full run uses.
-struct SequenceInfo {
-  std::string name;
-  std::filesystem::path path;
-  std::size_t first_frame = 0;
-  std::size_t end_frame = 0;  // exclusive
-  std::size_t total_frames = 0;
-};
-
-class RunExecutor {
- public:
-  virtual ~RunExecutor() = default;
-  // Runs every queued run of the trials of `step` and returns when none is left. Returns false
-  // when it was cancelled (Ctrl-C): the pipeline then stops where it is.
-  virtual bool execute(study::StudyId study, const std::string& step) = 0;
-  // How many runs it can have going at once (all workers' slots), 0 when that is the study
-  // file's `workers:`. A train step asks at least this many trials at once, so that no slot
-  // waits while another runs the only queued trial.
-  virtual std::size_t slots(study::StudyId /*study*/) { return 0; }
-};
-
-struct PipelineSetup {
-  SearchSpace space;                 // the study's space, checked against the target
-  std::optional<Parameter> placebo;  // the sensitivity step's placebo when not in the space
-  std::map<std::string, SequenceInfo> sequences;
-};
 
 // Thrown when the executor was cancelled: the study stopped cleanly and can be resumed.
 struct PipelineCancelled : std::runtime_error {
@@ -56,10 +31,10 @@ class Pipeline {
  public:
   // Opens (or creates) the study in storage. Without `resume`, a study that already holds runs
   // is an InputError (so two studies never mix by accident).
-  Pipeline(const StudyFile& file, PipelineSetup setup, study::Storage& storage,
-           RunExecutor& executor, std::ostream& log, bool resume);
+  Pipeline(const studyfile::StudyFile& file, exec::StudyInputs setup, storage::Storage& storage,
+           exec::RunExecutor& executor, std::ostream& log, bool resume);
 
-  study::StudyId study_id() const { return study_; }
+  storage::StudyId study_id() const { return study_; }
   // Every step in file order, or only the step named `only` (its earlier steps must be done).
   void run(const std::string& only = "");
   // True when a step's answer is that its config fails (an ablation whose target config
@@ -67,13 +42,13 @@ class Pipeline {
   bool found_failing_config() const { return target_config_failed_; }
 
  private:
-  void run_baseline(const BaselineStep& step);
-  void run_sensitivity(const SensitivityStep& step);
-  void run_train(const TrainStep& step);
-  void run_select(const SelectStep& step);
-  void run_validate(const ValidateStep& step);
-  void run_ablation(const AblationStep& step);
-  void run_test(const TestStep& step);
+  void run_baseline(const studyfile::BaselineStep& step);
+  void run_sensitivity(const studyfile::SensitivityStep& step);
+  void run_train(const studyfile::TrainStep& step);
+  void run_select(const studyfile::SelectStep& step);
+  void run_validate(const studyfile::ValidateStep& step);
+  void run_ablation(const studyfile::AblationStep& step);
+  void run_test(const studyfile::TestStep& step);
 
   void execute(const std::string& step);
   void say(const std::string& text) const;
@@ -84,42 +59,43 @@ class Pipeline {
   // copies (method/repeat_copies.hpp): a deterministic config's further repeats would be copies
   // of one observation. Logs how many (trial, sequence) pairs were deterministic.
   // Returns the step's summary entry {"deterministic_pairs": copies, "pairs": trials x sequences}.
-  nlohmann::json run_repeats(const std::string& step, const std::vector<study::TrialId>& trials,
+  nlohmann::json run_repeats(const std::string& step, const std::vector<storage::TrialId>& trials,
                              const std::vector<std::string>& sequences, std::size_t repeats);
-  study::RunSpec run_spec(const std::string& sequence, std::int64_t repeat, std::uint64_t seed,
-                          double frames_fraction = 1.0) const;
+  storage::RunSpec run_spec(const std::string& sequence, std::int64_t repeat, std::uint64_t seed,
+                            double frames_fraction = 1.0) const;
   bool done(const std::string& step) const;
   void mark_done(const std::string& step, const nlohmann::json& summary);
   // A done train step that stopped at its budget, which the study file has since raised: the
   // step continues (its trials replay, then new ones run). Throws InputError when a later
   // select or test step was stored from the shorter training.
-  bool continues_with_raised_budget(const TrainStep& step, std::size_t index) const;
+  bool continues_with_raised_budget(const studyfile::TrainStep& step, std::size_t index) const;
   // A stored ablation asked for again with another target, sequences or seeds would print the
   // old answer as the new one: InputError asking for another step name.
-  void refuse_changed_ablation(const AblationStep& step) const;
+  void refuse_changed_ablation(const studyfile::AblationStep& step) const;
   // A validate step added to a study whose later test steps are stored would race candidates
   // those tests did not get: InputError naming the validate step's line.
   void refuse_validate_after_stored_tests(std::size_t index) const;
-  SearchSpace train_space(const TrainStep& step) const;
+  SearchSpace train_space(const studyfile::TrainStep& step) const;
   // `parameter` narrowed to the swept values at which no sensitivity run failed, when the
   // sensitivity step says drop_failing_values (logged); else unchanged.
-  Parameter without_failing_values(const Parameter& parameter, const TrainStep& step) const;
+  Parameter without_failing_values(const Parameter& parameter,
+                                   const studyfile::TrainStep& step) const;
   std::vector<SelectedConfig> current_selection() const;
   // What a test step tests: the survivors of the last validate step before it, else the
   // selection.
-  std::vector<SelectedConfig> candidates_for_test(const TestStep& step) const;
+  std::vector<SelectedConfig> candidates_for_test(const studyfile::TestStep& step) const;
 
-  const StudyFile& file_;
-  PipelineSetup setup_;
-  study::Storage& storage_;
-  RunExecutor& executor_;
+  const studyfile::StudyFile& file_;
+  exec::StudyInputs setup_;
+  storage::Storage& storage_;
+  exec::RunExecutor& executor_;
   std::ostream& log_;
-  study::StudyId study_ = 0;
+  storage::StudyId study_ = 0;
   bool target_config_failed_ = false;
 };
 
 // The parameters the sensitivity step sweeps: its list, or the whole space (plus the placebo).
-std::vector<Parameter> sensitivity_parameters(const SensitivityStep& step,
-                                              const PipelineSetup& setup);
+std::vector<Parameter> sensitivity_parameters(const studyfile::SensitivityStep& step,
+                                              const exec::StudyInputs& setup);
 
 }  // namespace slamtune::method

@@ -90,12 +90,13 @@ HeldOutSequence held_out(const std::string& sequence, const std::vector<RunView>
 
 }  // namespace
 
-Recommendation recommend(const StudyFile& file, const StudyResults& results, double alpha) {
+Recommendation recommend(const studyfile::StudyFile& file, const StudyResults& results,
+                         double alpha) {
   Recommendation rec;
   rec.alpha = alpha;
   std::size_t validate_index = file.steps.size();
   for (std::size_t i = 0; i < file.steps.size(); ++i) {
-    if (std::holds_alternative<ValidateStep>(file.steps[i])) validate_index = i;
+    if (std::holds_alternative<studyfile::ValidateStep>(file.steps[i])) validate_index = i;
   }
   if (validate_index == file.steps.size()) {
     throw InputError(file.path.string(), 0,
@@ -104,7 +105,7 @@ Recommendation recommend(const StudyFile& file, const StudyResults& results, dou
                      "[...]}' after the select step (docs/usage/method.md) and run the study "
                      "again with --resume");
   }
-  const auto& step = std::get<ValidateStep>(file.steps[validate_index]);
+  const auto& step = std::get<studyfile::ValidateStep>(file.steps[validate_index]);
   rec.validate_step = step.name;
   const ValidationResult* validation = find_validation(results, step.name);
   if (!validation || !validation->done) {
@@ -134,7 +135,7 @@ Recommendation recommend(const StudyFile& file, const StudyResults& results, dou
   const TestCandidate* tested = nullptr;
   const TestResult* test_result = nullptr;
   for (std::size_t i = validate_index + 1; i < file.steps.size(); ++i) {
-    const auto* test = std::get_if<TestStep>(&file.steps[i]);
+    const auto* test = std::get_if<studyfile::TestStep>(&file.steps[i]);
     if (!test || test->repeats < 2) continue;
     for (const auto& r : results.tests) {
       if (r.name != test->name || r.queued > 0) continue;

@@ -58,7 +58,8 @@ struct Recommendation {
 
 // From what the study holds. InputError (naming the study file) when the file has no validate
 // step or its validation has not run: the message says what to run.
-Recommendation recommend(const StudyFile& file, const StudyResults& results, double alpha = 0.05);
+Recommendation recommend(const studyfile::StudyFile& file, const StudyResults& results,
+                         double alpha = 0.05);
 
 // {"recommendation": "config"|"default", "config": {...}, "reason": "...", "test": [{"sequence",
 //  "error_reduction_percent", "ci_percent": [lo, hi], "p_value", "p_holm", "deterministic",

@@ -2,7 +2,7 @@
 
 namespace slamtune::method {
 
-std::string stored_digest(const study::RunResultRecord& result) {
+std::string stored_digest(const storage::RunResultRecord& result) {
   const auto it = result.metrics.find(kTrajectoryDigestMetric);
   if (it == result.metrics.end() || !it->is_string()) return "";
   return it->get<std::string>();

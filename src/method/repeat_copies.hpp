@@ -15,7 +15,7 @@
 #include <string>
 #include <utility>
 
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 namespace slamtune::method {
 
@@ -24,7 +24,7 @@ inline constexpr const char* kTrajectoryDigestMetric = "trajectory_digest";
 
 // The digest a finished run stored; "" when it has none (a failed run, a target that wrote no
 // trajectory, or a run stored by a slamtune before digests).
-std::string stored_digest(const study::RunResultRecord& result);
+std::string stored_digest(const storage::RunResultRecord& result);
 
 // Whether two repeats are copies of one observation: both have a digest and the digests agree.
 bool repeats_are_copies(const std::string& first_digest, const std::string& second_digest);

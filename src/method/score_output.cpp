@@ -87,7 +87,7 @@ nlohmann::json rates_json(const std::vector<CandidateScore>& scores,
   return {{"defaults", defaults}, {"configs", configs}};
 }
 
-std::string sensitivity_text(const std::vector<ParameterInfluence>& influences) {
+std::string sensitivity_text(const std::vector<analysis::ParameterInfluence>& influences) {
   std::size_t w = 9;
   for (const auto& p : influences) w = std::max(w, p.parameter.size());
   std::string out = fmt::format(
@@ -111,7 +111,7 @@ std::string sensitivity_text(const std::vector<ParameterInfluence>& influences) 
   return out;
 }
 
-nlohmann::json sensitivity_json(const std::vector<ParameterInfluence>& influences) {
+nlohmann::json sensitivity_json(const std::vector<analysis::ParameterInfluence>& influences) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& p : influences) {
     nlohmann::json points = nlohmann::json::array();

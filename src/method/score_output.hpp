@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis/sensitivity_analysis.hpp"
 #include "method/rates.hpp"
-#include "method/sensitivity_analysis.hpp"
 
 namespace slamtune::method {
 
@@ -18,7 +18,7 @@ std::string rates_text(const std::vector<CandidateScore>& scores,
 nlohmann::json rates_json(const std::vector<CandidateScore>& scores,
                           const std::vector<DefaultInterval>& references);
 
-std::string sensitivity_text(const std::vector<ParameterInfluence>& influences);
-nlohmann::json sensitivity_json(const std::vector<ParameterInfluence>& influences);
+std::string sensitivity_text(const std::vector<analysis::ParameterInfluence>& influences);
+nlohmann::json sensitivity_json(const std::vector<analysis::ParameterInfluence>& influences);
 
 }  // namespace slamtune::method

@@ -216,9 +216,9 @@ std::vector<CandidateScore> read_and_score_candidates(
   return scores;
 }
 
-std::vector<SweepObservation> read_sweep(const std::string& path) {
+std::vector<analysis::SweepObservation> read_sweep(const std::string& path) {
   const CsvFile file = read_csv(path);
-  std::vector<SweepObservation> runs;
+  std::vector<analysis::SweepObservation> runs;
   for (std::size_t r = 0; r < file.rows.size(); ++r) {
     const auto& row = file.rows[r];
     if (r == 0 && looks_like_header(row)) continue;
@@ -226,7 +226,7 @@ std::vector<SweepObservation> read_sweep(const std::string& path) {
       throw InputError(path, row.line,
                        fmt::format("{} columns: expected parameter,value,ATE", row.fields.size()));
     }
-    SweepObservation run;
+    analysis::SweepObservation run;
     run.parameter = row.fields[0];
     if (run.parameter.empty()) throw InputError(path, row.line, "empty parameter name");
     run.value = number_at(file, row, 1, "value");

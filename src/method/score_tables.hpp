@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "analysis/sensitivity_analysis.hpp"
 #include "core/statistics.hpp"
 #include "method/rates.hpp"
-#include "method/sensitivity_analysis.hpp"
 
 namespace slamtune::method {
 
@@ -29,6 +29,6 @@ std::vector<DefaultInterval> read_default_intervals(const std::string& path,
 std::vector<CandidateScore> read_and_score_candidates(
     const std::string& path, const std::vector<DefaultInterval>& references);
 
-std::vector<SweepObservation> read_sweep(const std::string& path);
+std::vector<analysis::SweepObservation> read_sweep(const std::string& path);
 
 }  // namespace slamtune::method

@@ -5,18 +5,18 @@
 #include <chrono>
 
 #include "core/input_error.hpp"
+#include "exec/executor.hpp"
+#include "exec/study_setup.hpp"
+#include "exec/worker_pool_executor.hpp"
+#include "exec/worker_processes.hpp"
 #include "method/pipeline.hpp"
-#include "method/study_setup.hpp"
-#include "method/worker_pool_executor.hpp"
-#include "method/worker_processes.hpp"
-#include "study/executor.hpp"
-#include "study/postgres_password.hpp"
+#include "storage/postgres_password.hpp"
 
 namespace slamtune::method {
 
 namespace {
 
-std::string storage_url(const StudyFile& file, const std::string& override_url) {
+std::string storage_url(const studyfile::StudyFile& file, const std::string& override_url) {
   return override_url.empty() ? file.storage : override_url;
 }
 
@@ -30,13 +30,13 @@ std::string self_executable() {
 
 // Who worked on the study, one row per process (worker_processes): the live ones first, then
 // the most recent stopped ones (a long study on a cluster has had hundreds).
-std::string workers_table(std::vector<study::WorkerRow> rows) {
+std::string workers_table(std::vector<storage::WorkerRow> rows) {
   if (rows.empty()) return "";
   std::reverse(rows.begin(), rows.end());  // registration order
-  const auto processes = worker_processes(rows);
+  const auto processes = exec::worker_processes(rows);
   const double now =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  std::vector<const WorkerProcess*> shown;
+  std::vector<const exec::WorkerProcess*> shown;
   for (const auto& p : processes)
     if (!p.row.stopped_at) shown.push_back(&p);
   constexpr std::size_t kStoppedShown = 10;
@@ -70,33 +70,33 @@ std::string workers_table(std::vector<study::WorkerRow> rows) {
 
 int run_study(const std::filesystem::path& study_file, const StudyRunOptions& options,
               std::ostream& log) {
-  return run_study(load_study_file(study_file), options, log);
+  return run_study(studyfile::load_study_file(study_file), options, log);
 }
 
-int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log) {
+int run_study(studyfile::StudyFile file, const StudyRunOptions& options, std::ostream& log) {
   if (options.jobs > 0) file.workers = options.jobs;
   // Every check that needs the target or the data happens here, before any run.
-  const PreparedStudy prepared = prepare_study(file);
+  const exec::PreparedStudy prepared = exec::prepare_study(file);
   // Runs here need the program here; workers elsewhere check it where they run.
-  if (options.executor == "local") require_startable_target(file, prepared);
-  auto storage = study::open_storage(storage_url(file, options.storage));
-  study::ExecutorOptions executor_options;
+  if (options.executor == "local") exec::require_startable_target(file, prepared);
+  auto storage = storage::open_storage(storage_url(file, options.storage));
+  exec::ExecutorOptions executor_options;
   executor_options.jobs = file.workers;
   executor_options.work_root = options.work_root.empty()
-                                   ? default_work_root(file)
+                                   ? exec::default_work_root(file)
                                    : std::filesystem::absolute(options.work_root);
   executor_options.progress =
-      options.quiet_progress ? study::ProgressMode::none : study::ProgressMode::automatic;
+      options.quiet_progress ? exec::ProgressMode::none : exec::ProgressMode::automatic;
   executor_options.score.alignment =
       file.align == "sim3" ? traj::AlignmentType::sim3 : traj::AlignmentType::se3;
-  std::unique_ptr<RunExecutor> executor;
+  std::unique_ptr<exec::RunExecutor> executor;
   std::string who_runs;
   if (options.executor == "local") {
-    executor = std::make_unique<ProcessRunExecutor>(*storage, prepared, executor_options);
+    executor = std::make_unique<exec::ProcessRunExecutor>(*storage, prepared, executor_options);
     who_runs = fmt::format("{} parallel runs", file.workers);
   } else if (options.executor == "workers" || options.executor == "slurm") {
     if (options.workers < 1) throw InputError("--workers", 0, "must be at least 1");
-    WorkerPoolOptions pool;
+    exec::WorkerPoolOptions pool;
     pool.workers = options.workers;
     pool.quiet = options.quiet_progress;
     pool.study_name = file.name;
@@ -105,17 +105,17 @@ int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log)
         log << "warning: SQLite storage is safe only when every worker runs on this machine; "
                "on a cluster use postgresql://USER@HOST:PORT/DB\n";
       }
-      study::SlurmArrayOptions slurm;
+      exec::SlurmArrayOptions slurm;
       slurm.job_name = "slamtune-" + file.name;
       slurm.log_dir = executor_options.work_root / "slurm";
-      slurm.sbatch_args = study::split_arguments(options.sbatch_args);
+      slurm.sbatch_args = exec::split_arguments(options.sbatch_args);
       // The password stays off the tasks' command lines (`ps` shows them to every user) and
       // out of their world-readable scripts: a 0600 pgpass file beside the logs holds it.
-      const auto secret = study::separate_password(storage_url(file, options.storage));
+      const auto secret = storage::separate_password(storage_url(file, options.storage));
       if (secret.password) {
         std::filesystem::create_directories(slurm.log_dir);
         const auto pgpass = slurm.log_dir / "worker.pgpass";
-        study::write_private_file(pgpass, secret.pgpass_line + "\n");
+        storage::write_private_file(pgpass, secret.pgpass_line + "\n");
         slurm.environment.emplace_back("PGPASSFILE", pgpass.string());
       }
       pool.slurm = slurm;
@@ -129,14 +129,14 @@ int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log)
     } else {
       who_runs = fmt::format("external workers (runs queued for {} at least)", options.workers);
     }
-    executor = std::make_unique<WorkerPoolExecutor>(*storage, pool, log);
+    executor = std::make_unique<exec::WorkerPoolExecutor>(*storage, pool, log);
   } else {
     throw InputError(
         "--executor", 0,
         fmt::format("unknown executor '{}'; use local, workers or slurm", options.executor));
   }
   const bool resume = options.resume || !options.only_step.empty();
-  study::InterruptGuard interrupt_guard;
+  exec::InterruptGuard interrupt_guard;
   Pipeline pipeline(file, prepared.setup, *storage, *executor, log, resume);
   // The driver's workdir root is recorded, so workers started by hand put runs in the same place.
   log << fmt::format("study '{}': storage {}, {}, workdirs in {}\n", file.name, storage->url(),
@@ -153,8 +153,8 @@ int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log)
 
 // The reading verbs (status, export, report, recommend, importance) open the storage read-only,
 // as serve does: a storage that does not exist is an error, never created empty.
-StudyResults load_study_results(const StudyFile& file, const std::string& storage) {
-  auto opened = study::open_storage_read_only(storage_url(file, storage));
+StudyResults load_study_results(const studyfile::StudyFile& file, const std::string& storage) {
+  auto opened = storage::open_storage_read_only(storage_url(file, storage));
   if (!opened->find_study(file.name)) {
     throw InputError(file.path.string(), 1,
                      fmt::format("storage {} holds no study '{}' (run 'slamtune study run {}' "
@@ -165,8 +165,8 @@ StudyResults load_study_results(const StudyFile& file, const std::string& storag
 }
 
 std::string study_status(const std::filesystem::path& study_file, const std::string& storage) {
-  const auto file = load_study_file(study_file);
-  auto opened = study::open_storage_read_only(storage_url(file, storage));
+  const auto file = studyfile::load_study_file(study_file);
+  auto opened = storage::open_storage_read_only(storage_url(file, storage));
   const auto info = opened->find_study(file.name);
   std::string out = fmt::format("study '{}' in {}\n", file.name, opened->url());
   if (!info) return out + "not started\n";
@@ -174,13 +174,14 @@ std::string study_status(const std::filesystem::path& study_file, const std::str
                      "finished", "queued", "running", "failures");
   // Aggregates from storage, not the runs themselves: a study of a million runs answers as
   // fast as a small one (Optuna #760).
-  std::map<std::string, study::StepSummary> summaries;
+  std::map<std::string, storage::StepSummary> summaries;
   for (auto& summary : opened->step_summaries(info->id)) summaries[summary.step] = summary;
   for (const auto& step : file.steps) {
     const std::string name = step_name(step);
     const bool done = step_done(*opened, info->id, name);
     const auto it = summaries.find(name);
-    const study::StepSummary summary = it == summaries.end() ? study::StepSummary{} : it->second;
+    const storage::StepSummary summary =
+        it == summaries.end() ? storage::StepSummary{} : it->second;
     std::map<std::string, std::int64_t> failures;
     if (summary.failed > 0) {
       for (const auto& cause : opened->failure_causes(info->id, name, 1000))

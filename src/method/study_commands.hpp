@@ -7,8 +7,8 @@
 #include <ostream>
 #include <string>
 
-#include "method/study_file.hpp"
 #include "method/study_results.hpp"
+#include "studyfile/study_file.hpp"
 
 namespace slamtune::method {
 
@@ -33,11 +33,11 @@ struct StudyRunOptions {
 int run_study(const std::filesystem::path& study_file, const StudyRunOptions& options,
               std::ostream& log);
 // The same on a study file already read (a verb may add or adjust a step first).
-int run_study(StudyFile file, const StudyRunOptions& options, std::ostream& log);
+int run_study(studyfile::StudyFile file, const StudyRunOptions& options, std::ostream& log);
 
 // A table of the steps: done or not, trials, runs by state and failures by outcome.
 std::string study_status(const std::filesystem::path& study_file, const std::string& storage);
 
-StudyResults load_study_results(const StudyFile& file, const std::string& storage);
+StudyResults load_study_results(const studyfile::StudyFile& file, const std::string& storage);
 
 }  // namespace slamtune::method

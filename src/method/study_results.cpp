@@ -13,7 +13,7 @@
 #include "method/selection.hpp"
 #include "method/train_trial_reader.hpp"
 #include "method/trial_run_summary.hpp"
-#include "study/parallel_trial_reads.hpp"
+#include "storage/parallel_trial_reads.hpp"
 
 namespace slamtune::method {
 
@@ -33,7 +33,7 @@ std::string done_key(const std::string& step) {
   return "done:" + step;
 }
 
-bool step_done(study::Storage& storage, study::StudyId study, const std::string& step) {
+bool step_done(storage::Storage& storage, storage::StudyId study, const std::string& step) {
   const auto marker = storage.study_value(study, done_key(step));
   return marker && !marker->is_null();
 }
@@ -49,7 +49,7 @@ std::uint64_t run_seed(std::uint64_t study_seed, const std::string& family, std:
   return derive_seed(derive_seed(study_seed, stream), static_cast<std::uint64_t>(repeat));
 }
 
-RunView run_view(const study::RunRecord& run) {
+RunView run_view(const storage::RunRecord& run) {
   RunView view;
   view.sequence = run.spec.sequence;
   view.repeat = run.spec.repeat;
@@ -75,19 +75,19 @@ bool deterministic_runs(const std::vector<RunView>& runs) {
 
 namespace {
 
-const BaselineStep* baseline_step(const StudyFile& file) {
+const studyfile::BaselineStep* baseline_step(const studyfile::StudyFile& file) {
   for (const auto& s : file.steps) {
-    if (const auto* b = std::get_if<BaselineStep>(&s)) return b;
+    if (const auto* b = std::get_if<studyfile::BaselineStep>(&s)) return b;
   }
   return nullptr;
 }
 
 // Runs of a study grouped by trial id.
-std::map<study::TrialId, std::vector<study::RunRecord>> runs_by_trial(study::Storage& storage,
-                                                                      study::StudyId study,
-                                                                      const std::string& step) {
-  std::map<study::TrialId, std::vector<study::RunRecord>> out;
-  study::RunFilter filter;
+std::map<storage::TrialId, std::vector<storage::RunRecord>> runs_by_trial(storage::Storage& storage,
+                                                                          storage::StudyId study,
+                                                                          const std::string& step) {
+  std::map<storage::TrialId, std::vector<storage::RunRecord>> out;
+  storage::RunFilter filter;
   filter.step = step;
   for (auto& run : storage.list_runs(study, filter)) out[run.trial].push_back(std::move(run));
   return out;
@@ -100,8 +100,8 @@ double number_or(const nlohmann::json& j, const char* key, double fallback) {
 
 }  // namespace
 
-BaselineResult collect_baseline(const StudyFile& file, study::Storage& storage,
-                                study::StudyId study) {
+BaselineResult collect_baseline(const studyfile::StudyFile& file, storage::Storage& storage,
+                                storage::StudyId study) {
   BaselineResult result;
   const auto* step = baseline_step(file);
   if (!step) return result;
@@ -131,18 +131,19 @@ BaselineResult collect_baseline(const StudyFile& file, study::Storage& storage,
   return result;
 }
 
-std::optional<SensitivityResult> collect_sensitivity(const StudyFile& file, study::Storage& storage,
-                                                     study::StudyId study) {
-  const SensitivityStep* step = nullptr;
+std::optional<SensitivityResult> collect_sensitivity(const studyfile::StudyFile& file,
+                                                     storage::Storage& storage,
+                                                     storage::StudyId study) {
+  const studyfile::SensitivityStep* step = nullptr;
   for (const auto& s : file.steps) {
-    if (const auto* p = std::get_if<SensitivityStep>(&s)) step = p;
+    if (const auto* p = std::get_if<studyfile::SensitivityStep>(&s)) step = p;
   }
   if (!step) return std::nullopt;
   SensitivityResult result;
   result.sequence = step->sequence;
   result.placebo = step->placebo;
   const auto runs = runs_by_trial(storage, study, kSensitivityStep);
-  std::vector<SweepObservation> observations;
+  std::vector<analysis::SweepObservation> observations;
   for (const auto& trial : storage.list_trials(study, std::string(kSensitivityStep))) {
     const auto parameter = trial.attributes.value("parameter", std::string());
     const double value = number_or(trial.attributes, "value", 0.0);
@@ -157,12 +158,12 @@ std::optional<SensitivityResult> collect_sensitivity(const StudyFile& file, stud
     }
   }
   if (observations.empty()) return result;
-  SensitivityOptions options;
+  analysis::SensitivityOptions options;
   options.significance_level = step->alpha;
   options.bootstrap_resamples = step->resamples;
   options.seed = file.seed;
   options.rank_by_failure_aware = step->rank_by_failure_aware;
-  result.influences = analyse_sensitivity(observations, options);
+  result.influences = analysis::analyse_sensitivity(observations, options);
   // Top k among the real parameters: the placebo is a control, never tuned.
   for (auto& influence : result.influences) {
     influence.selected = false;
@@ -178,8 +179,8 @@ std::optional<SensitivityResult> collect_sensitivity(const StudyFile& file, stud
   return result;
 }
 
-TrainResult collect_train(const TrainStep& step, study::Storage& storage, study::StudyId study,
-                          std::int64_t min_trials_per_part) {
+TrainResult collect_train(const studyfile::TrainStep& step, storage::Storage& storage,
+                          storage::StudyId study, std::int64_t min_trials_per_part) {
   TrainResult result;
   result.name = step.name;
   result.optimizer = step.optimizer["kind"] ? step.optimizer["kind"].as<std::string>() : "";
@@ -188,13 +189,13 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   // runs the pipeline stored when it told the trial, so reading a step costs its trials, not
   // its runs. Only trials without one (running, or stored by an older slamtune) read runs.
   const std::size_t width = step.sequences.size();  // means per trial
-  // What each part of the step's read holds (study::visit_stored_trials_in_parts: a big step is
+  // What each part of the step's read holds (storage::visit_stored_trials_in_parts: a big step is
   // read on a thread per core), joined in order after.
   struct Part {
     TrainTrialReader reader;
     std::vector<TrainTrialView> trials;
-    std::vector<std::optional<double>> means;                          // `width` per trial
-    std::vector<std::pair<study::TrialId, std::size_t>> unsummarised;  // trial -> its view
+    std::vector<std::optional<double>> means;                            // `width` per trial
+    std::vector<std::pair<storage::TrialId, std::size_t>> unsummarised;  // trial -> its view
     double started_at = 0.0;  // the part's earliest run start, 0 while none started
   };
   const auto note_start = [](double& earliest, double start) {
@@ -212,9 +213,9 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
     part.trials.reserve(bound);
     part.means.reserve(bound * width);
   }
-  const std::size_t used = study::visit_stored_trials_in_parts(
+  const std::size_t used = storage::visit_stored_trials_in_parts(
       storage, study, step.name, max_parts,
-      [&](std::size_t p, const study::StoredTrial& row) {
+      [&](std::size_t p, const storage::StoredTrial& row) {
         Part& part = parts[p];
         auto read = part.reader.read(row);
         const std::size_t at = part.trials.size();
@@ -229,7 +230,7 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
         part.trials.push_back(std::move(read.view));
       },
       min_trials_per_part);
-  std::map<study::TrialId, std::size_t> view_of;  // trials stored without a summary -> view
+  std::map<storage::TrialId, std::size_t> view_of;  // trials stored without a summary -> view
   double started_at = 0.0;  // the step's earliest run start, 0 while none started
   {
     result.trials = std::move(parts.front().trials);
@@ -247,8 +248,8 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
     }
   }
   const auto means_of = [&](std::size_t at) { return result.sequence_means.data() + at * width; };
-  std::map<study::TrialId, TrialRunSummaryBuilder> builders;
-  const auto add = [&](const study::RunRecord& run) {
+  std::map<storage::TrialId, TrialRunSummaryBuilder> builders;
+  const auto add = [&](const storage::RunRecord& run) {
     if (view_of.contains(run.trial)) builders[run.trial].add(run);
   };
   // A few trials (a batch in flight): their runs by id. Many (an older study): one pass over
@@ -256,14 +257,14 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   constexpr std::size_t kByIdUpTo = 2'000;
   if (view_of.size() <= kByIdUpTo) {
     if (!view_of.empty()) {
-      std::vector<study::TrialId> ids;
+      std::vector<storage::TrialId> ids;
       for (const auto& [trial, at] : view_of) ids.push_back(trial);
       for (const auto& run : storage.runs_of_trials(study, ids)) add(run);
     }
   } else {
-    study::RunFilter filter;
+    storage::RunFilter filter;
     filter.step = step.name;
-    storage.visit_runs(study, filter, [&](study::RunRecord&& run) { add(run); });
+    storage.visit_runs(study, filter, [&](storage::RunRecord&& run) { add(run); });
   }
   for (const auto& [trial, at] : view_of) {
     auto summary = builders[trial].finish(step.sequences);
@@ -313,7 +314,8 @@ TrainResult collect_train(const TrainStep& step, study::Storage& storage, study:
   return result;
 }
 
-std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectStep& step,
+std::vector<SelectedConfig> select_configs(const studyfile::StudyFile& file,
+                                           const studyfile::SelectStep& step,
                                            const BaselineResult& baseline,
                                            const std::vector<TrainResult>& trains) {
   (void)file;
@@ -388,7 +390,7 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
   std::vector<SelectedConfig> out;
   for (const std::size_t i : best_first(objectives, step.top))
     out.push_back(passing[i].selected(true));
-  if (out.empty() && step.fallback == SelectFallback::best) {
+  if (out.empty() && step.fallback == studyfile::SelectFallback::best) {
     // Nothing passed: the best configs that ran without failure, best first, marked as such;
     // equal objectives in the order of their keys.
     const std::size_t keep = step.top > 0 ? step.top : step.fallback_count;
@@ -408,9 +410,10 @@ std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectSt
   return out;
 }
 
-TestResult collect_test(const StudyFile& file, const TestStep& step, const BaselineResult& baseline,
-                        const std::vector<SelectedConfig>& selection, study::Storage& storage,
-                        study::StudyId study) {
+TestResult collect_test(const studyfile::StudyFile& file, const studyfile::TestStep& step,
+                        const BaselineResult& baseline,
+                        const std::vector<SelectedConfig>& selection, storage::Storage& storage,
+                        storage::StudyId study) {
   (void)file;
   TestResult result;
   result.name = step.name;
@@ -421,7 +424,7 @@ TestResult collect_test(const StudyFile& file, const TestStep& step, const Basel
                                                                : DefaultInterval{sequence});
   }
   const auto runs = runs_by_trial(storage, study, step.name);
-  std::map<std::string, const study::TrialRecord*> trial_of;
+  std::map<std::string, const storage::TrialRecord*> trial_of;
   const auto trials = storage.list_trials(study, step.name);
   for (const auto& t : trials) trial_of[t.key] = &t;
   for (const auto& selected : selection) {
@@ -477,7 +480,7 @@ TestResult collect_test(const StudyFile& file, const TestStep& step, const Basel
   return result;
 }
 
-StudyResults collect_results(const StudyFile& file, study::Storage& storage) {
+StudyResults collect_results(const studyfile::StudyFile& file, storage::Storage& storage) {
   StudyResults results;
   results.name = file.name;
   results.storage = storage.url();
@@ -488,34 +491,35 @@ StudyResults collect_results(const StudyFile& file, study::Storage& storage) {
   // What a test step tests: the selection, or the survivors of a validate step before it.
   std::vector<SelectedConfig> candidates;
   for (const auto& step : file.steps) {
-    if (const auto* t = std::get_if<TrainStep>(&step)) {
+    if (const auto* t = std::get_if<studyfile::TrainStep>(&step)) {
       results.trains.push_back(collect_train(*t, storage, info->id));
       results.trains.back().done = step_done(storage, info->id, t->name);
-    } else if (const auto* s = std::get_if<SelectStep>(&step)) {
+    } else if (const auto* s = std::get_if<studyfile::SelectStep>(&step)) {
       results.selection = select_configs(file, *s, baseline, results.trains);
       candidates = *results.selection;
-    } else if (const auto* v = std::get_if<ValidateStep>(&step)) {
+    } else if (const auto* v = std::get_if<studyfile::ValidateStep>(&step)) {
       results.validations.push_back(collect_validation(*v, storage, info->id));
       candidates = survivors(results.validations.back());
-    } else if (const auto* test = std::get_if<TestStep>(&step)) {
+    } else if (const auto* test = std::get_if<studyfile::TestStep>(&step)) {
       results.tests.push_back(collect_test(file, *test, baseline, candidates, storage, info->id));
-    } else if (const auto* a = std::get_if<AblationStep>(&step)) {
+    } else if (const auto* a = std::get_if<studyfile::AblationStep>(&step)) {
       results.ablations.push_back(collect_ablation(file, *a, storage, info->id));
     }
   }
   for (const auto& step : file.steps) {
-    if (std::holds_alternative<BaselineStep>(step)) results.baseline = std::move(baseline);
+    if (std::holds_alternative<studyfile::BaselineStep>(step))
+      results.baseline = std::move(baseline);
   }
   return results;
 }
 
-ValidationResult collect_validation(const ValidateStep& step, study::Storage& storage,
-                                    study::StudyId study) {
+ValidationResult collect_validation(const studyfile::ValidateStep& step, storage::Storage& storage,
+                                    storage::StudyId study) {
   ValidationResult result;
   result.name = step.name;
   result.sequences = step.sequences;
   result.done = step_done(storage, study, step.name);
-  std::map<study::TrialId, std::size_t> index_of;  // candidate trial -> position
+  std::map<storage::TrialId, std::size_t> index_of;  // candidate trial -> position
   for (const auto& trial : storage.list_trials(study, step.name)) {
     if (trial.key == kDefaultTrialKey) {
       result.default_trial = trial.id;
@@ -535,10 +539,10 @@ ValidationResult collect_validation(const ValidateStep& step, study::Storage& st
   }
   FinishedRuns default_runs;
   std::vector<FinishedRuns> candidate_runs(result.candidates.size());
-  study::RunFilter filter;
+  storage::RunFilter filter;
   filter.step = step.name;
   for (const auto& run : storage.list_runs(study, filter)) {
-    if (run.state != study::RunState::finished || !run.result) {
+    if (run.state != storage::RunState::finished || !run.result) {
       ++result.queued;
       continue;
     }
@@ -575,17 +579,19 @@ std::string ablation_target_key(const std::string& step) {
   return "ablation_target:" + step;
 }
 
-std::vector<std::string> ablation_sequences(const StudyFile& file, const AblationStep& step) {
+std::vector<std::string> ablation_sequences(const studyfile::StudyFile& file,
+                                            const studyfile::AblationStep& step) {
   if (!step.sequences.empty()) return step.sequences;
   std::vector<std::string> sequences;
   for (const auto& s : file.steps) {
-    if (const auto* v = std::get_if<ValidateStep>(&s)) sequences = v->sequences;
+    if (const auto* v = std::get_if<studyfile::ValidateStep>(&s)) sequences = v->sequences;
   }
   return sequences;
 }
 
-AblationResult collect_ablation(const StudyFile& file, const AblationStep& step,
-                                study::Storage& storage, study::StudyId study) {
+AblationResult collect_ablation(const studyfile::StudyFile& file,
+                                const studyfile::AblationStep& step, storage::Storage& storage,
+                                storage::StudyId study) {
   AblationResult result;
   result.name = step.name;
   result.sequences = ablation_sequences(file, step);
@@ -594,17 +600,17 @@ AblationResult collect_ablation(const StudyFile& file, const AblationStep& step,
   if (!stored) return result;
   result.target_from = stored->value("from", "");
   const Config target = config_from_json(stored->at("config"));
-  std::map<std::string, RaceRuns> runs;
-  std::map<study::TrialId, std::string> key_of;
+  std::map<std::string, analysis::RaceRuns> runs;
+  std::map<storage::TrialId, std::string> key_of;
   for (const auto& trial : storage.list_trials(study, step.name)) key_of[trial.id] = trial.key;
-  study::RunFilter filter;
+  storage::RunFilter filter;
   filter.step = step.name;
   for (const auto& run : storage.list_runs(study, filter)) {
-    if (run.state != study::RunState::finished || !run.result) continue;
+    if (run.state != storage::RunState::finished || !run.result) continue;
     runs[key_of[run.trial]][{run.spec.sequence, run.spec.repeat}] = run.result->ate_rmse();
   }
-  result.path =
-      decide_ablation({}, target, result.sequences, step.repeats, step.alpha, runs, step.racing);
+  result.path = analysis::decide_ablation({}, target, result.sequences, step.repeats, step.alpha,
+                                          runs, step.racing);
   return result;
 }
 

@@ -10,17 +10,17 @@
 #include <string>
 #include <vector>
 
+#include "analysis/ablation_path.hpp"
+#include "analysis/sensitivity_analysis.hpp"
 #include "core/config.hpp"
 #include "core/search_space.hpp"
 #include "core/significance.hpp"
-#include "method/ablation_path.hpp"
 #include "method/default_interval.hpp"
 #include "method/rates.hpp"
-#include "method/sensitivity_analysis.hpp"
-#include "method/study_file.hpp"
 #include "method/validation_race.hpp"
-#include "study/parallel_trial_reads.hpp"
-#include "study/storage.hpp"
+#include "storage/parallel_trial_reads.hpp"
+#include "storage/storage.hpp"
+#include "studyfile/study_file.hpp"
 
 namespace slamtune::method {
 
@@ -53,8 +53,8 @@ struct BaselineResult {
 
 struct SensitivityResult {
   std::string sequence;
-  std::vector<ParameterInfluence> influences;  // ranked by |rho|
-  std::vector<std::string> selected;           // top k, placebo excluded
+  std::vector<analysis::ParameterInfluence> influences;  // ranked by |rho|
+  std::vector<std::string> selected;                     // top k, placebo excluded
   std::string placebo;
   std::optional<bool> placebo_significant;  // nullopt when there is no placebo
   std::size_t queued = 0;
@@ -143,7 +143,7 @@ struct TestResult {
 
 struct ValidationCandidate {
   SelectedConfig config;
-  study::TrialId trial = 0;
+  storage::TrialId trial = 0;
   bool eligible = true;  // may race (passed eq. 4.1, or the step does not require it)
 };
 
@@ -152,7 +152,7 @@ struct ValidationResult {
   std::vector<std::string> sequences;
   std::vector<ValidationCandidate> candidates;  // in the selection's order
   RaceOutcome race;                             // race.candidates parallel to candidates
-  std::optional<study::TrialId> default_trial;
+  std::optional<storage::TrialId> default_trial;
   std::size_t runs = 0;    // finished runs of the step
   std::size_t queued = 0;  // runs not finished yet
   bool done = false;
@@ -162,8 +162,9 @@ struct ValidationResult {
 struct AblationResult {
   std::string name;
   std::vector<std::string> sequences;
-  std::optional<AblationPath> path;  // nullopt until the step has chosen its target config
-  std::string target_from;           // "recommended ga#12", or "study file"
+  std::optional<analysis::AblationPath>
+      path;                 // nullopt until the step has chosen its target config
+  std::string target_from;  // "recommended ga#12", or "study file"
   bool done = false;
 };
 
@@ -185,7 +186,7 @@ std::string train_space_key(const std::string& train_step);
 // The marker of a finished step (its summary). A marker set to null is cleared: storage has no
 // delete for study values.
 std::string done_key(const std::string& step);
-bool step_done(study::Storage& storage, study::StudyId study, const std::string& step);
+bool step_done(storage::Storage& storage, storage::StudyId study, const std::string& step);
 inline constexpr const char* kBaselineStep = "baseline";
 inline constexpr const char* kSensitivityStep = "sensitivity";
 inline constexpr const char* kDefaultTrialKey = "default";
@@ -198,41 +199,47 @@ std::string sensitivity_trial_key(const std::string& parameter, const ParamValue
 std::uint64_t run_seed(std::uint64_t study_seed, const std::string& family, std::int64_t repeat);
 
 // Reads everything the study holds. `file` tells which steps exist and their settings.
-StudyResults collect_results(const StudyFile& file, study::Storage& storage);
+StudyResults collect_results(const studyfile::StudyFile& file, storage::Storage& storage);
 
 // Pieces of the above, for steps that need one earlier step.
-BaselineResult collect_baseline(const StudyFile& file, study::Storage& storage,
-                                study::StudyId study);
-std::optional<SensitivityResult> collect_sensitivity(const StudyFile& file, study::Storage& storage,
-                                                     study::StudyId study);
+BaselineResult collect_baseline(const studyfile::StudyFile& file, storage::Storage& storage,
+                                storage::StudyId study);
+std::optional<SensitivityResult> collect_sensitivity(const studyfile::StudyFile& file,
+                                                     storage::Storage& storage,
+                                                     storage::StudyId study);
 // A big step is read on a thread per core, in parts of at least `min_trials_per_part` trial
-// numbers (study::visit_stored_trials_in_parts); the result is the same for any part size.
-TrainResult collect_train(const TrainStep& step, study::Storage& storage, study::StudyId study,
-                          std::int64_t min_trials_per_part = study::kTrialsPerReadPart);
+// numbers (storage::visit_stored_trials_in_parts); the result is the same for any part size.
+TrainResult collect_train(const studyfile::TrainStep& step, storage::Storage& storage,
+                          storage::StudyId study,
+                          std::int64_t min_trials_per_part = storage::kTrialsPerReadPart);
 // Eq. 4.1 over the train steps `step.from` (all when empty): each of the trial's training
 // sequences has mean ATE <= l_d there and no run failed; best objective first, top k.
-std::vector<SelectedConfig> select_configs(const StudyFile& file, const SelectStep& step,
+std::vector<SelectedConfig> select_configs(const studyfile::StudyFile& file,
+                                           const studyfile::SelectStep& step,
                                            const BaselineResult& baseline,
                                            const std::vector<TrainResult>& trains);
-TestResult collect_test(const StudyFile& file, const TestStep& step, const BaselineResult& baseline,
-                        const std::vector<SelectedConfig>& selection, study::Storage& storage,
-                        study::StudyId study);
+TestResult collect_test(const studyfile::StudyFile& file, const studyfile::TestStep& step,
+                        const BaselineResult& baseline,
+                        const std::vector<SelectedConfig>& selection, storage::Storage& storage,
+                        storage::StudyId study);
 
-RunView run_view(const study::RunRecord& run);
+RunView run_view(const storage::RunRecord& run);
 // Whether the runs of one config on one sequence hold repeats 0 and 1, both successful, with
 // bit-identical trajectories: the config is deterministic there, and its runs are one value.
 bool deterministic_runs(const std::vector<RunView>& runs);
 
 // The validate step's race as storage holds it (its entrants are its trials).
-ValidationResult collect_validation(const ValidateStep& step, study::Storage& storage,
-                                    study::StudyId study);
+ValidationResult collect_validation(const studyfile::ValidateStep& step, storage::Storage& storage,
+                                    storage::StudyId study);
 // The ablation step's path as storage holds it; the target config is what the step stored
 // when it started (ablation_target_key).
 std::string ablation_target_key(const std::string& step);
 // The sequences an ablation step runs on: its own, else the last validate step's.
-std::vector<std::string> ablation_sequences(const StudyFile& file, const AblationStep& step);
-AblationResult collect_ablation(const StudyFile& file, const AblationStep& step,
-                                study::Storage& storage, study::StudyId study);
+std::vector<std::string> ablation_sequences(const studyfile::StudyFile& file,
+                                            const studyfile::AblationStep& step);
+AblationResult collect_ablation(const studyfile::StudyFile& file,
+                                const studyfile::AblationStep& step, storage::Storage& storage,
+                                storage::StudyId study);
 // The survivors of a race, the winner first, then the others by mean log ratio: what a test
 // step after the validate step tests.
 std::vector<SelectedConfig> survivors(const ValidationResult& validation);

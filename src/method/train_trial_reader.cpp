@@ -83,7 +83,7 @@ TrialRunSummary summary_of(od::object object) {
 TrainTrialReader::TrainTrialReader() : parser_(std::make_unique<Parser>()) {}
 TrainTrialReader::~TrainTrialReader() = default;
 
-ReadTrainTrial TrainTrialReader::read(const study::StoredTrial& row) {
+ReadTrainTrial TrainTrialReader::read(const storage::StoredTrial& row) {
   ReadTrainTrial out;
   TrainTrialView& view = out.view;
   try {
@@ -126,8 +126,8 @@ ReadTrainTrial TrainTrialReader::read(const study::StoredTrial& row) {
         fmt::format("trial '{}' (number {}): {}", row.key, row.number, e.what()));
   }
   view.finished =
-      row.state == study::TrialState::complete || row.state == study::TrialState::failed;
-  view.objective = row.state == study::TrialState::complete ? row.objective : std::nullopt;
+      row.state == storage::TrialState::complete || row.state == storage::TrialState::failed;
+  view.objective = row.state == storage::TrialState::complete ? row.objective : std::nullopt;
   return out;
 }
 

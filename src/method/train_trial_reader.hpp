@@ -1,5 +1,5 @@
 #pragma once
-// Reads a training trial's stored row (study::StoredTrial) into its view: the config, the
+// Reads a training trial's stored row (storage::StoredTrial) into its view: the config, the
 // optimiser's attributes and, when the pipeline stored one, the runs' summary. With simdjson's
 // on-demand parser, not nlohmann's DOM: a step of a million trials parses in about 0.2 s
 // instead of 3.6 s (two small documents per trial; measured in bench/read_scale.sh).
@@ -11,7 +11,7 @@
 
 #include "method/study_results.hpp"
 #include "method/trial_run_summary.hpp"
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 namespace slamtune::method {
 
@@ -28,7 +28,7 @@ class TrainTrialReader {
   TrainTrialReader& operator=(const TrainTrialReader&) = delete;
 
   // Throws std::invalid_argument naming the trial when its JSON is not what slamtune writes.
-  ReadTrainTrial read(const study::StoredTrial& row);
+  ReadTrainTrial read(const storage::StoredTrial& row);
 
  private:
   struct Parser;

@@ -6,12 +6,12 @@
 
 namespace slamtune::method {
 
-bool run_counts(const study::RunRecord& run) {
-  return run.state == study::RunState::finished && run.result &&
+bool run_counts(const storage::RunRecord& run) {
+  return run.state == storage::RunState::finished && run.result &&
          run.result->outcome != target::Outcome::interrupted;
 }
 
-void TrialRunSummaryBuilder::add(const study::RunRecord& run) {
+void TrialRunSummaryBuilder::add(const storage::RunRecord& run) {
   if (run.started_at > 0) {
     summary_.started_at =
         summary_.started_at > 0 ? std::min(summary_.started_at, run.started_at) : run.started_at;

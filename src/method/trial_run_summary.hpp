@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 namespace slamtune::method {
 
@@ -20,7 +20,7 @@ inline constexpr const char* kRunsSummaryAttribute = "runs_summary";
 
 // A run that says something about its config: finished with a result. An interrupted run is
 // waiting to run again.
-bool run_counts(const study::RunRecord& run);
+bool run_counts(const storage::RunRecord& run);
 
 struct TrialRunSummary {
   std::size_t runs = 0;      // counting runs (run_counts)
@@ -36,7 +36,7 @@ struct TrialRunSummary {
 // summarised while its runs stream past.
 class TrialRunSummaryBuilder {
  public:
-  void add(const study::RunRecord& run);
+  void add(const storage::RunRecord& run);
   // A mean (or nullopt) for each of `sequences`, the step's training sequences.
   TrialRunSummary finish(const std::vector<std::string>& sequences) const;
 

@@ -24,16 +24,6 @@ std::string to_string(RaceState state) {
   return "?";
 }
 
-std::size_t race_sequences_needed(std::size_t candidates, std::size_t looks, double alpha) {
-  const double threshold = alpha / static_cast<double>(std::max<std::size_t>(looks, 1));
-  std::size_t m = 1;
-  while (static_cast<double>(std::max<std::size_t>(candidates, 1)) *
-             std::ldexp(1.0, -static_cast<int>(m)) >=
-         threshold)
-    ++m;
-  return m;
-}
-
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -103,7 +93,7 @@ std::vector<double> differences(const std::vector<double>& a, const std::vector<
 
 }  // namespace
 
-RaceOutcome decide_race(const ValidateStep& step, const FinishedRuns& default_runs,
+RaceOutcome decide_race(const studyfile::ValidateStep& step, const FinishedRuns& default_runs,
                         const std::vector<FinishedRuns>& candidates,
                         const std::vector<bool>& eligible) {
   RaceOutcome outcome;

@@ -40,13 +40,10 @@
 
 #include "core/paired_tests.hpp"
 #include "method/repeat_copies.hpp"
-#include "method/study_file.hpp"
+#include "studyfile/race_sequences.hpp"
+#include "studyfile/study_file.hpp"
 
 namespace slamtune::method {
-
-// Finished runs of one config as the ablation path reads them: (sequence, repeat) -> ATE,
-// nullopt when the run failed.
-using RaceRuns = std::map<std::pair<std::string, std::int64_t>, std::optional<double>>;
 
 enum class RaceState {
   undecided,           // still racing, or the race ended without evidence either way
@@ -94,13 +91,8 @@ struct RaceOutcome {
 };
 
 // `eligible[i]`: candidate i may race (false: not_eligible).
-RaceOutcome decide_race(const ValidateStep& step, const FinishedRuns& default_runs,
+RaceOutcome decide_race(const studyfile::ValidateStep& step, const FinishedRuns& default_runs,
                         const std::vector<FinishedRuns>& candidates,
                         const std::vector<bool>& eligible);
-
-// The fewest validation sequences with which `candidates` candidates raced over `looks` looks
-// at family-wise `alpha` can have a survivor: the smallest m with candidates x 2^-m below
-// alpha / looks (all m sequences better, Holm's first step).
-std::size_t race_sequences_needed(std::size_t candidates, std::size_t looks, double alpha);
 
 }  // namespace slamtune::method

@@ -154,19 +154,19 @@ void plot_sweeps(const method::SensitivityResult& sensitivity, const std::filesy
   figure.save(file);
 }
 
-void plot_importance(const method::StepImportance& importance,
+void plot_importance(const analysis::StepImportance& importance,
                      const method::SensitivityResult* sensitivity,
                      const std::filesystem::path& file) {
   // One parameter order for every panel: the ATE's main effects (or the failures'), largest
   // first.
   const auto& lead = importance.ate.decomposed() ? importance.ate : importance.failure;
   std::vector<std::string> order;
-  for (const auto* e : method::largest_first(lead.main_effects)) order.push_back(e->parameter);
+  for (const auto* e : analysis::largest_first(lead.main_effects)) order.push_back(e->parameter);
   if (order.empty()) order = importance.parameters;
-  std::vector<const method::ParameterInfluence*> influences;
+  std::vector<const analysis::ParameterInfluence*> influences;
   bool any_swept = false;
   for (const auto& name : order) {
-    const method::ParameterInfluence* found = nullptr;
+    const analysis::ParameterInfluence* found = nullptr;
     if (sensitivity) {
       for (const auto& p : sensitivity->influences) {
         if (p.parameter == name) found = &p;
@@ -176,7 +176,7 @@ void plot_importance(const method::StepImportance& importance,
     any_swept = any_swept || found != nullptr;
   }
   struct SharePanel {
-    const method::VarianceShares* shares;
+    const analysis::VarianceShares* shares;
     std::string title;
   };
   std::vector<SharePanel> share_panels;
@@ -212,12 +212,12 @@ void plot_importance(const method::StepImportance& importance,
     auto& ax = figure.axes(0, column++);
     ax.set_title(panel.title);
     ax.set_ylabel("fraction of the variance");
-    std::vector<const method::EffectShare*> shown;
+    std::vector<const analysis::EffectShare*> shown;
     for (const auto& name : order) {
       if (const auto* e = panel.shares->main_effect(name)) shown.push_back(e);
     }
     std::size_t pairs = 0;
-    for (const auto* e : method::largest_first(panel.shares->interactions)) {
+    for (const auto* e : analysis::largest_first(panel.shares->interactions)) {
       if (pairs == 5 || e->fraction.mean < 0.01) break;
       shown.push_back(e);
       ++pairs;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "method/importance.hpp"
+#include "method/step_importance.hpp"
 #include "method/study_results.hpp"
 #include "traj/trajectory.hpp"
 
@@ -38,7 +38,7 @@ void plot_sweeps(const method::SensitivityResult& sensitivity, const std::filesy
 // panels show the main effects, then the largest pairs (up to 5, those of at least 1 %), with
 // the std over trees as error bars; every panel lists the parameters in the same order, so a
 // parameter with no one-at-a-time effect that matters through a pair stands out.
-void plot_importance(const method::StepImportance& importance,
+void plot_importance(const analysis::StepImportance& importance,
                      const method::SensitivityResult* sensitivity,
                      const std::filesystem::path& file);
 

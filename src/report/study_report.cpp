@@ -57,7 +57,7 @@ Figure draw_figure(const FigureFiles& files, const std::string& name, const std:
 // Each run's estimate against the ground truth of the frames it tracked, paired the way the
 // run's ATE was (target::frames_of_poses: by stamp, or the first frames for KITTI output), then
 // SE(3)-aligned; everything re-anchored at the range's first ground-truth pose.
-std::variant<Figure, std::string> top_view_figure(const method::StudyFile& file,
+std::variant<Figure, std::string> top_view_figure(const studyfile::StudyFile& file,
                                                   const std::string& sequence,
                                                   const std::vector<TopViewRun>& runs,
                                                   const FigureFiles& files) {
@@ -193,7 +193,8 @@ Section importance_section(const method::TrainResult& train, const method::Study
         "the trials' own values, on a linear scale.");
   }
   const auto* sensitivity = results.sensitivity ? &*results.sensitivity : nullptr;
-  for (const auto& verdict : method::importance_verdicts(importance, sensitivity)) {
+  for (const auto& verdict :
+       analysis::importance_verdicts(importance, method::sensitivity_influences(results))) {
     s.paragraphs.push_back("Against Spearman: " + verdict);
   }
   s.figures.push_back(figure(
@@ -224,7 +225,8 @@ std::optional<std::pair<const method::TestResult*, std::size_t>> tested_recommen
 
 // Per test sequence: the ground truth against the default's first baseline run and the
 // recommended config's first test run (the same seed), side by side.
-void add_held_out_trajectories(const method::StudyFile& file, const method::StudyResults& results,
+void add_held_out_trajectories(const studyfile::StudyFile& file,
+                               const method::StudyResults& results,
                                const method::Recommendation& rec, const FigureFiles& files,
                                Section& section) {
   const auto tested = tested_recommendation(results, rec);
@@ -292,7 +294,8 @@ std::vector<std::string> validation_paragraphs(const method::ValidationResult& v
 
 }  // namespace
 
-Section recommendation_section(const method::StudyFile& file, const method::StudyResults& results,
+Section recommendation_section(const studyfile::StudyFile& file,
+                               const method::StudyResults& results,
                                const FigureFiles* trajectories) {
   Section answer{"Recommendation", {}, {}, {}};
   try {
@@ -336,25 +339,25 @@ std::optional<Section> sensitivity_section(const method::StudyResults& results,
   return s;
 }
 
-Figure convergence_figure(const method::StudyFile& file, const method::StudyResults& results,
+Figure convergence_figure(const studyfile::StudyFile& file, const method::StudyResults& results,
                           const FigureFiles& files) {
   return draw_figure(files, "convergence",
                      "Best objective so far against runs and against run time",
                      [&](const auto& f) { plot_convergence(results.trains, file.workers, f); });
 }
 
-std::string why_nothing_was_tested(const method::StudyFile& file,
+std::string why_nothing_was_tested(const studyfile::StudyFile& file,
                                    const method::StudyResults& results,
                                    const method::TestResult& test) {
   // The validate step before this test step, if any: its survivors are what the test tests.
-  const method::ValidateStep* validate = nullptr;
+  const studyfile::ValidateStep* validate = nullptr;
   bool found = false;
   for (const auto& step : file.steps) {
-    if (const auto* t = std::get_if<method::TestStep>(&step); t && t->name == test.name) {
+    if (const auto* t = std::get_if<studyfile::TestStep>(&step); t && t->name == test.name) {
       found = true;
       break;
     }
-    if (const auto* v = std::get_if<method::ValidateStep>(&step)) validate = v;
+    if (const auto* v = std::get_if<studyfile::ValidateStep>(&step)) validate = v;
   }
   if (!found) return fmt::format("the study file has no test step '{}'", test.name);
   if (validate) {
@@ -381,7 +384,7 @@ std::string why_nothing_was_tested(const method::StudyFile& file,
   return "the step has not run yet";
 }
 
-Section test_section(const method::StudyFile& file, const method::StudyResults& results,
+Section test_section(const studyfile::StudyFile& file, const method::StudyResults& results,
                      const method::TestResult& test, const FigureFiles& files) {
   const std::string heading = fmt::format("Test '{}' ({} run{} per sequence)", test.name,
                                           test.repeats, test.repeats == 1 ? "" : "s");
@@ -401,7 +404,7 @@ Section test_section(const method::StudyFile& file, const method::StudyResults& 
             {rates_table(test), error_reduction_table(test), test_runs_table(test)},
             {}};
   for (const auto& step : file.steps) {
-    const auto* t = std::get_if<method::TestStep>(&step);
+    const auto* t = std::get_if<studyfile::TestStep>(&step);
     if (t && t->name == test.name && t->repeats > 1) {
       s.paragraphs.push_back(interval_rule_text(t->interval, t->level));
       const auto warning = interval_warning(t->repeats, t->interval);
@@ -417,7 +420,7 @@ Section test_section(const method::StudyFile& file, const method::StudyResults& 
   return s;
 }
 
-std::filesystem::path write_study_report(const method::StudyFile& file,
+std::filesystem::path write_study_report(const studyfile::StudyFile& file,
                                          const method::StudyResults& results,
                                          const std::filesystem::path& out,
                                          const ReportOptions& options) {
@@ -488,7 +491,7 @@ std::filesystem::path write_study_report(const method::StudyFile& file,
               {baseline_table(*results.baseline)},
               {}};
     for (const auto& step : file.steps) {
-      const auto* baseline = std::get_if<method::BaselineStep>(&step);
+      const auto* baseline = std::get_if<studyfile::BaselineStep>(&step);
       if (!baseline) continue;
       s.paragraphs.push_back(interval_rule_text(baseline->interval, baseline->level));
       for (const auto& name : baseline->sequences) {

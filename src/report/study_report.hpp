@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <string>
 
-#include "method/study_file.hpp"
 #include "method/study_results.hpp"
+#include "studyfile/study_file.hpp"
 
 namespace slamtune::report {
 
@@ -16,7 +16,7 @@ struct ReportOptions {
 };
 
 // Writes OUT/index.html (self-contained) and OUT/figures/*.{svg,png}. Returns the page's path.
-std::filesystem::path write_study_report(const method::StudyFile& file,
+std::filesystem::path write_study_report(const studyfile::StudyFile& file,
                                          const method::StudyResults& results,
                                          const std::filesystem::path& out,
                                          const ReportOptions& options = {});

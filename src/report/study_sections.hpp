@@ -11,9 +11,9 @@
 #include <variant>
 #include <vector>
 
-#include "method/study_file.hpp"
 #include "method/study_results.hpp"
 #include "report/html_page.hpp"
+#include "studyfile/study_file.hpp"
 
 namespace slamtune::report {
 
@@ -30,22 +30,23 @@ Figure draw_figure(const FigureFiles& files, const std::string& name, const std:
 // Which config to use, or why there is no answer yet (the study's last validate/test steps).
 // With `trajectories`, a recommended config's held-out evidence is also drawn there: per test
 // sequence the ground truth against the default's and the config's estimates, side by side.
-Section recommendation_section(const method::StudyFile& file, const method::StudyResults& results,
+Section recommendation_section(const studyfile::StudyFile& file,
+                               const method::StudyResults& results,
                                const FigureFiles* trajectories = nullptr);
 // Spearman's rho per parameter, failing values, the rho and sweep figures; nullopt without a
 // sensitivity step with results.
 std::optional<Section> sensitivity_section(const method::StudyResults& results,
                                            const FigureFiles& files);
 // Best objective so far of every train step, against runs and run time.
-Figure convergence_figure(const method::StudyFile& file, const method::StudyResults& results,
+Figure convergence_figure(const studyfile::StudyFile& file, const method::StudyResults& results,
                           const FigureFiles& files);
 // A test step's rates, error reductions and runs, with the CI figure; a step with no candidate
 // says why instead of showing empty tables (why_nothing_was_tested).
-Section test_section(const method::StudyFile& file, const method::StudyResults& results,
+Section test_section(const studyfile::StudyFile& file, const method::StudyResults& results,
                      const method::TestResult& test, const FigureFiles& files);
 // Why a test step holds no candidate, in one sentence: the race before it kept the default, the
 // selection was empty, or it has not run.
-std::string why_nothing_was_tested(const method::StudyFile& file,
+std::string why_nothing_was_tested(const studyfile::StudyFile& file,
                                    const method::StudyResults& results,
                                    const method::TestResult& test);
 
@@ -56,7 +57,7 @@ struct TopViewRun {
 };
 // Ground truth of `sequence` (from the study file) against each run's estimate, SE(3)-aligned;
 // or, when nothing can be drawn, the reason in words (no ground truth, trajectory gone, ...).
-std::variant<Figure, std::string> top_view_figure(const method::StudyFile& file,
+std::variant<Figure, std::string> top_view_figure(const studyfile::StudyFile& file,
                                                   const std::string& sequence,
                                                   const std::vector<TopViewRun>& runs,
                                                   const FigureFiles& files);

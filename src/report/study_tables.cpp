@@ -159,8 +159,8 @@ Table incumbents_table(const method::TrainResult& train) {
   return t;
 }
 
-Table importance_table(const method::StepImportance& importance) {
-  const auto describe = [](const method::VarianceShares& shares) {
+Table importance_table(const analysis::StepImportance& importance) {
+  const auto describe = [](const analysis::VarianceShares& shares) {
     return shares.decomposed() ? shares.response : "not decomposed (" + shares.unavailable + ")";
   };
   Table t{
@@ -171,15 +171,15 @@ Table importance_table(const method::StepImportance& importance) {
       {"effect", "parameter", "with", "ate_fraction", "ate_std", "failure_fraction", "failure_std"},
       {}};
   // Effects sit at the same positions in both shares (the step's parameter and pair order).
-  const auto cells = [](const std::vector<method::EffectShare>& effects, std::size_t at) {
+  const auto cells = [](const std::vector<analysis::EffectShare>& effects, std::size_t at) {
     if (at >= effects.size()) return std::pair{Cell{}, Cell{}};
     return std::pair{Cell{effects[at].fraction.mean}, Cell{effects[at].fraction.std}};
   };
   const auto& lead = importance.ate.decomposed() ? importance.ate : importance.failure;
-  const auto add = [&](const char* kind, const std::vector<method::EffectShare>& lead_effects,
-                       const std::vector<method::EffectShare>& ate,
-                       const std::vector<method::EffectShare>& failure) {
-    for (const auto* e : method::largest_first(lead_effects)) {
+  const auto add = [&](const char* kind, const std::vector<analysis::EffectShare>& lead_effects,
+                       const std::vector<analysis::EffectShare>& ate,
+                       const std::vector<analysis::EffectShare>& failure) {
+    for (const auto* e : analysis::largest_first(lead_effects)) {
       const auto at = static_cast<std::size_t>(e - lead_effects.data());
       const auto [ate_mean, ate_std] = cells(ate, at);
       const auto [failure_mean, failure_std] = cells(failure, at);

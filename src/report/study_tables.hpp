@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "method/importance.hpp"
+#include "method/step_importance.hpp"
 #include "method/study_results.hpp"
 #include "report/table.hpp"
 
@@ -27,7 +27,7 @@ Table best_trials_table(const method::TrainResult& train, std::size_t count);
 Table incumbents_table(const method::TrainResult& train);
 // Every main effect, then every pair, largest ATE share first: fraction of the variance (mean
 // and std over trees) of log ATE and of the failures; empty cells where nothing was decomposed.
-Table importance_table(const method::StepImportance& importance);
+Table importance_table(const analysis::StepImportance& importance);
 Table selection_table(const std::vector<method::SelectedConfig>& selection);
 Table validation_table(const method::ValidationResult& validation);
 Table ablation_table(const method::AblationResult& ablation);

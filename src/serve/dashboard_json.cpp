@@ -8,9 +8,9 @@
 #include <variant>
 
 #include "core/input_error.hpp"
+#include "exec/worker_processes.hpp"
 #include "method/recommendation.hpp"
 #include "method/study_results.hpp"
-#include "method/worker_processes.hpp"
 #include "serve/html_views.hpp"
 #include "serve/run_files.hpp"
 
@@ -78,11 +78,11 @@ Json step_json(const StepProgress& progress, double now) {
 
 namespace {
 
-std::optional<std::int64_t> planned_runs(const method::StepSpec& spec) {
-  if (const auto* baseline = std::get_if<method::BaselineStep>(&spec)) {
+std::optional<std::int64_t> planned_runs(const studyfile::StepSpec& spec) {
+  if (const auto* baseline = std::get_if<studyfile::BaselineStep>(&spec)) {
     return static_cast<std::int64_t>(baseline->sequences.size() * baseline->repeats);
   }
-  if (const auto* train = std::get_if<method::TrainStep>(&spec)) {
+  if (const auto* train = std::get_if<studyfile::TrainStep>(&spec)) {
     if (train->budget.runs) return static_cast<std::int64_t>(*train->budget.runs);
   }
   return std::nullopt;  // the others run as many as their results ask for
@@ -90,8 +90,8 @@ std::optional<std::int64_t> planned_runs(const method::StepSpec& spec) {
 
 }  // namespace
 
-std::vector<StepProgress> ordered_steps(study::Storage& storage, const study::StudyInfo& info,
-                                        const method::StudyFile* file) {
+std::vector<StepProgress> ordered_steps(storage::Storage& storage, const storage::StudyInfo& info,
+                                        const studyfile::StudyFile* file) {
   auto stored = storage.step_summaries(info.id);
   std::vector<StepProgress> steps;
   if (!file) {
@@ -100,11 +100,11 @@ std::vector<StepProgress> ordered_steps(study::Storage& storage, const study::St
   }
   std::set<std::string> named;
   for (const auto& spec : file->steps) {
-    const auto name = method::step_name(spec);
+    const auto name = studyfile::step_name(spec);
     named.insert(name);
     const auto it =
         std::find_if(stored.begin(), stored.end(), [&](const auto& s) { return s.step == name; });
-    study::StepSummary summary;
+    storage::StepSummary summary;
     summary.step = name;
     if (it != stored.end()) summary = *it;
     steps.push_back({std::move(summary), planned_runs(spec)});
@@ -117,10 +117,10 @@ std::vector<StepProgress> ordered_steps(study::Storage& storage, const study::St
 
 // The study's answer as `slamtune recommend` gives it: the training's best objective is not
 // one (a study whose candidates all lose says "keep the default" whatever training found).
-std::string study_answer(study::Storage& storage, const method::StudyFile* file) {
+std::string study_answer(storage::Storage& storage, const studyfile::StudyFile* file) {
   if (!file) return "unknown (the study file is not readable here)";
   const bool validates = std::any_of(file->steps.begin(), file->steps.end(), [](const auto& s) {
-    return std::holds_alternative<method::ValidateStep>(s);
+    return std::holds_alternative<studyfile::ValidateStep>(s);
   });
   if (!validates) return "none (the study has no validate step)";
   try {
@@ -132,8 +132,8 @@ std::string study_answer(study::Storage& storage, const method::StudyFile* file)
   }
 }
 
-Json study_summary_json(study::Storage& storage, const study::StudyInfo& info,
-                        const method::StudyFile* file, double now) {
+Json study_summary_json(storage::Storage& storage, const storage::StudyInfo& info,
+                        const studyfile::StudyFile* file, double now) {
   Json steps = Json::array();
   std::int64_t queued = 0, running = 0, finished = 0, failed = 0, trials = 0;
   std::optional<double> best;
@@ -168,8 +168,8 @@ Json study_summary_json(study::Storage& storage, const study::StudyInfo& info,
       {"steps", std::move(steps)}};
 }
 
-Json study_detail_json(study::Storage& storage, const study::StudyInfo& info,
-                       const method::StudyFile* file, double now) {
+Json study_detail_json(storage::Storage& storage, const storage::StudyInfo& info,
+                       const studyfile::StudyFile* file, double now) {
   Json out = study_summary_json(storage, info, file, now);
   const auto counts = storage.counts(info.id);
   Json outcomes = Json::object();
@@ -186,8 +186,8 @@ Json study_detail_json(study::Storage& storage, const study::StudyInfo& info,
   }
   out["failure_causes"] = std::move(causes);
   Json workers = Json::array();
-  // One entry per process: a local run registers once per batch (method/worker_processes).
-  for (const auto& process : method::worker_processes(storage.list_workers(info.id, 200))) {
+  // One entry per process: a local run registers once per batch (exec/worker_processes).
+  for (const auto& process : exec::worker_processes(storage.list_workers(info.id, 200))) {
     const auto& w = process.row;
     if (workers.size() == 20) break;
     workers.push_back(Json{{"id", w.worker.id},
@@ -206,13 +206,13 @@ Json study_detail_json(study::Storage& storage, const study::StudyInfo& info,
   return out;
 }
 
-Json trial_row_json(const study::TrialRow& row) {
+Json trial_row_json(const storage::TrialRow& row) {
   const auto& t = row.trial;
   return Json{{"number", t.number},
               {"id", t.id},
               {"step", t.step},
               {"key", t.key},
-              {"state", study::to_string(t.state)},
+              {"state", storage::to_string(t.state)},
               {"objective", optional_number(t.objective)},
               {"config", config_json(t.config)},
               {"runs", row.runs},
@@ -223,8 +223,8 @@ Json trial_row_json(const study::TrialRow& row) {
               {"last_finished_at", row.last_finished_at}};
 }
 
-Json trials_json(study::Storage& storage, const study::StudyInfo& info,
-                 const study::TrialQuery& query) {
+Json trials_json(storage::Storage& storage, const storage::StudyInfo& info,
+                 const storage::TrialQuery& query) {
   const auto page = storage.trial_page(info.id, query);
   Json rows = Json::array();
   for (const auto& row : page.rows) rows.push_back(trial_row_json(row));
@@ -233,14 +233,14 @@ Json trials_json(study::Storage& storage, const study::StudyInfo& info,
               {"offset", query.offset},
               {"limit", query.limit},
               {"step", query.step ? Json(*query.step) : Json(nullptr)},
-              {"state", query.state ? Json(study::to_string(*query.state)) : Json(nullptr)},
+              {"state", query.state ? Json(storage::to_string(*query.state)) : Json(nullptr)},
               {"q", query.config_contains},
-              {"sort", study::to_string(query.sort)},
+              {"sort", storage::to_string(query.sort)},
               {"order", query.descending ? "desc" : "asc"},
               {"rows", std::move(rows)}};
 }
 
-Json run_json(const study::RunRecord& run) {
+Json run_json(const storage::RunRecord& run) {
   Json out{{"id", run.id},
            {"trial_id", run.trial},
            {"sequence", run.spec.sequence},
@@ -250,7 +250,7 @@ Json run_json(const study::RunRecord& run) {
            {"seed", run.spec.seed},
            {"fidelity", run.spec.fidelity},
            {"repeat", run.spec.repeat},
-           {"state", study::to_string(run.state)},
+           {"state", storage::to_string(run.state)},
            {"attempts", run.attempts},
            {"worker", run.worker ? Json(*run.worker) : Json(nullptr)},
            {"queued_at", run.queued_at},
@@ -284,8 +284,8 @@ Json run_json(const study::RunRecord& run) {
   return out;
 }
 
-Json trial_json(study::Storage& storage, const study::TrialRecord& trial) {
-  study::RunFilter filter;
+Json trial_json(storage::Storage& storage, const storage::TrialRecord& trial) {
+  storage::RunFilter filter;
   filter.trial = trial.id;
   Json runs = Json::array();
   for (const auto& run : storage.list_runs(trial.study, filter)) runs.push_back(run_json(run));
@@ -293,7 +293,7 @@ Json trial_json(study::Storage& storage, const study::TrialRecord& trial) {
               {"id", trial.id},
               {"step", trial.step},
               {"key", trial.key},
-              {"state", study::to_string(trial.state)},
+              {"state", storage::to_string(trial.state)},
               {"objective", optional_number(trial.objective)},
               {"config", config_json(trial.config)},
               {"attributes", Json::parse(trial.attributes.dump())},

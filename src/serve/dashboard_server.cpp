@@ -67,16 +67,16 @@ std::multimap<std::string, std::string> params_of(const httplib::Request& req) {
 struct DashboardServer::Impl {
   ServeOptions options;
   std::string storage_url;
-  std::unique_ptr<study::Storage> storage;
-  std::shared_ptr<const method::StudyFile> given_file;
+  std::unique_ptr<storage::Storage> storage;
+  std::shared_ptr<const studyfile::StudyFile> given_file;
   std::mutex files_mutex;
-  std::map<std::string, std::shared_ptr<const method::StudyFile>> files_by_path;
+  std::map<std::string, std::shared_ptr<const studyfile::StudyFile>> files_by_path;
   std::map<std::string, std::string> file_errors;  // why a study file could not be read
   std::unique_ptr<StudyFigures> figures;
   std::mutex cache_mutex;
-  std::map<study::StudyId, std::pair<std::string, Json>> summaries, details;
+  std::map<storage::StudyId, std::pair<std::string, Json>> summaries, details;
   std::mutex views_mutex;
-  std::map<study::RunId, std::string> top_views;
+  std::map<storage::RunId, std::string> top_views;
   std::filesystem::path scratch;
   httplib::Server server;
   int port = 0;
@@ -84,10 +84,11 @@ struct DashboardServer::Impl {
   explicit Impl(const ServeOptions& given) : options(given) {
     check_serve_options(options);
     if (!options.study_file.empty()) {
-      given_file = std::make_shared<method::StudyFile>(method::load_study_file(options.study_file));
+      given_file =
+          std::make_shared<studyfile::StudyFile>(studyfile::load_study_file(options.study_file));
     }
     storage_url = options.storage.empty() ? given_file->storage : options.storage;
-    storage = study::open_storage_read_only(storage_url);
+    storage = storage::open_storage_read_only(storage_url);
     if (given_file && !storage->find_study(given_file->name)) {
       throw InputError(options.study_file, 1,
                        fmt::format("storage {} holds no study '{}' yet (start it with 'slamtune "
@@ -95,7 +96,8 @@ struct DashboardServer::Impl {
                                    storage_url, given_file->name, options.study_file));
     }
     const std::string url = storage_url;
-    figures = std::make_unique<StudyFigures>([url] { return study::open_storage_read_only(url); });
+    figures =
+        std::make_unique<StudyFigures>([url] { return storage::open_storage_read_only(url); });
     scratch = std::filesystem::temp_directory_path() /
               fmt::format("slamtune-serve-views-{}-{}", ::getpid(), static_cast<void*>(this));
     routes();
@@ -108,13 +110,13 @@ struct DashboardServer::Impl {
 
   // --- lookups
 
-  study::StudyInfo study_named(const std::string& name) {
+  storage::StudyInfo study_named(const std::string& name) {
     const auto info = storage->find_study(name);
     if (!info) throw NotFound(fmt::format("no study '{}' in {}", name, storage_url));
     return *info;
   }
 
-  std::shared_ptr<const method::StudyFile> file_for(const study::StudyInfo& info) {
+  std::shared_ptr<const studyfile::StudyFile> file_for(const storage::StudyInfo& info) {
     if (given_file && given_file->name == info.name) return given_file;
     const auto it = info.attributes.find("study_file");
     if (it == info.attributes.end() || !it->is_string()) return nullptr;
@@ -122,10 +124,11 @@ struct DashboardServer::Impl {
     std::lock_guard lock(files_mutex);
     const auto cached = files_by_path.find(path);
     if (cached != files_by_path.end()) return cached->second;
-    std::shared_ptr<const method::StudyFile> file;
+    std::shared_ptr<const studyfile::StudyFile> file;
     try {
-      auto loaded = method::load_study_file(path);
-      if (loaded.name == info.name) file = std::make_shared<method::StudyFile>(std::move(loaded));
+      auto loaded = studyfile::load_study_file(path);
+      if (loaded.name == info.name)
+        file = std::make_shared<studyfile::StudyFile>(std::move(loaded));
     } catch (const std::exception& e) {
       // Moved or edited into something unreadable: the pages say there are no figures, and why.
       file_errors[path] = e.what();
@@ -134,8 +137,8 @@ struct DashboardServer::Impl {
     return file;
   }
 
-  Json cached(std::map<study::StudyId, std::pair<std::string, Json>>& cache,
-              const study::StudyInfo& info, const std::string& token,
+  Json cached(std::map<storage::StudyId, std::pair<std::string, Json>>& cache,
+              const storage::StudyInfo& info, const std::string& token,
               const std::function<Json()>& make) {
     {
       std::lock_guard lock(cache_mutex);
@@ -148,13 +151,13 @@ struct DashboardServer::Impl {
     return made;
   }
 
-  Json summary(const study::StudyInfo& info, const std::string& token) {
+  Json summary(const storage::StudyInfo& info, const std::string& token) {
     return cached(summaries, info, token, [&] {
       return study_summary_json(*storage, info, file_for(info).get(), now_unix());
     });
   }
 
-  Json detail(const study::StudyInfo& info, const std::string& token) {
+  Json detail(const storage::StudyInfo& info, const std::string& token) {
     return cached(details, info, token, [&] {
       return study_detail_json(*storage, info, file_for(info).get(), now_unix());
     });
@@ -195,7 +198,7 @@ struct DashboardServer::Impl {
     return out;
   }
 
-  FigureSnapshot figures_of(const study::StudyInfo& info, const std::string& token) {
+  FigureSnapshot figures_of(const storage::StudyInfo& info, const std::string& token) {
     auto snapshot = figures->get(info, file_for(info), token, kFirstFigureWait);
     const auto it = info.attributes.find("study_file");
     if (!snapshot.error.empty() && it != info.attributes.end() && it->is_string()) {
@@ -223,8 +226,8 @@ struct DashboardServer::Impl {
     return note + snapshot.html;
   }
 
-  std::string top_view_html(const study::RunRecord& run, const method::StudyFile* file) {
-    const bool final = run.state == study::RunState::finished;
+  std::string top_view_html(const storage::RunRecord& run, const studyfile::StudyFile* file) {
+    const bool final = run.state == storage::RunState::finished;
     if (final) {
       std::lock_guard lock(views_mutex);
       const auto it = top_views.find(run.id);
@@ -259,14 +262,14 @@ struct DashboardServer::Impl {
     return html;
   }
 
-  study::TrialRecord trial_of(const study::StudyInfo& info, const std::string& number_text) {
+  storage::TrialRecord trial_of(const storage::StudyInfo& info, const std::string& number_text) {
     const auto number = parse_whole_number(number_text, "trial number", 0, 1'000'000'000'000);
     const auto trial = storage->trial_by_number(info.id, number);
     if (!trial) throw NotFound(fmt::format("study '{}' has no trial {}", info.name, number));
     return *trial;
   }
 
-  study::RunRecord run_of(const std::string& id_text) {
+  storage::RunRecord run_of(const std::string& id_text) {
     const auto id =
         parse_whole_number(id_text, "run id", 1, std::numeric_limits<std::int64_t>::max());
     try {
@@ -430,7 +433,7 @@ struct DashboardServer::Impl {
           const auto json = trial_json(*storage, trial);
           const auto file = file_for(info);
           std::map<std::int64_t, std::string> views;
-          study::RunFilter filter;
+          storage::RunFilter filter;
           filter.trial = trial.id;
           for (const auto& run : storage->list_runs(info.id, filter)) {
             if (run.result) views[run.id] = top_view_html(run, file.get());

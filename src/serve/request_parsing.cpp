@@ -30,11 +30,11 @@ std::int64_t parse_whole_number(const std::string& text, const std::string& what
   return value;
 }
 
-study::TrialQuery parse_trial_query(const std::multimap<std::string, std::string>& params) {
-  study::TrialQuery query;
+storage::TrialQuery parse_trial_query(const std::multimap<std::string, std::string>& params) {
+  storage::TrialQuery query;
   if (const auto* step = single(params, "step"); step && !step->empty()) query.step = *step;
   if (const auto* state = single(params, "state"); state && !state->empty()) {
-    query.state = study::parse_trial_state(*state);
+    query.state = storage::parse_trial_state(*state);
     if (!query.state) {
       throw BadRequest(fmt::format(
           "state '{}' is not one of pending, running, complete, failed, pruned", *state));
@@ -45,7 +45,7 @@ study::TrialQuery parse_trial_query(const std::multimap<std::string, std::string
     query.config_contains = *text;
   }
   if (const auto* sort = single(params, "sort"); sort && !sort->empty()) {
-    const auto parsed = study::parse_trial_sort(*sort);
+    const auto parsed = storage::parse_trial_sort(*sort);
     if (!parsed) {
       throw BadRequest(
           fmt::format("sort '{}' is not one of number, objective, state, finished_at", *sort));

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 namespace slamtune::serve {
 
@@ -22,6 +22,6 @@ std::int64_t parse_whole_number(const std::string& text, const std::string& what
 
 // ?step=S&state=complete&q=TEXT&sort=objective&order=desc&offset=0&limit=50 (all optional).
 inline constexpr std::int64_t kMaxTrialPageRows = 1000;
-study::TrialQuery parse_trial_query(const std::multimap<std::string, std::string>& params);
+storage::TrialQuery parse_trial_query(const std::multimap<std::string, std::string>& params);
 
 }  // namespace slamtune::serve

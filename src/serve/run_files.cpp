@@ -17,7 +17,7 @@ std::optional<fs::path> inside(const fs::path& root, const fs::path& path) {
 
 }  // namespace
 
-std::vector<RunFile> run_files(const study::RunRecord& run) {
+std::vector<RunFile> run_files(const storage::RunRecord& run) {
   std::vector<RunFile> files;
   if (!run.result || run.result->workdir.empty()) return files;
   std::error_code ec;
@@ -39,7 +39,7 @@ std::vector<RunFile> run_files(const study::RunRecord& run) {
   return files;
 }
 
-std::optional<RunFile> find_run_file(const study::RunRecord& run, const std::string& requested) {
+std::optional<RunFile> find_run_file(const storage::RunRecord& run, const std::string& requested) {
   // Compared by name with what storage holds, never opened as asked: the request only selects.
   for (auto& file : run_files(run)) {
     if (file.relative == requested) return file;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 namespace slamtune::serve {
 
@@ -20,10 +20,10 @@ struct RunFile {
 };
 
 // The run's files that exist and pass the checks above.
-std::vector<RunFile> run_files(const study::RunRecord& run);
+std::vector<RunFile> run_files(const storage::RunRecord& run);
 
 // The file that `requested` (a path below the workdir, already URL-decoded) names, if it is
 // one of run_files(run).
-std::optional<RunFile> find_run_file(const study::RunRecord& run, const std::string& requested);
+std::optional<RunFile> find_run_file(const storage::RunRecord& run, const std::string& requested);
 
 }  // namespace slamtune::serve

@@ -41,8 +41,8 @@ StudyFigures::~StudyFigures() {
   std::filesystem::remove_all(dir_, ec);
 }
 
-FigureSnapshot StudyFigures::get(const study::StudyInfo& info,
-                                 std::shared_ptr<const method::StudyFile> file,
+FigureSnapshot StudyFigures::get(const storage::StudyInfo& info,
+                                 std::shared_ptr<const studyfile::StudyFile> file,
                                  const std::string& token, std::chrono::milliseconds wait) {
   std::unique_lock lock(mutex_);
   auto& entry = entries_[info.id];
@@ -87,7 +87,7 @@ void StudyFigures::work() {
     }
     const Entry copy = *next;
     const std::string token = copy.wanted;
-    const study::StudyId id = copy.info.id;
+    const storage::StudyId id = copy.info.id;
     lock.unlock();
     FigureSnapshot drawn = draw(copy, token);
     lock.lock();

@@ -16,9 +16,9 @@
 #include <string>
 #include <thread>
 
-#include "method/study_file.hpp"
 #include "serve/dashboard_json.hpp"
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
+#include "studyfile/study_file.hpp"
 
 namespace slamtune::serve {
 
@@ -34,7 +34,7 @@ struct FigureSnapshot {
 
 class StudyFigures {
  public:
-  using OpenStorage = std::function<std::unique_ptr<study::Storage>()>;
+  using OpenStorage = std::function<std::unique_ptr<storage::Storage>()>;
   // `open` gives the drawing thread a connection of its own (requests keep theirs).
   explicit StudyFigures(OpenStorage open);
   ~StudyFigures();
@@ -43,26 +43,27 @@ class StudyFigures {
 
   // The latest drawing of the study; asks for a new one when `token` differs from the one
   // drawn, and waits up to `wait` for it.
-  FigureSnapshot get(const study::StudyInfo& info, std::shared_ptr<const method::StudyFile> file,
-                     const std::string& token, std::chrono::milliseconds wait);
+  FigureSnapshot get(const storage::StudyInfo& info,
+                     std::shared_ptr<const studyfile::StudyFile> file, const std::string& token,
+                     std::chrono::milliseconds wait);
 
  private:
   struct Entry {
     FigureSnapshot snapshot;
     std::string wanted;  // token asked for
-    std::shared_ptr<const method::StudyFile> file;
-    study::StudyInfo info;
+    std::shared_ptr<const studyfile::StudyFile> file;
+    storage::StudyInfo info;
     double next_allowed = 0.0;
   };
   void work();
   FigureSnapshot draw(const Entry& entry, const std::string& token);
 
   OpenStorage open_;
-  std::unique_ptr<study::Storage> storage_;  // the drawing thread's
-  std::filesystem::path dir_;                // scratch for the SVG files
+  std::unique_ptr<storage::Storage> storage_;  // the drawing thread's
+  std::filesystem::path dir_;                  // scratch for the SVG files
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::map<study::StudyId, Entry> entries_;
+  std::map<storage::StudyId, Entry> entries_;
   bool stopping_ = false;
   std::thread worker_;
 };

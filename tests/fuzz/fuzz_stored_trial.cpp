@@ -17,13 +17,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto [config, attributes] =
       slamtune::fuzz::split_in_two(slamtune::fuzz::as_text(data, size));
   static slamtune::method::TrainTrialReader reader;
-  slamtune::study::StoredTrial row;
+  slamtune::storage::StoredTrial row;
   row.id = 7;
   row.number = 3;
   row.key = "a=1";
   row.config = config;
   row.attributes = attributes;
-  row.state = slamtune::study::TrialState::complete;
+  row.state = slamtune::storage::TrialState::complete;
   row.objective = 0.5;
   try {
     reader.read(row);

@@ -5,14 +5,14 @@
 #include <cstdint>
 
 #include "fuzz_support.hpp"
-#include "method/study_file.hpp"
+#include "studyfile/study_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto text = slamtune::fuzz::as_text(data, size);
   if (text.find("parameters_from") != std::string_view::npos) return 0;
   const std::string source = (slamtune::fuzz::scratch_dir() / "study.yaml").string();
   try {
-    slamtune::method::parse_study_file(std::string(text), source);
+    slamtune::studyfile::parse_study_file(std::string(text), source);
   } catch (const slamtune::InputError& e) {
     slamtune::fuzz::check_rejection(e, source, text);
   }

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 namespace {
 
@@ -129,7 +129,7 @@ steps:
   - train: {name: rs, sequences: [train], optimizer: {kind: random}, budget: {runs: 50}}
 )";
   // An empty study in its storage, as `study run` leaves one before the first trial ends.
-  slamtune::study::open_storage("sqlite:" + (dir / "not-run.db").string())->open_study("not-run");
+  slamtune::storage::open_storage("sqlite:" + (dir / "not-run.db").string())->open_study("not-run");
   const std::string study = (dir / "study.yaml").string();
   const auto unknown = run("importance " + study + " --step ga");
   EXPECT_EQ(unknown.exit_code, 2) << unknown.text;
@@ -297,8 +297,8 @@ TEST_F(CliStudy, ADeterministicTargetRunsNoCopiesAndSaysSo) {
             std::string::npos)
       << out.text;
   EXPECT_NE(out.text.find("[validate] the target is deterministic"), std::string::npos) << out.text;
-  const auto storage =
-      slamtune::study::open_storage_read_only("sqlite:" + (dir / "cli-deterministic.db").string());
+  const auto storage = slamtune::storage::open_storage_read_only(
+      "sqlite:" + (dir / "cli-deterministic.db").string());
   const auto info = storage->find_study("cli-deterministic");
   ASSERT_TRUE(info);
   // baseline 2 sequences x 2, training 4, the race (default + 1) x 5 sequences x 2, test 1 x 2.

@@ -2,7 +2,7 @@
 // matters by itself, one only through a product with another, and one only crashes. fANOVA
 // must find each, the failures must get their own decomposition, and the verdict must say
 // that the parameter Spearman's sweep cannot see matters through its interaction.
-#include "method/importance.hpp"
+#include "method/step_importance.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -30,10 +30,10 @@ using ::testing::HasSubstr;
 //     variance 1.5^2 / 12 = 0.1875): fractions a 0.64, u x v 0.27, u 0.09;
 //   - v has no main effect over the space, though its sweep (u at 1) moves ATE;
 //   - c has no effect on ATE and decides every failure.
-class ProductModel : public RunExecutor {
+class ProductModel : public exec::RunExecutor {
  public:
-  explicit ProductModel(study::Storage& storage) : storage_(storage) {}
-  bool execute(study::StudyId study, const std::string& step) override {
+  explicit ProductModel(storage::Storage& storage) : storage_(storage) {}
+  bool execute(storage::StudyId study, const std::string& step) override {
     const auto worker = storage_.register_worker(study);
     while (const auto run = storage_.claim_run(study, worker.id, step)) {
       const auto trial = storage_.trial(run->trial);
@@ -48,8 +48,8 @@ class ProductModel : public RunExecutor {
     const auto it = config.find(name);
     return it == config.end() ? 1.0 : to_double(it->second);
   }
-  static study::RunResultRecord model(const Config& config, std::uint64_t seed) {
-    study::RunResultRecord result;
+  static storage::RunResultRecord model(const Config& config, std::uint64_t seed) {
+    storage::RunResultRecord result;
     result.wall_seconds = 0.1;
     if (number(config, "c") >= 1.8) {
       result.outcome = target::Outcome::crashed;
@@ -64,7 +64,7 @@ class ProductModel : public RunExecutor {
         {"ate_rmse", 0.1 * std::exp(0.8 * (a - 1) + 1.2 * (u - 1.25) * (v - 1) + noise(rng))}};
     return result;
   }
-  study::Storage& storage_;
+  storage::Storage& storage_;
 };
 
 const std::string kStudy = R"(study: product
@@ -83,10 +83,10 @@ steps:
 class StudyImportance : public ::testing::Test {
  protected:
   void SetUp() override {
-    file = parse_study_file(kStudy, "/tmp/product.yaml");
-    storage = study::open_storage("sqlite::memory:");
+    file = studyfile::parse_study_file(kStudy, "/tmp/product.yaml");
+    storage = storage::open_storage("sqlite::memory:");
     ProductModel model(*storage);
-    PipelineSetup setup;
+    exec::StudyInputs setup;
     for (const auto* name : {"a", "u", "v", "c"}) {
       setup.space.add(Parameter::thesis(name, ParamType::kFloat, ParamValue{1.0}));
     }
@@ -96,16 +96,17 @@ class StudyImportance : public ::testing::Test {
     results = collect_results(file, *storage);
   }
 
-  StudyFile file;
-  std::unique_ptr<study::Storage> storage;
+  studyfile::StudyFile file;
+  std::unique_ptr<storage::Storage> storage;
   StudyResults results;
 };
 
-double main_share(const VarianceShares& shares, const std::string& parameter) {
+double main_share(const analysis::VarianceShares& shares, const std::string& parameter) {
   return shares.main_effect(parameter)->fraction.mean;
 }
 
-double pair_share(const VarianceShares& shares, const std::string& x, const std::string& y) {
+double pair_share(const analysis::VarianceShares& shares, const std::string& x,
+                  const std::string& y) {
   for (const auto& e : shares.interactions) {
     if ((e.parameter == x && e.with == y) || (e.parameter == y && e.with == x)) {
       return e.fraction.mean;
@@ -116,7 +117,7 @@ double pair_share(const VarianceShares& shares, const std::string& x, const std:
 }
 
 TEST_F(StudyImportance, FindsTheMainEffectTheInteractionAndWhatCrashes) {
-  const auto importance = study_importance(file, results, "");
+  const auto importance = method::study_importance(file, results, "");
   EXPECT_EQ(importance.step, "rs");
   EXPECT_TRUE(importance.recorded_space);  // the pipeline stored the space it tuned
   EXPECT_EQ(importance.trials, 1000u);
@@ -133,7 +134,7 @@ TEST_F(StudyImportance, FindsTheMainEffectTheInteractionAndWhatCrashes) {
   EXPECT_NEAR(main_share(ate, "u"), 0.09, 0.04);
   EXPECT_GT(pair_share(ate, "u", "v"), 0.12);
   EXPECT_GT(pair_share(ate, "u", "v"), main_share(ate, "u") + main_share(ate, "v"));
-  EXPECT_EQ(largest_first(ate.interactions).front()->label(), "u x v");
+  EXPECT_EQ(analysis::largest_first(ate.interactions).front()->label(), "u x v");
   EXPECT_LT(main_share(ate, "v"), 0.05);
   EXPECT_LT(main_share(ate, "c"), 0.03);
   for (const auto* other : {"a", "u", "v"}) EXPECT_LT(pair_share(ate, "c", other), 0.03);
@@ -150,9 +151,9 @@ TEST_F(StudyImportance, FindsTheMainEffectTheInteractionAndWhatCrashes) {
 }
 
 TEST_F(StudyImportance, ALargeStepIsDecomposedOnARandomSubsetWithTheSameAnswer) {
-  ImportanceOptions options;
+  analysis::ImportanceOptions options;
   options.max_points = 400;  // of 1,000 trials, about 850 successful
-  const auto importance = study_importance(file, results, "", options);
+  const auto importance = method::study_importance(file, results, "", options);
   EXPECT_EQ(importance.trials, 1000u);
   ASSERT_TRUE(importance.ate.decomposed()) << importance.ate.unavailable;
   EXPECT_EQ(importance.ate.points, 400u);
@@ -161,17 +162,17 @@ TEST_F(StudyImportance, ALargeStepIsDecomposedOnARandomSubsetWithTheSameAnswer) 
   EXPECT_EQ(importance.failure.points, 400u);
   // The same ranking as on every trial (FindsTheMainEffect...), with a coarser fit.
   EXPECT_NEAR(main_share(importance.ate, "a"), 0.64, 0.12);
-  EXPECT_EQ(largest_first(importance.ate.interactions).front()->label(), "u x v");
+  EXPECT_EQ(analysis::largest_first(importance.ate.interactions).front()->label(), "u x v");
   EXPECT_GT(main_share(importance.failure, "c"), 0.7);
   // The subset depends on the seed only: the same call gives the same fractions.
-  const auto again = study_importance(file, results, "", options);
+  const auto again = method::study_importance(file, results, "", options);
   EXPECT_EQ(main_share(again.ate, "a"), main_share(importance.ate, "a"));
 }
 
 TEST_F(StudyImportance, TheVerdictSaysWhatTheSweepMissed) {
   ASSERT_TRUE(results.sensitivity);
-  const auto importance = study_importance(file, results, "rs");
-  const auto verdicts = importance_verdicts(importance, &*results.sensitivity);
+  const auto importance = method::study_importance(file, results, "rs");
+  const auto verdicts = analysis::importance_verdicts(importance, results.sensitivity->influences);
   std::string text;
   for (const auto& v : verdicts) text += v + "\n";
   EXPECT_THAT(text, HasSubstr("u: no significant one-at-a-time effect"));
@@ -182,9 +183,9 @@ TEST_F(StudyImportance, TheVerdictSaysWhatTheSweepMissed) {
 }
 
 TEST_F(StudyImportance, TextAndJsonListTheSameEffects) {
-  const auto importance = study_importance(file, results, "rs");
+  const auto importance = method::study_importance(file, results, "rs");
   std::string text;
-  for (const auto& line : importance_lines(importance)) text += line + "\n";
+  for (const auto& line : analysis::importance_lines(importance)) text += line + "\n";
   EXPECT_THAT(text, HasSubstr("importance of train step 'rs' (random): 1000 finished"));
   EXPECT_THAT(text, HasSubstr("u x v"));
   EXPECT_THAT(text, HasSubstr("failures: whether each of the 1000 trials failed"));
@@ -200,7 +201,7 @@ TEST_F(StudyImportance, TextAndJsonListTheSameEffects) {
 
 TEST_F(StudyImportance, BadInputSaysWhatToDo) {
   try {
-    study_importance(file, results, "ga");
+    method::study_importance(file, results, "ga");
     FAIL() << "no InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("'ga' is not a train step of /tmp/product.yaml"));
@@ -209,7 +210,7 @@ TEST_F(StudyImportance, BadInputSaysWhatToDo) {
   StudyResults few = results;
   few.trains.front().trials.resize(6);
   try {
-    study_importance(file, few, "rs");
+    method::study_importance(file, few, "rs");
     FAIL() << "no InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("/tmp/product.yaml:"));
@@ -236,7 +237,7 @@ TEST(TrainStepImportance, WithoutARecordedSpaceTheTrialsGiveTheScales) {
     if (mode != "wide") trial.objective = mode == "fast" ? 0.1 : 0.3;
     train.trials.push_back(trial);
   }
-  const auto importance = train_step_importance(train);
+  const auto importance = method::train_step_importance(train);
   EXPECT_FALSE(importance.recorded_space);
   EXPECT_EQ(importance.parameters, (std::vector<std::string>{"k", "mode"}));
   EXPECT_EQ(importance.failed, 40u);
@@ -256,11 +257,11 @@ TEST(TrainStepImportance, NothingToDecomposeSaysWhy) {
     trial.objective = 1.0 + 0.01 * t;
     train.trials.push_back(trial);
   }
-  const auto importance = train_step_importance(train);
+  const auto importance = method::train_step_importance(train);
   EXPECT_TRUE(importance.ate.decomposed());
   EXPECT_EQ(importance.failure.unavailable, "no trial failed");
   train.trials.resize(4);
-  EXPECT_THAT(train_step_importance(train).ate.unavailable,
+  EXPECT_THAT(method::train_step_importance(train).ate.unavailable,
               HasSubstr("4 finished full-fidelity trials; at least 10 are needed"));
 }
 

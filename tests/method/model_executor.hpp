@@ -13,11 +13,11 @@
 
 namespace slamtune::method::testing {
 
-class ModelExecutor : public RunExecutor {
+class ModelExecutor : public exec::RunExecutor {
  public:
-  explicit ModelExecutor(study::Storage& storage) : storage_(storage) {}
+  explicit ModelExecutor(storage::Storage& storage) : storage_(storage) {}
 
-  bool execute(study::StudyId study, const std::string& step) override {
+  bool execute(storage::StudyId study, const std::string& step) override {
     const auto worker = storage_.register_worker(study);
     while (const auto run = storage_.claim_run(study, worker.id, step)) {
       const auto trial = storage_.trial(run->trial);
@@ -33,8 +33,8 @@ class ModelExecutor : public RunExecutor {
     return it == config.end() ? fallback : to_double(it->second);
   }
 
-  study::RunResultRecord model(const Config& config, const study::RunSpec& spec) const {
-    study::RunResultRecord result;
+  storage::RunResultRecord model(const Config& config, const storage::RunSpec& spec) const {
+    storage::RunResultRecord result;
     result.wall_seconds = 0.5;
     const double a = number(config, "a", 1.0);
     const double b = number(config, "b", 1.0);
@@ -58,7 +58,7 @@ class ModelExecutor : public RunExecutor {
   std::size_t executed = 0;
 
  private:
-  study::Storage& storage_;
+  storage::Storage& storage_;
 };
 
 }  // namespace slamtune::method::testing

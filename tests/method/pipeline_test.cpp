@@ -13,7 +13,7 @@
 #include "core/statistics.hpp"
 #include "method/trial_run_summary.hpp"
 #include "model_executor.hpp"
-#include "study/storage_copy.hpp"
+#include "storage/storage_copy.hpp"
 
 namespace slamtune::method {
 namespace {
@@ -37,8 +37,8 @@ steps:
   - test: {name: full, sequences: [test-a, big], repeats: 8}
 )";
 
-PipelineSetup model_setup() {
-  PipelineSetup setup;
+exec::StudyInputs model_setup() {
+  exec::StudyInputs setup;
   setup.space.add(Parameter::thesis("a", ParamType::kFloat, ParamValue{1.0}));
   setup.space.add(Parameter::thesis("b", ParamType::kFloat, ParamValue{1.0}));
   setup.placebo = Parameter::thesis("placebo", ParamType::kFloat, ParamValue{1.0});
@@ -49,32 +49,32 @@ PipelineSetup model_setup() {
 }
 
 // kStudy with the train step's optimizer and budget replaced.
-StudyFile with_training(const std::string& optimizer_and_budget) {
+studyfile::StudyFile with_training(const std::string& optimizer_and_budget) {
   const std::string original = "optimizer: {kind: random}, budget: {runs: 30}";
   const std::string text =
       std::string(kStudy).replace(kStudy.find(original), original.size(), optimizer_and_budget);
-  return parse_study_file(text, "/tmp/model.yaml");
+  return studyfile::parse_study_file(text, "/tmp/model.yaml");
 }
 
 // kStudy training on big too; the test steps keep to test-a, the sequence training never saw.
-StudyFile training_on_train_and_big() {
+studyfile::StudyFile training_on_train_and_big() {
   std::string text = std::string(kStudy).replace(kStudy.find("sequences: [train], optimizer"),
                                                  std::string("sequences: [train]").size(),
                                                  "sequences: [train, big]");
   for (std::size_t at; (at = text.find("sequences: [test-a, big]")) != std::string::npos;)
     text.replace(at, std::string("sequences: [test-a, big]").size(), "sequences: [test-a]");
-  return parse_study_file(text, "/tmp/model.yaml");
+  return studyfile::parse_study_file(text, "/tmp/model.yaml");
 }
 
 class PipelineTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    file = parse_study_file(kStudy, "/tmp/model.yaml");
-    storage = study::open_storage("sqlite::memory:");
+    file = studyfile::parse_study_file(kStudy, "/tmp/model.yaml");
+    storage = storage::open_storage("sqlite::memory:");
     executor = std::make_unique<testing::ModelExecutor>(*storage);
   }
-  StudyFile file;
-  std::unique_ptr<study::Storage> storage;
+  studyfile::StudyFile file;
+  std::unique_ptr<storage::Storage> storage;
   std::unique_ptr<testing::ModelExecutor> executor;
   std::ostringstream log;
 };
@@ -190,7 +190,7 @@ TEST_F(PipelineTest, SeveralTrainingSequencesAreNormalisedByTheDefault) {
 TEST_F(PipelineTest, ATrainStepReadsTheSameFromItsStoredSummariesAsFromItsRuns) {
   file = training_on_train_and_big();  // two training sequences: each trial has two means
   Pipeline(file, model_setup(), *storage, *executor, log, false).run();
-  const auto& step = std::get<TrainStep>(file.steps[2]);
+  const auto& step = std::get<studyfile::TrainStep>(file.steps[2]);
   const auto study = storage->find_study(file.name)->id;
   const auto summarized = collect_train(step, *storage, study);
   ASSERT_GE(summarized.trials.size(), 15u);  // a budget of 30 runs, 2 per trial
@@ -198,8 +198,8 @@ TEST_F(PipelineTest, ATrainStepReadsTheSameFromItsStoredSummariesAsFromItsRuns) 
   // which each part opens again, and read in parts of 3 trial numbers.
   const auto read_in_parts = [&] {
     slamtune::testing::TempDir dir;
-    auto copy = study::open_storage("sqlite:" + (dir.path() / "copy.db").string());
-    study::copy_studies(*storage, *copy, file.name);
+    auto copy = storage::open_storage("sqlite:" + (dir.path() / "copy.db").string());
+    storage::copy_studies(*storage, *copy, file.name);
     return collect_train(step, *copy, copy->find_study(file.name)->id, 3);
   };
   const auto expect_same = [](const TrainResult& a, const TrainResult& b) {
@@ -218,10 +218,10 @@ TEST_F(PipelineTest, ATrainStepReadsTheSameFromItsStoredSummariesAsFromItsRuns) 
   };
   expect_same(read_in_parts(), summarized);
   // Every told trial carries its runs' summary, and it counts the runs storage holds.
-  std::vector<study::TrialStateChange> strip;
+  std::vector<storage::TrialStateChange> strip;
   for (const auto& trial : storage->list_trials(study, std::string("rs"))) {
     ASSERT_TRUE(trial.attributes.contains(kRunsSummaryAttribute)) << trial.key;
-    study::RunFilter filter;
+    storage::RunFilter filter;
     filter.trial = trial.id;
     EXPECT_EQ(trial.attributes[kRunsSummaryAttribute]["runs"].get<std::size_t>(),
               storage->list_runs(study, filter).size());
@@ -266,13 +266,13 @@ TEST_F(PipelineTest, ATrainStepReadsTheSameFromItsStoredSummariesAsFromItsRuns) 
 TEST_F(PipelineTest, ATrainStepStoredOutOfTheOptimisersOrderIsReadInItsOrderWithItsMeans) {
   file = training_on_train_and_big();
   Pipeline(file, model_setup(), *storage, *executor, log, false).run();
-  const auto& step = std::get<TrainStep>(file.steps[2]);
+  const auto& step = std::get<studyfile::TrainStep>(file.steps[2]);
   const auto study = storage->find_study(file.name)->id;
   const auto in_order = collect_train(step, *storage, study);
   const std::size_t n = in_order.trials.size();
   ASSERT_GE(n, 15u);
   // The optimiser's ids reversed: the last trial stored is now the optimiser's first.
-  std::vector<study::TrialStateChange> reverse;
+  std::vector<storage::TrialStateChange> reverse;
   for (const auto& trial : storage->list_trials(study, std::string("rs"))) {
     auto attributes = trial.attributes;
     attributes["optimizer_id"] = 1000 - attributes["optimizer_id"].get<std::int64_t>();
@@ -298,11 +298,11 @@ TEST_F(PipelineTest, ReRunConfigsInTrainingGetFreshSeedsAndConfigsShareTheirFirs
   file = with_training("optimizer: {kind: ga, population: 8, generations: 4}, budget: {runs: 32}");
   Pipeline pipeline(file, model_setup(), *storage, *executor, log, false);
   pipeline.run();
-  std::map<study::TrialId, std::string> config_of_trial;
+  std::map<storage::TrialId, std::string> config_of_trial;
   for (const auto& trial : storage->list_trials(1, "rs")) {
     config_of_trial[trial.id] = config_key(trial.config);
   }
-  study::RunFilter filter;
+  storage::RunFilter filter;
   filter.step = "rs";
   std::map<std::string, std::vector<std::uint64_t>> seeds_of_config;
   for (const auto& run : storage->list_runs(1, filter)) {
@@ -452,7 +452,7 @@ TEST_F(PipelineTest, ATrainingTheOptimiserEndedStaysDoneUnderARaisedBudget) {
 
 // A space where every config that runs is worse than the default (a = 1.0 in the model):
 // a in [1.3, 2.0], of which a >= 1.9 crashes and the rest have ATE >= 0.172 > 0.118.
-PipelineSetup hopeless_setup() {
+exec::StudyInputs hopeless_setup() {
   auto setup = model_setup();
   setup.space = SearchSpace{};
   setup.space.add(Parameter::range("a", ParamType::kFloat, 1.3, 2.0, false, ParamValue{1.6}));
@@ -475,7 +475,7 @@ TEST_F(PipelineTest, WhenNothingPassesEquation41TheTestStepHasNothingToTestAndSa
 TEST_F(PipelineTest, FallbackBestTestsTheBestTrainedConfigsMarkedAsNotPassed) {
   const std::string text = std::string(kStudy).replace(
       kStudy.find("{top: 3}"), std::string("{top: 3}").size(), "{top: 3, fallback: best}");
-  file = parse_study_file(text, "/tmp/model.yaml");
+  file = studyfile::parse_study_file(text, "/tmp/model.yaml");
   Pipeline pipeline(file, hopeless_setup(), *storage, *executor, log, false);
   pipeline.run();
   const auto results = collect_results(file, *storage);
@@ -503,7 +503,7 @@ TEST(StudyFileSelect, AnUnknownFallbackIsAnErrorNamingTheChoices) {
   const std::string text = std::string(kStudy).replace(
       kStudy.find("{top: 3}"), std::string("{top: 3}").size(), "{top: 3, fallback: maybe}");
   try {
-    parse_study_file(text, "/tmp/model.yaml");
+    studyfile::parse_study_file(text, "/tmp/model.yaml");
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("fallback: none"), std::string::npos) << e.what();

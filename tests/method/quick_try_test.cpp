@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "../study/postgres_server.hpp"
+#include "../storage/postgres_server.hpp"
 
 namespace {
 

@@ -8,8 +8,8 @@
 
 #include "method/default_interval.hpp"
 #include "method/objective.hpp"
-#include "method/study_file.hpp"
 #include "method/study_results.hpp"
+#include "studyfile/study_file.hpp"
 
 namespace slamtune::method {
 namespace {
@@ -47,12 +47,13 @@ std::vector<std::int64_t> chosen(const std::vector<SelectedConfig>& selection) {
   return ids;
 }
 
-std::vector<SelectedConfig> select(const TrainResult& train, double lower, std::size_t top,
-                                   SelectFallback fallback = SelectFallback::none) {
-  SelectStep step;
+std::vector<SelectedConfig> select(
+    const TrainResult& train, double lower, std::size_t top,
+    studyfile::SelectFallback fallback = studyfile::SelectFallback::none) {
+  studyfile::SelectStep step;
   step.top = top;
   step.fallback = fallback;
-  return select_configs(StudyFile{}, step, baseline_with_lower_bound(lower), {train});
+  return select_configs(studyfile::StudyFile{}, step, baseline_with_lower_bound(lower), {train});
 }
 
 // Eq. 4.1: a config passes when its training ATE c <= l_d and no run failed; best first, each
@@ -71,7 +72,7 @@ TEST(Selection, KeepsConfigsAtOrBelowTheLowerBoundBestFirst) {
   EXPECT_TRUE(select(train, 0.1, 0).empty());
   // Nothing passes: `fallback: best` tests the best configs that ran without failure (3 by
   // default), marked as not passed; the failed trial is never one of them.
-  const auto fallback = select(train, 0.1, 0, SelectFallback::best);
+  const auto fallback = select(train, 0.1, 0, studyfile::SelectFallback::best);
   EXPECT_EQ(chosen(fallback), (std::vector<std::int64_t>{5, 3, 4}));
   for (const auto& s : fallback) EXPECT_FALSE(s.passed);
 }

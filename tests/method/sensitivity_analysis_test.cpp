@@ -1,4 +1,4 @@
-#include "method/sensitivity_analysis.hpp"
+#include "analysis/sensitivity_analysis.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@ namespace slamtune::method {
 namespace {
 
 TEST(Sensitivity, Table32FromTheFileGivesTheThesisRho) {
-  const auto influences = analyse_sensitivity(
+  const auto influences = analysis::analyse_sensitivity(
       read_sweep(std::string(SLAMTUNE_METHOD_TEST_DATA) + "/thesis_table32.csv"));
   ASSERT_EQ(influences.size(), 1u);
   EXPECT_NEAR(influences[0].test.rho, 0.2181818, 1e-7);
@@ -22,7 +22,7 @@ TEST(Sensitivity, Table32FromTheFileGivesTheThesisRho) {
 }
 
 TEST(Sensitivity, RanksByAbsoluteRhoAveragesRepeatsAndSkipsFailures) {
-  std::vector<SweepObservation> runs;
+  std::vector<analysis::SweepObservation> runs;
   Rng rng(5);
   std::normal_distribution<double> noise(0.0, 0.01);
   for (int v = 0; v < 21; ++v) {
@@ -33,10 +33,10 @@ TEST(Sensitivity, RanksByAbsoluteRhoAveragesRepeatsAndSkipsFailures) {
     }
   }
   runs.push_back({"strong_down", 99.0, std::nullopt});  // all runs at 99 failed: dropped
-  SensitivityOptions options;
+  analysis::SensitivityOptions options;
   options.top_k = 2;
   options.bootstrap_resamples = 500;
-  const auto influences = analyse_sensitivity(runs, options);
+  const auto influences = analysis::analyse_sensitivity(runs, options);
   ASSERT_EQ(influences.size(), 3u);
   EXPECT_EQ(influences[0].parameter, "strong_down");
   EXPECT_EQ(influences[0].rank, 1u);
@@ -59,7 +59,7 @@ TEST(Sensitivity, RanksByAbsoluteRhoAveragesRepeatsAndSkipsFailures) {
 }
 
 TEST(Sensitivity, NoRunsIsAnError) {
-  EXPECT_THROW(analyse_sensitivity({}), std::invalid_argument);
+  EXPECT_THROW(analysis::analyse_sensitivity({}), std::invalid_argument);
 }
 
 }  // namespace

@@ -29,8 +29,8 @@ steps:
   - train: {name: rs, sequences: [train], optimizer: {kind: random}, budget: {runs: 40}}
 )";
 
-PipelineSetup setup() {
-  PipelineSetup s;
+exec::StudyInputs setup() {
+  exec::StudyInputs s;
   s.space.add(Parameter::thesis("a", ParamType::kFloat, ParamValue{1.0}));
   s.space.add(Parameter::thesis("c", ParamType::kFloat, ParamValue{1.0}));
   s.placebo = Parameter::thesis("placebo", ParamType::kFloat, ParamValue{1.0});
@@ -39,8 +39,8 @@ PipelineSetup setup() {
 }
 
 TEST(SensitivityFailures, AParameterThatCrashesIsRankedSensitiveAndItsFailingValuesAreDropped) {
-  const auto file = parse_study_file(kStudy, "/tmp/crashes.yaml");
-  auto storage = study::open_storage("sqlite::memory:");
+  const auto file = studyfile::parse_study_file(kStudy, "/tmp/crashes.yaml");
+  auto storage = storage::open_storage("sqlite::memory:");
   testing::ModelExecutor model(*storage);
   std::ostringstream log;
   Pipeline pipeline(file, setup(), *storage, model, log, false);
@@ -81,7 +81,7 @@ TEST(SensitivityFailures, UnknownRankByIsAnErrorNamingTheChoices) {
   std::string text = kStudy;
   text.replace(text.find("failure_aware"), std::string("failure_aware").size(), "crashes");
   try {
-    parse_study_file(text, "/tmp/crashes.yaml");
+    studyfile::parse_study_file(text, "/tmp/crashes.yaml");
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("/tmp/crashes.yaml:9: rank_by: rho"));

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string>
 
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 namespace {
 
@@ -53,7 +53,7 @@ TEST_F(StorageCopyCli, AMissingSourceIsCalledAStorage) {
 }
 
 TEST_F(StorageCopyCli, AStudyTheSourceLacksLeavesNoEmptyDestination) {
-  slamtune::study::open_storage("sqlite:" + (dir / "from.db").string())->open_study("real");
+  slamtune::storage::open_storage("sqlite:" + (dir / "from.db").string())->open_study("real");
   const auto out = slamtune("storage copy sqlite:" + (dir / "from.db").string() +
                             " sqlite:" + (dir / "to.db").string() + " --study nope");
   EXPECT_EQ(out.exit_code, 2) << out.text;

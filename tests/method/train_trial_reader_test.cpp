@@ -8,14 +8,14 @@ namespace slamtune::method {
 namespace {
 
 // The row's views point into `config` and `attributes`, which must outlive it.
-study::StoredTrial row_of(const std::string& config, const std::string& attributes) {
-  study::StoredTrial row;
+storage::StoredTrial row_of(const std::string& config, const std::string& attributes) {
+  storage::StoredTrial row;
   row.id = 7;
   row.number = 3;
   row.key = "trial/5";
   row.config = config;
   row.attributes = attributes;
-  row.state = study::TrialState::complete;
+  row.state = storage::TrialState::complete;
   row.objective = 0.25;
   return row;
 }
@@ -66,7 +66,7 @@ TEST(TrainTrialReader, ATrialWithoutSummaryOrAttributesReadsWithDefaults) {
   const std::string config = R"({"x":1.5})";  // the row's views point into it
   for (const std::string attributes : {"", "null", "{}"}) {
     auto row = row_of(config, attributes);
-    row.state = study::TrialState::failed;
+    row.state = storage::TrialState::failed;
     const auto read = reader.read(row);
     EXPECT_FALSE(read.summary.has_value()) << attributes;
     EXPECT_EQ(read.view.optimizer_id, -1);

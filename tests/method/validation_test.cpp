@@ -40,16 +40,16 @@ struct ModelShape {
   std::uint64_t world = 0;
 };
 
-class NoisyModel : public RunExecutor {
+class NoisyModel : public exec::RunExecutor {
  public:
-  NoisyModel(study::Storage& storage, ModelShape shape) : storage_(storage), shape_(shape) {}
-  NoisyModel(study::Storage& storage, double effect) : NoisyModel(storage, ModelShape{effect}) {}
+  NoisyModel(storage::Storage& storage, ModelShape shape) : storage_(storage), shape_(shape) {}
+  NoisyModel(storage::Storage& storage, double effect) : NoisyModel(storage, ModelShape{effect}) {}
 
-  bool execute(study::StudyId study, const std::string& step) override {
+  bool execute(storage::StudyId study, const std::string& step) override {
     const auto worker = storage_.register_worker(study);
     while (const auto run = storage_.claim_run(study, worker.id, step)) {
       const auto trial = storage_.trial(run->trial);
-      study::RunResultRecord result;
+      storage::RunResultRecord result;
       result.outcome = target::Outcome::ok;
       result.metrics = {{"ate_rmse", ate(trial.config, run->spec)},
                         {kTrajectoryDigestMetric, digest(trial.config, run->spec)}};
@@ -75,7 +75,7 @@ class NoisyModel : public RunExecutor {
     return scale * factor(config) * std::exp(shape_.interaction * normal(suits));
   }
 
-  double ate(const Config& config, const study::RunSpec& spec) const {
+  double ate(const Config& config, const storage::RunSpec& spec) const {
     if (shape_.deterministic) return noiseless_ate(config, spec.sequence);
     const std::uint64_t where = std::hash<std::string>{}(spec.sequence);
     Rng shared(derive_seed(spec.seed, where));
@@ -87,14 +87,14 @@ class NoisyModel : public RunExecutor {
 
   // A stand-in for the trajectory's digest: the same for copies, different when the seed
   // changes anything.
-  std::string digest(const Config& config, const study::RunSpec& spec) const {
+  std::string digest(const Config& config, const storage::RunSpec& spec) const {
     std::string what = config_key(config) + "@" + spec.sequence;
     if (!shape_.deterministic) what += "#" + std::to_string(spec.seed);
     return std::to_string(std::hash<std::string>{}(what));
   }
 
  private:
-  study::Storage& storage_;
+  storage::Storage& storage_;
   ModelShape shape_;
 };
 
@@ -129,8 +129,8 @@ steps:
 )";
 }
 
-PipelineSetup setup() {
-  PipelineSetup s;
+exec::StudyInputs setup() {
+  exec::StudyInputs s;
   s.space.add(Parameter::range("a", ParamType::kFloat, 0.5, 2.0));
   std::vector<std::string> names = {"train-a", "train-b", "test-a", "test-b", "test-c"};
   names.insert(names.end(), kValidation.begin(), kValidation.end());
@@ -151,8 +151,8 @@ struct PipelineAnswer {
 
 PipelineAnswer run_pipeline(std::uint64_t seed, ModelShape shape) {
   shape.world = derive_seed(seed, 0x5eed);
-  const auto file = parse_study_file(study_text(seed), "/tmp/race.yaml");
-  auto storage = study::open_storage("sqlite::memory:");
+  const auto file = studyfile::parse_study_file(study_text(seed), "/tmp/race.yaml");
+  auto storage = storage::open_storage("sqlite::memory:");
   NoisyModel model(*storage, shape);
   std::ostringstream log;
   Pipeline pipeline(file, setup(), *storage, model, log, false);
@@ -164,9 +164,9 @@ PipelineAnswer run_pipeline(std::uint64_t seed, ModelShape shape) {
     answer.true_factor = model.factor(answer.recommendation.candidate->config);
   const auto& validation = results.validations.at(0);
   answer.race_survivor = validation.race.winner.has_value();
-  std::map<study::TrialId, std::map<std::pair<std::string, std::int64_t>, std::optional<double>>>
+  std::map<storage::TrialId, std::map<std::pair<std::string, std::int64_t>, std::optional<double>>>
       by_trial;
-  study::RunFilter filter;
+  storage::RunFilter filter;
   filter.step = "validate";
   for (const auto& run : storage->list_runs(storage->find_study("race")->id, filter))
     by_trial[run.trial][{run.spec.sequence, run.spec.repeat}] = run.result->ate_rmse();
@@ -313,8 +313,8 @@ TEST(Recommendation, OnADeterministicTargetTheErrorReductionIsExactAndTheVerdict
   constexpr std::uint64_t kPipelines = 100;
   std::size_t holds = 0;
   for (std::uint64_t seed = 1; seed <= kPipelines; ++seed) {
-    const auto file = parse_study_file(study_text(seed), "/tmp/race.yaml");
-    auto storage = study::open_storage("sqlite::memory:");
+    const auto file = studyfile::parse_study_file(study_text(seed), "/tmp/race.yaml");
+    auto storage = storage::open_storage("sqlite::memory:");
     shape.world = derive_seed(seed, 0x5eed);
     NoisyModel model(*storage, shape);
     std::ostringstream log;
@@ -374,11 +374,11 @@ TEST(AblationStep, FindsTheChangeThatCarriesTheGainAndResumesWithoutRunningAgain
   text.replace(text.find("  a: {type: float"), 0,
                "  b: {type: float, default: 1.0, min: 0.5, max: 2.0}\n");
   text += "  - ablation: {to: {a: 0.7, b: 1.5}, sequences: [val-a, val-b], repeats: 6}\n";
-  const auto file = parse_study_file(text, "/tmp/race.yaml");
-  auto storage = study::open_storage("sqlite::memory:");
+  const auto file = studyfile::parse_study_file(text, "/tmp/race.yaml");
+  auto storage = storage::open_storage("sqlite::memory:");
   NoisyModel model(*storage, 2.0);
   std::ostringstream log;
-  PipelineSetup s = setup();
+  exec::StudyInputs s = setup();
   s.space.add(Parameter::range("b", ParamType::kFloat, 0.5, 2.0));
   Pipeline(file, s, *storage, model, log, false).run();
   const auto results = collect_results(file, *storage);
@@ -397,7 +397,7 @@ TEST(AblationStep, FindsTheChangeThatCarriesTheGainAndResumesWithoutRunningAgain
   EXPECT_THAT(log.str(), HasSubstr("[ablation] stage 2: b=1.5 (of 1 tried, 0 raced out)"));
   // 2 sequences x 6 seeds for the default, a and {a, b} ({a} is also the config without
   // passengers), and fewer for b: less than the 4 x 12 runs without racing.
-  study::RunFilter filter;
+  storage::RunFilter filter;
   filter.step = "ablation";
   const auto runs = storage->list_runs(storage->find_study("race")->id, filter);
   EXPECT_LT(runs.size(), 4u * 12u);
@@ -410,8 +410,9 @@ TEST(AblationStep, FindsTheChangeThatCarriesTheGainAndResumesWithoutRunningAgain
 
 // --- the race on hand-made runs
 
-ValidateStep race_step(std::size_t sequences, std::size_t min, std::size_t max, std::size_t step) {
-  ValidateStep s;
+studyfile::ValidateStep race_step(std::size_t sequences, std::size_t min, std::size_t max,
+                                  std::size_t step) {
+  studyfile::ValidateStep s;
   for (std::size_t i = 0; i < sequences; ++i) s.sequences.push_back(fmt::format("v{}", i));
   s.candidates = 3;
   s.min_repeats = min;
@@ -558,10 +559,10 @@ TEST(ValidationRace, AWorseCandidateThanTheBestIsEliminatedAndTheIneligibleNever
 }
 
 TEST(ValidationRace, SequencesNeededFollowTheSmallestPossibleP) {
-  EXPECT_EQ(race_sequences_needed(1, 1, 0.05), 5u);  // 2^-5 = 0.031 < 0.05, 2^-4 is not
-  EXPECT_EQ(race_sequences_needed(2, 2, 0.05), 7u);  // 2 x 2^-7 = 0.0156 < 0.025
-  EXPECT_EQ(race_sequences_needed(3, 3, 0.05), 8u);  // 3 x 2^-8 = 0.0117 < 0.0167
-  EXPECT_EQ(race_sequences_needed(5, 5, 0.05), 9u);  // 5 x 2^-9 = 0.0098 < 0.01
+  EXPECT_EQ(studyfile::race_sequences_needed(1, 1, 0.05), 5u);  // 2^-5 = 0.031 < 0.05, 2^-4 is not
+  EXPECT_EQ(studyfile::race_sequences_needed(2, 2, 0.05), 7u);  // 2 x 2^-7 = 0.0156 < 0.025
+  EXPECT_EQ(studyfile::race_sequences_needed(3, 3, 0.05), 8u);  // 3 x 2^-8 = 0.0117 < 0.0167
+  EXPECT_EQ(studyfile::race_sequences_needed(5, 5, 0.05), 9u);  // 5 x 2^-9 = 0.0098 < 0.01
 }
 
 // --- the study file's rules
@@ -589,7 +590,7 @@ steps:
 
 std::string file_error(const std::string& text) {
   try {
-    parse_study_file(text, "/tmp/s.yaml");
+    studyfile::parse_study_file(text, "/tmp/s.yaml");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -634,9 +635,9 @@ TEST(StudyFileValidate, ARaceMustBeAbleToReachSignificance) {
 }
 
 TEST(StudyFileValidate, RecommendBeforeTheRaceSaysWhatToRun) {
-  const auto file =
-      parse_study_file(with_steps(race_of("val, val-b, val-c, val-d, train-late")), "/tmp/s.yaml");
-  auto storage = study::open_storage("sqlite::memory:");
+  const auto file = studyfile::parse_study_file(
+      with_steps(race_of("val, val-b, val-c, val-d, train-late")), "/tmp/s.yaml");
+  auto storage = storage::open_storage("sqlite::memory:");
   storage->open_study("s");
   try {
     recommend(file, collect_results(file, *storage));
@@ -645,7 +646,7 @@ TEST(StudyFileValidate, RecommendBeforeTheRaceSaysWhatToRun) {
     EXPECT_THAT(e.what(), HasSubstr("the validate step 'validate' has not run"));
     EXPECT_THAT(e.what(), HasSubstr("slamtune study run /tmp/s.yaml --resume"));
   }
-  const auto no_race = parse_study_file(with_steps(""), "/tmp/s.yaml");
+  const auto no_race = studyfile::parse_study_file(with_steps(""), "/tmp/s.yaml");
   try {
     recommend(no_race, collect_results(no_race, *storage));
     FAIL() << "no error";

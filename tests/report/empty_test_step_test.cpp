@@ -39,7 +39,7 @@ method::TestResult empty_test() {
 }
 
 TEST(EmptyTestStep, SaysTheRaceKeptTheDefaultInsteadOfShowingEmptyTables) {
-  const auto file = method::parse_study_file(kStudy, "/tmp/empty.yaml");
+  const auto file = studyfile::parse_study_file(kStudy, "/tmp/empty.yaml");
   method::StudyResults results;
   method::ValidationResult race;
   race.name = "race";
@@ -67,7 +67,7 @@ TEST(EmptyTestStep, WithoutARaceAnEmptySelectionIsTheReason) {
   std::string text = kStudy;
   text.replace(text.find("  - validate:"), text.find("  - test:") - text.find("  - validate:"), "");
   text.replace(text.find("fallback: best"), 14, "fallback: none");
-  const auto file = method::parse_study_file(text, "/tmp/empty.yaml");
+  const auto file = studyfile::parse_study_file(text, "/tmp/empty.yaml");
   method::StudyResults results;
   results.selection = std::vector<method::SelectedConfig>{};
   EXPECT_THAT(why_nothing_was_tested(file, results, empty_test()),

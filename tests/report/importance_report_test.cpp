@@ -38,11 +38,11 @@ class ImportanceReport : public ::testing::Test {
  protected:
   void SetUp() override {
     dir = testing::per_test_dir("slamtune_importance_report_test");
-    file = method::parse_study_file(kStudy, dir / "study.yaml");
-    storage = study::open_storage("sqlite::memory:");
+    file = studyfile::parse_study_file(kStudy, dir / "study.yaml");
+    storage = storage::open_storage("sqlite::memory:");
     // The shared model: "a" matters, "b" barely, "c" only crashes (at c >= 1.8).
     method::testing::ModelExecutor executor(*storage);
-    method::PipelineSetup setup;
+    exec::StudyInputs setup;
     for (const auto* name : {"a", "b", "c"}) {
       setup.space.add(Parameter::thesis(name, ParamType::kFloat, ParamValue{1.0}));
     }
@@ -54,8 +54,8 @@ class ImportanceReport : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir); }
 
   std::filesystem::path dir;
-  method::StudyFile file;
-  std::unique_ptr<study::Storage> storage;
+  studyfile::StudyFile file;
+  std::unique_ptr<storage::Storage> storage;
   method::StudyResults results;
 };
 

@@ -26,7 +26,7 @@ method::SensitivityResult five_parameters() {
                                "loop_closure_minimum_consistent_group_count",
                                "feature_extractor_pyramid_scale_factor", "a", result.placebo};
   for (std::size_t i = 0; i < 5; ++i) {
-    method::ParameterInfluence p;
+    analysis::ParameterInfluence p;
     p.parameter = names[i];
     p.rank = i + 1;
     p.test.rho = 0.9 - 0.4 * static_cast<double>(i);

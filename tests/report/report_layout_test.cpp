@@ -105,10 +105,10 @@ class ReportLayout : public ::testing::Test {
     dir = std::filesystem::path(SLAMTUNE_BINARY_DIR) / "test-scratch" / "report" / "layout";
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    file = method::parse_study_file(kStudy, dir / "study.yaml");
-    storage = study::open_storage("sqlite::memory:");
+    file = studyfile::parse_study_file(kStudy, dir / "study.yaml");
+    storage = storage::open_storage("sqlite::memory:");
     method::testing::ModelExecutor executor(*storage);
-    method::PipelineSetup setup;
+    exec::StudyInputs setup;
     for (const auto& name : {std::string("a"), std::string("b"), kLongA, kLongB}) {
       setup.space.add(Parameter::thesis(name, ParamType::kFloat, ParamValue{1.0}));
     }
@@ -136,8 +136,8 @@ class ReportLayout : public ::testing::Test {
   }
 
   std::filesystem::path dir;
-  method::StudyFile file;
-  std::unique_ptr<study::Storage> storage;
+  studyfile::StudyFile file;
+  std::unique_ptr<storage::Storage> storage;
   method::StudyResults results;
 };
 

@@ -47,10 +47,10 @@ class StudyReport : public ::testing::Test {
  protected:
   void SetUp() override {
     dir = testing::per_test_dir("slamtune_study_report_test");
-    file = method::parse_study_file(kStudy, dir / "study.yaml");
-    storage = study::open_storage("sqlite::memory:");
+    file = studyfile::parse_study_file(kStudy, dir / "study.yaml");
+    storage = storage::open_storage("sqlite::memory:");
     method::testing::ModelExecutor executor(*storage);
-    method::PipelineSetup setup;
+    exec::StudyInputs setup;
     setup.space.add(Parameter::thesis("a", ParamType::kFloat, ParamValue{1.0}));
     setup.space.add(Parameter::thesis("b", ParamType::kFloat, ParamValue{1.0}));
     setup.placebo = Parameter::thesis("placebo", ParamType::kFloat, ParamValue{1.0});
@@ -64,8 +64,8 @@ class StudyReport : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir); }
 
   std::filesystem::path dir;
-  method::StudyFile file;
-  std::unique_ptr<study::Storage> storage;
+  studyfile::StudyFile file;
+  std::unique_ptr<storage::Storage> storage;
   method::StudyResults results;
 };
 

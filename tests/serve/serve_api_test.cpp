@@ -14,7 +14,7 @@
 #include "serve/html_views.hpp"
 #include "serve/serve_options.hpp"
 #include "serve_fixture.hpp"
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 namespace slamtune::serve {
 namespace {
@@ -30,8 +30,8 @@ constexpr const char* kScript = "<script>document.title='pwned'</script>";
 // which crashed with a cause holding a script; run files in a workdir, one of them a link out.
 struct ApiStudy {
   std::filesystem::path dir, db, workdir;
-  study::RunId ok_run = 0, crashed_run = 0;
-  study::StudyId study = 0;
+  storage::RunId ok_run = 0, crashed_run = 0;
+  storage::StudyId study = 0;
 };
 
 ApiStudy make_api_study(const std::filesystem::path& dir) {
@@ -45,17 +45,17 @@ ApiStudy make_api_study(const std::filesystem::path& dir) {
   std::ofstream(a.workdir / "unlisted.txt") << "not named by storage\n";
   std::filesystem::create_symlink("/etc/passwd", a.workdir / "escape.txt");
 
-  auto storage = study::open_storage("sqlite:" + a.db.string());
+  auto storage = storage::open_storage("sqlite:" + a.db.string());
   a.study = storage->open_study("api").id;
   storage->open_study(std::string("<i>odd</i>") + kScript);
   const auto worker = storage->register_worker(a.study).id;
   for (int i = 0; i < 5; ++i) {
     const auto trial =
         storage->add_trial(a.study, {"train", Config{{"noise", 0.1 * (i + 1)}}, "", {}});
-    const study::RunSpec spec{"seq", "/nowhere/seq", 0, 10, 3, 1.0, 0};
+    const storage::RunSpec spec{"seq", "/nowhere/seq", 0, 10, 3, 1.0, 0};
     storage->enqueue_runs(trial.id, std::span(&spec, 1));
     const auto run = storage->claim_run(a.study, worker);
-    study::RunResultRecord result;
+    storage::RunResultRecord result;
     result.workdir = a.workdir.string();
     result.stderr_log = (a.workdir / "stderr.log").string();
     result.trajectory = (a.workdir / "trajectory.txt").string();
@@ -67,14 +67,14 @@ ApiStudy make_api_study(const std::filesystem::path& dir) {
       result.outcome = target::Outcome::ok;
       result.metrics = {{"ate_rmse", 5.0 - i}};
       storage->finish_run(run->id, worker, result);
-      storage->set_trial_state(trial.id, study::TrialState::complete, 5.0 - i);
+      storage->set_trial_state(trial.id, storage::TrialState::complete, 5.0 - i);
       a.ok_run = run->id;
     } else {
       result.outcome = target::Outcome::crashed;
       result.cause = std::string("exit 3 ") + kScript;
       result.stderr_tail = kScript;
       storage->finish_run(run->id, worker, result);
-      storage->set_trial_state(trial.id, study::TrialState::failed);
+      storage->set_trial_state(trial.id, storage::TrialState::failed);
       a.crashed_run = run->id;
     }
   }
@@ -233,13 +233,13 @@ TEST_F(ServeApi, AFinishedRunIsSeenWithinTwoSecondsAndNothingIsWritten) {
   // A writer stores a new run while a page long-polls for a change.
   std::thread writer([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    auto storage = study::open_storage("sqlite:" + study.db.string());
+    auto storage = storage::open_storage("sqlite:" + study.db.string());
     const auto trial = storage->add_trial(study.study, {"train", Config{{"noise", 9.0}}, "", {}});
-    const study::RunSpec spec{"seq", "/nowhere/seq", 0, 10, 3, 1.0, 0};
+    const storage::RunSpec spec{"seq", "/nowhere/seq", 0, 10, 3, 1.0, 0};
     storage->enqueue_runs(trial.id, std::span(&spec, 1));
     const auto worker = storage->register_worker(study.study).id;
     const auto run = storage->claim_run(study.study, worker);
-    study::RunResultRecord result;
+    storage::RunResultRecord result;
     result.outcome = target::Outcome::ok;
     result.metrics = {{"ate_rmse", 1.0}};
     storage->finish_run(run->id, worker, result);

@@ -20,7 +20,7 @@
 
 #include "serve/html_views.hpp"
 #include "serve_fixture.hpp"
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 namespace slamtune::serve {
 namespace {
@@ -176,9 +176,9 @@ steps:
   for (int i = 0; i < 300 && stored == 0; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     try {
-      auto storage = study::open_storage_read_only("sqlite:" + db.string());
+      auto storage = storage::open_storage_read_only("sqlite:" + db.string());
       if (const auto info = storage->find_study("browser-live")) {
-        stored = storage->counts(info->id).runs_by_state[study::RunState::finished];
+        stored = storage->counts(info->id).runs_by_state[storage::RunState::finished];
       }
     } catch (const std::exception&) {  // not created yet
     }
@@ -247,14 +247,14 @@ TEST_F(ServeBrowser, AScriptStoredInAFailureCauseShowsAsTextAndDoesNotRun) {
   const auto db = dir / "xss.db";
   const std::string payload = "<script>document.title='pwned';alert('pwned')</script>";
   {
-    auto storage = study::open_storage("sqlite:" + db.string());
+    auto storage = storage::open_storage("sqlite:" + db.string());
     const auto study = storage->open_study("xss").id;
     const auto worker = storage->register_worker(study).id;
     const auto trial = storage->add_trial(study, {"train", Config{{"p", payload}}, "", {}});
-    const study::RunSpec spec{"seq", "/nowhere", 0, 10, 1, 1.0, 0};
+    const storage::RunSpec spec{"seq", "/nowhere", 0, 10, 1, 1.0, 0};
     storage->enqueue_runs(trial.id, std::span(&spec, 1));
     const auto run = storage->claim_run(study, worker);
-    study::RunResultRecord result;
+    storage::RunResultRecord result;
     result.outcome = target::Outcome::crashed;
     result.cause = "exit 3: " + payload;
     result.stderr_tail = "<img src=x onerror=\"document.title='pwned'\">" + payload;

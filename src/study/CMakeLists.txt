@@ -1,9 +1,0 @@
-# Studies, trials and runs: Storage (SQLite, PostgreSQL through libpqxx), the parallel Executor,
-# repeat statistics.
-find_package(SQLite3 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx)
-# libpq itself: its URL parser splits a password off the URL (postgres_password.cpp).
-pkg_check_modules(PQ REQUIRED IMPORTED_TARGET libpq)
-slamtune_add_layer(study DEPENDS slamtune_target slamtune_dataset slamtune_traj slamtune_core
-                   SQLite::SQLite3 PkgConfig::PQXX PkgConfig::PQ Threads::Threads fmt::fmt)

@@ -1,0 +1,1 @@
+slamtune_add_test_folder(analysis DEPENDS slamtune_analysis slamtune_core)

@@ -1,0 +1,1 @@
+slamtune_add_test_folder(storage DEPENDS slamtune_storage slamtune_target slamtune_core FIXTURES postgres)

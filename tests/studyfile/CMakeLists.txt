@@ -1,0 +1,1 @@
+slamtune_add_test_folder(studyfile DEPENDS slamtune_studyfile slamtune_core)

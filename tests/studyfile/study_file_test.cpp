@@ -1,0 +1,111 @@
+#include "studyfile/study_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/input_error.hpp"
+
+namespace slamtune::studyfile {
+namespace {
+
+const std::string kValid = R"(study: demo
+seed: 7
+workers: 2
+target: {kind: stvo, timeout: 60s}
+sequences:
+  train: {path: data/train, frames: "0:100"}
+  test-a: data/test-a
+space:
+  stvo.fast.threshold: {rule: thesis}
+steps:
+  - baseline: {sequences: [train, test-a], repeats: 10}
+  - sensitivity: {sequence: train, repeats: 2, top: 1, placebo: stvo.placebo}
+  - train: {name: ga, sequences: [train], optimizer: {kind: ga, population: 4},
+            budget: {runs: 40, time: 2m}}
+  - select: {top: 3}
+  - test: {sequences: [test-a]}
+)";
+
+StudyFile parse(const std::string& text) {
+  return parse_study_file(text, "/tmp/study.yaml");
+}
+
+void expect_error(const std::string& text, std::size_t line, const std::string& fragment) {
+  try {
+    parse(text);
+    FAIL() << "expected InputError containing " << fragment;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), "/tmp/study.yaml");
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(StudyFile, ReadsEveryStep) {
+  const auto study = parse(kValid);
+  EXPECT_EQ(study.name, "demo");
+  EXPECT_EQ(study.storage, "sqlite:/tmp/demo.db");
+  EXPECT_EQ(study.seed, 7u);
+  EXPECT_EQ(study.workers, 2u);
+  ASSERT_EQ(study.sequences.size(), 2u);
+  EXPECT_EQ(study.sequences[0].path, "/tmp/data/train");
+  EXPECT_EQ(study.sequences[0].frames, "0:100");
+  ASSERT_EQ(study.steps.size(), 5u);
+  const auto& train = std::get<TrainStep>(study.steps[2]);
+  EXPECT_EQ(train.name, "ga");
+  EXPECT_EQ(*train.budget.runs, 40u);
+  EXPECT_DOUBLE_EQ(*train.budget.seconds, 120.0);
+  EXPECT_EQ(std::get<SensitivityStep>(study.steps[1]).placebo, "stvo.placebo");
+  EXPECT_EQ(std::get<TestStep>(study.steps[4]).repeats, 1u);
+  EXPECT_EQ(step_name(study.steps[2]), "ga");
+  EXPECT_EQ(study.step_lines[4], 16u);
+}
+
+TEST(StudyFile, UnknownKeysAreNamedWithTheirLine) {
+  expect_error(replace(kValid, "seed: 7", "sead: 7"), 2, "unknown key 'sead'");
+  expect_error(replace(kValid, "repeats: 10}", "repeat: 10}"), 11, "unknown key 'repeat'");
+  expect_error(replace(kValid, "- select:", "- choose:"), 15, "unknown step 'choose'");
+}
+
+// A mapping where a key should be (`{name: rs, {kind: random}}`, a forgotten `optimizer:`) is
+// an error naming the line; it ended slamtune with yaml-cpp's uncaught bad conversion (found by
+// the study-file fuzz harness).
+TEST(StudyFile, AMappingInPlaceOfAKeyIsNamedWithItsLine) {
+  expect_error(replace(kValid, "- select:", "- select: {{kind: random}: 1}\n  - choose:"), 15,
+               "a key in");
+}
+
+TEST(StudyFile, EmptyTestSetAndZeroBudgetAreRefused) {
+  expect_error(replace(kValid, "test: {sequences: [test-a]}", "test: {sequences: []}"), 16,
+               "'sequences' is empty");
+  expect_error(replace(kValid, "budget: {runs: 40, time: 2m}", "budget: {runs: 0}"), 14,
+               "'budget.runs' must be a whole number >= 1");
+  expect_error(replace(kValid, "budget: {runs: 40, time: 2m}", "budget: {time: 0s}"), 14,
+               "'budget.time' must be positive");
+  expect_error(replace(kValid, "budget: {runs: 40, time: 2m}", "budget: {}"), 14,
+               "budget' needs runs");
+}
+
+TEST(StudyFile, StepsMustReferToDefinedSequencesAndEarlierSteps) {
+  expect_error(replace(kValid, "test: {sequences: [test-a]}", "test: {sequences: [test-b]}"), 16,
+               "sequence 'test-b' is not defined");
+  expect_error(
+      replace(kValid, "sequences: [train, test-a], repeats", "sequences: [train], repeats"), 16,
+      "add it to an earlier baseline step");
+  expect_error(replace(kValid, "  - select: {top: 3}\n", ""), 15, "earlier select step");
+}
+
+TEST(StudyFile, MissingKeysAndBadYaml) {
+  expect_error(replace(kValid, "study: demo\n", ""), 1, "missing key 'study'");
+  expect_error("study: [unclosed", 1, "");
+}
+
+}  // namespace
+}  // namespace slamtune::studyfile
