@@ -12,6 +12,18 @@ function(slamtune_add_layer name)
   # FIXTURES: ctest fixtures the folder's tests need (e.g. "postgres", a server started once).
   cmake_parse_arguments(ARG "" "" "DEPENDS;FIXTURES" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  # Each NAME.schema.json of the folder (a JSON Schema, docs/usage/study-file.md) is compiled in
+  # as slamtune::embedded::NAME_schema_json, a std::string_view, so the programs need no file.
+  file(GLOB schemas CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.schema.json)
+  foreach(schema IN LISTS schemas)
+    get_filename_component(schema_file ${schema} NAME)
+    string(REPLACE ".schema.json" "" schema_name ${schema_file})
+    file(READ ${schema} SLAMTUNE_EMBEDDED_TEXT)
+    set(SLAMTUNE_EMBEDDED_NAME ${schema_name}_schema_json)
+    configure_file(${PROJECT_SOURCE_DIR}/cmake/embedded_text.cpp.in
+                   ${CMAKE_CURRENT_BINARY_DIR}/${schema_name}_schema_json.cpp @ONLY)
+    list(APPEND sources ${CMAKE_CURRENT_BINARY_DIR}/${schema_name}_schema_json.cpp)
+  endforeach()
   add_library(slamtune_${name} STATIC ${sources})
   target_include_directories(slamtune_${name} PUBLIC ${SLAMTUNE_SOURCE_ROOT})
   target_link_libraries(slamtune_${name} PUBLIC ${ARG_DEPENDS})

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schema/study.schema.json
 # The clean-street study (the main job until the domain-shift one replaced it): the whole thesis
 # pipeline on stvo on clean synthetic streets, the conditions stvo's ORB-SLAM2 defaults were
 # made for. It has no validate step, so its report says first that nothing is recommended.

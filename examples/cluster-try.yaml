@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schema/study.schema.json
 # A small study for trying the cluster executors out (docs/usage/cluster.md, "A one-machine
 # Slurm and PostgreSQL for trying it out"): stvo on two short synthetic streets, about 20 runs
 # of a second or two. Make its data beside it first:

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schema/study.schema.json
 # The main job: stvo's defaults (ORB-SLAM2's KITTI values) meet a camera they were not made for,
 # and the study must show whether a tuned config holds on sequences the tuning never saw.
 # scripts/run-main-job-study.sh makes the fourteen sequences with `slamtune synth` in data/

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schema/study.schema.json
 # The thesis pipeline on an ORB-SLAM2 installation (stereo, KITTI). Every path below is a
 # placeholder: point them at your build of ORB-SLAM2 (its Examples/Stereo/stereo_kitti, the
 # ORBvoc.txt vocabulary and a KITTI settings file such as KITTI04-12.yaml, whose values the

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schema/target.schema.json
 # The embedded stereo SLAM as a target of `slamtune run` (docs/usage/run.md):
 #   slamtune run --target examples/stvo.yaml --sequence SEQ --frames 0:30 --repeats 2
 # Without `executable:` the stvo beside slamtune runs; its parameters are its own listing

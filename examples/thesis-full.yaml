@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schema/study.schema.json
 # The thesis's set-up at full scale (methodology sections 2-8), for users with time: 100-run
 # baselines, 5 parameters x 21 values with 5 repeats, the GA at 200 x 15, Hyperband, grid and
 # random search on the GA's time, and 50-run full tests. On stvo and KITTI odometry it takes

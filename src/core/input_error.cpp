@@ -17,6 +17,14 @@ InputError::InputError(std::string source, std::size_t line, const std::string& 
       source_(std::move(source)),
       line_(line) {}
 
+InputError::InputError(std::string source, std::size_t line, std::size_t column,
+                       const std::string& message)
+    : std::runtime_error(column == 0 || line == 0 || source.empty()
+                             ? format_location(source, line, message)
+                             : fmt::format("{}:{}:{}: {}", source, line, column, message)),
+      source_(std::move(source)),
+      line_(line) {}
+
 InputError::InputError(const std::string& message) : std::runtime_error(message) {}
 
 }  // namespace slamtune

@@ -12,6 +12,8 @@ class InputError : public std::runtime_error {
  public:
   // `source` is a file path or an option name; `line` is 1-based, 0 when no line applies.
   InputError(std::string source, std::size_t line, const std::string& message);
+  // "SOURCE:LINE:COLUMN: message", for a value located to its column (schema checks).
+  InputError(std::string source, std::size_t line, std::size_t column, const std::string& message);
   explicit InputError(const std::string& message);
 
   const std::string& source() const { return source_; }

@@ -8,8 +8,10 @@
 #include <set>
 
 #include "core/input_error.hpp"
+#include "core/located_yaml.hpp"
 #include "core/parse_number.hpp"
 #include "target/process.hpp"
+#include "target/target_file_schema.hpp"
 
 namespace slamtune::target {
 namespace {
@@ -232,44 +234,9 @@ ParameterListing import_parameter_listing(const std::string& executable,
 
 namespace {
 
-// parse_target_spec without its last guard (below).
-TargetSpec read_target_spec(const std::string& yaml_text, const std::string& source,
-                            const std::filesystem::path& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source, static_cast<std::size_t>(e.mark.line) + 1, e.msg);
-  }
-  if (!root.IsMap()) throw InputError(source, 1, "a target file must be a YAML mapping");
-  const Reader read{source, base_dir};
-  static const std::set<std::string> allowed{"kind",
-                                             "executable",
-                                             "command",
-                                             "settings",
-                                             "output",
-                                             "vocabulary",
-                                             "timeout",
-                                             "kill_grace",
-                                             "memory_limit",
-                                             "output_cap",
-                                             "min_tracked_fraction",
-                                             "stderr_tail_lines",
-                                             "environment",
-                                             "parameters",
-                                             "parameters_file",
-                                             "parameters_from",
-                                             "lost_exit_codes",
-                                             "name"};
-  for (const auto& entry : root) {
-    const auto key = entry.first.as<std::string>();
-    if (!allowed.count(key))
-      read.fail(entry.first, "unknown key '" + key +
-                                 "'; a target file has kind, executable, command, settings, "
-                                 "output, vocabulary, timeout, kill_grace, memory_limit, "
-                                 "min_tracked_fraction, environment, parameters ...");
-  }
-
+// The kind, the program, and what the kind implies (settings format, output, lost codes).
+TargetSpec read_kind_and_program(const Reader& read, const YAML::Node& root,
+                                 const std::string& source) {
   TargetSpec spec;
   spec.source = source;
   if (!root["kind"]) throw InputError(source, 1, "missing 'kind' (stvo, command or orbslam2)");
@@ -305,6 +272,12 @@ TargetSpec read_target_spec(const std::string& yaml_text, const std::string& sou
     spec.output_file = "CameraTrajectory.txt";
   }
 
+  return spec;
+}
+
+// The argv template and the settings file written for each run.
+void read_command_and_settings(const Reader& read, const YAML::Node& root,
+                               const std::string& source, TargetSpec& spec) {
   if (const auto node = root["command"]) {
     spec.command = read.strings(node, "command");
     if (spec.command.empty()) read.fail(node, "'command' must not be empty");
@@ -341,7 +314,11 @@ TargetSpec read_target_spec(const std::string& yaml_text, const std::string& sou
     throw InputError(source, 1,
                      "an orbslam2 target needs settings: {template: KITTI04-12.yaml} (the "
                      "settings file of the camera; only tuned keys are changed)");
+}
 
+// Where the trajectory is, the vocabulary, and the limits and environment of a run.
+void read_output_and_limits(const Reader& read, const YAML::Node& root, const std::string& source,
+                            TargetSpec& spec) {
   if (const auto node = root["output"]) {
     if (!node.IsMap()) read.fail(node, "'output' must be a mapping {file, format}");
     if (node["file"]) spec.output_file = read.scalar(node["file"], "output.file");
@@ -386,7 +363,11 @@ TargetSpec read_target_spec(const std::string& yaml_text, const std::string& sou
     for (const auto& item : node)
       spec.lost_exit_codes.push_back(static_cast<int>(read.number(item, "lost_exit_codes")));
   }
+}
 
+// The parameter listing: inline, from a JSON file, or printed by the program.
+void read_parameter_listing(const Reader& read, const YAML::Node& root, const std::string& source,
+                            TargetSpec& spec) {
   const int listing_sources = (root["parameters"] ? 1 : 0) + (root["parameters_file"] ? 1 : 0) +
                               (root["parameters_from"] ? 1 : 0);
   if (listing_sources > 1)
@@ -437,6 +418,25 @@ TargetSpec read_target_spec(const std::string& yaml_text, const std::string& sou
     spec.parameters = import_parameter_listing(spec.executable, args,
                                                source + ":" + std::to_string(line_of(from)));
   }
+}
+
+// parse_target_spec without its last guard (below). The schema (target/target_file.schema.json)
+// checks keys, types and ranges first; what is left are the checks only a target can make.
+TargetSpec read_target_spec(const std::string& yaml_text, const std::string& source,
+                            const std::filesystem::path& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, static_cast<std::size_t>(e.mark.line) + 1, e.msg);
+  }
+  if (!root.IsMap()) throw InputError(source, 1, "a target file must be a YAML mapping");
+  target_file_schema().check(locate_yaml(root, source), source);
+  const Reader read{source, base_dir};
+  TargetSpec spec = read_kind_and_program(read, root, source);
+  read_command_and_settings(read, root, source, spec);
+  read_output_and_limits(read, root, source, spec);
+  read_parameter_listing(read, root, source, spec);
   return spec;
 }
 

@@ -74,23 +74,75 @@ TEST(StudyFile, UnknownKeysAreNamedWithTheirLine) {
   expect_error(replace(kValid, "- select:", "- choose:"), 15, "unknown step 'choose'");
 }
 
+// A key that is one edit from an allowed one is named as the likely meaning, wherever it is:
+// the file, a step, an optimiser (whose keys depend on its kind), a space entry, an inline target.
+TEST(StudyFile, ATypoInAKeyGetsDidYouMean) {
+  expect_error(replace(kValid, "seed: 7", "sead: 7"), 2, "did you mean 'seed'?");
+  expect_error(replace(kValid, "repeats: 10}", "repeat: 10}"), 11,
+               "unknown key 'repeat' in steps[0].baseline; did you mean 'repeats'?");
+  expect_error(replace(kValid, "population: 4", "populaton: 4"), 13,
+               "unknown key 'populaton' in steps[2].train.optimizer; did you mean 'population'?");
+  expect_error(replace(kValid, "{rule: thesis}", "{rule: thesis, pionts: 5}"), 9,
+               "unknown key 'pionts' in space.stvo.fast.threshold; did you mean 'points'?");
+  expect_error(replace(kValid, "timeout: 60s", "timout: 60s"), 4,
+               "unknown key 'timout' in target; did you mean 'timeout'?");
+}
+
+TEST(StudyFile, AnOptimisersKeysDependOnItsKind) {
+  expect_error(replace(kValid, "kind: ga, population: 4", "kind: random, population: 4"), 13,
+               "unknown key 'population' in steps[2].train.optimizer");
+  expect_error(replace(kValid, "kind: ga, population: 4", "kind: ga, population: 6"), 13,
+               "steps[2].train.optimizer.population: must be a whole number >= 4");
+  expect_error(
+      replace(kValid, "kind: ga, population: 4", "kind: gaa"), 13,
+      "steps[2].train.optimizer.kind: must be one of grid, random, ga, hyperband, tpe, bohb");
+}
+
+TEST(StudyFile, AWrongValueIsNamedWithLineColumnAndWhatItMustBe) {
+  try {
+    parse(replace(kValid, "workers: 2", "workers: many"));
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3u);
+    EXPECT_NE(std::string(e.what()).find(
+                  "/tmp/study.yaml:3:10: workers: must be a whole number >= 1 (got 'many')"),
+              std::string::npos)
+        << e.what();
+  }
+  expect_error(replace(kValid, "repeats: 2, top: 1", "repeats: 2, top: -1"), 12,
+               "steps[1].sensitivity.top: must be a whole number >= 0 (got -1)");
+  expect_error(replace(kValid, "{sequences: [test-a]}", "{sequences: [test-a], level: 1.5}"), 16,
+               "level: must be a number strictly between 0 and 1 (got 1.5)");
+}
+
+// What the schema allows but the study cannot use is said by the code that knows why.
+TEST(StudyFile, ASchemaValidFileTheStudyCannotUseGetsItsOwnReason) {
+  expect_error(replace(kValid, "test: {sequences: [test-a]}", "test: {sequences: [train]}"), 16,
+               "test sequence 'train' is 'train', which tunes the parameters");
+  expect_error(replace(kValid, "budget: {runs: 40, time: 2m}", "budget: {time: 2 weeks}"), 14,
+               "'budget.time': '2 weeks' is not a duration");
+}
+
 // A mapping where a key should be (`{name: rs, {kind: random}}`, a forgotten `optimizer:`) is
 // an error naming the line; it ended slamtune with yaml-cpp's uncaught bad conversion (found by
 // the study-file fuzz harness).
 TEST(StudyFile, AMappingInPlaceOfAKeyIsNamedWithItsLine) {
   expect_error(replace(kValid, "- select:", "- select: {{kind: random}: 1}\n  - choose:"), 15,
-               "a key in");
+               "a key must be a name, not a list or mapping");
 }
 
 TEST(StudyFile, EmptyTestSetAndZeroBudgetAreRefused) {
-  expect_error(replace(kValid, "test: {sequences: [test-a]}", "test: {sequences: []}"), 16,
-               "'sequences' is empty");
+  expect_error(
+      replace(kValid, "test: {sequences: [test-a]}", "test: {sequences: []}"), 16,
+      "steps[4].test.sequences: must be a name or a non-empty list of names (got an empty list)");
   expect_error(replace(kValid, "budget: {runs: 40, time: 2m}", "budget: {runs: 0}"), 14,
-               "'budget.runs' must be a whole number >= 1");
+               "steps[2].train.budget.runs: must be a whole number >= 1 (got 0)");
   expect_error(replace(kValid, "budget: {runs: 40, time: 2m}", "budget: {time: 0s}"), 14,
                "'budget.time' must be positive");
-  expect_error(replace(kValid, "budget: {runs: 40, time: 2m}", "budget: {}"), 14,
-               "budget' needs runs");
+  expect_error(
+      replace(kValid, "budget: {runs: 40, time: 2m}", "budget: {}"), 14,
+      "steps[2].train.budget: must be a mapping with runs: N (> 0) and/or time: 10m (got an "
+      "empty mapping)");
 }
 
 TEST(StudyFile, StepsMustReferToDefinedSequencesAndEarlierSteps) {
@@ -103,7 +155,8 @@ TEST(StudyFile, StepsMustReferToDefinedSequencesAndEarlierSteps) {
 }
 
 TEST(StudyFile, MissingKeysAndBadYaml) {
-  expect_error(replace(kValid, "study: demo\n", ""), 1, "missing key 'study'");
+  expect_error(replace(kValid, "study: demo\n", ""), 1,
+               "the file needs 'study' (a non-empty name without spaces or slashes)");
   expect_error("study: [unclosed", 1, "");
 }
 

@@ -303,7 +303,9 @@ TEST(TargetSpecInput, AListWhereANameBelongsIsAnErrorNamingItsLine) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.source(), "t.yaml");
     EXPECT_EQ(e.line(), 6u);
-    EXPECT_NE(std::string(e.what()).find("cannot read this value"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a key must be a name, not a list or mapping"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -1,0 +1,148 @@
+#include "core/located_yaml.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include "core/input_error.hpp"
+#include "core/parse_number.hpp"
+
+namespace slamtune {
+namespace {
+
+constexpr std::size_t kMaxDepth = 64;
+
+SourcePosition position_of(const YAML::Node& node) {
+  const auto mark = node.Mark();
+  if (mark.line < 0) return {};
+  return {static_cast<std::size_t>(mark.line) + 1, static_cast<std::size_t>(mark.column) + 1};
+}
+
+// The YAML 1.2 core schema's reading of a plain scalar.
+nlohmann::json plain_scalar(const std::string& word) {
+  if (word.empty() || word == "~" || word == "null" || word == "Null" || word == "NULL")
+    return nullptr;
+  if (word == "true" || word == "True" || word == "TRUE") return true;
+  if (word == "false" || word == "False" || word == "FALSE") return false;
+  if (const auto i = parse_int64(word)) return *i;
+  if (const auto d = parse_finite_double(word)) return *d;
+  return word;
+}
+
+// JSON pointer escaping (RFC 6901): '~' as ~0, '/' as ~1.
+std::string escape(const std::string& key) {
+  std::string out;
+  for (const char c : key) {
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
+  }
+  return out;
+}
+
+class Locator {
+ public:
+  Locator(LocatedYaml& out, const std::string& source) : out_(out), source_(source) {}
+
+  nlohmann::json convert(const YAML::Node& node, const std::string& pointer, std::size_t depth) {
+    out_.values[pointer] = position_of(node);
+    if (depth > kMaxDepth) {
+      throw InputError(
+          source_, position_of(node).line,
+          fmt::format("nested more than {} levels deep: no slamtune file is", kMaxDepth));
+    }
+    switch (node.Type()) {
+      case YAML::NodeType::Scalar:
+        // A quoted scalar has the tag "!", a plain one "?": only a plain one is typed.
+        return node.Tag() == "!" ? nlohmann::json(node.Scalar()) : plain_scalar(node.Scalar());
+      case YAML::NodeType::Sequence: {
+        nlohmann::json list = nlohmann::json::array();
+        std::size_t i = 0;
+        for (const auto& item : node)
+          list.push_back(convert(item, pointer + "/" + std::to_string(i++), depth + 1));
+        return list;
+      }
+      case YAML::NodeType::Map:
+        return convert_map(node, pointer, depth);
+      case YAML::NodeType::Null:
+      case YAML::NodeType::Undefined:
+        return nullptr;
+    }
+    return nullptr;
+  }
+
+ private:
+  nlohmann::json convert_map(const YAML::Node& node, const std::string& pointer,
+                             std::size_t depth) {
+    nlohmann::json map = nlohmann::json::object();
+    for (const auto& entry : node) {
+      // `{a: 1, {b: 2}}` makes a mapping a key: say so instead of a bad conversion later.
+      if (!entry.first.IsScalar()) {
+        throw InputError(source_, position_of(entry.first).line,
+                         "a key must be a name, not a list or mapping (is a ':' or a 'name:' "
+                         "missing?)");
+      }
+      const std::string key = entry.first.Scalar();
+      const std::string child = pointer + "/" + escape(key);
+      out_.keys[child] = position_of(entry.first);
+      map[key] = convert(entry.second, child, depth + 1);
+      // A null value has no mark of its own in yaml-cpp: it is where its key is.
+      if (out_.values[child].line == 0) out_.values[child] = out_.keys[child];
+    }
+    return map;
+  }
+
+  LocatedYaml& out_;
+  const std::string& source_;
+};
+
+}  // namespace
+
+SourcePosition LocatedYaml::value_at(const std::string& pointer) const {
+  // The nearest enclosing value that was written (a missing key is reported at its mapping).
+  std::string p = pointer;
+  while (true) {
+    const auto it = values.find(p);
+    if (it != values.end() && it->second.line > 0) return it->second;
+    if (p.empty()) return {1, 1};
+    p = p.substr(0, p.rfind('/'));
+  }
+}
+
+SourcePosition LocatedYaml::key_at(const std::string& pointer) const {
+  const auto it = keys.find(pointer);
+  return it != keys.end() && it->second.line > 0 ? it->second : value_at(pointer);
+}
+
+LocatedYaml locate_yaml(const YAML::Node& document, const std::string& source) {
+  LocatedYaml out;
+  Locator locator(out, source);
+  out.value = locator.convert(document, "", 0);
+  return out;
+}
+
+std::string key_path(const std::string& pointer) {
+  std::string out;
+  std::size_t at = 0;
+  while (at < pointer.size()) {
+    const auto next = pointer.find('/', at + 1);
+    std::string token =
+        pointer.substr(at + 1, next == std::string::npos ? std::string::npos : next - at - 1);
+    for (std::size_t i = 0; (i = token.find("~1", i)) != std::string::npos;)
+      token.replace(i, 2, "/");
+    for (std::size_t i = 0; (i = token.find("~0", i)) != std::string::npos;)
+      token.replace(i, 2, "~");
+    const bool index =
+        !token.empty() &&
+        std::all_of(token.begin(), token.end(), [](unsigned char c) { return std::isdigit(c); });
+    out += index ? "[" + token + "]" : (out.empty() ? "" : ".") + token;
+    at = next == std::string::npos ? pointer.size() : next;
+  }
+  return out;
+}
+
+}  // namespace slamtune
