@@ -12,6 +12,9 @@ endif()
 option(SLAMTUNE_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(SLAMTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SLAMTUNE_BUILD_BENCH "Build the benchmark programs in bench/" ON)
+# The Python package `slamtune` (src/python: pybind11 modules over the libraries; python/: the
+# package's Python files; tests/python: its pytest suite). Built for Debian's /usr/bin/python3.
+option(SLAMTUNE_PYTHON "Build the Python package (needs pybind11-dev, python3-dev)" ON)
 # Sanitizers for every target, e.g. "address,undefined" or "thread" (a build folder of its own:
 # scripts/build-sanitized.sh). With SLAMTUNE_FUZZ (clang only) the code is also instrumented for
 # libFuzzer and tests/fuzz builds the fuzzing programs.
@@ -49,6 +52,9 @@ foreach(layer IN LISTS SLAMTUNE_LAYERS)
   endif()
 endforeach()
 add_subdirectory(src/cli)
+if(SLAMTUNE_PYTHON)
+  add_subdirectory(src/python)
+endif()
 
 if(SLAMTUNE_BUILD_TESTS)
   enable_testing()

@@ -16,6 +16,10 @@ build_and_run=(
   libcairo2-dev libboost-dev
   libcpp-httplib-dev libsimdjson-dev
   libgtest-dev libgmock-dev
+  # The Python package (src/python, python/slamtune) for Debian's /usr/bin/python3, and what
+  # its DataFrames, plots and tests use.
+  pybind11-dev python3-dev python3-venv python3-numpy python3-pandas python3-matplotlib
+  python3-pytest
 )
 tests_and_bench=(
   clang-format libbenchmark-dev

@@ -10,6 +10,10 @@ add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layering.s
 add_test(NAME layering_refuses_upward_include COMMAND bash ${CMAKE_SOURCE_DIR}/tests/layering_test.sh)
 # Every parser's fuzz harness, replayed over its corpus in every build (tests/fuzz/README.md).
 add_subdirectory(fuzz)
+# The Python package's pytest suite (tests/python), one ctest.
+if(SLAMTUNE_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # A real PostgreSQL server for the storage, worker and cluster tests (scripts/postgres-private.sh):
 # started once before the tests that name the 'postgres' fixture, stopped after the last one.

@@ -35,6 +35,11 @@ target_include_directories(slamtune_lean_layers PUBLIC ${SLAMTUNE_SOURCE_ROOT})
 target_link_libraries(slamtune_lean_layers PUBLIC fmt::fmt-header-only Eigen3::Eigen
                                                   nlohmann_json::nlohmann_json Boost::boost)
 slamtune_set_warnings(slamtune_lean_layers)
+# The Python trajectory module (src/python) links this same copy, for the same reason: `import
+# slamtune` must not load cairo or libfmt. A shared object needs position-independent code.
+if(SLAMTUNE_PYTHON)
+  set_target_properties(slamtune_lean_layers PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 add_executable(slamtune ${cli_lean_only} ${cli_shared})
 target_include_directories(slamtune PRIVATE ${SLAMTUNE_SOURCE_ROOT}

@@ -1,0 +1,151 @@
+#include "python/trajectory_arrays.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "core/input_error.hpp"
+
+namespace py = pybind11;
+
+namespace slamtune::python {
+namespace {
+
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A view must not be written through: the trajectory's digest, alignment and file rotations
+// would no longer agree with its poses.
+py::array read_only(py::array array) {
+  py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return array;
+}
+
+std::string shape_text(const py::array& array) {
+  std::string text = "(";
+  for (py::ssize_t d = 0; d < array.ndim(); ++d)
+    text += (d ? ", " : "") + std::to_string(array.shape(d));
+  if (array.ndim() == 1) text += ",";
+  return text + ")";
+}
+
+// The argument as a C-contiguous float64 array (converted when it is another dtype or layout).
+DoubleArray as_doubles(py::handle value, const char* name, const char* expected) {
+  DoubleArray array;
+  try {
+    array = py::cast<DoubleArray>(value);
+  } catch (const py::error_already_set&) {
+    throw InputError(name, 0, fmt::format("cannot be read as numbers; give {}", expected));
+  } catch (const py::cast_error&) {
+    throw InputError(name, 0, fmt::format("cannot be read as numbers; give {}", expected));
+  }
+  if (!array)
+    throw InputError(name, 0, fmt::format("cannot be read as numbers; give {}", expected));
+  return array;
+}
+
+DoubleArray rows_of(py::handle value, const char* name, py::ssize_t columns, const char* what) {
+  const std::string expected =
+      fmt::format("an N x {} array ({} per row, one row per pose)", columns, what);
+  DoubleArray array = as_doubles(value, name, expected.c_str());
+  if (array.ndim() != 2 || array.shape(1) != columns)
+    throw InputError(name, 0, fmt::format("has shape {}; give {}", shape_text(array), expected));
+  return array;
+}
+
+}  // namespace
+
+py::object stamps_view(const traj::Trajectory& trajectory, py::handle owner) {
+  if (!trajectory.has_stamps()) return py::none();
+  return read_only(
+      py::array(py::dtype::of<double>(), {static_cast<py::ssize_t>(trajectory.stamps.size())},
+                {static_cast<py::ssize_t>(sizeof(double))}, trajectory.stamps.data(), owner));
+}
+
+py::array positions_view(const traj::Trajectory& trajectory, py::handle owner) {
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "positions must be packed");
+  const auto n = static_cast<py::ssize_t>(trajectory.size());
+  return read_only(py::array(
+      py::dtype::of<double>(), {n, py::ssize_t{3}},
+      {static_cast<py::ssize_t>(sizeof(Eigen::Vector3d)), static_cast<py::ssize_t>(sizeof(double))},
+      trajectory.positions.empty() ? nullptr : trajectory.positions.front().data(), owner));
+}
+
+py::array orientations_array(const traj::Trajectory& trajectory) {
+  const auto n = static_cast<py::ssize_t>(trajectory.has_orientations() ? trajectory.size() : 0);
+  py::array_t<double> array({n, py::ssize_t{4}});
+  auto out = array.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const Eigen::Quaterniond& q = trajectory.orientations[static_cast<std::size_t>(i)];
+    out(i, 0) = q.w();
+    out(i, 1) = q.x();
+    out(i, 2) = q.y();
+    out(i, 3) = q.z();
+  }
+  return array;
+}
+
+SharedTrajectory trajectory_from_arrays(py::handle stamps, py::handle positions,
+                                        py::handle orientations) {
+  const DoubleArray p = rows_of(positions, "positions", 3, "x y z");
+  const DoubleArray q = rows_of(orientations, "orientations", 4, "w x y z");
+  const auto n = static_cast<std::size_t>(p.shape(0));
+  if (n == 0) throw InputError("positions", 0, "has no rows; give at least one pose");
+  if (static_cast<std::size_t>(q.shape(0)) != n)
+    throw InputError("orientations", 0,
+                     fmt::format("has {} rows but positions has {}; give one quaternion per pose",
+                                 q.shape(0), n));
+  DoubleArray t;
+  if (!stamps.is_none()) {
+    t = as_doubles(stamps, "stamps", "an array of N times in seconds (or None)");
+    if (t.ndim() != 1 || static_cast<std::size_t>(t.shape(0)) != n)
+      throw InputError("stamps", 0,
+                       fmt::format("has shape {}; give {} times in seconds, one per pose (or None "
+                                   "to match poses by index)",
+                                   shape_text(t), n));
+  }
+  auto trajectory = std::make_shared<traj::Trajectory>();
+  const double* pd = p.data();
+  const double* qd = q.data();
+  const double* td = t ? t.data() : nullptr;
+  // The arrays are held above; checking and copying them needs no Python.
+  py::gil_scoped_release release;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(pd[3 * i + c]))
+        throw InputError("positions", 0,
+                         fmt::format("row {} is ({}, {}, {}); every coordinate must be a finite "
+                                     "number (drop or fix the pose)",
+                                     i, pd[3 * i], pd[3 * i + 1], pd[3 * i + 2]));
+    const double* r = qd + 4 * i;
+    const double norm = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+    if (!std::isfinite(norm) || std::abs(norm - 1.0) > 1e-6)
+      throw InputError("orientations", 0,
+                       fmt::format("row {} is ({}, {}, {}, {}) with norm {}; give unit "
+                                   "quaternions w x y z (divide each row by its norm)",
+                                   i, r[0], r[1], r[2], r[3], norm));
+    if (td) {
+      if (!std::isfinite(td[i]))
+        throw InputError(
+            "stamps", 0,
+            fmt::format("row {} is {}; every stamp must be a finite number", i, td[i]));
+      if (i > 0 && td[i] < td[i - 1])
+        throw InputError("stamps", 0,
+                         fmt::format("row {} ({}) is before row {} ({}); stamps must not go "
+                                     "backwards (sort the poses by time)",
+                                     i, td[i], i - 1, td[i - 1]));
+    }
+  }
+  trajectory->positions.resize(n);
+  std::memcpy(static_cast<void*>(trajectory->positions.data()), pd, n * 3 * sizeof(double));
+  trajectory->orientations.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* r = qd + 4 * i;
+    trajectory->orientations[i] = Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized();
+  }
+  if (td) trajectory->stamps.assign(td, td + n);
+  return trajectory;
+}
+
+}  // namespace slamtune::python
