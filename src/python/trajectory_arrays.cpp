@@ -96,8 +96,10 @@ SharedTrajectory trajectory_from_arrays(py::handle stamps, py::handle positions,
     throw InputError("orientations", 0,
                      fmt::format("has {} rows but positions has {}; give one quaternion per pose",
                                  q.shape(0), n));
+  // A default array_t is an empty array, not None: whether stamps were given is kept apart.
+  const bool stamped = !stamps.is_none();
   DoubleArray t;
-  if (!stamps.is_none()) {
+  if (stamped) {
     t = as_doubles(stamps, "stamps", "an array of N times in seconds (or None)");
     if (t.ndim() != 1 || static_cast<std::size_t>(t.shape(0)) != n)
       throw InputError("stamps", 0,
@@ -108,7 +110,7 @@ SharedTrajectory trajectory_from_arrays(py::handle stamps, py::handle positions,
   auto trajectory = std::make_shared<traj::Trajectory>();
   const double* pd = p.data();
   const double* qd = q.data();
-  const double* td = t ? t.data() : nullptr;
+  const double* td = stamped ? t.data() : nullptr;
   // The arrays are held above; checking and copying them needs no Python.
   py::gil_scoped_release release;
   for (std::size_t i = 0; i < n; ++i) {
@@ -122,7 +124,7 @@ SharedTrajectory trajectory_from_arrays(py::handle stamps, py::handle positions,
     const double norm = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
     if (!std::isfinite(norm) || std::abs(norm - 1.0) > 1e-6)
       throw InputError("orientations", 0,
-                       fmt::format("row {} is ({}, {}, {}, {}) with norm {}; give unit "
+                       fmt::format("row {} is ({}, {}, {}, {}) with norm {:.9g}; give unit "
                                    "quaternions w x y z (divide each row by its norm)",
                                    i, r[0], r[1], r[2], r[3], norm));
     if (td) {

@@ -1,0 +1,57 @@
+"""Fixtures of the Python package's tests: the CLI beside it, evo's KITTI data, generated pairs.
+
+ctest (tests/python/CMakeLists.txt) sets PYTHONPATH to build/python, SLAMTUNE_BIN to build/bin
+and SLAMTUNE_SHARED_DIR to ../shared; run by hand from a checkout the defaults are the same.
+"""
+
+import json
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BIN = pathlib.Path(os.environ.get("SLAMTUNE_BIN", ROOT / "build" / "bin"))
+SHARED = pathlib.Path(os.environ.get("SLAMTUNE_SHARED_DIR", ROOT.parent / "shared"))
+KITTI00 = SHARED / "testdata" / "evo-kitti00"
+
+
+def run_cli(*args, check=True):
+    """Runs build/bin/slamtune with `args`; returns the CompletedProcess (text)."""
+    program = BIN / "slamtune"
+    if not program.exists():
+        pytest.fail(f"{program} is missing: build it first (bash scripts/build.sh)")
+    return subprocess.run([str(program), *map(str, args)], capture_output=True, text=True,
+                          check=check)
+
+
+def cli_json(*args):
+    """The object `slamtune ARGS --json` prints."""
+    return json.loads(run_cli(*args, "--json").stdout)
+
+
+@pytest.fixture(scope="session")
+def kitti00():
+    """evo's KITTI 00 files (ground truth, ORB-SLAM2, S-PTAM); the test skips without them."""
+    if not (KITTI00 / "KITTI_00_gt.txt").exists():
+        pytest.skip(f"evo's KITTI 00 test data is not in {KITTI00}")
+    return KITTI00
+
+
+@pytest.fixture(scope="session")
+def tum_pair(tmp_path_factory):
+    """A stamped ground truth and an estimate of it (scale error, drift, noise), TUM files."""
+    folder = tmp_path_factory.mktemp("pair")
+    gt, est = folder / "gt.txt", folder / "est.txt"
+    run_cli("traj", "generate", gt, est, "--poses", 1500, "--seed", 3)
+    return gt, est
+
+
+@pytest.fixture(scope="session")
+def kitti_pair(tmp_path_factory):
+    """The same kind of pair as KITTI files (no stamps: poses matched by index)."""
+    folder = tmp_path_factory.mktemp("kitti_pair")
+    gt, est = folder / "gt.txt", folder / "est.txt"
+    run_cli("traj", "generate", gt, est, "--poses", 2500, "--seed", 5, "--to", "kitti")
+    return gt, est
