@@ -191,7 +191,7 @@ def _largest_pause_of_other_thread(call):
 
 
 def test_long_calls_release_the_gil():
-    n = 400_000
+    n = 1_000_000
     rng = np.random.default_rng(4)
     positions = np.cumsum(rng.normal(size=(n, 3)), axis=0)
     reference = slamtune.Trajectory(None, positions, unit_quaternions(n, 5))
@@ -199,10 +199,10 @@ def test_long_calls_release_the_gil():
                                    unit_quaternions(n, 6))
 
     def evaluate():
-        for _ in range(3):
-            slamtune.ape(reference, estimate, align="sim3")
-            slamtune.rpe(reference, estimate, delta=5, all_pairs=True)
+        slamtune.ape(reference, estimate, align="sim3")
+        slamtune.rpe(reference, estimate, delta=5, all_pairs=True)
 
     duration, pause = _largest_pause_of_other_thread(evaluate)
-    # Holding the GIL would block the main thread for a whole evaluation (a sixth of `duration`).
-    assert pause < duration / 12, f"main thread blocked {pause:.3f} s of {duration:.3f} s"
+    # Holding the GIL would block the main thread for a whole evaluation (about half of
+    # `duration`); released, it only waits for the scheduler.
+    assert pause < duration / 4, f"main thread blocked {pause:.3f} s of {duration:.3f} s"
