@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <cstring>
 #include <string>
 
 #include "core/input_error.hpp"
@@ -111,22 +110,30 @@ SharedTrajectory trajectory_from_arrays(py::handle stamps, py::handle positions,
   const double* pd = p.data();
   const double* qd = q.data();
   const double* td = stamped ? t.data() : nullptr;
-  // The arrays are held above; checking and copying them needs no Python.
+  // The arrays are held above; checking and copying them needs no Python. One pass over the
+  // rows checks and copies each: on a million poses the arrays are read from memory once.
   py::gil_scoped_release release;
+  trajectory->positions.resize(n);
+  trajectory->orientations.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    for (int c = 0; c < 3; ++c)
-      if (!std::isfinite(pd[3 * i + c]))
-        throw InputError("positions", 0,
-                         fmt::format("row {} is ({}, {}, {}); every coordinate must be a finite "
-                                     "number (drop or fix the pose)",
-                                     i, pd[3 * i], pd[3 * i + 1], pd[3 * i + 2]));
+    const double* x = pd + 3 * i;
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+      throw InputError("positions", 0,
+                       fmt::format("row {} is ({}, {}, {}); every coordinate must be a finite "
+                                   "number (drop or fix the pose)",
+                                   i, x[0], x[1], x[2]));
+    trajectory->positions[i] = Eigen::Vector3d(x[0], x[1], x[2]);
     const double* r = qd + 4 * i;
-    const double norm = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+    // Normalised as the file readers do (Eigen's norm, coefficients divided by it).
+    Eigen::Quaterniond orientation(r[0], r[1], r[2], r[3]);
+    const double norm = orientation.norm();
     if (!std::isfinite(norm) || std::abs(norm - 1.0) > 1e-6)
       throw InputError("orientations", 0,
                        fmt::format("row {} is ({}, {}, {}, {}) with norm {:.9g}; give unit "
                                    "quaternions w x y z (divide each row by its norm)",
                                    i, r[0], r[1], r[2], r[3], norm));
+    orientation.coeffs() /= norm;
+    trajectory->orientations[i] = orientation;
     if (td) {
       if (!std::isfinite(td[i]))
         throw InputError(
@@ -138,13 +145,6 @@ SharedTrajectory trajectory_from_arrays(py::handle stamps, py::handle positions,
                                      "backwards (sort the poses by time)",
                                      i, td[i], i - 1, td[i - 1]));
     }
-  }
-  trajectory->positions.resize(n);
-  std::memcpy(static_cast<void*>(trajectory->positions.data()), pd, n * 3 * sizeof(double));
-  trajectory->orientations.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double* r = qd + 4 * i;
-    trajectory->orientations[i] = Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized();
   }
   if (td) trajectory->stamps.assign(td, td + n);
   return trajectory;
