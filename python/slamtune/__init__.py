@@ -16,12 +16,14 @@ from ._traj import (
     read_trajectory,
     rpe,
 )
+from .study import Study
 
 __all__ = [
     "ApeResult",
     "DriftResult",
     "InputError",
     "RpeResult",
+    "Study",
     "Trajectory",
     "ape",
     "drift",

@@ -53,6 +53,23 @@ slamtune_add_python_module(
           python_errors.cpp json_to_python.cpp
   LIBRARIES slamtune_lean_layers)
 
+# slamtune._study: studies (read as DataFrames, recommendation, importance) and ask/tell. It
+# links the layers of a study, loaded by the package only when a study is first used. A shared
+# object needs those static libraries position-independent.
+set(SLAMTUNE_PYTHON_STUDY_LAYERS core plot traj dataset target study optim method)
+set(study_libraries)
+foreach(layer IN LISTS SLAMTUNE_PYTHON_STUDY_LAYERS)
+  if(TARGET slamtune_${layer})
+    set_target_properties(slamtune_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    list(APPEND study_libraries slamtune_${layer})
+  endif()
+endforeach()
+file(GLOB study_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study_*.cpp)
+slamtune_add_python_module(
+  _study
+  SOURCES ${study_sources} python_errors.cpp json_to_python.cpp trajectory_arrays.cpp
+  LIBRARIES ${study_libraries})
+
 # The package's Python files, copied into the build tree whenever one changes.
 file(GLOB python_files CONFIGURE_DEPENDS RELATIVE ${SLAMTUNE_PYTHON_SOURCE_DIR}
      ${SLAMTUNE_PYTHON_SOURCE_DIR}/*.py)
@@ -68,6 +85,12 @@ foreach(file IN LISTS python_files)
   install(FILES ${SLAMTUNE_PYTHON_SOURCE_DIR}/${file}
           DESTINATION ${SLAMTUNE_PYTHON_INSTALL_DIR}/slamtune COMPONENT python)
 endforeach()
+# Where the programs are (the ask/tell driver is slamtune-full), for the package in the build
+# tree and installed from it; SLAMTUNE_BIN overrides it at run time.
+file(WRITE ${SLAMTUNE_PYTHON_PACKAGE_DIR}/_paths.py
+     "# Written by CMake (src/python/CMakeLists.txt).\nBIN_DIR = \"${CMAKE_BINARY_DIR}/bin\"\n")
+install(FILES ${SLAMTUNE_PYTHON_PACKAGE_DIR}/_paths.py
+        DESTINATION ${SLAMTUNE_PYTHON_INSTALL_DIR}/slamtune COMPONENT python)
 # `slamtune_python` builds the whole package (modules and Python files).
 add_custom_target(slamtune_python ALL DEPENDS ${copied_python_files})
-add_dependencies(slamtune_python _traj)
+add_dependencies(slamtune_python _traj _study)

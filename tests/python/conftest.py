@@ -55,3 +55,48 @@ def kitti_pair(tmp_path_factory):
     gt, est = folder / "gt.txt", folder / "est.txt"
     run_cli("traj", "generate", gt, est, "--poses", 2500, "--seed", 5, "--to", "kitti")
     return gt, est
+
+
+STUDY_FILE = """study: pystudy
+seed: 4
+workers: 2
+target:
+  kind: command
+  executable: {fake}
+  command: ["{{executable}}", --truth, "{{sequence}}/poses.txt", --first, "{{first_frame}}",
+            --frames, "{{param:frames}}", --output, "{{output}}", --seed, "{{seed}}",
+            --noise, "{{param:noise}}"]
+  timeout: 20s
+  parameters:
+    - {{name: noise, type: float, default: 0.2, min: 0}}
+    - {{name: frames, type: int, default: 10, min: 1}}
+sequences:
+  train: train
+  test-a: test-a
+space:
+  noise: {{type: float, min: 0.001, max: 0.25, log: true}}
+  frames: {{type: int, min: 6, max: 10}}
+steps:
+  - baseline: {{sequences: [train, test-a], repeats: 2}}
+  - train: {{name: rs, sequences: [train], optimizer: {{kind: random}}, budget: {{runs: 14}},
+            parameters: space}}
+  - select: {{top: 1, fallback: best}}
+  - test: {{name: test-full, sequences: [test-a], repeats: 2}}
+"""
+
+
+@pytest.fixture(scope="session")
+def stored_study(tmp_path_factory):
+    """A finished pipeline study (baseline, a random-search train step, select, test) of the
+    stand-in SLAM program fake_slam on two synthetic sequences, run by `slamtune study run`."""
+    fake = BIN / "fake_slam"
+    if not fake.exists():
+        pytest.fail(f"{fake} is missing: build it first (bash scripts/build.sh)")
+    folder = tmp_path_factory.mktemp("study")
+    for seed, name in enumerate(("train", "test-a"), start=21):
+        run_cli("synth", "--preset", "small", "--frames", 10, "--quiet", "--seed", seed, "--out",
+                folder / name)
+    study = folder / "study.yaml"
+    study.write_text(STUDY_FILE.format(fake=fake))
+    run_cli("study", "run", study, "--work", folder / "runs")
+    return study
