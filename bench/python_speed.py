@@ -96,18 +96,57 @@ def bench_ape(args, folder):
               f"{python_ape / cpp:.2f}x; same rmse: {same}")
 
 
+STUDY = """study: bench
+seed: 4
+workers: 2
+storage: sqlite:{folder}/bench.db
+target:
+  kind: command
+  executable: {fake}
+  command: ["{{executable}}", --truth, "{{sequence}}/poses.txt", --first, "{{first_frame}}",
+            --frames, "10", --output, "{{output}}", --seed, "{{seed}}", --noise, "{{param:noise}}"]
+  parameters:
+    - {{name: noise, type: float, default: 0.2, min: 0}}
+sequences: {{train: train}}
+space:
+  noise: {{type: float, min: 0.001, max: 0.25, log: true}}
+steps:
+  - train: {{name: rs, sequences: [train], optimizer: {{kind: random}}, budget: {{runs: 8}}}}
+"""
+
+# The training trials cloned to --trials trials, as bench/read_scale.sh does: each clone a
+# config and an objective of its own, the attributes (runs summary) of trial rs #0.
+CLONE = """
+INSERT INTO trials(study_id, number, step, key, config, state, objective, attributes, created_at)
+SELECT t.study_id, 100000 + g, t.step, 'clone-' || g, '{{"noise":' || (0.001 + g * 2.4e-7) || '}}',
+  t.state, t.objective * (0.5 + 4 * (0.001 + g * 2.4e-7)), json_set(t.attributes,
+  '$.optimizer_id', 100000 + g), t.created_at
+FROM trials t, (WITH RECURSIVE s(g) AS (SELECT 1 UNION ALL SELECT g + 1 FROM s WHERE g < {n})
+                SELECT g FROM s) AS s
+WHERE t.id = (SELECT min(id) FROM trials WHERE step = 'rs');
+"""
+
+
 def bench_dataframe(args, folder):
+    """A real 8-trial study (fake_slam) whose train step is cloned in SQL to --trials trials."""
+    import sqlite3
     import slamtune
-    if not hasattr(slamtune, "Study"):
-        print("dataframe: this build has no slamtune.Study")
-        return
-    from slamtune.bench_support import stored_study_of
-    storage = stored_study_of(folder / "study.db", args.trials)
-    study = slamtune.Study.open(storage, name="bench")
-    seconds, fastest = median_seconds(study.trials_dataframe, 3)
+    bin_dir = args.build / "bin"
+    subprocess.run([str(bin_dir / "slamtune"), "synth", "--preset", "small", "--frames", "10",
+                    "--quiet", "--out", str(folder / "train")], check=True)
+    (folder / "study.yaml").write_text(STUDY.format(folder=folder, fake=bin_dir / "fake_slam"))
+    subprocess.run([str(bin_dir / "slamtune"), "study", "run", str(folder / "study.yaml"),
+                    "--quiet", "--work", str(folder / "runs")], check=True,
+                   stdout=subprocess.DEVNULL)
+    with sqlite3.connect(folder / "bench.db") as db:
+        db.executescript(CLONE.format(n=args.trials - 8))
+    study = slamtune.Study.open(folder / "study.yaml")
+    seconds, fastest = median_seconds(study.trials_dataframe, 5)
     frame = study.trials_dataframe()
-    print(f"trials_dataframe_{args.trials}_trials median {seconds:.3f} s min {fastest:.3f} s "
-          f"(goal <= 1 s); {len(frame)} rows x {len(frame.columns)} columns")
+    print(f"trials_dataframe_{len(frame)}_trials median {seconds:.3f} s min {fastest:.3f} s "
+          f"(goal <= 1 s); {len(frame.columns)} columns")
+    seconds, _ = median_seconds(study.runs_dataframe, 3)
+    print(f"runs_dataframe_{len(study.runs_dataframe())}_runs median {seconds:.3f} s")
 
 
 def main():
@@ -118,8 +157,8 @@ def main():
     parser.add_argument("--trials", type=int, default=100_000)
     parser.add_argument("--only", default="import,ape,dataframe")
     args = parser.parse_args()
-    if args.poses < 3 or args.repeats < 1 or args.trials < 1:
-        parser.error("--poses must be >= 3, --repeats and --trials >= 1")
+    if args.poses < 3 or args.repeats < 1 or args.trials < 9:
+        parser.error("--poses must be >= 3, --repeats >= 1 and --trials >= 9")
     package = args.build / "python"
     sys.path.insert(0, str(package))
     env = dict(os.environ, PYTHONPATH=str(package))
