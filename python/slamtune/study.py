@@ -352,11 +352,11 @@ def _close(self):
         driver.wait()
 
 
-Study.create = classmethod(_create)
-Study.create.__doc__ = """Creates a study for ask/tell from this process: Study.create(storage,
+_create.__doc__ = """Creates a study for ask/tell from this process: Study.create(storage,
 name, space={...}, optimizer={"kind": "tpe"}, seed=1, sequences={name: folder}, budget=runs,
 align="se3", repeats=1, study_file=PATH). Writes its study file (beside a SQLite storage by
 default), so that report, export, recommend and serve work on it as on any study."""
+Study.create = classmethod(_create)
 Study.ask = _ask
 Study.tell = _tell
 Study.close = _close

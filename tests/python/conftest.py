@@ -73,6 +73,11 @@ target:
 sequences:
   train: train
   test-a: test-a
+  val-a: val-a
+  val-b: val-b
+  val-c: val-c
+  val-d: val-d
+  val-e: val-e
 space:
   noise: {{type: float, min: 0.001, max: 0.25, log: true}}
   frames: {{type: int, min: 6, max: 10}}
@@ -81,19 +86,22 @@ steps:
   - train: {{name: rs, sequences: [train], optimizer: {{kind: random}}, budget: {{runs: 14}},
             parameters: space}}
   - select: {{top: 1, fallback: best}}
+  - validate: {{sequences: [val-a, val-b, val-c, val-d, val-e], candidates: 1, repeats: 3}}
   - test: {{name: test-full, sequences: [test-a], repeats: 2}}
 """
 
 
 @pytest.fixture(scope="session")
 def stored_study(tmp_path_factory):
-    """A finished pipeline study (baseline, a random-search train step, select, test) of the
+    """A finished pipeline study (baseline, a random-search train step, select, validate, test) of the
     stand-in SLAM program fake_slam on two synthetic sequences, run by `slamtune study run`."""
     fake = BIN / "fake_slam"
     if not fake.exists():
         pytest.fail(f"{fake} is missing: build it first (bash scripts/build.sh)")
     folder = tmp_path_factory.mktemp("study")
-    for seed, name in enumerate(("train", "test-a"), start=21):
+    # Five validation sequences: the race's unit is the sequence (2^-5 < 0.05).
+    names = ("train", "test-a", "val-a", "val-b", "val-c", "val-d", "val-e")
+    for seed, name in enumerate(names, start=21):
         run_cli("synth", "--preset", "small", "--frames", 10, "--quiet", "--seed", seed, "--out",
                 folder / name)
     study = folder / "study.yaml"
