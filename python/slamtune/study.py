@@ -142,12 +142,17 @@ def _target_parameters(space):
 
 class Trial:
     """A trial asked by Study.ask(): run `config` with `seed` on `sequence` (its folder is
-    `sequence_path`, frames [first_frame, end_frame)), then Study.tell() what came out."""
+    `sequence_path`, frames [first_frame, end_frame)), then Study.tell() what came out.
+    `config` holds every parameter of the space (the trial's values over the defaults);
+    `changes` only what the trial sets (the default's runs, of a baseline or validate step,
+    set nothing)."""
 
-    def __init__(self, row):
+    def __init__(self, row, defaults):
         self._row = row
+        self._defaults = defaults
 
-    config = property(lambda self: dict(self._row["config"]))
+    config = property(lambda self: {**self._defaults, **self._row["config"]})
+    changes = property(lambda self: dict(self._row["config"]))
     seed = property(lambda self: self._row["seed"])
     number = property(lambda self: self._row["number"], doc="the trial's number in the study")
     sequence = property(lambda self: self._row["sequence"])
@@ -168,7 +173,7 @@ def _create(cls, storage, name, **keywords):
     import sys
     _refuse_unknown("Study.create", keywords,
                     ("space", "optimizer", "seed", "sequences", "budget", "align", "repeats",
-                     "study_file"))
+                     "study_file", "validation"))
     for required in ("space", "optimizer", "sequences"):
         if required not in keywords:
             raise InputError(f"Study.create: give {required}= (see docs/usage/python.md)")
@@ -180,6 +185,16 @@ def _create(cls, storage, name, **keywords):
         sequences = {pathlib.Path(sequences).name: sequences}
     if not isinstance(sequences, dict) or not sequences:
         raise InputError("sequences: give a sequence folder or a dict {name: folder}")
+    validation = keywords.get("validation") or {}
+    if isinstance(validation, (list, tuple)):
+        validation = {pathlib.Path(path).name: path for path in validation}
+    if not isinstance(validation, dict):
+        raise InputError("validation: give a dict {name: folder} of sequences the tuning never "
+                         "sees, or a list of folders")
+    overlap = sorted(set(validation) & set(sequences))
+    if overlap:
+        raise InputError(f"validation: '{overlap[0]}' is a training sequence too; validate on "
+                         "sequences the tuning never sees")
     if keywords.get("study_file") is not None:
         study_file = pathlib.Path(keywords["study_file"])
     elif storage.startswith("sqlite:") and storage != "sqlite::memory:":
@@ -207,11 +222,23 @@ def _create(cls, storage, name, **keywords):
                                "raise SystemExit('this study is run by a Python ask/tell "
                                "loop: slamtune.Study.open(...).ask()')"],
                    "parameters": _target_parameters(space)},
-        "sequences": {key: str(pathlib.Path(path).resolve()) for key, path in sequences.items()},
+        "sequences": {key: str(pathlib.Path(path).resolve())
+                      for key, path in {**sequences, **validation}.items()},
         "space": space,
         "objective": {"metric": "ate_rmse", "align": keywords.get("align", "se3")},
         "steps": [{"train": train}],
     }
+    if validation:
+        # The best config races the default on the held-out sequences (method.md): what
+        # `slamtune recommend` needs to recommend one. One candidate and one look of 3 seeds
+        # a sequence, so that 5 sequences can already show a gain (2^-5 < 0.05). Selection
+        # compares with the default's interval on the training sequences: a small baseline
+        # step (3 runs of the default each) comes first. The race does not require eq. 4.1,
+        # so the best trained config always races.
+        document["steps"].insert(0, {"baseline": {"sequences": list(sequences), "repeats": 3}})
+        document["steps"] += [{"select": {"top": 1, "fallback": "best"}},
+                              {"validate": {"sequences": list(validation), "candidates": 1,
+                                            "repeats": 3, "require_eq_4_1": False}}]
     study_file.parent.mkdir(parents=True, exist_ok=True)
     # JSON is YAML: the study file as slamtune reads any other (and checks it now).
     study_file.write_text("# Written by slamtune.Study.create (Python ask/tell).\n" +
@@ -271,6 +298,18 @@ def _start_driver(study_file):
         log.close()
 
 
+def _defaults_of(study_file):
+    """The parameters' defaults, from the target listing Study.create wrote (JSON); {} for a
+    study file written otherwise (its trials' configs are then what they set)."""
+    import json
+    text = study_file.read_text()
+    try:
+        document = json.loads(text[text.index("{"):])
+        return {p["name"]: p["default"] for p in document["target"]["parameters"]}
+    except (ValueError, KeyError, TypeError):
+        return {}
+
+
 def _ask(self, timeout=None):
     """The next trial to run, or None when the study's budget is spent (or timeout seconds
     passed without one). Starts (or restarts, resuming) the study's driver as needed."""
@@ -286,11 +325,13 @@ def _ask(self, timeout=None):
     if getattr(self, "_worker", None) is None:
         from . import _study
         self._worker = _study.AskTellWorker(self.storage, self.name, self._handle.alignment)
+    if getattr(self, "_defaults", None) is None:
+        self._defaults = _defaults_of(study_file)
     start, pause = time.monotonic(), 0.001
     while True:
         row = self._worker.claim()
         if row is not None:
-            return Trial(row)
+            return Trial(row, self._defaults)
         if driver.poll() is not None:
             if driver.returncode == 0:
                 return None
@@ -354,7 +395,9 @@ def _close(self):
 
 _create.__doc__ = """Creates a study for ask/tell from this process: Study.create(storage,
 name, space={...}, optimizer={"kind": "tpe"}, seed=1, sequences={name: folder}, budget=runs,
-align="se3", repeats=1, study_file=PATH). Writes its study file (beside a SQLite storage by
+align="se3", repeats=1, validation={name: folder}, study_file=PATH). With validation
+sequences, the best configs then race the default on them (select and validate steps, whose
+runs ask() hands out too), and `slamtune recommend` answers. Writes its study file (beside a SQLite storage by
 default), so that report, export, recommend and serve work on it as on any study."""
 Study.create = classmethod(_create)
 Study.ask = _ask

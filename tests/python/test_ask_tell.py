@@ -24,6 +24,16 @@ def sequence(tmp_path_factory):
     return folder
 
 
+@pytest.fixture(scope="module")
+def validation(tmp_path_factory):
+    """Five held-out sequences (a race on five can show a gain: 2^-5 < 0.05)."""
+    root = tmp_path_factory.mktemp("ask_tell_validation")
+    for seed in range(5):
+        run_cli("synth", "--preset", "small", "--frames", 8, "--quiet", "--seed", 30 + seed,
+                "--out", root / f"val-{seed}")
+    return sorted(root.iterdir())
+
+
 def create(folder, name, sequence, seed=1, budget=5, optimizer=None):
     return slamtune.Study.create(f"sqlite:{folder / 'ask.db'}", name, space=SPACE,
                                  optimizer=optimizer or {"kind": "tpe"}, seed=seed,
@@ -94,12 +104,26 @@ def test_a_told_trajectory_is_scored_like_a_run(tmp_path, sequence):
     assert runs["seed"].tolist() == [trial.seed, second.seed]
 
 
-def test_the_cli_verbs_work_on_an_ask_tell_study(tmp_path, sequence):
-    study = create(tmp_path, "verbs", sequence, budget=3)
-    asks_of(study)
+def test_the_cli_verbs_work_on_an_ask_tell_study(tmp_path, sequence, validation):
+    study = slamtune.Study.create(f"sqlite:{tmp_path / 'ask.db'}", "verbs", space=SPACE,
+                                  optimizer={"kind": "tpe"}, seed=1, sequences={"seq": sequence},
+                                  budget=6, validation=validation)
+    steps = {}
+    while (trial := study.ask()) is not None:
+        steps[trial.step] = steps.get(trial.step, 0) + 1
+        # The default's runs set nothing; config still names every parameter.
+        assert set(trial.config) == set(SPACE)
+        if trial.step == "baseline":
+            assert trial.changes == {}
+        study.tell(trial, value=score(trial.config) * (1 + 0.01 * (trial.seed % 5)))
     study.close()
+    # The default 3 times, 6 trained, then the best against the default: 5 sequences x 3 seeds
+    # each.
+    assert steps == {"baseline": 3, "train": 6, "validate": 30}
     study_file = study.study_file
-    assert "recommendation" in cli_json("recommend", study_file)
+    answer = cli_json("recommend", study_file)
+    assert answer == slamtune.Study.open(study_file).recommendation()
+    assert answer["recommendation"] == "config"
     run_cli("report", study_file, "--out", tmp_path / "report")
     assert (tmp_path / "report" / "index.html").exists()
     run_cli("export", study_file, "--format", "csv", "--out", tmp_path / "export")
@@ -189,4 +213,4 @@ def test_the_worked_example_runs(tmp_path, sequence):
                           str(sequence), str(tmp_path / "toy")], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert "best of 40 trials" in out.stdout
-    assert out.stdout.count("trial ") == 41
+    assert out.stdout.count("trial ") == 40
