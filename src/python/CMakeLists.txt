@@ -56,10 +56,11 @@ slamtune_add_python_module(
 # slamtune._study: studies (read as DataFrames, recommendation, importance) and ask/tell. It
 # links the layers of a study, loaded by the package only when a study is first used. A shared
 # object needs those static libraries position-independent.
-set(SLAMTUNE_PYTHON_STUDY_LAYERS core plot traj dataset target study optim method)
+# Every layer up to method: all but the SLAM system, the synthesiser, the report and the server
+# (a layer added below method is then included without a change here).
 set(study_libraries)
-foreach(layer IN LISTS SLAMTUNE_PYTHON_STUDY_LAYERS)
-  if(TARGET slamtune_${layer})
+foreach(layer IN LISTS SLAMTUNE_LAYERS)
+  if(TARGET slamtune_${layer} AND NOT layer MATCHES "^(vo|synth|report|serve)$")
     set_target_properties(slamtune_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     list(APPEND study_libraries slamtune_${layer})
   endif()

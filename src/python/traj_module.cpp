@@ -62,7 +62,9 @@ Trajectory(stamps, positions, orientations) checks and copies the arrays once; .
 stores x y z w).)")
       .def(py::init([](py::object stamps, py::object positions, py::object orientations,
                        const py::kwargs& kwargs) {
-             slamtune::python::MetricKeywords("Trajectory", kwargs, {});
+             // Only unknown keywords reach `kwargs`; the message lists the known ones.
+             slamtune::python::MetricKeywords("Trajectory", kwargs,
+                                              {"stamps", "positions", "orientations"});
              return slamtune::python::trajectory_from_arrays(stamps, positions, orientations);
            }),
            py::arg("stamps"), py::arg("positions"), py::arg("orientations"))

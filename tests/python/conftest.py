@@ -108,3 +108,21 @@ def stored_study(tmp_path_factory):
     study.write_text(STUDY_FILE.format(fake=fake))
     run_cli("study", "run", study, "--work", folder / "runs")
     return study
+
+
+@pytest.fixture(scope="session")
+def postgres_database():
+    """A fresh database on the private PostgreSQL server of the tests (scripts/
+    postgres-private.sh; ctest's 'postgres' fixture starts it). Fails, never skips, when the
+    server cannot start: the C++ storage tests behave the same."""
+    import secrets
+    folder = os.environ.get("SLAMTUNE_TEST_POSTGRES", str(ROOT / "build" / "test-postgres"))
+    up = subprocess.run(["bash", str(ROOT / "scripts" / "postgres-private.sh"), "up", folder],
+                        capture_output=True, text=True)
+    if up.returncode != 0:
+        pytest.fail(f"no PostgreSQL server for the test: {up.stderr or up.stdout}")
+    base = up.stdout.strip().splitlines()[-1]
+    name = "py" + secrets.token_hex(6)
+    subprocess.run(["psql", base, "-qAt", "-c", f"CREATE DATABASE {name}"], check=True,
+                   capture_output=True)
+    return base[:base.rfind("/") + 1] + name

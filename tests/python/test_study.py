@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 import slamtune
-from conftest import cli_json
+from conftest import cli_json, run_cli
 
 
 def database(study_file):
@@ -108,3 +108,19 @@ def test_recommendation_and_importance_equal_the_cli(stored_study):
     assert study.importance("rs") == cli_json("importance", stored_study, "--step", "rs")
     with pytest.raises(slamtune.InputError, match="no-such-step"):
         study.importance("no-such-step")
+
+
+def test_a_postgresql_study_reads_the_same(stored_study, postgres_database):
+    sqlite_study = slamtune.Study.open(stored_study)
+    run_cli("storage", "copy", sqlite_study.storage, postgres_database)
+    postgres_study = slamtune.Study.open(postgres_database, name="pystudy")
+    assert postgres_study.storage == postgres_database
+    pd.testing.assert_frame_equal(postgres_study.trials_dataframe(),
+                                  sqlite_study.trials_dataframe())
+    runs_pg, runs_sqlite = postgres_study.runs_dataframe(), sqlite_study.runs_dataframe()
+    # Run ids are the new storage's own; everything else is copied.
+    assert len(runs_pg) == len(runs_sqlite)
+    pd.testing.assert_frame_equal(runs_pg.drop(columns="run"), runs_sqlite.drop(columns="run"),
+                                  check_dtype=False)
+    # The study file recorded by the pipeline: the URL alone answers as the CLI does.
+    assert postgres_study.recommendation() == sqlite_study.recommendation()

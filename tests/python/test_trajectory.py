@@ -119,7 +119,8 @@ def test_bad_arrays_say_what_to_change():
     expect_error(lambda: slamtune.Trajectory(stamps, p, q), "stamps", "row 0", "finite")
     expect_error(lambda: slamtune.Trajectory(None, [["a", "b", "c"]], q[:1]), "positions",
                  "numbers")
-    expect_error(lambda: slamtune.Trajectory(None, p, q, frame="world"), "unknown keyword 'frame'")
+    expect_error(lambda: slamtune.Trajectory(None, p, q, frame="world"), "unknown keyword 'frame'",
+                 "orientations, positions, stamps")
 
 
 def test_bad_keywords_say_what_to_change(tum_pair):
