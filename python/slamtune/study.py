@@ -26,6 +26,9 @@ def _frame(columns):
     for name in _DATETIME_COLUMNS:
         if name in frame:
             frame[name] = pd.to_datetime(frame[name], unit="s", utc=True)
+    if "datetime_start" in frame and "datetime_complete" in frame:
+        # As Optuna's: the time from the first start to the last end of the trial's runs.
+        frame["duration"] = frame["datetime_complete"] - frame["datetime_start"]
     return frame
 
 
@@ -71,14 +74,14 @@ class Study:
         number, step, state, value (the trial's objective, NaN when it has none), one
         params_<name> column per parameter, key, and for training trials what the optimiser
         asked (optimizer_id, frames_fraction, repeats, group, stage, confirms) and what their
-        runs came to (runs, run_seconds, datetime_start, datetime_complete, failure,
+        runs came to (runs, run_seconds, datetime_start, datetime_complete, duration, failure,
         mean_ate_<sequence>)."""
         return _frame(self._handle.trials_columns())
 
     def runs_dataframe(self):
         """One row per run, ordered by id: run, trial (its number), step, sequence,
         first_frame, end_frame, seed, fidelity, repeat, state, attempts, datetime_queued,
-        datetime_start, datetime_complete and, once finished, outcome, cause, ate_rmse,
+        datetime_start, datetime_complete, duration and, once finished, outcome, cause, ate_rmse,
         wall_seconds, cpu_seconds, peak_rss_kb, exit_code, signal, trajectory and a
         metrics_<key> column per other metric."""
         return _frame(self._handle.runs_columns())

@@ -59,6 +59,7 @@ def test_trials_dataframe_is_the_stored_trials(stored_study):
     assert frame["params_noise"].dtype == np.float64
     assert frame["state"].dtype == object and frame["step"].dtype == object
     assert isinstance(frame["datetime_complete"].dtype, pd.DatetimeTZDtype)
+    assert (frame["duration"].dropna() >= pd.Timedelta(0)).all()
     assert frame["number"].tolist() == [r[0] for r in rows]
     assert frame["step"].tolist() == [r[1] for r in rows]
     assert frame["state"].tolist() == [r[2] for r in rows]
