@@ -129,6 +129,33 @@ def test_the_cli_verbs_work_on_an_ask_tell_study(tmp_path, sequence, validation)
     run_cli("export", study_file, "--format", "csv", "--out", tmp_path / "export")
     assert any((tmp_path / "export").iterdir())
     assert "train" in run_cli("study", "status", study_file).stdout
+    assert_served(study.storage, "verbs")
+
+
+def assert_served(storage, name):
+    """`slamtune serve --storage URL` lists the study on its front page."""
+    import socket
+    import time
+    import urllib.request
+    from conftest import BIN
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    server = subprocess.Popen([str(BIN / "slamtune"), "serve", "--storage", storage, "--port",
+                               str(port)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        for _ in range(100):
+            try:
+                page = urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=5).read()
+                break
+            except OSError:
+                time.sleep(0.05)
+        else:
+            pytest.fail(f"serve did not answer: {server.stderr.read1().decode()}")
+        assert name.encode() in page
+    finally:
+        server.terminate()
+        server.wait()
 
 
 LOOP = textwrap.dedent("""
