@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <sys/mman.h>
+
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "core/input_error.hpp"
@@ -27,6 +30,17 @@ std::string shape_text(const py::array& array) {
     text += (d ? ", " : "") + std::to_string(array.shape(d));
   if (array.ndim() == 1) text += ",";
   return text + ")";
+}
+
+// Asks the kernel for huge pages under a large block that is about to be written for the first
+// time. A million poses are 56 MB per trajectory; in 4 KB pages their first touch costs 14,000
+// page faults, which took longer than evaluating the APE (bench/python.md). Only the whole
+// 2 MB pages inside the block are advised; a refusal (huge pages off) changes nothing.
+void advise_huge_pages(void* data, std::size_t bytes) {
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
 // The argument as a C-contiguous float64 array (converted when it is another dtype or layout).
@@ -113,8 +127,11 @@ SharedTrajectory trajectory_from_arrays(py::handle stamps, py::handle positions,
   // The arrays are held above; checking and copying them needs no Python. One pass over the
   // rows checks and copies each: on a million poses the arrays are read from memory once.
   py::gil_scoped_release release;
+  // resize() leaves Eigen's values uninitialised: the memory is first touched by the copy below.
   trajectory->positions.resize(n);
   trajectory->orientations.resize(n);
+  advise_huge_pages(trajectory->positions.data(), n * sizeof(Eigen::Vector3d));
+  advise_huge_pages(trajectory->orientations.data(), n * sizeof(Eigen::Quaterniond));
   for (std::size_t i = 0; i < n; ++i) {
     const double* x = pd + 3 * i;
     if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
