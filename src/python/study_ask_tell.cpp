@@ -8,9 +8,9 @@
 
 #include "core/input_error.hpp"
 #include "dataset/stereo_sequence.hpp"
+#include "exec/executor.hpp"
 #include "python/json_to_python.hpp"
 #include "python/trajectory_arrays.hpp"
-#include "study/executor.hpp"
 #include "target/pose_frames.hpp"
 #include "traj/alignment.hpp"
 
@@ -27,7 +27,7 @@ AskTellWorker::AskTellWorker(const std::string& storage_url, const std::string& 
                              const std::string& alignment) {
   score_.alignment = traj::parse_alignment(alignment, "align");
   py::gil_scoped_release release;
-  storage_ = study::open_storage(storage_url);
+  storage_ = storage::open_storage(storage_url);
   const auto info = storage_->find_study(study_name);
   if (!info) throw InputError(storage_url, 0, fmt::format("holds no study '{}'", study_name));
   study_ = *info;
@@ -67,8 +67,8 @@ void AskTellWorker::close() {
 }
 
 py::object AskTellWorker::claim() {
-  std::optional<study::RunRecord> run;
-  study::TrialRecord trial;
+  std::optional<storage::RunRecord> run;
+  storage::TrialRecord trial;
   {
     py::gil_scoped_release release;
     run = storage_->claim_run(study_.id, worker_);
@@ -94,13 +94,13 @@ py::object AskTellWorker::claim() {
   return d;
 }
 
-double AskTellWorker::seconds_since_claim(study::RunId run) {
+double AskTellWorker::seconds_since_claim(storage::RunId run) {
   const auto found = claimed_at_.find(run);
   if (found == claimed_at_.end()) return 0.0;
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - found->second).count();
 }
 
-void AskTellWorker::finish(study::RunId run, study::RunResultRecord record) {
+void AskTellWorker::finish(storage::RunId run, storage::RunResultRecord record) {
   record.wall_seconds = seconds_since_claim(run);
   if (!storage_->finish_run(run, worker_, record))
     throw InputError("tell", 0,
@@ -110,13 +110,13 @@ void AskTellWorker::finish(study::RunId run, study::RunResultRecord record) {
   claimed_at_.erase(run);
 }
 
-py::object AskTellWorker::tell_trajectory(study::RunId run, py::handle stamps, py::handle positions,
-                                          py::handle orientations) {
+py::object AskTellWorker::tell_trajectory(storage::RunId run, py::handle stamps,
+                                          py::handle positions, py::handle orientations) {
   const SharedTrajectory estimate = trajectory_from_arrays(stamps, positions, orientations);
   nlohmann::json metrics;
   {
     py::gil_scoped_release release;
-    const study::RunRecord record = storage_->run(run);
+    const storage::RunRecord record = storage_->run(run);
     // The run's sequence and frame range, as a worker running a target opens it.
     const dataset::StereoSequence opened = dataset::open_stereo_sequence(
         record.spec.sequence_path,
@@ -136,19 +136,19 @@ py::object AskTellWorker::tell_trajectory(study::RunId run, py::handle stamps, p
       result.trajectory = *estimate;
     }
     target::score_run(result, sequence, truths_, score_);
-    study::RunResultRecord stored = study::to_record(result);
+    storage::RunResultRecord stored = exec::to_record(result);
     metrics = stored.metrics;
     finish(run, std::move(stored));
   }
   return to_python(nlohmann::ordered_json(metrics));
 }
 
-py::object AskTellWorker::tell_value(study::RunId run, double value) {
+py::object AskTellWorker::tell_value(storage::RunId run, double value) {
   if (!std::isfinite(value))
     throw InputError(
         "value", 0,
         fmt::format("is {}; give a finite number, or tell(trial, failed=\"why\")", value));
-  study::RunResultRecord record;
+  storage::RunResultRecord record;
   record.outcome = target::Outcome::ok;
   record.metrics = {{"ate_rmse", value}, {"told", "value"}};
   {
@@ -158,10 +158,10 @@ py::object AskTellWorker::tell_value(study::RunId run, double value) {
   return to_python(nlohmann::ordered_json(record.metrics));
 }
 
-void AskTellWorker::tell_failure(study::RunId run, const std::string& cause) {
+void AskTellWorker::tell_failure(storage::RunId run, const std::string& cause) {
   if (cause.empty())
     throw InputError("failed", 0, "is empty; say why the run failed (it is stored and reported)");
-  study::RunResultRecord record;
+  storage::RunResultRecord record;
   record.outcome = target::Outcome::crashed;
   record.cause = cause;
   py::gil_scoped_release release;

@@ -19,7 +19,7 @@
 #include <string>
 #include <thread>
 
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 #include "target/run_scoring.hpp"
 
 namespace slamtune::python {
@@ -39,23 +39,23 @@ class AskTellWorker {
   pybind11::object claim();
   // Finishes a claimed run; each returns the metrics stored. InputError when the run is not
   // held by this worker (told twice, or taken back because the process was silent).
-  pybind11::object tell_trajectory(study::RunId run, pybind11::handle stamps,
+  pybind11::object tell_trajectory(storage::RunId run, pybind11::handle stamps,
                                    pybind11::handle positions, pybind11::handle orientations);
-  pybind11::object tell_value(study::RunId run, double value);
-  void tell_failure(study::RunId run, const std::string& cause);
+  pybind11::object tell_value(storage::RunId run, double value);
+  void tell_failure(storage::RunId run, const std::string& cause);
   // Stops the heartbeat and says the worker has stopped (its unfinished claims are re-queued).
   void close();
 
  private:
-  void finish(study::RunId run, study::RunResultRecord record);
-  double seconds_since_claim(study::RunId run);
+  void finish(storage::RunId run, storage::RunResultRecord record);
+  double seconds_since_claim(storage::RunId run);
 
-  std::unique_ptr<study::Storage> storage_;
-  study::StudyInfo study_;
-  study::WorkerId worker_ = 0;
+  std::unique_ptr<storage::Storage> storage_;
+  storage::StudyInfo study_;
+  storage::WorkerId worker_ = 0;
   target::ScoreOptions score_;
   target::GroundTruthCache truths_;
-  std::map<study::RunId, std::chrono::steady_clock::time_point> claimed_at_;
+  std::map<storage::RunId, std::chrono::steady_clock::time_point> claimed_at_;
   // The heartbeat covers the time the user's code takes between ask and tell (a learned SLAM
   // may take minutes): without it the driver would take the run back after its stale limit.
   std::mutex mutex_;

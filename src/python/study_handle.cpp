@@ -7,9 +7,10 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "analysis/importance.hpp"
 #include "core/input_error.hpp"
-#include "method/importance.hpp"
 #include "method/recommendation.hpp"
+#include "method/step_importance.hpp"
 #include "method/study_commands.hpp"
 #include "method/study_results.hpp"
 #include "method/train_trial_reader.hpp"
@@ -27,7 +28,7 @@ bool is_storage_url(const std::string& text) {
          text.starts_with("postgres://");
 }
 
-std::string study_names(study::Storage& storage) {
+std::string study_names(storage::Storage& storage) {
   std::string names;
   for (const auto& info : storage.list_studies())
     names += (names.empty() ? "'" : ", '") + info.name + "'";
@@ -64,20 +65,20 @@ std::vector<std::size_t> order_by(const std::vector<std::int64_t>& keys) {
 
 std::shared_ptr<StudyHandle> StudyHandle::open(const std::string& target,
                                                const std::optional<std::string>& name,
-                                               const std::optional<std::string>& storage) {
+                                               const std::optional<std::string>& storage_override) {
   auto handle = std::make_shared<StudyHandle>();
   py::gil_scoped_release release;
   std::string wanted;
   if (is_storage_url(target)) {
-    if (storage)
+    if (storage_override)
       throw InputError("storage", 0,
                        fmt::format("'{}' is a storage already; give storage= with a study file "
                                    "only",
                                    target));
     handle->url_ = target;
   } else {
-    method::StudyFile file = method::load_study_file(target);
-    handle->url_ = storage ? *storage : file.storage;
+    studyfile::StudyFile file = studyfile::load_study_file(target);
+    handle->url_ = storage_override ? *storage_override : file.storage;
     if (name && *name != file.name)
       throw InputError(target, 1,
                        fmt::format("the study file names study '{}', not '{}'; leave name= out",
@@ -85,7 +86,7 @@ std::shared_ptr<StudyHandle> StudyHandle::open(const std::string& target,
     wanted = file.name;
     handle->file_ = std::move(file);
   }
-  handle->storage_ = study::open_storage_read_only(handle->url_);
+  handle->storage_ = storage::open_storage_read_only(handle->url_);
   if (name) wanted = *name;
   if (wanted.empty()) {
     const auto studies = handle->storage_->list_studies();
@@ -107,7 +108,7 @@ std::shared_ptr<StudyHandle> StudyHandle::open(const std::string& target,
     if (file != info->attributes.end() && file->is_string()) {
       const std::string path = file->get<std::string>();
       if (std::filesystem::exists(path)) {
-        handle->file_ = method::load_study_file(path);
+        handle->file_ = studyfile::load_study_file(path);
       } else {
         handle->no_file_reason_ = fmt::format("its study file {} is not there any more", path);
       }
@@ -127,7 +128,7 @@ std::optional<std::string> StudyHandle::study_file() const {
   return std::filesystem::absolute(file_->path).string();
 }
 
-const method::StudyFile& StudyHandle::require_study_file(const std::string& what) const {
+const studyfile::StudyFile& StudyHandle::require_study_file(const std::string& what) const {
   if (!file_)
     throw InputError(info_.name, 0,
                      fmt::format("{} needs the study's file, but {}; open it with "
@@ -143,13 +144,13 @@ py::dict StudyHandle::trials_columns() {
     py::gil_scoped_release release;
     method::TrainTrialReader reader;
     for (const auto& summary : storage_->step_summaries(info_.id)) {
-      storage_->visit_stored_trials(info_.id, summary.step, [&](const study::StoredTrial& row) {
+      storage_->visit_stored_trials(info_.id, summary.step, [&](const storage::StoredTrial& row) {
         method::ReadTrainTrial read = reader.read(row);
         const std::size_t r = table.add_row();
         numbers.push_back(row.number);
         table.set("number", r, row.number);
         table.set("step", r, summary.step);
-        table.set("state", r, std::string(study::to_string(row.state)));
+        table.set("state", r, std::string(storage::to_string(row.state)));
         table.set("value", r, row.objective ? Cell(*row.objective) : Cell());
         // The state and value first, as Optuna's columns: then the parameters.
         for (const auto& [parameter, value] : read.view.config)
@@ -190,12 +191,12 @@ py::dict StudyHandle::runs_columns() {
       std::int64_t number;
       std::string step;
     };
-    std::unordered_map<study::TrialId, TrialOf> trials;
+    std::unordered_map<storage::TrialId, TrialOf> trials;
     for (const auto& summary : storage_->step_summaries(info_.id))
-      storage_->visit_stored_trials(info_.id, summary.step, [&](const study::StoredTrial& row) {
+      storage_->visit_stored_trials(info_.id, summary.step, [&](const storage::StoredTrial& row) {
         trials.emplace(row.id, TrialOf{row.number, summary.step});
       });
-    storage_->visit_runs(info_.id, {}, [&](study::RunRecord&& run) {
+    storage_->visit_runs(info_.id, {}, [&](storage::RunRecord&& run) {
       const std::size_t r = table.add_row();
       ids.push_back(run.id);
       table.set("run", r, run.id);
@@ -208,13 +209,13 @@ py::dict StudyHandle::runs_columns() {
       table.set("seed", r, run.spec.seed);
       table.set("fidelity", r, run.spec.fidelity);
       table.set("repeat", r, run.spec.repeat);
-      table.set("state", r, std::string(study::to_string(run.state)));
+      table.set("state", r, std::string(storage::to_string(run.state)));
       table.set("attempts", r, run.attempts);
       table.set("datetime_queued", r, seconds_or_missing(run.queued_at));
       table.set("datetime_start", r, seconds_or_missing(run.started_at));
       table.set("datetime_complete", r, seconds_or_missing(run.finished_at));
       if (!run.result) return;
-      const study::RunResultRecord& result = *run.result;
+      const storage::RunResultRecord& result = *run.result;
       table.set("outcome", r, std::string(target::to_string(result.outcome)));
       table.set("cause", r, result.cause.empty() ? Cell() : Cell(result.cause));
       table.set("ate_rmse", r, result.ate_rmse() ? Cell(*result.ate_rmse()) : Cell());
@@ -232,7 +233,7 @@ py::dict StudyHandle::runs_columns() {
 }
 
 py::list StudyHandle::steps() {
-  std::vector<study::StepSummary> summaries;
+  std::vector<storage::StepSummary> summaries;
   {
     py::gil_scoped_release release;
     summaries = storage_->step_summaries(info_.id);
@@ -255,7 +256,7 @@ py::list StudyHandle::steps() {
 }
 
 py::object StudyHandle::recommendation() {
-  const method::StudyFile& file = require_study_file("recommendation()");
+  const studyfile::StudyFile& file = require_study_file("recommendation()");
   nlohmann::ordered_json json;
   {
     py::gil_scoped_release release;
@@ -266,15 +267,15 @@ py::object StudyHandle::recommendation() {
 }
 
 py::object StudyHandle::importance(const std::string& step) {
-  const method::StudyFile& file = require_study_file("importance()");
+  const studyfile::StudyFile& file = require_study_file("importance()");
   nlohmann::ordered_json json;
   {
     py::gil_scoped_release release;
     const auto results = method::load_study_results(file, url_);
     const auto importance = method::study_importance(file, results, step);
-    json = method::to_json(importance);
-    json["against_spearman"] = method::importance_verdicts(
-        importance, results.sensitivity ? &*results.sensitivity : nullptr);
+    json = analysis::to_json(importance);
+    json["against_spearman"] =
+        analysis::importance_verdicts(importance, method::sensitivity_influences(results));
   }
   return to_python(json);
 }

@@ -9,8 +9,8 @@
 #include <optional>
 #include <string>
 
-#include "method/study_file.hpp"
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
+#include "studyfile/study_file.hpp"
 
 namespace slamtune::python {
 
@@ -21,7 +21,7 @@ class StudyHandle {
   // file's storage: as --storage does.
   static std::shared_ptr<StudyHandle> open(const std::string& target,
                                            const std::optional<std::string>& name,
-                                           const std::optional<std::string>& storage);
+                                           const std::optional<std::string>& storage_override);
 
   const std::string& name() const { return info_.name; }
   std::string storage_url() const { return url_; }
@@ -40,12 +40,12 @@ class StudyHandle {
   pybind11::object importance(const std::string& step);
 
  private:
-  const method::StudyFile& require_study_file(const std::string& what) const;
+  const studyfile::StudyFile& require_study_file(const std::string& what) const;
 
   std::string url_;
-  std::unique_ptr<study::Storage> storage_;
-  study::StudyInfo info_;
-  std::optional<method::StudyFile> file_;
+  std::unique_ptr<storage::Storage> storage_;
+  storage::StudyInfo info_;
+  std::optional<studyfile::StudyFile> file_;
   std::string no_file_reason_;
 };
 
