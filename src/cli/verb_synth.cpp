@@ -1,5 +1,6 @@
 // slamtune synth: renders a synthetic rectified stereo sequence of a street with exact ground
-// truth, in the KITTI odometry layout (see docs/usage/synth.md).
+// truth, in the KITTI odometry layout or, distorted and unrectified, in EuRoC's ASL layout (see
+// docs/usage/synth.md).
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -17,6 +18,8 @@ namespace {
 struct SynthArguments {
   std::string out;
   std::string trajectory = "curves";
+  std::string layout = "kitti";
+  std::string camera_model = "radtan";
   std::string textures;
   bool quiet = false;
   slamtune::synth::SynthOptions options;
@@ -32,8 +35,19 @@ const slamtune::cli::VerbRegistrar reg{
           "Render a synthetic stereo sequence of a street with exact ground truth (KITTI layout: "
           "image_0/, image_1/, times.txt, calib.txt, poses.txt, synth.yaml)");
       sub->add_option("--out", args->out, "output folder (created if missing)")->required();
-      sub->add_option("--preset", o.preset, "camera: kitti (1241x376) or small (640x192)")
+      auto* preset = sub->add_option("--preset", o.preset,
+                                     "camera: kitti (1241x376) or small (640x192); with --layout "
+                                     "euroc: euroc (752x480, the default) or small (376x240)")
+                         ->capture_default_str();
+      sub->add_option("--layout", args->layout,
+                      "kitti (rectified, 10 Hz) or euroc (ASL folder mav0/: distorted images at "
+                      "20 Hz, body-frame ground truth at 200 Hz)")
           ->capture_default_str();
+      auto* camera_model =
+          sub->add_option("--camera-model", args->camera_model,
+                          "with --layout euroc: the lens, pinhole, radtan (EuRoC) or equidistant "
+                          "(TUM-VI)")
+              ->capture_default_str();
       sub->add_option("--frames", o.frames, "number of stereo pairs (10 Hz, ~1 m apart)")
           ->capture_default_str();
       sub->add_option("--trajectory", args->trajectory, "straight, curves or loop (closes)")
@@ -70,8 +84,17 @@ const slamtune::cli::VerbRegistrar reg{
       sub->add_option("--threads", o.threads, "rendering threads (output does not depend on it)")
           ->capture_default_str();
       sub->add_flag("--quiet", args->quiet, "no progress line");
-      sub->callback([args, &exit_code, light, per_level, read_noise, gain] {
+      sub->callback([args, &exit_code, light, per_level, read_noise, gain, preset, camera_model] {
         auto options = args->options;
+        options.layout = slamtune::synth::synth_layout_from_string(args->layout);
+        if (options.layout == slamtune::synth::SynthLayout::euroc) {
+          if (preset->count() == 0) options.preset = "euroc";
+          options.camera_model = slamtune::synth::camera_model_from_string(args->camera_model);
+        } else if (camera_model->count() > 0) {
+          throw slamtune::InputError("--camera-model", 0,
+                                     "the kitti layout is rectified pinhole: give --layout euroc "
+                                     "for a distorting lens");
+        }
         if (light->count() > 0) {
           options.photon_transfer = args->photon_transfer;
         } else {

@@ -4,6 +4,7 @@
 
 #include "core/input_error.hpp"
 #include "dataset/image_file.hpp"
+#include "dataset/stereo_rectification.hpp"
 
 namespace slamtune::dataset {
 
@@ -24,6 +25,7 @@ StereoImages load_stereo_images(const StereoSequence& sequence, std::size_t i) {
         fmt::format("frame {} is outside the {} frames in use", i, sequence.frame_count()));
   StereoImages images{load_gray_image(sequence.left_images[i]),
                       load_gray_image(sequence.right_images[i])};
+  // Raw ASL images are checked against their sensor's resolution (equal to the rectified one).
   const auto& calib = sequence.calibration;
   for (const auto* which : {&sequence.left_images[i], &sequence.right_images[i]}) {
     const cv::Mat& image = which == &sequence.left_images[i] ? images.left : images.right;
@@ -31,6 +33,11 @@ StereoImages load_stereo_images(const StereoSequence& sequence, std::size_t i) {
       throw InputError(which->string(), 0,
                        fmt::format("image is {}x{}, the sequence's first image is {}x{}",
                                    image.cols, image.rows, calib.width, calib.height));
+  }
+  if (sequence.rectifier) {
+    StereoImages rectified;
+    sequence.rectifier->rectify(images.left, images.right, rectified.left, rectified.right);
+    return rectified;
   }
   return images;
 }

@@ -11,6 +11,7 @@
 
 #include "core/input_error.hpp"
 #include "core/parse_number.hpp"
+#include "dataset/asl_sequence.hpp"
 
 namespace slamtune::dataset {
 namespace fs = std::filesystem;
@@ -163,7 +164,15 @@ std::optional<fs::path> find_ground_truth(const fs::path& folder) {
 }  // namespace
 
 std::string to_string(SequenceLayout layout) {
-  return layout == SequenceLayout::kitti_raw ? "kitti-raw" : "kitti-odometry";
+  switch (layout) {
+    case SequenceLayout::kitti_raw:
+      return "kitti-raw";
+    case SequenceLayout::asl:
+      return "asl";
+    case SequenceLayout::kitti_odometry:
+      break;
+  }
+  return "kitti-odometry";
 }
 
 std::pair<int, int> png_size(const fs::path& file) {
@@ -183,9 +192,11 @@ std::pair<int, int> png_size(const fs::path& file) {
   return {be32(16), be32(20)};
 }
 
-StereoSequence open_stereo_sequence(const fs::path& folder, const FrameRangeSpec& range) {
+StereoSequence open_stereo_sequence(const fs::path& folder, const FrameRangeSpec& range,
+                                    const SequenceOptions& options) {
   if (!fs::is_directory(folder))
     throw InputError(folder.string(), 0, "the sequence folder does not exist");
+  if (is_asl_folder(folder)) return open_asl_sequence(folder, range, options);
   StereoSequence seq;
   seq.path = folder;
   fs::path left_dir, right_dir, times_file;
@@ -204,9 +215,11 @@ StereoSequence open_stereo_sequence(const fs::path& folder, const FrameRangeSpec
     times_file = folder / "image_00" / "timestamps.txt";
     digits = 10;
   } else {
-    throw InputError(folder.string(), 0,
-                     "not a stereo sequence: expected image_0/ + image_1/ (KITTI odometry) or "
-                     "image_00/data/ + image_01/data/ (KITTI raw)");
+    throw InputError(
+        folder.string(), 0,
+        "not a stereo sequence: expected image_0/ + image_1/ (KITTI odometry) or "
+        "image_00/data/ + image_01/data/ (KITTI raw) or mav0/cam0/ + mav0/cam1/ (ASL: EuRoC, "
+        "TUM-VI)");
   }
   if (!fs::is_directory(right_dir))
     throw InputError(right_dir.string(), 0, "the right-image folder does not exist");

@@ -7,6 +7,7 @@
 
 #include "core/input_error.hpp"
 #include "dataset/image_file.hpp"
+#include "synth/euroc_sequence.hpp"
 #include "synth/kitti_files.hpp"
 #include "synth/photo_textures.hpp"
 #include "synth/ray_caster.hpp"
@@ -91,8 +92,10 @@ std::string options_yaml(const SynthOptions& options, const StereoRig& rig) {
 
 SequenceSummary generate_sequence(const SynthOptions& options, const std::filesystem::path& out_dir,
                                   const ProgressCallback& progress) {
-  const auto start = Clock::now();
   validate(options);
+  if (options.layout == SynthLayout::euroc)
+    return generate_euroc_sequence(options, out_dir, progress);
+  const auto start = Clock::now();
   const StereoRig rig = rig_from_preset(options.preset);
   make_folder(out_dir);
   make_folder(out_dir / "image_0");

@@ -4,6 +4,7 @@
 //   image_0/000000.png ...  left camera, 8-bit grey
 //   image_1/000000.png ...  right camera
 //   times.txt  calib.txt  poses.txt (left camera, first pose identity)  synth.yaml (the options)
+// With options.layout == euroc it writes the EuRoC MAV ASL layout instead (euroc_sequence.hpp).
 // Other layers' tests call it to make a small sequence in a temporary folder.
 
 #include <filesystem>

@@ -26,16 +26,43 @@ std::string to_string(TrajectoryKind kind) {
   return "curves";
 }
 
+SynthLayout synth_layout_from_string(const std::string& name) {
+  if (name == "kitti") return SynthLayout::kitti;
+  if (name == "euroc") return SynthLayout::euroc;
+  throw InputError("--layout", 0, "unknown layout '" + name + "': use kitti or euroc");
+}
+
+std::string to_string(SynthLayout layout) {
+  return layout == SynthLayout::euroc ? "euroc" : "kitti";
+}
+
+dataset::DistortionModel camera_model_from_string(const std::string& name) {
+  if (name == "pinhole") return dataset::DistortionModel::none;
+  if (name == "radtan") return dataset::DistortionModel::radial_tangential;
+  if (name == "equidistant") return dataset::DistortionModel::equidistant;
+  throw InputError("--camera-model", 0,
+                   "unknown camera model '" + name + "': use pinhole, radtan or equidistant");
+}
+
 void validate(const SynthOptions& options) {
-  if (options.preset != "kitti" && options.preset != "small")
+  if (options.layout == SynthLayout::euroc) {
+    if (options.preset != "euroc" && options.preset != "small")
+      throw InputError("--preset", 0,
+                       "unknown preset '" + options.preset +
+                           "' for the euroc layout: use euroc (752x480) or small (376x240)");
+  } else if (options.preset != "kitti" && options.preset != "small") {
     throw InputError("--preset", 0, "unknown preset '" + options.preset + "': use kitti or small");
+  }
   if (options.frames < 1 || options.frames > 1000000)
     throw InputError(
         "--frames", 0,
         "must be between 1 and 1000000 stereo pairs, got " + std::to_string(options.frames));
-  if (options.trajectory == TrajectoryKind::loop && options.frames < 60)
+  // 60 m of street: 60 frames at 10 Hz (kitti), 119 at 20 Hz (euroc).
+  const int loop_frames = options.layout == SynthLayout::euroc ? 119 : 60;
+  if (options.trajectory == TrajectoryKind::loop && options.frames < loop_frames)
     throw InputError("--frames", 0,
-                     "a loop needs at least 60 frames (60 m of street) to close, got " +
+                     "a loop needs at least " + std::to_string(loop_frames) +
+                         " frames (60 m of street) to close, got " +
                          std::to_string(options.frames));
   if (!std::isfinite(options.noise_sigma) || options.noise_sigma < 0.0 ||
       options.noise_sigma > 50.0)

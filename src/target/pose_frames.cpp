@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/input_error.hpp"
+#include "traj/association.hpp"
 
 namespace slamtune::target {
 
@@ -73,6 +74,40 @@ traj::Trajectory ground_truth_of_frames(const traj::Trajectory& truth, const Seq
   traj::Trajectory reference = truth.select(indices);
   reference.stamps.clear();
   return reference;
+}
+
+PosePairs pair_with_ground_truth(const traj::Trajectory& truth, const SequenceRef& sequence,
+                                 const traj::Trajectory& estimate,
+                                 const std::vector<std::size_t>& frame_of) {
+  PosePairs pairs;
+  if (!sequence.ground_truth_stamped) {
+    pairs.reference = ground_truth_of_frames(truth, sequence, frame_of);
+    pairs.estimate = estimate;
+    pairs.estimate.stamps.clear();  // pairs are by frame already
+    return pairs;
+  }
+  const std::string source =
+      sequence.ground_truth ? sequence.ground_truth->string() : sequence.name;
+  if (!truth.has_stamps())
+    throw InputError(source, 0, "the ground truth of an ASL sequence must carry stamps");
+  // The estimate stamped with its frames' times: whatever the target wrote, the frame decides.
+  traj::Trajectory stamped;
+  stamped.reserve(estimate.size(), true);
+  for (std::size_t k = 0; k < estimate.size(); ++k) {
+    const std::size_t frame = frame_of[k];
+    if (frame >= sequence.times.size())
+      throw InputError(source, 0, "the sequence has no time for frame " + std::to_string(frame));
+    stamped.push_back(sequence.times[frame], estimate.positions[k], estimate.orientations[k]);
+  }
+  traj::AssociationOptions options = sequence.ground_truth_association;
+  options.method = traj::AssociationMethod::evo;
+  options.force_index = false;
+  const auto association = traj::associate(truth, stamped, options);
+  pairs.reference = traj::associated_reference(truth, association);
+  pairs.estimate = traj::associated_estimate(stamped, association);
+  pairs.reference.stamps.clear();
+  pairs.estimate.stamps.clear();
+  return pairs;
 }
 
 }  // namespace slamtune::target

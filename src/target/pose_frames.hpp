@@ -35,4 +35,18 @@ std::variant<std::vector<std::size_t>, std::string> frames_of_poses(
 traj::Trajectory ground_truth_of_frames(const traj::Trajectory& truth, const SequenceRef& sequence,
                                         const std::vector<std::size_t>& frame_of);
 
+// The estimate's poses and the ground truth's, pair by pair, for an APE. KITTI-style ground
+// truth (a pose per file index): ground_truth_of_frames. Stamped ground truth (ASL): the
+// frames' times (sequence.times of frame_of) are associated with the truth's stamps by
+// sequence.ground_truth_association (evo's rule by default: nearest stamp within 0.01 s); frames
+// without a ground-truth pose that close are left out, as evo leaves them out. Throws
+// InputError when no frame has one (a problem of the sequence, not of the run).
+struct PosePairs {
+  traj::Trajectory reference;
+  traj::Trajectory estimate;
+};
+PosePairs pair_with_ground_truth(const traj::Trajectory& truth, const SequenceRef& sequence,
+                                 const traj::Trajectory& estimate,
+                                 const std::vector<std::size_t>& frame_of);
+
 }  // namespace slamtune::target

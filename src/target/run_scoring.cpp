@@ -10,12 +10,11 @@
 
 namespace slamtune::target {
 
-std::shared_ptr<const traj::Trajectory> GroundTruthCache::get(const std::filesystem::path& file) {
+std::shared_ptr<const traj::Trajectory> GroundTruthCache::get(const std::filesystem::path& file,
+                                                              traj::TrajectoryFormat format) {
   std::lock_guard lock(mutex_);
   auto& entry = cache_[file];
-  if (!entry)
-    entry = std::make_shared<const traj::Trajectory>(
-        traj::read_trajectory(file, traj::TrajectoryFormat::kitti));
+  if (!entry) entry = std::make_shared<const traj::Trajectory>(traj::read_trajectory(file, format));
   return entry;
 }
 
@@ -31,10 +30,11 @@ void score_run(RunResult& result, const SequenceRef& sequence, GroundTruthCache&
   result.metrics["trajectory_digest"] = traj::trajectory_digest(*result.trajectory);
   if (!sequence.ground_truth) return;
 
-  const auto truth = truths.get(*sequence.ground_truth);
-  const traj::Trajectory reference = ground_truth_of_frames(*truth, sequence, result.frame_of);
-  traj::Trajectory estimate = *result.trajectory;
-  estimate.stamps.clear();  // pairs are by frame already
+  const auto truth = truths.get(*sequence.ground_truth, sequence.ground_truth_stamped
+                                                            ? traj::TrajectoryFormat::euroc
+                                                            : traj::TrajectoryFormat::kitti);
+  const auto [reference, estimate] =
+      pair_with_ground_truth(*truth, sequence, *result.trajectory, result.frame_of);
 
   traj::ApeOptions ape;
   ape.alignment = options.alignment;

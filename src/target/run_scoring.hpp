@@ -11,6 +11,7 @@
 #include "target/run_types.hpp"
 #include "traj/alignment.hpp"
 #include "traj/trajectory.hpp"
+#include "traj/trajectory_io.hpp"
 
 namespace slamtune::target {
 
@@ -21,7 +22,9 @@ struct ScoreOptions {
 // Ground-truth files read once and shared by every run (and thread) of a process.
 class GroundTruthCache {
  public:
-  std::shared_ptr<const traj::Trajectory> get(const std::filesystem::path& file);
+  // KITTI poses for a pose-per-frame ground truth, EuRoC CSV for a stamped one (ASL).
+  std::shared_ptr<const traj::Trajectory> get(const std::filesystem::path& file,
+                                              traj::TrajectoryFormat format);
 
  private:
   std::mutex mutex_;

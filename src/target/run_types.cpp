@@ -14,6 +14,8 @@ SequenceRef sequence_ref(const dataset::StereoSequence& sequence, std::string na
   ref.end_frame = sequence.range.end;
   ref.times = sequence.times;
   ref.ground_truth = sequence.ground_truth;
+  ref.ground_truth_stamped = sequence.ground_truth_stamped;
+  ref.body_from_camera = sequence.body_from_camera;
   return ref;
 }
 

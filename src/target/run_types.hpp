@@ -2,6 +2,7 @@
 // The values a target run takes and gives: which part of which sequence, with what seed, and
 // what came out of it (outcome, cause, process figures, the estimated trajectory, metrics).
 
+#include <Eigen/Geometry>
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include "target/outcome.hpp"
 #include "target/process.hpp"
+#include "traj/association.hpp"
 #include "traj/trajectory.hpp"
 
 namespace slamtune::dataset {
@@ -29,6 +31,13 @@ struct SequenceRef {
   std::size_t end_frame = 0;
   std::vector<double> times;                          // per used frame, seconds (may be empty)
   std::optional<std::filesystem::path> ground_truth;  // KITTI poses, one line per file index
+  // ASL sequences: the ground truth is a stamped body-frame trajectory (EuRoC CSV, ~200 Hz),
+  // paired with the frames' times by evo's rule (offset and maximum difference below), and
+  // estimates are body-frame poses; a target whose program writes camera poses moves them by
+  // body_from_camera (the rectified left camera in the body frame) when it reads them.
+  bool ground_truth_stamped = false;
+  traj::AssociationOptions ground_truth_association;
+  std::optional<Eigen::Isometry3d> body_from_camera;
 
   std::size_t frame_count() const { return end_frame - first_frame; }
   bool is_whole() const { return first_frame == 0 && end_frame == total_frames; }

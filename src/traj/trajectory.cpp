@@ -86,6 +86,17 @@ void transform_in_place(Trajectory& trajectory, const Eigen::Isometry3d& transfo
   for (auto& m : trajectory.file_rotations) m = rotation * m;
 }
 
+void camera_to_body_frame_in_place(Trajectory& trajectory,
+                                   const Eigen::Isometry3d& body_from_camera) {
+  const Eigen::Isometry3d camera_from_body = body_from_camera.inverse();
+  trajectory.file_rotations.clear();
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    const Eigen::Isometry3d pose = body_from_camera * trajectory.pose(i) * camera_from_body;
+    trajectory.positions[i] = pose.translation();
+    trajectory.orientations[i] = Eigen::Quaterniond(pose.linear()).normalized();
+  }
+}
+
 void scale_positions_in_place(Trajectory& trajectory, double scale) {
   for (auto& p : trajectory.positions) p *= scale;
 }

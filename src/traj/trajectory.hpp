@@ -55,6 +55,13 @@ struct Trajectory {
 // Applies `transform` on the left of every pose: T * P_i (moves the trajectory rigidly); file
 // rotations, when kept, become R_T * M_i.
 void transform_in_place(Trajectory& trajectory, const Eigen::Isometry3d& transform);
+// Re-expresses poses of one rigidly mounted frame (a camera) as poses of another (the body),
+// given the camera's pose in the body frame T_BC: each pose P_i becomes T_BC * P_i * T_BC^-1.
+// A camera trajectory starting at identity becomes the body's, starting at identity: the lever
+// arm between them is then no error of the estimate. Requires orientations; file rotations are
+// dropped.
+void camera_to_body_frame_in_place(Trajectory& trajectory,
+                                   const Eigen::Isometry3d& body_from_camera);
 // Multiplies every position by `scale` (about the origin); orientations are unchanged.
 void scale_positions_in_place(Trajectory& trajectory, double scale);
 

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 #include "core/input_error.hpp"
 #include "core/parse_number.hpp"
@@ -632,6 +633,27 @@ void write_tum(const Trajectory& trajectory, const std::filesystem::path& file) 
     const Eigen::Quaterniond& q = trajectory.orientations[i];
     fmt::format_to(std::back_inserter(b), "{} {} {} {} {} {} {} {}\n", stamp, t.x(), t.y(), t.z(),
                    q.x(), q.y(), q.z(), q.w());
+  });
+}
+
+std::string nanoseconds_as_seconds(std::int64_t stamp_ns) {
+  const bool negative = stamp_ns < 0;
+  const auto magnitude = negative ? 0ULL - static_cast<unsigned long long>(stamp_ns)
+                                  : static_cast<unsigned long long>(stamp_ns);
+  return fmt::format("{}{}.{:09d}", negative ? "-" : "", magnitude / 1000000000ULL,
+                     magnitude % 1000000000ULL);
+}
+
+void write_tum_nanoseconds(const Trajectory& trajectory, const std::vector<std::int64_t>& stamps_ns,
+                           const std::filesystem::path& file) {
+  if (stamps_ns.size() != trajectory.size())
+    throw std::invalid_argument("write_tum_nanoseconds: one stamp per pose");
+  write_lines(file, trajectory.size(), [&](fmt::memory_buffer& b, std::size_t i) {
+    const Eigen::Vector3d& t = trajectory.positions[i];
+    const Eigen::Quaterniond& q = trajectory.orientations[i];
+    fmt::format_to(std::back_inserter(b), "{} {} {} {} {} {} {} {}\n",
+                   nanoseconds_as_seconds(stamps_ns[i]), t.x(), t.y(), t.z(), q.x(), q.y(), q.z(),
+                   q.w());
   });
 }
 

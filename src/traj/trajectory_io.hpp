@@ -11,11 +11,13 @@
 // quaternions normalised on load. Numbers are parsed with std::from_chars; the file is read in
 // large blocks, never with an iostream per number.
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "traj/trajectory.hpp"
 
@@ -65,6 +67,12 @@ Trajectory read_trajectory(const std::filesystem::path& file,
 void write_kitti(const Trajectory& trajectory, const std::filesystem::path& file);
 // TUM: `t x y z qx qy qz qw`; a stamp-less trajectory is written with stamps 0, 1, 2, ...
 void write_tum(const Trajectory& trajectory, const std::filesystem::path& file);
+// TUM with the stamps given in integer nanoseconds, written as exact decimal seconds
+// ("1403636579.763555584"): a double holds a 2014 stamp only to ~0.2 us. One stamp per pose.
+void write_tum_nanoseconds(const Trajectory& trajectory, const std::vector<std::int64_t>& stamps_ns,
+                           const std::filesystem::path& file);
+// "1403636579.763555584": the exact decimal seconds of a nanosecond stamp.
+std::string nanoseconds_as_seconds(std::int64_t stamp_ns);
 // One stamp per line (the KITTI times file).
 void write_times(const Trajectory& trajectory, const std::filesystem::path& file);
 

@@ -1,6 +1,9 @@
 // stvo: the embedded stereo visual SLAM of slamtune, run by the tuner as a black box.
 //   stvo --sequence DIR [--frames A:B] [--params F.yaml] [--set k=v]... [--seed N] [--threads N]
-//        --output TRAJ [--format kitti|tum] [--stats STATS.json]
+//        [--rectify-alpha A] --output TRAJ [--format kitti|tum] [--stats STATS.json]
+// An ASL sequence (EuRoC, TUM-VI: a folder with mav0/) is rectified on the fly and its
+// trajectory written in the body (IMU) frame, like its ground truth; TUM stamps are then the
+// data.csv nanoseconds as exact decimal seconds.
 //   stvo --print-params [--json]
 // Exit codes: 0 ok; 2 bad input or parameters; 3 tracking lost beyond recovery (the partial
 // trajectory is still written).
@@ -35,10 +38,17 @@ int run(int argc, char** argv) {
   std::vector<std::string> assignments;
   std::uint64_t seed = 0;
   int threads = 1;
+  slamtune::dataset::SequenceOptions sequence_options;
   bool print_params = false, json = false, quiet = false;
-  app.add_option("--sequence", sequence_dir,
-                 "stereo sequence folder (KITTI odometry or raw layout)");
+  app.add_option(
+      "--sequence", sequence_dir,
+      "stereo sequence folder (KITTI odometry or raw layout, or ASL: a folder with mav0/)");
   app.add_option("--frames", frames, "frames A:B (A..B-1), A: or :B");
+  app.add_option("--rectify-alpha", sequence_options.rectify_alpha,
+                 "ASL sequences: how much of the distorted images rectification keeps, 0 (only "
+                 "pixels both cameras see) to 1 (every pixel)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   app.add_option("--params", params_file, "flat YAML file 'key: value' of parameter overrides")
       ->check(CLI::ExistingFile);
   app.add_option("--set", assignments, "parameter override key=value (repeatable, after --params)");
@@ -76,19 +86,36 @@ int run(int argc, char** argv) {
   slamtune::vo::validate_settings(settings);
 
   const auto sequence = slamtune::dataset::open_stereo_sequence(
-      sequence_dir, slamtune::dataset::parse_frame_range(frames, "--frames"));
-  const auto run = slamtune::vo::run_sequence(sequence, settings, seed, threads);
+      sequence_dir, slamtune::dataset::parse_frame_range(frames, "--frames"), sequence_options);
+  if (!quiet && (!sequence.left_only_stamps.empty() || !sequence.right_only_stamps.empty()))
+    std::cerr << fmt::format(
+        "stvo: warning: {} left and {} right images have no partner of the same stamp and are "
+        "left out (first: {})\n",
+        sequence.left_only_stamps.size(), sequence.right_only_stamps.size(),
+        sequence.left_only_stamps.empty() ? sequence.right_only_stamps.front()
+                                          : sequence.left_only_stamps.front());
+  auto run = slamtune::vo::run_sequence(sequence, settings, seed, threads);
+  if (sequence.body_from_camera)
+    slamtune::traj::camera_to_body_frame_in_place(run.trajectory, *sequence.body_from_camera);
 
-  if (format == "tum")
+  if (format == "tum" && !sequence.stamps_ns.empty()) {
+    const std::vector<std::int64_t> stamps(
+        sequence.stamps_ns.begin(),
+        sequence.stamps_ns.begin() + static_cast<std::ptrdiff_t>(run.trajectory.size()));
+    slamtune::traj::write_tum_nanoseconds(run.trajectory, stamps, output);
+  } else if (format == "tum") {
     slamtune::traj::write_tum(run.trajectory, output);
-  else
+  } else {
     slamtune::traj::write_kitti(run.trajectory, output);
+  }
 
   const auto& stats = run.stats;
   if (!stats_file.empty()) {
     auto j = slamtune::vo::to_json(stats);
     j["sequence"] = sequence.path.string();
     j["frame_range"] = slamtune::dataset::to_string(sequence.range);
+    j["layout"] = slamtune::dataset::to_string(sequence.layout);
+    if (sequence.body_from_camera) j["pose_frame"] = "body";
     j["seed"] = seed;
     j["threads"] = threads;
     j["peak_rss_mb"] = peak_rss_mb();
