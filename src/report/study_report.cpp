@@ -54,6 +54,18 @@ Figure draw_figure(const FigureFiles& files, const std::string& name, const std:
   return {caption, read_text(files.dir / (name + ".svg")), {}};
 }
 
+namespace {
+
+// The poses of a stamped ground truth from time `first` to `last` (seconds).
+traj::Trajectory truth_between(const traj::Trajectory& truth, double first, double last) {
+  const auto begin = std::lower_bound(truth.stamps.begin(), truth.stamps.end(), first);
+  const auto end = std::upper_bound(truth.stamps.begin(), truth.stamps.end(), last);
+  return truth.slice(static_cast<std::size_t>(begin - truth.stamps.begin()),
+                     static_cast<std::size_t>(end - begin));
+}
+
+}  // namespace
+
 // Each run's estimate against the ground truth of the frames it tracked, paired the way the
 // run's ATE was (target::frames_of_poses: by stamp, or the first frames for KITTI output), then
 // SE(3)-aligned; everything re-anchored at the range's first ground-truth pose.
@@ -68,8 +80,12 @@ std::variant<Figure, std::string> top_view_figure(const studyfile::StudyFile& fi
     const auto whole = dataset::open_stereo_sequence(entry->path);
     if (!whole.ground_truth)
       return fmt::format("sequence {} ({}) has no ground truth", sequence, entry->path.string());
-    const auto gt_all = traj::read_trajectory(*whole.ground_truth, traj::TrajectoryFormat::kitti,
-                                              {}, [](const std::string&) {});
+    // KITTI: a pose per frame; ASL: a stamped body-frame trajectory (EuRoC CSV, ~200 Hz).
+    const bool stamped = whole.ground_truth_stamped;
+    const auto gt_all = traj::read_trajectory(
+        *whole.ground_truth,
+        stamped ? traj::TrajectoryFormat::euroc : traj::TrajectoryFormat::kitti, {},
+        [](const std::string&) {});
     std::vector<TopViewSeries> series;
     traj::Trajectory truth;
     // Runs mostly share a frame range: open the sequence once per range.
@@ -85,7 +101,7 @@ std::variant<Figure, std::string> top_view_figure(const studyfile::StudyFile& fi
       }
       const auto first = static_cast<std::size_t>(run->first_frame);
       const auto end = static_cast<std::size_t>(run->end_frame);
-      if (end <= first || end > gt_all.size()) {
+      if (end <= first || (!stamped && end > gt_all.size())) {
         skipped.push_back(label + ": its frame range is outside the ground truth");
         continue;
       }
@@ -102,16 +118,20 @@ std::variant<Figure, std::string> top_view_figure(const studyfile::StudyFile& fi
         skipped.push_back(label + ": fewer than 3 of its poses pair with ground-truth frames");
         continue;
       }
-      auto reference = target::ground_truth_of_frames(gt_all, range, *frame_of);
-      estimate.stamps.clear();
-      const Eigen::Isometry3d anchor = gt_all.pose(first).inverse();
+      auto pairs = target::pair_with_ground_truth(gt_all, range, estimate, *frame_of);
+      auto& reference = pairs.reference;
+      estimate = std::move(pairs.estimate);
+      // The range's first ground-truth pose: by index (KITTI), or the first paired one (ASL).
+      const Eigen::Isometry3d anchor =
+          stamped ? reference.pose(0).inverse() : gt_all.pose(first).inverse();
       transform_in_place(reference, anchor);
       traj::ApeOptions ape;
       ape.alignment = traj::AlignmentType::se3;
       ape.association.force_index = true;
       const auto result = traj::evaluate_ape(reference, estimate, ape);
       traj::apply_alignment(estimate, result.alignment);
-      auto slice = gt_all.slice(first, end - first);
+      auto slice = stamped ? truth_between(gt_all, range.times.front(), range.times.back())
+                           : gt_all.slice(first, end - first);
       transform_in_place(slice, anchor);
       if (truth.empty() || slice.size() > truth.size()) truth = std::move(slice);
       series.push_back(

@@ -105,7 +105,13 @@ StereoRig output_rig(const dataset::AslCameraSensor& sensor) {
 }  // namespace
 
 EurocRig euroc_rig(const std::string& preset, dataset::DistortionModel model) {
-  // EuRoC's cameras (MT9V034, 752x480); the small preset halves them.
+  // EuRoC's cameras (MT9V034, 752x480); the small preset halves them. A distorting lens gets a
+  // longer focal length, so that each model rectifies (alpha 0) to about the same pinhole camera
+  // as the undistorted one (fx ~ 466 at 752x480): the three models then see the same view, and
+  // comparing them measures the lens and its rectification, not a change of field of view.
+  const double focal_scale = model == dataset::DistortionModel::radial_tangential ? 1.0698
+                             : model == dataset::DistortionModel::equidistant     ? 1.1063
+                                                                                  : 1.0;
   const double scale = preset == "small" ? 0.5 : 1.0;
   EurocRig rig;
   const auto camera = [&](double fx, double fy, double cx, double cy) {
@@ -113,8 +119,8 @@ EurocRig euroc_rig(const std::string& preset, dataset::DistortionModel model) {
     s.width = static_cast<int>(std::lround(752 * scale));
     s.height = static_cast<int>(std::lround(480 * scale));
     s.rate_hz = kEurocCameraRate;
-    s.lens.fx = fx * scale;
-    s.lens.fy = fy * scale;
+    s.lens.fx = fx * focal_scale * scale;
+    s.lens.fy = fy * focal_scale * scale;
     s.lens.cx = (cx + 0.5) * scale - 0.5;
     s.lens.cy = (cy + 0.5) * scale - 0.5;
     s.lens.model = model;

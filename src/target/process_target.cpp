@@ -4,9 +4,12 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 
 #include "core/input_error.hpp"
+#include "dataset/asl_sequence.hpp"
+#include "target/orbslam2_euroc.hpp"
 #include "target/pose_frames.hpp"
 #include "target/target.hpp"
 #include "traj/trajectory_io.hpp"
@@ -111,11 +114,26 @@ class ProcessTarget final : public Target {
                            "' cannot reach the target: its command has neither {config} nor "
                            "{param:" +
                            file_values.begin()->first + "}");
-    if (uses_config_file_) write_text_file(settings_path, settings_text(file_values));
+    // ORB-SLAM2 on an ASL sequence is stereo_euroc: the calibration of its settings comes from
+    // the sequence's sensor.yaml files, its images and stamps from a view of the range.
+    std::optional<dataset::StereoSequence> asl;
+    if (spec_.kind == TargetKind::orbslam2 && dataset::is_asl_folder(sequence.path))
+      asl = dataset::open_stereo_sequence(
+          sequence.path, dataset::FrameRangeSpec{sequence.first_frame, sequence.end_frame});
+    if (uses_config_file_)
+      write_text_file(settings_path, asl ? orbslam2_euroc_settings(settings_text(file_values), *asl)
+                                         : settings_text(file_values));
 
     std::filesystem::path sequence_path = sequence.path;
-    if (spec_.kind == TargetKind::orbslam2 && !sequence.is_whole())
+    std::vector<std::string> command = spec_.command;
+    if (asl) {
+      const auto view = make_euroc_view(*asl, result.workdir);
+      if (command == preset_command(TargetKind::orbslam2))
+        command = {"{executable}",     "{vocabulary}",      "{config}",
+                   view.left.string(), view.right.string(), view.times.string()};
+    } else if (spec_.kind == TargetKind::orbslam2 && !sequence.is_whole()) {
       sequence_path = make_sequence_view(sequence, result.workdir);
+    }
 
     CommandContext context;
     context.executable = spec_.executable;
@@ -138,7 +156,7 @@ class ProcessTarget final : public Target {
     context.parameters = &argv_values;
 
     ProcessOptions process;
-    process.argv = expand_command(spec_.command, context, spec_.source.string());
+    process.argv = expand_command(command, context, spec_.source.string());
     process.workdir = result.workdir;
     process.stdout_file = result.stdout_log;
     process.stderr_file = result.stderr_log;
@@ -277,6 +295,9 @@ class ProcessTarget final : public Target {
       return;
     }
     auto frame_of = std::get<std::vector<std::size_t>>(std::move(paired));
+    // ORB-SLAM2 writes the rectified left camera's poses; ASL ground truth is the body's.
+    if (spec_.kind == TargetKind::orbslam2 && sequence.body_from_camera)
+      traj::camera_to_body_frame_in_place(estimate, *sequence.body_from_camera);
     result.frames_tracked = frame_of.size();
     result.trajectory = std::move(estimate);
     result.frame_of = std::move(frame_of);

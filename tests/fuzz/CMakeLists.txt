@@ -7,6 +7,7 @@
 set(SLAMTUNE_FUZZ_HARNESSES
     trajectory:slamtune_traj
     kitti_sequence:slamtune_dataset
+    asl_sequence:slamtune_dataset
     study_file:slamtune_studyfile
     target_spec:slamtune_target
     search_space:slamtune_core

@@ -115,6 +115,14 @@ int run(int argc, char** argv) {
     j["sequence"] = sequence.path.string();
     j["frame_range"] = slamtune::dataset::to_string(sequence.range);
     j["layout"] = slamtune::dataset::to_string(sequence.layout);
+    const auto& c = sequence.calibration;  // rectified, for ASL sequences
+    j["calibration"] = {{"fx", c.fx},
+                        {"fy", c.fy},
+                        {"cx", c.cx},
+                        {"cy", c.cy},
+                        {"baseline", c.baseline},
+                        {"width", c.width},
+                        {"height", c.height}};
     if (sequence.body_from_camera) j["pose_frame"] = "body";
     j["seed"] = seed;
     j["threads"] = threads;
