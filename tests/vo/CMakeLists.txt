@@ -7,5 +7,5 @@ slamtune_add_test_folder(vo DEPENDS ${vo_test_deps})
 if(TARGET slamtune_synth)
   target_compile_definitions(test_vo PRIVATE SLAMTUNE_HAVE_SYNTH=1)
 endif()
-# The exit-code test runs the stvo program itself.
-add_dependencies(test_vo stvo)
+# The exit-code test runs the stvo program itself; the lens-accuracy test also `slamtune ape`.
+add_dependencies(test_vo stvo slamtune)
