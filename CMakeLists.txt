@@ -41,8 +41,8 @@ set(SLAMTUNE_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(SLAMTUNE_VERSION ${PROJECT_VERSION})
 
 # Layers, bottom to top (see docs/architecture.md). A lower layer never links an upper one.
-set(SLAMTUNE_LAYERS core plot traj dataset vo synth target storage optim analysis studyfile exec method
-                    report serve)
+set(SLAMTUNE_LAYERS core plot traj dataset bag vo synth target storage optim analysis studyfile exec
+                    method report serve)
 foreach(layer IN LISTS SLAMTUNE_LAYERS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})

@@ -15,6 +15,7 @@ build_and_run=(
   libsqlite3-dev sqlite3 libpqxx-dev libxlsxwriter-dev libpng-dev libjpeg62-turbo-dev libdeflate-dev
   libcairo2-dev libboost-dev
   libcpp-httplib-dev libsimdjson-dev
+  librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev
   libgtest-dev libgmock-dev
 )
 tests_and_bench=(

@@ -167,7 +167,12 @@ AslCameraSensor read_asl_camera_sensor(const std::filesystem::path& file) {
 std::string asl_camera_sensor_yaml(const AslCameraSensor& s, const std::string& comment) {
   std::ostringstream y;
   const auto n = number_text;
-  y << "# General sensor definitions.\nsensor_type: camera\ncomment: " << comment << "\n\n";
+  // Quoted: a comment such as "from-bag: /cam0 of x.bag" would otherwise be a YAML map.
+  std::string quoted = "'";
+  for (const char c : comment)
+    if (c != '\n' && c != '\r') quoted += c == '\'' ? std::string("''") : std::string(1, c);
+  quoted += "'";
+  y << "# General sensor definitions.\nsensor_type: camera\ncomment: " << quoted << "\n\n";
   y << "# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: [";
   const Eigen::Matrix4d m = s.body_from_sensor.matrix();
   for (int r = 0; r < 4; ++r)

@@ -258,3 +258,15 @@ TEST(AslSequence, AlphaOneKeepsMorePixelsThanAlphaZero) {
   // Barrel distortion: keeping every pixel needs a shorter rectified focal length.
   EXPECT_LT(whole.calibration.fx, cropped.calibration.fx);
 }
+
+TEST(AslSensor, AWrittenSensorYamlReadsBackWhateverItsComment) {
+  const AslFolder folder(stamps(2), stamps(2));
+  auto sensor = read_asl_camera_sensor(folder.file("mav0/cam0/sensor.yaml"));
+  // A comment with ": " and quotes once made the written file a YAML map error.
+  folder.write("mav0/cam0/sensor.yaml",
+               asl_camera_sensor_yaml(sensor, "from-bag: /cam0/image_raw of 'drive.bag'"));
+  const auto again = read_asl_camera_sensor(folder.file("mav0/cam0/sensor.yaml"));
+  EXPECT_EQ(again.width, sensor.width);
+  EXPECT_EQ(again.lens.coefficients, sensor.lens.coefficients);
+  EXPECT_TRUE(again.body_from_sensor.isApprox(sensor.body_from_sensor, 1e-12));
+}
