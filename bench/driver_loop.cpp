@@ -36,6 +36,16 @@ class TimedExecutor : public exec::RunExecutor {
     ++rounds;
     return ok;
   }
+  // A train step waits for one finished run at a time (it tells it and queues the next).
+  bool advance(storage::StudyId study, const std::string& step,
+               std::int64_t queued_since) override {
+    const auto start = std::chrono::steady_clock::now();
+    const bool ok = inner_.advance(study, step, queued_since);
+    waiting += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ++rounds;
+    return ok;
+  }
+  std::size_t slots(storage::StudyId study) override { return inner_.slots(study); }
   double waiting = 0.0;
   int rounds = 0;
 
@@ -130,7 +140,7 @@ steps:
       workers, optimizer, done.load(), seconds, static_cast<double>(done.load()) / seconds,
       storage->url());
   fmt::print(
-      "driver: {} batches; {:.2f} s waiting for the workers, {:.2f} s of its own (asks, "
+      "driver: {} waits; {:.2f} s waiting for the workers, {:.2f} s of its own (asks, "
       "tells, trials and runs written, results read)\n",
       executor.rounds, executor.waiting, seconds - executor.waiting);
   return 0;

@@ -72,6 +72,22 @@ std::size_t WorkerPoolExecutor::slots(storage::StudyId study) {
 }
 
 bool WorkerPoolExecutor::execute(storage::StudyId study, const std::string& step) {
+  return wait(study, step, [](std::int64_t) { return false; });
+}
+
+bool WorkerPoolExecutor::advance(storage::StudyId study, const std::string& step,
+                                 std::int64_t queued_since) {
+  // Without an earlier return to count from, the first look is the baseline.
+  std::optional<std::int64_t> baseline;
+  if (last_unfinished_) baseline = *last_unfinished_ + queued_since;
+  return wait(study, step, [&](std::int64_t unfinished) {
+    if (!baseline) baseline = unfinished;
+    return unfinished < *baseline;
+  });
+}
+
+bool WorkerPoolExecutor::wait(storage::StudyId study, const std::string& step,
+                              const std::function<bool(std::int64_t)>& enough) {
   const auto& cancel = exec::interrupt_flag();
   if (!next_status_) next_status_ = std::chrono::steady_clock::now() + options_.status_every;
   auto poll = options_.poll_min;
@@ -95,7 +111,10 @@ bool WorkerPoolExecutor::execute(storage::StudyId study, const std::string& step
     };
     const auto queued = count(storage::RunState::queued) + count(storage::RunState::interrupted);
     const auto running = count(storage::RunState::running);
-    if (queued == 0 && running == 0) return true;
+    if ((queued == 0 && running == 0) || enough(queued + running)) {
+      last_unfinished_ = queued + running;
+      return true;
+    }
     if (slurm_) {
       keep_slurm_workers(study, queued);
     } else if (!told_how_to_start_ && running == 0) {

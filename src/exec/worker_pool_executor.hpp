@@ -8,6 +8,8 @@
 // cancels its jobs at the end or on Ctrl-C.
 
 #include <chrono>
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -44,11 +46,18 @@ class WorkerPoolExecutor : public RunExecutor {
   WorkerPoolExecutor(storage::Storage& storage, WorkerPoolOptions options, std::ostream& log);
   ~WorkerPoolExecutor() override;
   bool execute(storage::StudyId study, const std::string& step) override;
+  // Waits only until the study's unfinished runs are fewer than when it last returned (plus
+  // those queued since): one finished run, not the whole queue.
+  bool advance(storage::StudyId study, const std::string& step, std::int64_t queued_since) override;
   // The asked slots, or those of the workers registered and working now if they are more.
   std::size_t slots(storage::StudyId study) override;
 
  private:
   void keep_slurm_workers(storage::StudyId study, std::int64_t queued);
+  // Polls storage (re-queuing dead workers' runs, keeping Slurm tasks, logging progress) until
+  // `enough(unfinished runs)` or none is left; false when cancelled.
+  bool wait(storage::StudyId study, const std::string& step,
+            const std::function<bool(std::int64_t)>& enough);
 
   storage::Storage& storage_;
   WorkerPoolOptions options_;
@@ -58,6 +67,8 @@ class WorkerPoolExecutor : public RunExecutor {
   // Kept across steps and batches: each train batch is an execute() of its own, and a line at
   // the start of each said "0 running" before the workers had had a moment to claim.
   std::optional<std::chrono::steady_clock::time_point> next_status_;
+  // The study's unfinished runs when wait() last returned: advance() waits for fewer.
+  std::optional<std::int64_t> last_unfinished_;
 };
 
 }  // namespace slamtune::exec

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -16,6 +18,7 @@
 #include "method/optimizer_check.hpp"
 #include "method/recommendation.hpp"
 #include "method/score_output.hpp"
+#include "method/train_loop.hpp"
 #include "method/trial_run_summary.hpp"
 #include "optim/factory.hpp"
 
@@ -464,197 +467,66 @@ void Pipeline::run_train(const studyfile::TrainStep& step) {
   storage_.set_study_value(study_, train_space_key(step.name), to_json(space));
   auto optimizer =
       optim::make_optimizer(step.optimizer, file_.path.string(), space, derive_seed(file_.seed, 7));
-  // The batch (how many trials are asked at once) shapes some optimisers' order (Hyperband
-  // starts brackets as workers free up), so it is fixed when the step first starts; a resumed
-  // step replays the same asks even with another worker count. External workers (Slurm tasks,
-  // `slamtune worker`s) are counted too: a file without `workers:` must not queue one trial at
-  // a time for a cluster.
-  const std::string batch_key = "batch:" + step.name;
-  std::size_t batch = std::max(file_.workers, executor_.slots(study_));
-  if (const auto stored = storage_.study_value(study_, batch_key)) {
-    batch = stored->get<std::size_t>();
-  } else {
-    storage_.set_study_value(study_, batch_key, batch);
-  }
-  std::vector<double> default_means;
-  if (step.sequences.size() > 1) {
-    const auto baseline = collect_baseline(file_, storage_, study_);
-    for (const auto& sequence : step.sequences) {
-      const auto it = baseline.sequences.find(sequence);
-      if (it == baseline.sequences.end() || it->second.summary.interval.runs == 0) {
-        throw InputError(file_.path.string(), step.line,
-                         fmt::format("train '{}' needs the default's mean on '{}': run the "
-                                     "baseline step first",
-                                     step.name, sequence));
-      }
-      default_means.push_back(it->second.summary.interval.mean);
-    }
-  }
-  std::size_t used_runs = 0;
-  double used_seconds = 0.0;    // the runs' wall time / the batch: what a time budget counts
-  double summed_seconds = 0.0;  // the runs' wall time summed, as the report shows it
-  // Both times, each named: with runs in parallel they differ by the batch.
-  const auto time_text = [&] {
-    if (batch <= 1) return fmt::format("{:.0f} s of run time summed over the runs", summed_seconds);
-    return fmt::format(
-        "{:.0f} s of run time summed over the runs ({:.0f} s with {} in parallel, "
-        "as the time budget counts it)",
-        summed_seconds, used_seconds, batch);
+  TrainLoopInputs inputs;
+  inputs.file = &file_;
+  inputs.step = &step;
+  inputs.storage = &storage_;
+  inputs.study = study_;
+  inputs.executor = &executor_;
+  inputs.run_spec = [this](const std::string& sequence, std::int64_t repeat, std::uint64_t seed,
+                           double frames_fraction) {
+    return run_spec(sequence, repeat, seed, frames_fraction);
   };
-  std::size_t trials = 0;
-  // The optimiser's incumbent whenever it changes (config or mean), with the runs spent so far:
-  // the anytime curve of what the step would hand out. Rebuilt in order on resume (the asks and
-  // tells replay), so storing the whole list each time keeps it exact.
-  nlohmann::json incumbents = nlohmann::json::array();
-  const optim::ConfigEstimate* last_incumbent = nullptr;  // as last recorded
-  double last_incumbent_mean = 0.0;
-  const auto incumbent_text = [&] {
-    const auto* incumbent = optimizer->incumbent();
-    return incumbent ? fmt::format("{:.5f} ({} runs)", incumbent->mean(), incumbent->runs)
-                     : std::string("-");
-  };
-  // Seeds in training: run k of a config (counted over this step's trials of that config) uses
-  // seed k of the "train" family, so configs are compared on common random numbers, and a
-  // config asked again (the GA re-running a parent, Hyperband promoting one) gets fresh runs
-  // instead of repeating the seed it had: with one seed per repeat index, a re-run parent
-  // reproduced its lucky value exactly and the GA spent half its runs on copies. The asks
-  // replay in the same order on resume, so the counts, and the seeds, are the same.
-  std::map<std::string, std::int64_t> earlier_runs_of_config;
-  while (!optimizer->finished()) {
-    if (step.budget.spent(used_runs, used_seconds)) break;
-    const auto requests = optimizer->ask(batch);
-    if (requests.empty()) break;
-    // The batch is written, and its results read, in a few storage calls (one round trip each
-    // on PostgreSQL), not a few per trial: with many workers and quick runs the driver's
-    // per-trial round trips, not the runs, set the pace of a study (bench/driver_loop).
-    std::vector<storage::TrialSpec> specs;
-    std::vector<std::size_t> repeats_of;  // runs per sequence of each request
-    specs.reserve(requests.size());
-    for (const auto& request : requests) {
-      const auto repeats =
-          static_cast<std::size_t>(std::max(request.fidelity.repeats, 1)) * step.repeats;
-      repeats_of.push_back(repeats);
-      const nlohmann::json attributes = {
-          {"optimizer_id", request.id},  {"group", request.group},
-          {"stage", request.stage},      {"frames_fraction", request.fidelity.frames_fraction},
-          {"repeats", repeats},          {"resource", request.fidelity.resource},
-          {"confirms", request.confirms}};
-      specs.push_back({step.name, request.config,
-                       train_trial_key(static_cast<std::int64_t>(request.id)), attributes});
-    }
-    const std::vector<storage::TrialRecord> records = storage_.add_trials(study_, specs);
-    std::vector<storage::TrialRuns> batches;
-    batches.reserve(requests.size());
-    for (std::size_t i = 0; i < requests.size(); ++i) {
-      const auto& request = requests[i];
-      if (config_key(records[i].config) != config_key(request.config)) {
-        throw InputError(file_.path.string(), step.line,
-                         fmt::format("storage holds another config for trial {} of '{}' (the "
-                                     "study file changed since it started): use a new 'study:' "
-                                     "name",
-                                     request.id, step.name));
-      }
-      const std::size_t repeats = repeats_of[i];
-      std::int64_t& earlier = earlier_runs_of_config[config_key(request.config)];
-      std::vector<storage::RunSpec> runs;
-      for (const auto& sequence : step.sequences) {
-        for (std::size_t r = 0; r < repeats; ++r) {
-          const auto repeat = static_cast<std::int64_t>(r);
-          runs.push_back(run_spec(sequence, repeat, run_seed(file_.seed, "train", earlier + repeat),
-                                  request.fidelity.frames_fraction));
-        }
-      }
-      earlier += static_cast<std::int64_t>(repeats);
-      batches.push_back({records[i].id, std::move(runs)});
-    }
-    storage_.enqueue_runs_of_trials(batches);
-    execute(step.name);
-    std::vector<storage::TrialId> trial_ids;
-    for (const auto& record : records) trial_ids.push_back(record.id);
-    std::map<storage::TrialId, std::vector<storage::RunRecord>> runs_by_trial;
-    for (auto& run : storage_.runs_of_trials(study_, trial_ids))
-      runs_by_trial[run.trial].push_back(std::move(run));
-    std::vector<storage::TrialStateChange> changes;
-    changes.reserve(requests.size());
-    // Results are told after the states are stored, in ask order, as one trial at a time did.
-    std::vector<std::pair<std::size_t, optim::Outcome>> outcomes;
-    std::vector<std::size_t> used_runs_after;  // the step's runs once trial i is counted
-    for (std::size_t i = 0; i < requests.size(); ++i) {
-      const auto& runs = runs_by_trial[records[i].id];
-      std::vector<SequenceScore> scores;
-      std::string cause;
-      for (const auto& sequence : step.sequences) {
-        SequenceScore score{sequence, {}};
-        for (const auto& run : runs) {
-          if (run.spec.sequence != sequence || !run.result) continue;
-          score.ates.push_back(run.result->ate_rmse());
-          if (!run.result->ate_rmse() && cause.empty()) {
-            cause = fmt::format("{} on {}: {}", target::to_string(run.result->outcome), sequence,
-                                run.result->cause);
-          }
-        }
-        scores.push_back(std::move(score));
-      }
-      for (const auto& run : runs) {
-        ++used_runs;
-        if (run.result) {
-          summed_seconds += run.result->wall_seconds;
-          used_seconds +=
-              run.result->wall_seconds / static_cast<double>(std::max<std::size_t>(batch, 1));
-        }
-      }
-      used_runs_after.push_back(used_runs);
-      // Stored with the trial, so readers of the step need not read its runs.
-      TrialRunSummaryBuilder summary;
-      for (const auto& run : runs) summary.add(run);
-      nlohmann::json attributes = records[i].attributes;
-      attributes[kRunsSummaryAttribute] = summary_json(summary.finish(step.sequences));
-      const auto objective = training_objective(scores, default_means);
-      if (objective.value) {
-        changes.push_back(
-            {records[i].id, storage::TrialState::complete, objective.value, std::move(attributes)});
-        outcomes.emplace_back(i, optim::Outcome::success(*objective.value));
-      } else {
-        changes.push_back(
-            {records[i].id, storage::TrialState::failed, std::nullopt, std::move(attributes)});
-        outcomes.emplace_back(i,
-                              optim::Outcome::failure(cause.empty() ? objective.failure : cause));
-      }
-    }
-    storage_.set_trial_states(changes);
-    bool incumbent_changed = false;
-    for (auto& [i, outcome] : outcomes) {
-      ++trials;
-      optimizer->tell(requests[i].id, std::move(outcome));
-      // Estimates live as long as the optimiser, so the pointer names the config.
-      const auto* incumbent = optimizer->incumbent();
-      if (incumbent && (incumbent != last_incumbent || incumbent->mean() != last_incumbent_mean)) {
-        last_incumbent = incumbent;
-        last_incumbent_mean = incumbent->mean();
-        incumbents.push_back({{"runs", used_runs_after[i]},
-                              {"trials", trials},
-                              {"config", to_json(incumbent->config)},
-                              {"mean", incumbent->mean()},
-                              {"config_runs", incumbent->runs}});
-        incumbent_changed = true;
-      }
-    }
-    // Once per batch, not once per change: the list is the whole curve.
-    if (incumbent_changed) storage_.set_study_value(study_, incumbents_key(step.name), incumbents);
-    if (trials % std::max<std::size_t>(batch * 5, 10) < requests.size()) {
-      say(fmt::format("[{}] {} trials, {} runs, {}, incumbent {}\n", step.name, trials, used_runs,
-                      time_text(), incumbent_text()));
-    }
-  }
+  inputs.say = [this](const std::string& text) { say(text); };
+  inputs.default_means = train_default_means(step);
+  std::tie(inputs.slots, inputs.whole_batches) = train_slots(step);
+  TrainLoop loop(std::move(inputs), *optimizer);
+  const TrainTally tally = loop.run();
   // Stored, so that a raised budget continues the step (continues_with_raised_budget).
-  const bool budget_spent = !optimizer->finished() && step.budget.spent(used_runs, used_seconds);
-  say(fmt::format("[{}] finished: {} trials, {} runs, {}, incumbent {}{}\n", step.name, trials,
-                  used_runs, time_text(), incumbent_text(),
+  const bool budget_spent = !optimizer->finished() && step.budget.spent(tally.runs, tally.seconds);
+  say(fmt::format("[{}] finished: {} trials, {} runs, {}, incumbent {}{}\n", step.name,
+                  tally.trials, tally.runs, loop.time_text(), loop.incumbent_text(),
                   budget_spent ? " (budget spent)" : " (optimiser done)"));
-  mark_done(step.name, {{"trials", trials},
-                        {"runs", used_runs},
-                        {"run_seconds", used_seconds},
+  mark_done(step.name, {{"trials", tally.trials},
+                        {"runs", tally.runs},
+                        {"run_seconds", tally.seconds},
                         {"stopped", budget_spent ? "budget" : "optimiser"}});
+}
+
+std::pair<std::size_t, bool> Pipeline::train_slots(const studyfile::TrainStep& step) {
+  // The slots (how many trials are out at least; a time budget divides wall time by them)
+  // shape some optimisers' order (Hyperband starts brackets as workers free up), so they are
+  // fixed when the step first starts; a resumed step replays the same asks even with another
+  // worker count. External workers (Slurm tasks, `slamtune worker`s) are counted too: a file
+  // without `workers:` must not queue one trial at a time for a cluster.
+  const std::string slots_key = "slots:" + step.name;
+  if (const auto stored = storage_.study_value(study_, slots_key))
+    return {stored->get<std::size_t>(), false};
+  // A step started by an older slamtune stored its batch: it asked whole batches and told each
+  // after it had finished, and is resumed so, to replay.
+  if (const auto stored = storage_.study_value(study_, "batch:" + step.name))
+    return {std::max<std::size_t>(stored->get<std::size_t>(), 1), true};
+  const std::size_t slots = std::max({file_.workers, executor_.slots(study_), std::size_t{1}});
+  storage_.set_study_value(study_, slots_key, slots);
+  return {slots, false};
+}
+
+std::vector<double> Pipeline::train_default_means(const studyfile::TrainStep& step) const {
+  // One sequence: the objective is the mean ATE itself, no default to divide by.
+  std::vector<double> default_means;
+  if (step.sequences.size() <= 1) return default_means;
+  const auto baseline = collect_baseline(file_, storage_, study_);
+  for (const auto& sequence : step.sequences) {
+    const auto it = baseline.sequences.find(sequence);
+    if (it == baseline.sequences.end() || it->second.summary.interval.runs == 0) {
+      throw InputError(file_.path.string(), step.line,
+                       fmt::format("train '{}' needs the default's mean on '{}': run the "
+                                   "baseline step first",
+                                   step.name, sequence));
+    }
+    default_means.push_back(it->second.summary.interval.mean);
+  }
+  return default_means;
 }
 
 std::vector<SelectedConfig> Pipeline::current_selection() const {

@@ -12,6 +12,8 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/search_space.hpp"
 #include "exec/run_executor.hpp"
@@ -76,6 +78,12 @@ class Pipeline {
   // those tests did not get: InputError naming the validate step's line.
   void refuse_validate_after_stored_tests(std::size_t index) const;
   SearchSpace train_space(const studyfile::TrainStep& step) const;
+  // The slots a train step keeps trials out for, stored when it first starts, and whether the
+  // step was started by an older slamtune that asked whole batches (resumed the same way).
+  std::pair<std::size_t, bool> train_slots(const studyfile::TrainStep& step);
+  // The default's mean ATE on each training sequence (several sequences: the objective is
+  // relative to it); empty for one sequence.
+  std::vector<double> train_default_means(const studyfile::TrainStep& step) const;
   // `parameter` narrowed to the swept values at which no sensitivity run failed, when the
   // sensitivity step says drop_failing_values (logged); else unchanged.
   Parameter without_failing_values(const Parameter& parameter,

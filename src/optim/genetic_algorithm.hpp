@@ -69,6 +69,10 @@ class GeneticAlgorithm final : public Optimizer {
  private:
   std::vector<Proposal> propose(std::size_t n, TrialId first_id) override;
   void observe(const TrialRecord& record) override;
+  // A generation is bred before any of it is asked: its members wait for no outcome.
+  std::size_t search_proposals_independent_of_outcomes() const override {
+    return to_evaluate_.size() - next_to_ask_;
+  }
   void complete_generation();
   void breed_next_generation();
 

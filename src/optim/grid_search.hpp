@@ -18,6 +18,10 @@ class GridSearch final : public Optimizer {
 
  private:
   std::vector<Proposal> propose(std::size_t n, TrialId first_id) override;
+  // A grid's points come in a fixed order, whatever the outcomes.
+  std::size_t search_proposals_independent_of_outcomes() const override {
+    return static_cast<std::size_t>(size_ - next_);
+  }
   void observe(const TrialRecord&) override {}
 
   std::uint64_t size_ = 0;

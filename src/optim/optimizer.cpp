@@ -154,6 +154,11 @@ bool Optimizer::finished() const {
   return confirmation_runs_ <= 1 || outstanding_ == 0;
 }
 
+std::size_t Optimizer::proposals_independent_of_outcomes() const {
+  if (confirmation_runs_ > 1 || !confirmations_.empty()) return 0;
+  return search_proposals_independent_of_outcomes();
+}
+
 void Optimizer::pool(const TrialRecord& record, const std::string& key) {
   const double fraction = record.request.fidelity.frames_fraction;
   const auto [it, inserted] = estimates_[fraction].try_emplace(key);

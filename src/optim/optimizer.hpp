@@ -140,6 +140,13 @@ class Optimizer {
   const std::vector<TrialRecord>& trials() const { return trials_; }
   const std::vector<Event>& events() const { return events_; }
   std::size_t outstanding() const { return outstanding_; }
+  // How many requests ask() can give now that no outcome still to come would change: the rest
+  // of a GA generation, the grid's remaining points. A driver may queue them all at once and
+  // the search is the same as asked one at a time. 0 where a request may depend on the
+  // outcomes outstanding (random, TPE's constant liar, Hyperband's rungs: those are asked as
+  // slots free up), and whenever confirmation runs are on, since a tell can then queue a
+  // re-run that goes before the search's next proposal.
+  std::size_t proposals_independent_of_outcomes() const;
   // The successful trial with the lowest value among those at the highest resource that has a
   // success (lower resources are not comparable); nullptr before any success.
   const TrialRecord* best() const;
@@ -186,6 +193,8 @@ class Optimizer {
   virtual double full_frames_fraction() const { return fixed_fidelity_.frames_fraction; }
   // Runs the search gives the configs it evaluates fully, e.g. the repeats of the top rung.
   virtual int full_evaluation_runs() const { return 1; }
+  // proposals_independent_of_outcomes() as the search itself sees it (confirmations aside).
+  virtual std::size_t search_proposals_independent_of_outcomes() const { return 0; }
 
  private:
   SearchSpace space_;

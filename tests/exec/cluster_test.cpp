@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -240,6 +241,87 @@ TEST_F(Cluster, TwoWorkersRunTrainRunsAtOnceWithoutWorkersInTheFile) {
   check.check_final(kStudyRuns);
   EXPECT_EQ(check.runs(), kStudyRuns);
   EXPECT_TRUE(train_runs_overlap()) << read_file(dir / "driver.log");
+}
+
+// A worker that seems to run on another host (its own UTS namespace, another host name), so
+// that its death is seen only by the heartbeat rule, after the stale limit (60 s). Root only.
+pid_t start_elsewhere(const std::string& arguments, const std::filesystem::path& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    const std::string command = "exec unshare --uts sh -c 'hostname slamtune-elsewhere && exec " +
+                                kSlamtune + " " + arguments + "' > " + log.string() + " 2>&1";
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// One of two workers is killed holding a train run, on a host the driver cannot look at: the
+// run is in doubt for the stale limit. The live worker must keep running new train runs
+// meanwhile (before, the train step waited for its batch of two and the live worker sat idle
+// for the rest of the 60 s), and the study still ends with exactly its runs.
+TEST_F(Cluster, ADeadWorkersRunInDoubtDoesNotStopTheLiveWorker) {
+  if (geteuid() != 0) GTEST_SKIP() << "a second host name needs a UTS namespace (root)";
+  const pid_t driver = start(
+      "study run " + study_file + " --executor workers --quiet --work " + (dir / "runs").string(),
+      dir / "driver.log");
+  const pid_t live = start(worker_args(120, 1), dir / "worker-live.log");
+  const pid_t doomed = start_elsewhere(worker_args(120, 1), dir / "worker-elsewhere.log");
+  ExactlyOnce check(url, name);
+  // Wait until the far worker holds a train run, then kill it.
+  std::optional<storage::RunId> doubtful;
+  double killed_at = 0.0;
+  for (int i = 0; i < 1200 && !doubtful; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    auto storage = storage::open_storage(url);
+    const auto info = storage->find_study(name);
+    if (!info) continue;
+    std::map<storage::WorkerId, std::string> host;
+    for (const auto& w : storage->list_workers(info->id, 100)) host[w.worker.id] = w.worker.host;
+    std::map<storage::TrialId, bool> train;
+    for (const auto& trial : storage->list_trials(info->id, "rs")) train[trial.id] = true;
+    for (const auto& run : storage->list_runs(info->id)) {
+      if (run.state == storage::RunState::running && train.contains(run.trial) && run.worker &&
+          host[*run.worker] == "slamtune-elsewhere") {
+        ASSERT_EQ(kill(doomed, SIGKILL), 0);
+        waitpid(doomed, nullptr, 0);
+        doubtful = run.id;
+        killed_at = static_cast<double>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                            std::chrono::system_clock::now().time_since_epoch())
+                                            .count()) /
+                    1000.0;
+        break;
+      }
+    }
+  }
+  ASSERT_TRUE(doubtful.has_value()) << read_file(dir / "driver.log");
+  ASSERT_EQ(wait_exit(driver, std::chrono::seconds(300)), 0) << read_file(dir / "driver.log");
+  kill(live, SIGTERM);
+  wait_exit(live, std::chrono::seconds(60));
+  check.check_final(kStudyRuns);
+  EXPECT_EQ(check.runs(), kStudyRuns);
+
+  // The doubtful run was queued again after the stale limit and then done once more.
+  auto storage = storage::open_storage(url);
+  const auto info = storage->find_study(name);
+  std::map<storage::TrialId, bool> train;
+  for (const auto& trial : storage->list_trials(info->id, "rs")) train[trial.id] = true;
+  double requeued_at = 0.0;
+  for (const auto& run : storage->list_runs(info->id))
+    if (run.id == *doubtful) {
+      EXPECT_EQ(run.attempts, 2);
+      requeued_at = run.started_at;
+    }
+  ASSERT_GT(requeued_at, killed_at + 30.0) << "the run was not in doubt";
+  // Train runs the live worker finished while the run was in doubt: the rest of the step (8
+  // runs, one in doubt, few done before the kill), not the one other run of a batch.
+  int finished_in_doubt = 0;
+  for (const auto& run : storage->list_runs(info->id))
+    if (train.contains(run.trial) && run.id != *doubtful && run.finished_at > killed_at &&
+        run.finished_at < requeued_at)
+      ++finished_in_doubt;
+  EXPECT_GE(finished_in_doubt, 3) << read_file(dir / "driver.log");
 }
 
 TEST_F(Cluster, AWorkerKilledTenTimesLosesAndRepeatsNothing) {
