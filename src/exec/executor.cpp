@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -44,6 +45,155 @@ class TrialCache {
   std::mutex mutex_;
   std::map<storage::TrialId, storage::TrialRecord> trials_;
 };
+
+// What the threads of one drain share: the report, the first error, and the flags that stop
+// them. Every error stops the drain (abort) and the first is rethrown after the threads end.
+struct DrainShared {
+  ExecutorReport report;
+  std::mutex report_mutex;
+  std::exception_ptr first_error;
+  std::atomic<bool> abort{false};  // stops our own children when a run throws
+  // run_process polls one flag: the watcher folds the user's cancel and `abort` into `stop`.
+  std::atomic<bool> stop{false};
+
+  void keep_error() {
+    std::lock_guard lock(report_mutex);
+    if (!first_error) first_error = std::current_exception();
+    abort = true;
+  }
+  // Counts a run's end by how storage took it.
+  void count(bool stored, const storage::RunResultRecord& record) {
+    std::lock_guard lock(report_mutex);
+    if (!stored)
+      ++report.refused;
+    else if (record.outcome == target::Outcome::interrupted)
+      ++report.interrupted;
+    else {
+      ++report.finished;
+      if (target::is_failure(record.outcome)) ++report.failed;
+    }
+  }
+};
+
+// For idle_exit: the last time any thread claimed or finished a run, and how many are busy.
+class Activity {
+ public:
+  explicit Activity(std::chrono::steady_clock::time_point start)
+      : last_(start.time_since_epoch().count()) {}
+  void touch() { last_ = std::chrono::steady_clock::now().time_since_epoch().count(); }
+  std::chrono::steady_clock::duration idle_for() const {
+    const auto since =
+        std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(last_.load()));
+    return std::chrono::steady_clock::now() - since;
+  }
+  std::atomic<std::int64_t> busy{0};
+
+ private:
+  std::atomic<std::chrono::steady_clock::rep> last_;
+};
+
+// Threads looking for a run at the same moment share one claim: the first claims as many runs
+// as there are threads looking (one round trip to storage), the others take theirs from
+// `ready_`. Every claimed run is taken by one of the threads that were looking (each of them
+// pops one once it holds the lock), so `ready_` is empty when the threads end.
+class SharedClaim {
+ public:
+  SharedClaim(storage::Storage& storage, storage::StudyId study, storage::WorkerId worker,
+              const std::optional<std::string>& step)
+      : storage_(storage), study_(study), worker_(worker), step_(step) {}
+
+  std::optional<storage::RunRecord> next() {
+    ++looking_;
+    std::lock_guard lock(mutex_);
+    try {
+      if (ready_.empty()) {
+        for (auto& run :
+             storage_.claim_runs(study_, worker_, std::max<std::size_t>(looking_, 1), step_))
+          ready_.push_back(std::move(run));
+      }
+    } catch (...) {
+      --looking_;
+      throw;
+    }
+    --looking_;
+    if (ready_.empty()) return std::nullopt;
+    storage::RunRecord run = std::move(ready_.front());
+    ready_.pop_front();
+    return run;
+  }
+
+ private:
+  storage::Storage& storage_;
+  storage::StudyId study_;
+  storage::WorkerId worker_;
+  const std::optional<std::string>& step_;
+  std::mutex mutex_;
+  std::deque<storage::RunRecord> ready_;
+  std::atomic<std::size_t> looking_{0};
+};
+
+// The drain's watcher thread, for the life of the object: heartbeats, the bar's clock, and
+// `fold` (which folds Ctrl-C and abort into the flag the children poll) every 50 ms.
+class Watcher {
+ public:
+  Watcher(storage::Storage& storage, storage::WorkerId worker,
+          std::chrono::milliseconds heartbeat_interval, std::optional<Progress>& progress,
+          std::function<void()> fold)
+      : thread_([this, &storage, worker, heartbeat_interval, &progress, fold = std::move(fold)] {
+          auto next_beat = std::chrono::steady_clock::now() + heartbeat_interval;
+          auto next_draw = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+          std::unique_lock lock(mutex_);
+          while (!done_) {
+            wake_.wait_for(lock, std::chrono::milliseconds(50));
+            fold();
+            const auto now = std::chrono::steady_clock::now();
+            if (now >= next_beat) {
+              try {
+                storage.heartbeat(worker);
+              } catch (...) {  // a missed beat only risks a re-run on another host, never a loss
+              }
+              next_beat = now + heartbeat_interval;
+            }
+            if (progress && now >= next_draw) {
+              progress->redraw();
+              next_draw = now + std::chrono::seconds(1);
+            }
+          }
+        }) {}
+  ~Watcher() {
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  Watcher(const Watcher&) = delete;
+  Watcher& operator=(const Watcher&) = delete;
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool done_ = false;
+  std::thread thread_;  // last: started once the members it uses exist
+};
+
+// A batch system stops a job by signalling every process in it at once (scancel, preemption,
+// time limit): the SLAM process can die of that SIGTERM a moment before this worker's own
+// handler runs. Such a run was stopped, not failed; storing it as a crash would score the
+// config with the scheduler's decision. Waits up to half a second for our own flag to say so.
+void mark_stopped_with_the_worker(storage::RunResultRecord& record,
+                                  const std::atomic<bool>& cancel) {
+  if (!record.signal ||
+      (*record.signal != SIGTERM && *record.signal != SIGINT && *record.signal != SIGHUP))
+    return;
+  for (int i = 0; i < 50 && !cancel.load(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (cancel.load()) {
+    record.outcome = target::Outcome::interrupted;
+    record.cause = "stopped with this worker (" + record.cause + ")";
+  }
+}
 
 }  // namespace
 
@@ -92,16 +242,30 @@ Executor::Executor(storage::Storage& storage, ExecutorOptions options)
   if (options_.work_root.empty()) options_.work_root = "slamtune-runs";
 }
 
+storage::RunResultRecord Executor::run_claimed(const storage::RunRecord& run,
+                                               const storage::TrialRecord& trial,
+                                               const RunResolver& resolve,
+                                               target::GroundTruthCache& truths,
+                                               const std::atomic<bool>& stop,
+                                               const std::atomic<bool>& cancel) const {
+  RunContext context = resolve(run, trial);
+  target::RunOptions run_options;
+  run_options.seed = run.spec.seed;
+  run_options.fidelity = run.spec.fidelity;
+  run_options.workdir = options_.work_root / ("run-" + std::to_string(run.id));
+  run_options.cancel = &stop;
+  target::RunResult result = context.target->run(context.config, context.sequence, run_options);
+  target::score_run(result, context.sequence, truths, options_.score);
+  storage::RunResultRecord record = to_record(result);
+  mark_stopped_with_the_worker(record, cancel);
+  return record;
+}
+
 ExecutorReport Executor::drain(storage::StudyId study, const RunResolver& resolve) {
   const auto start = std::chrono::steady_clock::now();
-  ExecutorReport report;
   const std::atomic<bool>& cancel = options_.cancel ? *options_.cancel : interrupt_flag();
-  // Stops our own children when a run throws, without touching the user's flag.
-  std::atomic<bool> abort{false};
-  // run_process polls one flag: a watcher thread folds `cancel` and `abort` into `stop`.
-  std::atomic<bool> stop{false};
-
-  report.requeued = storage_.requeue_stale_runs(study, options_.stale_after);
+  DrainShared shared;
+  shared.report.requeued = storage_.requeue_stale_runs(study, options_.stale_after);
   const storage::StudyCounts counts = storage_.counts(study);
   std::int64_t total = 0;
   if (const auto it = counts.runs_by_state.find(storage::RunState::queued);
@@ -118,102 +282,36 @@ ExecutorReport Executor::drain(storage::StudyId study, const RunResolver& resolv
 
   TrialCache trials(storage_);
   target::GroundTruthCache truths;
-  std::mutex report_mutex;
-  std::exception_ptr first_error;
+  Activity activity(start);
+  SharedClaim claim(storage_, study, worker.id, options_.step);
 
-  // For idle_exit: the last time any thread claimed or finished a run, and how many are busy.
-  std::atomic<std::int64_t> busy{0};
-  std::atomic<std::chrono::steady_clock::rep> last_activity{start.time_since_epoch().count()};
-  const auto touch = [&] {
-    last_activity = std::chrono::steady_clock::now().time_since_epoch().count();
-  };
-  const auto idle_for = [&] {
-    const auto since = std::chrono::steady_clock::time_point(
-        std::chrono::steady_clock::duration(last_activity.load()));
-    return std::chrono::steady_clock::now() - since;
-  };
-
-  // Threads looking for a run at the same moment share one claim: the first claims as many
-  // runs as there are threads looking (one round trip to storage), the others take theirs from
-  // `ready`. Every claimed run is taken by one of the threads that were looking (each of them
-  // pops one once it holds the lock), so `ready` is empty when the threads end.
-  std::mutex hand_out_mutex;
-  std::deque<storage::RunRecord> ready;
-  std::atomic<std::size_t> looking{0};
-  const auto next_run = [&]() -> std::optional<storage::RunRecord> {
-    ++looking;
-    std::lock_guard lock(hand_out_mutex);
-    try {
-      if (ready.empty()) {
-        for (auto& run : storage_.claim_runs(study, worker.id, std::max<std::size_t>(looking, 1),
-                                             options_.step))
-          ready.push_back(std::move(run));
-      }
-    } catch (...) {
-      --looking;
-      throw;
-    }
-    --looking;
-    if (ready.empty()) return std::nullopt;
-    storage::RunRecord run = std::move(ready.front());
-    ready.pop_front();
-    return run;
-  };
-
+  // One thread's loop: claim, run, store, until the queue is empty (or idle long enough), the
+  // user cancels, or an error aborts the drain.
   auto work = [&] {
-    while (!stop.load() && !cancel.load() && !abort.load()) {
+    while (!shared.stop.load() && !cancel.load() && !shared.abort.load()) {
       std::optional<storage::RunRecord> claimed;
       try {
-        ++busy;
-        claimed = next_run();
-        if (!claimed) --busy;
+        ++activity.busy;
+        claimed = claim.next();
+        if (!claimed) --activity.busy;
       } catch (...) {
-        --busy;
-        std::lock_guard lock(report_mutex);
-        if (!first_error) first_error = std::current_exception();
-        abort = true;
+        --activity.busy;
+        shared.keep_error();
         return;
       }
       if (!claimed) {
         if (!options_.idle_exit) return;
-        if (busy.load() == 0 && idle_for() >= *options_.idle_exit) return;
+        if (activity.busy.load() == 0 && activity.idle_for() >= *options_.idle_exit) return;
         std::this_thread::sleep_for(options_.poll_interval);
         continue;
       }
-      touch();
+      activity.touch();
       const storage::RunRecord& run = *claimed;
       storage::RunResultRecord record;
       try {
-        const storage::TrialRecord trial = trials.get(run.trial);
-        RunContext context = resolve(run, trial);
-        target::RunOptions run_options;
-        run_options.seed = run.spec.seed;
-        run_options.fidelity = run.spec.fidelity;
-        run_options.workdir = options_.work_root / ("run-" + std::to_string(run.id));
-        run_options.cancel = &stop;
-        target::RunResult result =
-            context.target->run(context.config, context.sequence, run_options);
-        target::score_run(result, context.sequence, truths, options_.score);
-        record = to_record(result);
-        // A batch system stops a job by signalling every process in it at once (scancel,
-        // preemption, time limit): the SLAM process can die of that SIGTERM a moment before
-        // this worker's own handler runs. Such a run was stopped, not failed; storing it as a
-        // crash would score the config with the scheduler's decision.
-        if (record.signal &&
-            (*record.signal == SIGTERM || *record.signal == SIGINT || *record.signal == SIGHUP)) {
-          for (int i = 0; i < 50 && !cancel.load(); ++i)
-            std::this_thread::sleep_for(std::chrono::milliseconds(10));
-          if (cancel.load()) {
-            record.outcome = target::Outcome::interrupted;
-            record.cause = "stopped with this worker (" + record.cause + ")";
-          }
-        }
+        record = run_claimed(run, trials.get(run.trial), resolve, truths, shared.stop, cancel);
       } catch (...) {
-        {
-          std::lock_guard lock(report_mutex);
-          if (!first_error) first_error = std::current_exception();
-        }
-        abort = true;
+        shared.keep_error();
         record.outcome = target::Outcome::interrupted;
         record.cause = "slamtune stopped: the run could not be prepared";
       }
@@ -223,72 +321,34 @@ ExecutorReport Executor::drain(storage::StudyId study, const RunResolver& resolv
                      ? storage_.interrupt_run(run.id, worker.id, record)
                      : storage_.finish_run(run.id, worker.id, record);
       } catch (...) {
-        std::lock_guard lock(report_mutex);
-        if (!first_error) first_error = std::current_exception();
-        abort = true;
+        shared.keep_error();
       }
-      {
-        std::lock_guard lock(report_mutex);
-        if (!stored)
-          ++report.refused;
-        else if (record.outcome == target::Outcome::interrupted)
-          ++report.interrupted;
-        else {
-          ++report.finished;
-          if (target::is_failure(record.outcome)) ++report.failed;
-        }
-      }
+      shared.count(stored, record);
       if (progress && stored) progress->run_finished(run, record);
       if (progress && !stored) progress->run_refused(run, record);
-      touch();
-      --busy;
+      activity.touch();
+      --activity.busy;
     }
   };
 
-  // The watcher: heartbeats, the bar's clock, and folding Ctrl-C / abort into `stop`.
-  std::mutex wake_mutex;
-  std::condition_variable wake;
-  bool workers_done = false;
-  std::thread watcher([&] {
-    auto next_beat = std::chrono::steady_clock::now() + options_.heartbeat_interval;
-    auto next_draw = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-    std::unique_lock lock(wake_mutex);
-    while (!workers_done) {
-      wake.wait_for(lock, std::chrono::milliseconds(50));
-      if (cancel.load() || abort.load()) stop = true;
-      const auto now = std::chrono::steady_clock::now();
-      if (now >= next_beat) {
-        try {
-          storage_.heartbeat(worker.id);
-        } catch (...) {  // a missed beat only risks a re-run on another host, never a loss
-        }
-        next_beat = now + options_.heartbeat_interval;
-      }
-      if (progress && now >= next_draw) {
-        progress->redraw();
-        next_draw = now + std::chrono::seconds(1);
-      }
-    }
-  });
-
-  std::vector<std::thread> pool;
-  for (std::size_t i = 0; i < options_.jobs; ++i) pool.emplace_back(work);
-  for (auto& thread : pool) thread.join();
   {
-    std::lock_guard lock(wake_mutex);
-    workers_done = true;
+    Watcher watcher(storage_, worker.id, options_.heartbeat_interval, progress, [&] {
+      if (cancel.load() || shared.abort.load()) shared.stop = true;
+    });
+    std::vector<std::thread> pool;
+    for (std::size_t i = 0; i < options_.jobs; ++i) pool.emplace_back(work);
+    for (auto& thread : pool) thread.join();
   }
-  wake.notify_all();
-  watcher.join();
   if (progress) progress->finish();
   try {
     storage_.unregister_worker(worker.id);
   } catch (...) {
   }
-  report.cancelled = cancel.load();
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (first_error) std::rethrow_exception(first_error);
-  return report;
+  shared.report.cancelled = cancel.load();
+  shared.report.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (shared.first_error) std::rethrow_exception(shared.first_error);
+  return shared.report;
 }
 
 }  // namespace slamtune::exec

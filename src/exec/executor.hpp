@@ -69,6 +69,13 @@ class Executor {
   ExecutorReport drain(storage::StudyId study, const RunResolver& resolve);
 
  private:
+  // Resolves, runs and scores one claimed run (may throw: bad input stops the drain).
+  storage::RunResultRecord run_claimed(const storage::RunRecord& run,
+                                       const storage::TrialRecord& trial,
+                                       const RunResolver& resolve, target::GroundTruthCache& truths,
+                                       const std::atomic<bool>& stop,
+                                       const std::atomic<bool>& cancel) const;
+
   storage::Storage& storage_;
   ExecutorOptions options_;
 };
