@@ -5,10 +5,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <vector>
 
 #include "core/input_error.hpp"
 
@@ -424,28 +427,75 @@ Categories layout_categories(cairo_t* cr, const std::vector<std::string>& names,
 
 // Renders one axes into its cell. A free function with access through the friend Figure.
 struct AxesRenderer {
-  static void render(const Axes& axes, cairo_t* cr, Box cell) {
-    using Kind = Axes::Impl::Kind;
-    const auto& series = axes.impl_->series;
+  using Kind = Axes::Impl::Kind;
+  using Series = Axes::Impl::Series;
 
-    // Colour scale of the first colour-mapped series (one colour bar per axes).
-    const Axes::Impl::Series* mapped = nullptr;
+  // The colour scale of the first colour-mapped series (one colour bar per axes).
+  struct ColorScale {
+    const Series* mapped = nullptr;
+    double vmin = 0.0;
+    double vmax = 1.0;
+  };
+  // Where data lands in the cell: the plot box and the data limits it spans.
+  struct View {
+    Box plot;
+    double x0, x1, y0, y1;
+    double px(double x) const { return plot.x + (x - x0) / (x1 - x0) * plot.w; }
+    double py(double y) const { return plot.y + plot.h - (y - y0) / (y1 - y0) * plot.h; }
+  };
+  // The view and what the margins below it hold.
+  struct Layout {
+    View view;
+    Categories categories;
+    double xlabel_at = 0.0;  // from the plot's bottom edge to the x label
+  };
+
+  static void render(const Axes& axes, cairo_t* cr, Box cell) {
+    const ColorScale scale = color_scale(axes);
+    const Layout layout = lay_out(axes, cr, cell, scale.mapped != nullptr);
+    const View& view = layout.view;
+    const std::vector<double> xticks =
+        nice_ticks(view.x0, view.x1, static_cast<std::size_t>(std::max(3.0, view.plot.w / 90.0)));
+    const std::vector<double> yticks =
+        nice_ticks(view.y0, view.y1, static_cast<std::size_t>(std::max(3.0, view.plot.h / 60.0)));
+    if (axes.grid_) draw_grid(cr, axes, view, xticks, yticks);
+
+    // Series, clipped to the plot box.
+    cairo_save(cr);
+    cairo_rectangle(cr, view.plot.x, view.plot.y, view.plot.w, view.plot.h);
+    cairo_clip(cr);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    for (const auto& s : axes.impl_->series) draw_series(cr, s, view, scale);
+    cairo_restore(cr);
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+
+    draw_frame_and_ticks(cr, axes, layout, xticks, yticks);
+    draw_labels(cr, axes, layout, cell);
+    if (scale.mapped) draw_colorbar(cr, *scale.mapped, scale.vmin, scale.vmax, view.plot);
+    if (axes.legend_) draw_legend(cr, axes, view.plot);
+  }
+
+  static ColorScale color_scale(const Axes& axes) {
+    ColorScale scale;
     Range value_range;
-    for (const auto& s : series) {
+    for (const auto& s : axes.impl_->series) {
       if (s.kind != Kind::colored_line && s.kind != Kind::colored_scatter) continue;
-      if (!mapped) mapped = &s;
+      if (!scale.mapped) scale.mapped = &s;
       for (const double v : s.v) value_range.add(v);
     }
-    double vmin = 0.0, vmax = 1.0;
-    if (mapped) {
-      vmin = mapped->scale.min.value_or(value_range.valid() ? value_range.lo : 0.0);
-      vmax = mapped->scale.max.value_or(value_range.valid() ? value_range.hi : 1.0);
-      if (!(vmax > vmin)) vmax = vmin + 1.0;
+    if (scale.mapped) {
+      scale.vmin = scale.mapped->scale.min.value_or(value_range.valid() ? value_range.lo : 0.0);
+      scale.vmax = scale.mapped->scale.max.value_or(value_range.valid() ? value_range.hi : 1.0);
+      if (!(scale.vmax > scale.vmin)) scale.vmax = scale.vmin + 1.0;
     }
+    return scale;
+  }
 
-    // Data range.
+  // The data's x and y ranges: every series, the bars' widths and bases, the category slots.
+  static std::array<Range, 2> data_ranges(const Axes& axes) {
     Range xr, yr;
-    for (const auto& s : series) {
+    for (const auto& s : axes.impl_->series) {
       switch (s.kind) {
         case Kind::hline:
           yr.add(s.y[0]);
@@ -471,29 +521,33 @@ struct AxesRenderer {
       xr.add(-0.5);
       xr.add(static_cast<double>(axes.categories_.size()) - 0.5);
     }
-    auto finish = [](Range r, const std::optional<std::array<double, 2>>& fixed) {
-      if (fixed) return std::array{(*fixed)[0], (*fixed)[1]};
-      if (!r.valid()) return std::array{0.0, 1.0};
-      if (r.hi == r.lo) {
-        const double pad = r.lo == 0.0 ? 1.0 : 0.05 * std::abs(r.lo);
-        return std::array{r.lo - pad, r.hi + pad};
-      }
-      const double pad = 0.04 * (r.hi - r.lo);
-      return std::array{r.lo - pad, r.hi + pad};
-    };
-    // Plain names rather than structured bindings: the lambdas below capture them, which clang
-    // before 16 refuses (the fuzzing and sanitizer builds use Debian's clang 14).
-    const auto xlim = finish(xr, axes.xlim_);
-    const auto ylim = finish(yr, axes.ylim_);
-    double x0 = xlim[0], x1 = xlim[1], y0 = ylim[0], y1 = ylim[1];
+    return {xr, yr};
+  }
 
-    // Layout: room for tick labels, axis labels, title and colour bar.
+  // An axis' limits: the fixed ones, else the range padded by 4% (a single value by 5% of it).
+  static std::array<double, 2> limits(Range r, const std::optional<std::array<double, 2>>& fixed) {
+    if (fixed) return std::array{(*fixed)[0], (*fixed)[1]};
+    if (!r.valid()) return std::array{0.0, 1.0};
+    if (r.hi == r.lo) {
+      const double pad = r.lo == 0.0 ? 1.0 : 0.05 * std::abs(r.lo);
+      return std::array{r.lo - pad, r.hi + pad};
+    }
+    const double pad = 0.04 * (r.hi - r.lo);
+    return std::array{r.lo - pad, r.hi + pad};
+  }
+
+  // Layout: room for tick labels, axis labels, title and colour bar.
+  static Layout lay_out(const Axes& axes, cairo_t* cr, Box cell, bool colour_bar) {
+    const auto [xr, yr] = data_ranges(axes);
+    const auto xlim = limits(xr, axes.xlim_);
+    const auto ylim = limits(yr, axes.ylim_);
+    double x0 = xlim[0], x1 = xlim[1], y0 = ylim[0], y1 = ylim[1];
     double left = axes.ylabel_.empty() ? 58.0 : 74.0;
-    const double right = mapped ? 80.0 : 18.0;
+    const double right = colour_bar ? 80.0 : 18.0;
     const double top = axes.title_.empty() ? 14.0 : 34.0;
     // Below the plot: the tick labels' band (numbers: 7 px gap and one line), then the x label.
     double tick_band = 18.0;
-    const Categories categories =
+    Categories categories =
         layout_categories(cr, axes.categories_, std::max(10.0, cell.w - left - right));
     for (std::size_t i = 0; i < categories.extents.size(); ++i) {
       const Extent& e = categories.extents[i];
@@ -519,176 +573,193 @@ struct AxesRenderer {
       y0 = yc - yhalf;
       y1 = yc + yhalf;
     }
-    auto px = [&](double x) { return plot.x + (x - x0) / (x1 - x0) * plot.w; };
-    auto py = [&](double y) { return plot.y + plot.h - (y - y0) / (y1 - y0) * plot.h; };
+    return {View{plot, x0, x1, y0, y1}, std::move(categories), xlabel_at};
+  }
 
-    // Grid and ticks.
-    const std::vector<double> xticks =
-        nice_ticks(x0, x1, static_cast<std::size_t>(std::max(3.0, plot.w / 90.0)));
-    const std::vector<double> yticks =
-        nice_ticks(y0, y1, static_cast<std::size_t>(std::max(3.0, plot.h / 60.0)));
-    if (axes.grid_) {
-      cairo_set_source_rgb(cr, 0.92, 0.92, 0.92);
-      cairo_set_line_width(cr, 1.0);
-      if (axes.categories_.empty()) {
-        for (const double t : xticks) {
-          cairo_move_to(cr, px(t), plot.y);
-          cairo_line_to(cr, px(t), plot.y + plot.h);
-        }
-      }
-      for (const double t : yticks) {
-        cairo_move_to(cr, plot.x, py(t));
-        cairo_line_to(cr, plot.x + plot.w, py(t));
-      }
-      cairo_stroke(cr);
-    }
-
-    // Series, clipped to the plot box.
-    cairo_save(cr);
-    cairo_rectangle(cr, plot.x, plot.y, plot.w, plot.h);
-    cairo_clip(cr);
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    for (const auto& s : series) {
-      switch (s.kind) {
-        case Kind::line: {
-          set_line(cr, s.line);
-          bool pen_down = false;
-          for (std::size_t i = 0; i < s.x.size(); ++i) {
-            if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
-              pen_down = false;
-              continue;
-            }
-            if (pen_down)
-              cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
-            else
-              cairo_move_to(cr, px(s.x[i]), py(s.y[i]));
-            pen_down = true;
-          }
-          cairo_stroke(cr);
-          break;
-        }
-        case Kind::scatter:
-          set_color(cr, s.marker.color);
-          for (std::size_t i = 0; i < s.x.size(); ++i) {
-            if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-            cairo_new_sub_path(cr);
-            cairo_arc(cr, px(s.x[i]), py(s.y[i]), s.marker.size, 0, 2 * std::numbers::pi);
-          }
-          cairo_fill(cr);
-          break;
-        case Kind::colored_line: {
-          cairo_set_dash(cr, nullptr, 0, 0.0);
-          cairo_set_line_width(cr, s.scale.width);
-          // Consecutive segments of the same quantised colour share one path (fast, small SVG).
-          constexpr int kLevels = 64;
-          int current = -1;
-          for (std::size_t i = 0; i + 1 < s.x.size(); ++i) {
-            const double v = i < s.v.size() ? s.v[i] : vmin;
-            const int level = static_cast<int>(
-                std::clamp((v - vmin) / (vmax - vmin), 0.0, 1.0) * (kLevels - 1) + 0.5);
-            if (level != current) {
-              if (current >= 0) cairo_stroke(cr);
-              set_color(cr, colormap_color(s.scale.colormap, level / double(kLevels - 1)));
-              cairo_move_to(cr, px(s.x[i]), py(s.y[i]));
-              current = level;
-            }
-            cairo_line_to(cr, px(s.x[i + 1]), py(s.y[i + 1]));
-          }
-          if (current >= 0) cairo_stroke(cr);
-          break;
-        }
-        case Kind::colored_scatter:
-          for (std::size_t i = 0; i < s.x.size(); ++i) {
-            set_color(cr, colormap_color(s.scale.colormap, (s.v[i] - vmin) / (vmax - vmin)));
-            cairo_arc(cr, px(s.x[i]), py(s.y[i]), s.scale.width, 0, 2 * std::numbers::pi);
-            cairo_fill(cr);
-          }
-          break;
-        case Kind::bars:
-          set_color(cr, s.color);
-          for (std::size_t i = 0; i < s.x.size(); ++i) {
-            const double xa = px(s.x[i] - s.width / 2), xb = px(s.x[i] + s.width / 2);
-            const double ya = py(s.base), yb = py(s.y[i]);
-            cairo_rectangle(cr, xa, std::min(ya, yb), xb - xa, std::abs(yb - ya));
-          }
-          cairo_fill(cr);
-          break;
-        case Kind::error_bars:
-          set_line(cr, s.line);
-          for (std::size_t i = 0; i < s.x.size(); ++i) {
-            const double x = px(s.x[i]);
-            cairo_move_to(cr, x, py(s.y[i]));
-            cairo_line_to(cr, x, py(s.y2[i]));
-            for (const double y : {s.y[i], s.y2[i]}) {
-              cairo_move_to(cr, x - s.cap / 2, py(y));
-              cairo_line_to(cr, x + s.cap / 2, py(y));
-            }
-          }
-          cairo_stroke(cr);
-          break;
-        case Kind::fill:
-          if (s.x.empty()) break;
-          set_color(cr, s.color);
-          cairo_move_to(cr, px(s.x[0]), py(s.y2[0]));
-          for (std::size_t i = 1; i < s.x.size(); ++i) cairo_line_to(cr, px(s.x[i]), py(s.y2[i]));
-          for (std::size_t i = s.x.size(); i-- > 0;) cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
-          cairo_close_path(cr);
-          cairo_fill(cr);
-          break;
-        case Kind::hline:
-          set_line(cr, s.line);
-          cairo_move_to(cr, plot.x, py(s.y[0]));
-          cairo_line_to(cr, plot.x + plot.w, py(s.y[0]));
-          cairo_stroke(cr);
-          break;
-        case Kind::vline:
-          set_line(cr, s.line);
-          cairo_move_to(cr, px(s.x[0]), plot.y);
-          cairo_line_to(cr, px(s.x[0]), plot.y + plot.h);
-          cairo_stroke(cr);
-          break;
-        case Kind::text:
-          set_color(cr, s.color);
-          draw_text(cr, s.text, px(s.x[0]), py(s.y[0]), s.size, Align::left, 0.5);
-          break;
+  static void draw_grid(cairo_t* cr, const Axes& axes, const View& view,
+                        const std::vector<double>& xticks, const std::vector<double>& yticks) {
+    const Box& plot = view.plot;
+    cairo_set_source_rgb(cr, 0.92, 0.92, 0.92);
+    cairo_set_line_width(cr, 1.0);
+    if (axes.categories_.empty()) {
+      for (const double t : xticks) {
+        cairo_move_to(cr, view.px(t), plot.y);
+        cairo_line_to(cr, view.px(t), plot.y + plot.h);
       }
     }
-    cairo_restore(cr);
+    for (const double t : yticks) {
+      cairo_move_to(cr, plot.x, view.py(t));
+      cairo_line_to(cr, plot.x + plot.w, view.py(t));
+    }
+    cairo_stroke(cr);
+  }
+
+  // A line through the finite points; a NaN or infinity lifts the pen (a gap in the line).
+  static void draw_line(cairo_t* cr, const Series& s, const View& view) {
+    set_line(cr, s.line);
+    bool pen_down = false;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
+        pen_down = false;
+        continue;
+      }
+      if (pen_down)
+        cairo_line_to(cr, view.px(s.x[i]), view.py(s.y[i]));
+      else
+        cairo_move_to(cr, view.px(s.x[i]), view.py(s.y[i]));
+      pen_down = true;
+    }
+    cairo_stroke(cr);
+  }
+
+  static void draw_colored_line(cairo_t* cr, const Series& s, const View& view,
+                                const ColorScale& scale) {
+    const double vmin = scale.vmin, vmax = scale.vmax;
     cairo_set_dash(cr, nullptr, 0, 0.0);
+    cairo_set_line_width(cr, s.scale.width);
+    // Consecutive segments of the same quantised colour share one path (fast, small SVG).
+    constexpr int kLevels = 64;
+    int current = -1;
+    for (std::size_t i = 0; i + 1 < s.x.size(); ++i) {
+      const double v = i < s.v.size() ? s.v[i] : vmin;
+      const int level =
+          static_cast<int>(std::clamp((v - vmin) / (vmax - vmin), 0.0, 1.0) * (kLevels - 1) + 0.5);
+      if (level != current) {
+        if (current >= 0) cairo_stroke(cr);
+        set_color(cr, colormap_color(s.scale.colormap, level / double(kLevels - 1)));
+        cairo_move_to(cr, view.px(s.x[i]), view.py(s.y[i]));
+        current = level;
+      }
+      cairo_line_to(cr, view.px(s.x[i + 1]), view.py(s.y[i + 1]));
+    }
+    if (current >= 0) cairo_stroke(cr);
+  }
 
-    // Frame, tick marks, tick labels.
+  static void draw_error_bars(cairo_t* cr, const Series& s, const View& view) {
+    set_line(cr, s.line);
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      const double x = view.px(s.x[i]);
+      cairo_move_to(cr, x, view.py(s.y[i]));
+      cairo_line_to(cr, x, view.py(s.y2[i]));
+      for (const double y : {s.y[i], s.y2[i]}) {
+        cairo_move_to(cr, x - s.cap / 2, view.py(y));
+        cairo_line_to(cr, x + s.cap / 2, view.py(y));
+      }
+    }
+    cairo_stroke(cr);
+  }
+
+  static void draw_series(cairo_t* cr, const Series& s, const View& view, const ColorScale& scale) {
+    const Box& plot = view.plot;
+    const auto px = [&](double x) { return view.px(x); };
+    const auto py = [&](double y) { return view.py(y); };
+    switch (s.kind) {
+      case Kind::line:
+        draw_line(cr, s, view);
+        break;
+      case Kind::scatter:
+        set_color(cr, s.marker.color);
+        for (std::size_t i = 0; i < s.x.size(); ++i) {
+          if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+          cairo_new_sub_path(cr);
+          cairo_arc(cr, px(s.x[i]), py(s.y[i]), s.marker.size, 0, 2 * std::numbers::pi);
+        }
+        cairo_fill(cr);
+        break;
+      case Kind::colored_line:
+        draw_colored_line(cr, s, view, scale);
+        break;
+      case Kind::colored_scatter:
+        for (std::size_t i = 0; i < s.x.size(); ++i) {
+          set_color(cr, colormap_color(s.scale.colormap,
+                                       (s.v[i] - scale.vmin) / (scale.vmax - scale.vmin)));
+          cairo_arc(cr, px(s.x[i]), py(s.y[i]), s.scale.width, 0, 2 * std::numbers::pi);
+          cairo_fill(cr);
+        }
+        break;
+      case Kind::bars:
+        set_color(cr, s.color);
+        for (std::size_t i = 0; i < s.x.size(); ++i) {
+          const double xa = px(s.x[i] - s.width / 2), xb = px(s.x[i] + s.width / 2);
+          const double ya = py(s.base), yb = py(s.y[i]);
+          cairo_rectangle(cr, xa, std::min(ya, yb), xb - xa, std::abs(yb - ya));
+        }
+        cairo_fill(cr);
+        break;
+      case Kind::error_bars:
+        draw_error_bars(cr, s, view);
+        break;
+      case Kind::fill:
+        if (s.x.empty()) break;
+        set_color(cr, s.color);
+        cairo_move_to(cr, px(s.x[0]), py(s.y2[0]));
+        for (std::size_t i = 1; i < s.x.size(); ++i) cairo_line_to(cr, px(s.x[i]), py(s.y2[i]));
+        for (std::size_t i = s.x.size(); i-- > 0;) cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
+        cairo_close_path(cr);
+        cairo_fill(cr);
+        break;
+      case Kind::hline:
+        set_line(cr, s.line);
+        cairo_move_to(cr, plot.x, py(s.y[0]));
+        cairo_line_to(cr, plot.x + plot.w, py(s.y[0]));
+        cairo_stroke(cr);
+        break;
+      case Kind::vline:
+        set_line(cr, s.line);
+        cairo_move_to(cr, px(s.x[0]), plot.y);
+        cairo_line_to(cr, px(s.x[0]), plot.y + plot.h);
+        cairo_stroke(cr);
+        break;
+      case Kind::text:
+        set_color(cr, s.color);
+        draw_text(cr, s.text, px(s.x[0]), py(s.y[0]), s.size, Align::left, 0.5);
+        break;
+    }
+  }
+
+  // Frame, tick marks, tick labels (numbers, or the category names).
+  static void draw_frame_and_ticks(cairo_t* cr, const Axes& axes, const Layout& layout,
+                                   const std::vector<double>& xticks,
+                                   const std::vector<double>& yticks) {
+    const View& view = layout.view;
+    const Box& plot = view.plot;
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     cairo_set_line_width(cr, 1.0);
     cairo_rectangle(cr, plot.x, plot.y, plot.w, plot.h);
     cairo_stroke(cr);
     // A lone tick has no step to take its decimals from: the axis span stands in (else 0.119
     // would read "0").
-    const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : x1 - x0;
-    const double ystep = yticks.size() > 1 ? yticks[1] - yticks[0] : y1 - y0;
+    const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : view.x1 - view.x0;
+    const double ystep = yticks.size() > 1 ? yticks[1] - yticks[0] : view.y1 - view.y0;
     if (axes.categories_.empty()) {
       for (const double t : xticks) {
-        cairo_move_to(cr, px(t), plot.y + plot.h);
-        cairo_line_to(cr, px(t), plot.y + plot.h + 4);
+        cairo_move_to(cr, view.px(t), plot.y + plot.h);
+        cairo_line_to(cr, view.px(t), plot.y + plot.h + 4);
         cairo_stroke(cr);
-        draw_text(cr, tick_label(t, xstep), px(t), plot.y + plot.h + 7, 10.0, Align::center, 0.0);
+        draw_text(cr, tick_label(t, xstep), view.px(t), plot.y + plot.h + 7, 10.0, Align::center,
+                  0.0);
       }
     } else {
       for (std::size_t i = 0; i < axes.categories_.size(); ++i) {
-        const double x = px(static_cast<double>(i));
+        const double x = view.px(static_cast<double>(i));
         cairo_move_to(cr, x, plot.y + plot.h);
         cairo_line_to(cr, x, plot.y + plot.h + 4);
         cairo_stroke(cr);
-        categories.draw(cr, axes.categories_[i], x, plot.y + plot.h);
+        layout.categories.draw(cr, axes.categories_[i], x, plot.y + plot.h);
       }
     }
     for (const double t : yticks) {
-      cairo_move_to(cr, plot.x - 4, py(t));
-      cairo_line_to(cr, plot.x, py(t));
+      cairo_move_to(cr, plot.x - 4, view.py(t));
+      cairo_line_to(cr, plot.x, view.py(t));
       cairo_stroke(cr);
-      draw_text(cr, tick_label(t, ystep), plot.x - 7, py(t), 10.0, Align::right, 0.5);
+      draw_text(cr, tick_label(t, ystep), plot.x - 7, view.py(t), 10.0, Align::right, 0.5);
     }
-    draw_text(cr, axes.xlabel_, plot.x + plot.w / 2, plot.y + plot.h + xlabel_at, 11.0,
+  }
+
+  // The axis labels and the title (shrunk to fit between the cell's edges).
+  static void draw_labels(cairo_t* cr, const Axes& axes, const Layout& layout, Box cell) {
+    const Box& plot = layout.view.plot;
+    draw_text(cr, axes.xlabel_, plot.x + plot.w / 2, plot.y + plot.h + layout.xlabel_at, 11.0,
               Align::center, 0.0);
     draw_text(cr, axes.ylabel_, cell.x + 8, plot.y + plot.h / 2, 11.0, Align::center, 0.0,
               -std::numbers::pi / 2);
@@ -696,9 +767,6 @@ struct AxesRenderer {
     const double title_room = 2 * std::min(title_x - cell.x, cell.x + cell.w - title_x) - 8;
     draw_text(cr, axes.title_, title_x, cell.y + 8, fitting_size(cr, axes.title_, 13.0, title_room),
               Align::center, 0.0);
-
-    if (mapped) draw_colorbar(cr, *mapped, vmin, vmax, plot);
-    if (axes.legend_) draw_legend(cr, axes, plot);
   }
 
   static void draw_colorbar(cairo_t* cr, const Axes::Impl::Series& s, double vmin, double vmax,
