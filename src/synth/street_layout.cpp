@@ -79,76 +79,100 @@ double PathDistance::operator()(double x, double z) const {
   return std::sqrt(best);
 }
 
-StreetWorld build_street_world(const StreetPath& path, LayoutOptions options) {
-  StreetWorld world;
-  Rng rng(derive_seed(options.seed, 0x6c61796f7574ULL));
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const auto uniform = [&](double a, double b) { return a + (b - a) * unit(rng); };
+namespace {
+
+// Builds one street world: the materials, the sun, and along each side of the path sidewalks,
+// buildings, parked cars, poles and trees. Every random draw comes from one generator in a
+// fixed order (materials, sun, then per side: sidewalks, buildings, cars, poles and trees), so
+// a seed gives the same world byte for byte; each part below keeps its draws in the order the
+// single function it was split from made them.
+class StreetBuilder {
+ public:
+  StreetBuilder(const StreetPath& path, std::uint64_t seed)
+      : path_(path), rng_(derive_seed(seed, 0x6c61796f7574ULL)), distance_(path) {}
+
+  StreetWorld build(LayoutOptions options) {
+    add_materials(std::move(options));
+    world_.ground_material = material(Surface::asphalt);
+    world_.ground_y = kCameraHeight;
+    ground_ = world_.ground_y;
+    const double azimuth = uniform(0.0, 2.0 * 3.14159265358979);
+    const double elevation = uniform(0.5, 0.9);
+    world_.sun_direction =
+        Eigen::Vector3f(static_cast<float>(std::cos(elevation) * std::sin(azimuth)),
+                        static_cast<float>(-std::sin(elevation)),
+                        static_cast<float>(std::cos(elevation) * std::cos(azimuth)));
+    s_begin_ = path_.begin_s();
+    s_end_ = path_.closed() ? path_.length() : path_.end_s();
+    for (int side : {-1, 1}) {
+      add_sidewalks(side);
+      add_buildings(side);
+      add_parked_cars(side);
+      add_poles_and_trees(side);
+    }
+    return std::move(world_);
+  }
+
+ private:
+  static int material(Surface s) { return static_cast<int>(s); }
+  double uniform(double a, double b) { return a + (b - a) * unit_(rng_); }
 
   // Materials: one per surface kind. Procedural textures, or photographs when given.
-  constexpr float kDensity[kSurfaceCount] = {128, 128, 200, 100, 110, 90, 100,
-                                             120, 160, 140, 200, 200, 110};
-  constexpr float kGain[kSurfaceCount] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f,
-                                          1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
-  const bool photos = !options.photos.empty();
-  if (photos) {
-    world.textures = std::move(options.photos);
-  } else {
-    for (int s = 0; s < kSurfaceCount; ++s)
-      world.textures.push_back(
-          make_procedural_texture(static_cast<Surface>(s), options.texture_size, options.seed));
+  void add_materials(LayoutOptions options) {
+    constexpr float kDensity[kSurfaceCount] = {128, 128, 200, 100, 110, 90, 100,
+                                               120, 160, 140, 200, 200, 110};
+    constexpr float kGain[kSurfaceCount] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f,
+                                            1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+    const bool photos = !options.photos.empty();
+    if (photos) {
+      world_.textures = std::move(options.photos);
+    } else {
+      for (int s = 0; s < kSurfaceCount; ++s)
+        world_.textures.push_back(
+            make_procedural_texture(static_cast<Surface>(s), options.texture_size, options.seed));
+    }
+    const float density_scale = photos ? 1.0f : static_cast<float>(options.texture_size) / 1024.0f;
+    for (int s = 0; s < kSurfaceCount; ++s) {
+      Material m;
+      m.texture = photos ? s % static_cast<int>(world_.textures.size()) : s;
+      // A photograph (~1024 px wide) covers about 8 m of surface; glass stays dark.
+      m.texels_per_metre = photos ? 128.0f : kDensity[s] * density_scale;
+      m.gain = kGain[s];
+      if (photos &&
+          (s == static_cast<int>(Surface::glass) || s == static_cast<int>(Surface::car_window)))
+        m.gain = 0.45f;
+      world_.materials.push_back(m);
+    }
   }
-  const float density_scale = photos ? 1.0f : static_cast<float>(options.texture_size) / 1024.0f;
-  for (int s = 0; s < kSurfaceCount; ++s) {
-    Material m;
-    m.texture = photos ? s % static_cast<int>(world.textures.size()) : s;
-    // A photograph (~1024 px wide) covers about 8 m of surface; glass stays dark.
-    m.texels_per_metre = photos ? 128.0f : kDensity[s] * density_scale;
-    m.gain = kGain[s];
-    if (photos &&
-        (s == static_cast<int>(Surface::glass) || s == static_cast<int>(Surface::car_window)))
-      m.gain = 0.45f;
-    world.materials.push_back(m);
-  }
-  const auto material = [](Surface s) { return static_cast<int>(s); };
-  world.ground_material = material(Surface::asphalt);
-  world.ground_y = kCameraHeight;
-  const double azimuth = uniform(0.0, 2.0 * 3.14159265358979);
-  const double elevation = uniform(0.5, 0.9);
-  world.sun_direction =
-      Eigen::Vector3f(static_cast<float>(std::cos(elevation) * std::sin(azimuth)),
-                      static_cast<float>(-std::sin(elevation)),
-                      static_cast<float>(std::cos(elevation) * std::cos(azimuth)));
 
-  const PathDistance distance(path);
-  const double ground = world.ground_y;
   // A box footprint is clear when its outline keeps `clearance` from the path everywhere.
-  const auto footprint_clear = [&](const Eigen::Vector2d& centre, const Frame2& f, double half_lat,
-                                   double half_along, double clearance) {
+  bool footprint_clear(const Eigen::Vector2d& centre, const Frame2& f, double half_lat,
+                       double half_along, double clearance) const {
     const int n_lat = std::max(1, static_cast<int>(std::ceil(2.0 * half_lat / 0.7)));
     const int n_along = std::max(1, static_cast<int>(std::ceil(2.0 * half_along / 0.7)));
     for (int i = 0; i <= n_along; ++i) {
       const double a = -half_along + 2.0 * half_along * i / n_along;
       for (double l : {-half_lat, half_lat}) {
         const Eigen::Vector2d p = centre + a * f.forward + l * f.right;
-        if (distance(p.x(), p.y()) < clearance) return false;
+        if (distance_(p.x(), p.y()) < clearance) return false;
       }
     }
     for (int i = 0; i <= n_lat; ++i) {
       const double l = -half_lat + 2.0 * half_lat * i / n_lat;
       for (double a : {-half_along, half_along}) {
         const Eigen::Vector2d p = centre + a * f.forward + l * f.right;
-        if (distance(p.x(), p.y()) < clearance) return false;
+        if (distance_(p.x(), p.y()) < clearance) return false;
       }
     }
     return true;
-  };
-  const auto add_box = [&](const Eigen::Vector2d& centre, double heading, double half_lat,
-                           double half_height, double half_along, double bottom_above_ground,
-                           int side, int top, float gain) -> Primitive& {
+  }
+
+  Primitive& add_box(const Eigen::Vector2d& centre, double heading, double half_lat,
+                     double half_height, double half_along, double bottom_above_ground, int side,
+                     int top, float gain) {
     Primitive p;
     p.shape = Shape::box;
-    p.centre = {centre.x(), ground - bottom_above_ground - half_height, centre.y()};
+    p.centre = {centre.x(), ground_ - bottom_above_ground - half_height, centre.y()};
     p.yaw = heading;
     p.half = {static_cast<float>(half_lat), static_cast<float>(half_height),
               static_cast<float>(half_along)};
@@ -157,32 +181,31 @@ StreetWorld build_street_world(const StreetPath& path, LayoutOptions options) {
     p.gain = gain;
     p.u_offset = static_cast<float>(uniform(0.0, 64.0));
     p.v_offset = static_cast<float>(uniform(0.0, 64.0));
-    world.primitives.push_back(p);
-    return world.primitives.back();
-  };
-  const auto add_round = [&](Shape shape, const Eigen::Vector2d& centre, double radius,
-                             double half_height, double centre_above_ground, int mat, float gain) {
+    world_.primitives.push_back(p);
+    return world_.primitives.back();
+  }
+
+  void add_round(Shape shape, const Eigen::Vector2d& centre, double radius, double half_height,
+                 double centre_above_ground, int mat, float gain) {
     Primitive p;
     p.shape = shape;
-    p.centre = {centre.x(), ground - centre_above_ground, centre.y()};
+    p.centre = {centre.x(), ground_ - centre_above_ground, centre.y()};
     p.half = {static_cast<float>(radius), static_cast<float>(half_height),
               static_cast<float>(radius)};
     p.side_material = p.top_material = mat;
     p.gain = gain;
     p.u_offset = static_cast<float>(uniform(0.0, 64.0));
     p.v_offset = static_cast<float>(uniform(0.0, 64.0));
-    world.primitives.push_back(p);
-  };
+    world_.primitives.push_back(p);
+  }
 
-  const double s_begin = path.begin_s();
-  const double s_end = path.closed() ? path.length() : path.end_s();
-  for (int side : {-1, 1}) {
-    // Sidewalk slabs with curbs: short pieces in curves, long on straights.
-    for (double s = s_begin; s < s_end;) {
+  // Sidewalk slabs with curbs: short pieces in curves, long on straights.
+  void add_sidewalks(int side) {
+    for (double s = s_begin_; s < s_end_;) {
       const double curvature =
-          std::abs(path.at(s).curvature) + std::abs(path.at(s + 5.0).curvature);
+          std::abs(path_.at(s).curvature) + std::abs(path_.at(s + 5.0).curvature);
       const double piece = curvature > 1e-4 ? 4.0 : 16.0;
-      const Frame2 f = frame_at(path, s + piece / 2.0);
+      const Frame2 f = frame_at(path_, s + piece / 2.0);
       const double lateral = kRoadHalfWidth + kSidewalkWidth / 2.0;
       const Eigen::Vector2d c = f.position + side * lateral * f.right;
       if (footprint_clear(c, f, kSidewalkWidth / 2.0, piece / 2.0, kRoadHalfWidth - 0.6))
@@ -191,60 +214,71 @@ StreetWorld build_street_world(const StreetPath& path, LayoutOptions options) {
                 static_cast<float>(uniform(0.9, 1.1)));
       s += piece;
     }
-    // Buildings: a row of blocks of varied length, height and setback with windows and doors.
+  }
+
+  // The windows and doors of a block's street face (`floors` floors, `length` long).
+  OpeningGrid openings(int side, double length, int floors, double floor_height) {
+    OpeningGrid g;
+    g.facade_sign = static_cast<float>(-side);  // the face toward the street
+    g.spacing = static_cast<float>(uniform(2.4, 3.8));
+    g.window_width = static_cast<float>(uniform(0.9, std::min(1.8, g.spacing - 0.6)));
+    g.columns = static_cast<int>((length - 1.2) / g.spacing);
+    g.margin = static_cast<float>(0.5 * (length - static_cast<double>(g.columns) * g.spacing) +
+                                  0.5 * (g.spacing - g.window_width));
+    g.floor_height = static_cast<float>(floor_height);
+    g.floors = floors - 1;
+    g.sill = static_cast<float>(uniform(0.7, 1.0));
+    g.window_height = static_cast<float>(uniform(1.2, std::min(1.9, floor_height - 1.1)));
+    g.depth = static_cast<float>(uniform(0.15, 0.4));
+    g.door_every = 2 + static_cast<int>(unit_(rng_) * 3);
+    g.door_phase = static_cast<int>(unit_(rng_) * g.door_every);
+    g.glass_material = material(Surface::glass);
+    g.door_material = material(Surface::door);
+    return g;
+  }
+
+  // Buildings: a row of blocks of varied length, height and setback with windows and doors.
+  void add_buildings(int side) {
     const Surface facades[] = {Surface::bricks, Surface::plaster, Surface::stone_blocks,
                                Surface::panels};
-    for (double s = s_begin + uniform(0.0, 6.0); s < s_end;) {
+    for (double s = s_begin_ + uniform(0.0, 6.0); s < s_end_;) {
       double length = uniform(8.0, 30.0);
-      const double setback = unit(rng) < 0.5 ? 0.0 : uniform(0.3, 3.0);
+      const double setback = unit_(rng_) < 0.5 ? 0.0 : uniform(0.3, 3.0);
       const double depth = uniform(8.0, 14.0);
       const int floors = static_cast<int>(uniform(2.0, 8.99));
       const double floor_height = uniform(2.9, 3.4);
       const double height = floors * floor_height + uniform(0.4, 1.5);
-      const Surface facade = facades[static_cast<int>(unit(rng) * 4) % 4];
+      const Surface facade = facades[static_cast<int>(unit_(rng_) * 4) % 4];
       const float gain = static_cast<float>(uniform(0.75, 1.2));
       bool placed = false;
       for (int attempt = 0; attempt < 3 && !placed; ++attempt) {
-        const Frame2 f = frame_at(path, s + length / 2.0);
+        const Frame2 f = frame_at(path_, s + length / 2.0);
         const double lateral = kRoadHalfWidth + kSidewalkWidth + setback + depth / 2.0;
         const Eigen::Vector2d c = f.position + side * lateral * f.right;
         if (footprint_clear(c, f, depth / 2.0, length / 2.0,
                             kRoadHalfWidth + kSidewalkWidth - 0.6)) {
           Primitive& b = add_box(c, f.heading, depth / 2.0, height / 2.0, length / 2.0, 0.0,
                                  material(facade), material(Surface::stone_blocks), gain);
-          OpeningGrid g;
-          g.facade_sign = static_cast<float>(-side);  // the face toward the street
-          g.spacing = static_cast<float>(uniform(2.4, 3.8));
-          g.window_width = static_cast<float>(uniform(0.9, std::min(1.8, g.spacing - 0.6)));
-          g.columns = static_cast<int>((length - 1.2) / g.spacing);
-          g.margin =
-              static_cast<float>(0.5 * (length - static_cast<double>(g.columns) * g.spacing) +
-                                 0.5 * (g.spacing - g.window_width));
-          g.floor_height = static_cast<float>(floor_height);
-          g.floors = floors - 1;
-          g.sill = static_cast<float>(uniform(0.7, 1.0));
-          g.window_height = static_cast<float>(uniform(1.2, std::min(1.9, floor_height - 1.1)));
-          g.depth = static_cast<float>(uniform(0.15, 0.4));
-          g.door_every = 2 + static_cast<int>(unit(rng) * 3);
-          g.door_phase = static_cast<int>(unit(rng) * g.door_every);
-          g.glass_material = material(Surface::glass);
-          g.door_material = material(Surface::door);
+          const OpeningGrid g = openings(side, length, floors, floor_height);
           if (g.columns > 0) {
-            b.openings = static_cast<int>(world.opening_grids.size());
-            world.opening_grids.push_back(g);
+            b.openings = static_cast<int>(world_.opening_grids.size());
+            world_.opening_grids.push_back(g);
           }
           placed = true;
         } else {
           length *= 0.5;  // too long for this curve: try a shorter block
         }
       }
-      s += length + (unit(rng) < 0.6 ? 0.05 : uniform(1.0, 7.0));
+      s += length + (unit_(rng_) < 0.6 ? 0.05 : uniform(1.0, 7.0));
     }
-    // Parked cars at the road edge (not in sharp turns).
-    for (double s = s_begin + uniform(0.0, 3.0); s < s_end; s += uniform(5.6, 7.0)) {
-      if (unit(rng) > 0.45) continue;
-      if (std::abs(path.at(s).curvature) > 0.01) continue;
-      const Frame2 f = frame_at(path, s);
+  }
+
+  // Parked cars at the road edge (not in sharp turns).
+  void add_parked_cars(int side) {
+    for (double s = s_begin_ + uniform(0.0, 3.0); s < s_end_; s += uniform(5.6, 7.0)) {
+      if (unit_(rng_) > 0.45) continue;
+      if (std::abs(path_.at(s).curvature) > 0.01) continue;
+      const Frame2 f = frame_at(path_, s);
       const double lateral = kRoadHalfWidth - 1.1;
       const Eigen::Vector2d c = f.position + side * lateral * f.right;
       const double half_len = uniform(1.9, 2.4);
@@ -258,18 +292,21 @@ StreetWorld build_street_world(const StreetPath& path, LayoutOptions options) {
       add_box(cabin, f.heading, 0.8, 0.28, half_len * 0.55, 1.01, material(Surface::car_window),
               material(Surface::car_paint), 1.0f);
     }
-    // Poles and trees on the sidewalk.
-    for (double s = s_begin + uniform(0.0, 10.0); s < s_end; s += uniform(8.0, 16.0)) {
-      const Frame2 f = frame_at(path, s);
-      if (unit(rng) < 0.4) {
+  }
+
+  // Poles and trees on the sidewalk.
+  void add_poles_and_trees(int side) {
+    for (double s = s_begin_ + uniform(0.0, 10.0); s < s_end_; s += uniform(8.0, 16.0)) {
+      const Frame2 f = frame_at(path_, s);
+      if (unit_(rng_) < 0.4) {
         const Eigen::Vector2d c = f.position + side * (kRoadHalfWidth + 0.6) * f.right;
-        if (distance(c.x(), c.y()) < kRoadHalfWidth) continue;
+        if (distance_(c.x(), c.y()) < kRoadHalfWidth) continue;
         const double h = uniform(4.5, 8.0);
         add_round(Shape::cylinder, c, uniform(0.07, 0.13), h / 2.0, h / 2.0,
                   material(Surface::metal), static_cast<float>(uniform(0.7, 1.3)));
       } else {
         const Eigen::Vector2d c = f.position + side * (kRoadHalfWidth + 1.8) * f.right;
-        if (distance(c.x(), c.y()) < kRoadHalfWidth + 1.0) continue;
+        if (distance_(c.x(), c.y()) < kRoadHalfWidth + 1.0) continue;
         const double trunk = uniform(2.2, 3.5);
         const double crown = uniform(1.3, 2.4);
         add_round(Shape::cylinder, c, uniform(0.12, 0.25), trunk / 2.0, trunk / 2.0,
@@ -279,7 +316,22 @@ StreetWorld build_street_world(const StreetPath& path, LayoutOptions options) {
       }
     }
   }
-  return world;
+
+  const StreetPath& path_;
+  Rng rng_;
+  std::uniform_real_distribution<double> unit_{0.0, 1.0};
+  const PathDistance distance_;
+  StreetWorld world_;
+  double ground_ = 0.0;
+  double s_begin_ = 0.0;
+  double s_end_ = 0.0;
+};
+
+}  // namespace
+
+StreetWorld build_street_world(const StreetPath& path, LayoutOptions options) {
+  const std::uint64_t seed = options.seed;
+  return StreetBuilder(path, seed).build(std::move(options));
 }
 
 }  // namespace slamtune::synth
