@@ -420,26 +420,11 @@ Section test_section(const studyfile::StudyFile& file, const method::StudyResult
   return s;
 }
 
-std::filesystem::path write_study_report(const studyfile::StudyFile& file,
-                                         const method::StudyResults& results,
-                                         const std::filesystem::path& out,
-                                         const ReportOptions& options) {
-  const auto figures = out / "figures";
-  std::error_code ec;
-  std::filesystem::create_directories(figures, ec);
-  if (ec) throw InputError(out.string(), 0, "cannot create folder: " + ec.message());
+namespace {
 
-  HtmlPage page;
-  page.title = fmt::format("slamtune study '{}'", results.name);
-  page.subtitle = fmt::format("study file {} - storage {}", file.path.string(), results.storage);
-
-  // The study's answer comes first: one config, or keep the default, with the held-out
-  // evidence. Without a race nothing has been shown to beat the default, and the page says so
-  // before any trained config appears.
-  const FigureFiles held_out_figures{figures, true};
-  page.sections.push_back(
-      recommendation_section(file, results, options.trajectories ? &held_out_figures : nullptr));
-
+// The page's summary: the placebo check, the tuned parameters, what passed eq. 4.1, and each
+// tested candidate's rates (with a warning when it did worse than the default).
+Section summary_section(const method::StudyResults& results) {
   Section summary{"Summary", {}, {}, {}};
   if (results.sensitivity && results.sensitivity->placebo_significant) {
     summary.paragraphs.push_back(
@@ -482,56 +467,144 @@ std::filesystem::path write_study_report(const studyfile::StudyFile& file,
     }
   }
   if (summary.paragraphs.empty()) summary.paragraphs.push_back("No step has results yet.");
-  page.sections.push_back(std::move(summary));
+  return summary;
+}
+
+// The default config's reference intervals, with the interval rule and its warnings.
+Section baseline_section(const studyfile::StudyFile& file, const method::StudyResults& results) {
+  Section s{"Baseline: the default config's reference intervals",
+            {"Failed runs are excluded from the statistics and counted apart."},
+            {baseline_table(*results.baseline)},
+            {}};
+  for (const auto& step : file.steps) {
+    const auto* baseline = std::get_if<studyfile::BaselineStep>(&step);
+    if (!baseline) continue;
+    s.paragraphs.push_back(interval_rule_text(baseline->interval, baseline->level));
+    for (const auto& name : baseline->sequences) {
+      const auto it = results.baseline->sequences.find(name);
+      if (it == results.baseline->sequences.end()) continue;
+      const auto& ci = it->second.summary.interval;
+      const auto warning = interval_warning(ci.runs, baseline->interval);
+      if (!warning.empty()) s.paragraphs.push_back(fmt::format("Warning, {}: {}.", name, warning));
+      if (ci.runs >= 2 && ci.lower <= 0.0) {
+        s.paragraphs.push_back(fmt::format(
+            "Warning, {}: the lower bound l_d = {:.4f} is not above 0, so no ATE can pass eq. "
+            "4.1 there; 'interval: log-t' gives an interval that stays positive.",
+            name, ci.lower));
+      }
+    }
+  }
+  return s;
+}
+
+// The convergence figure and each train step's best trials (notes say where rows were cut).
+Section training_section(const studyfile::StudyFile& file, const method::StudyResults& results,
+                         const std::filesystem::path& figures, const ReportOptions& options,
+                         std::vector<std::string>& notes) {
+  Section s{"Training", {}, {}, {}};
+  s.figures.push_back(convergence_figure(file, results, {figures, true}));
+  for (const auto& train : results.trains) {
+    s.paragraphs.push_back(
+        fmt::format("{} ({}): {} trials, {} runs, {:.0f} s of run time summed over the runs{}.",
+                    train.name, train.optimizer, train.trials.size(), train.runs, train.run_seconds,
+                    train.done ? "" : " (not finished)"));
+    // The page shows the best trials first; the exports keep the optimiser's order.
+    s.tables.push_back(best_trials_table(train, options.max_rows_in_page));
+    if (train.trials.size() > options.max_rows_in_page) {
+      notes.push_back(
+          fmt::format("Table train_{} shows its {} best of {} trials; the exports "
+                      "hold all.",
+                      train.name, options.max_rows_in_page, train.trials.size()));
+    }
+  }
+  return s;
+}
+
+// An ablation's path: its table, the config without passengers, and its figure.
+Section ablation_section(const method::AblationResult& ablation,
+                         const std::filesystem::path& figures) {
+  Section s{fmt::format("Ablation '{}': which changes carry the gain", ablation.name),
+            {fmt::format("From the default to {}: at each stage every remaining single change "
+                         "is tried on the same sequences x seeds and the one that helps most is "
+                         "kept. A passenger is a change whose gain is not significant "
+                         "(Bonferroni over the stage's tries, Holm along the path).",
+                         ablation.target_from.empty() ? "the target" : ablation.target_from)},
+            {ablation_table(ablation)},
+            {}};
+  if (ablation.path && ablation.path->without_passengers_vs_target) {
+    s.paragraphs.push_back(fmt::format(
+        "Without its passengers the config is {} (mean ATE {:.4f}, {:+.1f} % against the full "
+        "target on the same runs).",
+        config_key(*ablation.path->without_passengers),
+        ablation.path->without_passengers_mean_ate.value_or(0.0),
+        ablation.path->without_passengers_vs_target->reduction_percent));
+  }
+  if (ablation.path && !ablation.path->stages.empty()) {
+    s.figures.push_back(figure(figures, "ablation_" + ablation.name,
+                               "Mean ATE along the ablation path (grey: passengers)",
+                               [&](const auto& f) { plot_ablation(ablation, f); }));
+  }
+  return s;
+}
+
+// The default's and the first candidate's trajectories on the first test step's sequences,
+// drawn from above; nullopt when none could be drawn.
+std::optional<Section> trajectories_section(const studyfile::StudyFile& file,
+                                            const method::StudyResults& results,
+                                            const std::filesystem::path& figures) {
+  Section s{"Trajectories", {}, {}, {}};
+  const auto& test = results.tests.front();
+  for (std::size_t i = 0; i < test.references.size(); ++i) {
+    const auto& sequence = test.references[i].sequence;
+    std::vector<TopViewRun> runs;
+    const auto b = results.baseline->sequences.find(sequence);
+    if (b != results.baseline->sequences.end() && !b->second.runs.empty()) {
+      runs.push_back({"default", &b->second.runs.front()});
+    }
+    if (!test.candidates.empty() && !test.candidates.front().run_views[i].empty()) {
+      runs.push_back(
+          {test.candidates.front().score.name, &test.candidates.front().run_views[i].front()});
+    }
+    auto drawn = top_view_figure(file, sequence, runs, {figures, true});
+    if (auto* f = std::get_if<Figure>(&drawn)) s.figures.push_back(std::move(*f));
+  }
+  if (s.figures.empty()) return std::nullopt;
+  return s;
+}
+
+}  // namespace
+
+std::filesystem::path write_study_report(const studyfile::StudyFile& file,
+                                         const method::StudyResults& results,
+                                         const std::filesystem::path& out,
+                                         const ReportOptions& options) {
+  const auto figures = out / "figures";
+  std::error_code ec;
+  std::filesystem::create_directories(figures, ec);
+  if (ec) throw InputError(out.string(), 0, "cannot create folder: " + ec.message());
+
+  HtmlPage page;
+  page.title = fmt::format("slamtune study '{}'", results.name);
+  page.subtitle = fmt::format("study file {} - storage {}", file.path.string(), results.storage);
+
+  // The study's answer comes first: one config, or keep the default, with the held-out
+  // evidence. Without a race nothing has been shown to beat the default, and the page says so
+  // before any trained config appears.
+  const FigureFiles held_out_figures{figures, true};
+  page.sections.push_back(
+      recommendation_section(file, results, options.trajectories ? &held_out_figures : nullptr));
+
+  page.sections.push_back(summary_section(results));
 
   std::vector<std::string> notes;
   if (results.baseline) {
-    Section s{"Baseline: the default config's reference intervals",
-              {"Failed runs are excluded from the statistics and counted apart."},
-              {baseline_table(*results.baseline)},
-              {}};
-    for (const auto& step : file.steps) {
-      const auto* baseline = std::get_if<studyfile::BaselineStep>(&step);
-      if (!baseline) continue;
-      s.paragraphs.push_back(interval_rule_text(baseline->interval, baseline->level));
-      for (const auto& name : baseline->sequences) {
-        const auto it = results.baseline->sequences.find(name);
-        if (it == results.baseline->sequences.end()) continue;
-        const auto& ci = it->second.summary.interval;
-        const auto warning = interval_warning(ci.runs, baseline->interval);
-        if (!warning.empty())
-          s.paragraphs.push_back(fmt::format("Warning, {}: {}.", name, warning));
-        if (ci.runs >= 2 && ci.lower <= 0.0) {
-          s.paragraphs.push_back(fmt::format(
-              "Warning, {}: the lower bound l_d = {:.4f} is not above 0, so no ATE can pass eq. "
-              "4.1 there; 'interval: log-t' gives an interval that stays positive.",
-              name, ci.lower));
-        }
-      }
-    }
-    page.sections.push_back(std::move(s));
+    page.sections.push_back(baseline_section(file, results));
   }
   if (auto sensitivity = sensitivity_section(results, {figures, true})) {
     page.sections.push_back(std::move(*sensitivity));
   }
   if (!results.trains.empty()) {
-    Section s{"Training", {}, {}, {}};
-    s.figures.push_back(convergence_figure(file, results, {figures, true}));
-    for (const auto& train : results.trains) {
-      s.paragraphs.push_back(
-          fmt::format("{} ({}): {} trials, {} runs, {:.0f} s of run time summed over the runs{}.",
-                      train.name, train.optimizer, train.trials.size(), train.runs,
-                      train.run_seconds, train.done ? "" : " (not finished)"));
-      // The page shows the best trials first; the exports keep the optimiser's order.
-      s.tables.push_back(best_trials_table(train, options.max_rows_in_page));
-      if (train.trials.size() > options.max_rows_in_page) {
-        notes.push_back(
-            fmt::format("Table train_{} shows its {} best of {} trials; the exports "
-                        "hold all.",
-                        train.name, options.max_rows_in_page, train.trials.size()));
-      }
-    }
-    page.sections.push_back(std::move(s));
+    page.sections.push_back(training_section(file, results, figures, options, notes));
   }
   for (const auto& train : results.trains) {
     page.sections.push_back(importance_section(train, results, figures, options, notes));
@@ -548,28 +621,7 @@ std::filesystem::path write_study_report(const studyfile::StudyFile& file,
          {}});
   }
   for (const auto& ablation : results.ablations) {
-    Section s{fmt::format("Ablation '{}': which changes carry the gain", ablation.name),
-              {fmt::format("From the default to {}: at each stage every remaining single change "
-                           "is tried on the same sequences x seeds and the one that helps most is "
-                           "kept. A passenger is a change whose gain is not significant "
-                           "(Bonferroni over the stage's tries, Holm along the path).",
-                           ablation.target_from.empty() ? "the target" : ablation.target_from)},
-              {ablation_table(ablation)},
-              {}};
-    if (ablation.path && ablation.path->without_passengers_vs_target) {
-      s.paragraphs.push_back(fmt::format(
-          "Without its passengers the config is {} (mean ATE {:.4f}, {:+.1f} % against the full "
-          "target on the same runs).",
-          config_key(*ablation.path->without_passengers),
-          ablation.path->without_passengers_mean_ate.value_or(0.0),
-          ablation.path->without_passengers_vs_target->reduction_percent));
-    }
-    if (ablation.path && !ablation.path->stages.empty()) {
-      s.figures.push_back(figure(figures, "ablation_" + ablation.name,
-                                 "Mean ATE along the ablation path (grey: passengers)",
-                                 [&](const auto& f) { plot_ablation(ablation, f); }));
-    }
-    page.sections.push_back(std::move(s));
+    page.sections.push_back(ablation_section(ablation, figures));
   }
   for (const auto& test : results.tests) {
     page.sections.push_back(test_section(file, results, test, {figures, true}));
@@ -577,23 +629,8 @@ std::filesystem::path write_study_report(const studyfile::StudyFile& file,
   // When the first section drew the recommended config's held-out runs, this would repeat it.
   const bool drawn_first = !page.sections.front().figures.empty();
   if (options.trajectories && !drawn_first && !results.tests.empty() && results.baseline) {
-    Section s{"Trajectories", {}, {}, {}};
-    const auto& test = results.tests.front();
-    for (std::size_t i = 0; i < test.references.size(); ++i) {
-      const auto& sequence = test.references[i].sequence;
-      std::vector<TopViewRun> runs;
-      const auto b = results.baseline->sequences.find(sequence);
-      if (b != results.baseline->sequences.end() && !b->second.runs.empty()) {
-        runs.push_back({"default", &b->second.runs.front()});
-      }
-      if (!test.candidates.empty() && !test.candidates.front().run_views[i].empty()) {
-        runs.push_back(
-            {test.candidates.front().score.name, &test.candidates.front().run_views[i].front()});
-      }
-      auto drawn = top_view_figure(file, sequence, runs, {figures, true});
-      if (auto* f = std::get_if<Figure>(&drawn)) s.figures.push_back(std::move(*f));
-    }
-    if (!s.figures.empty()) page.sections.push_back(std::move(s));
+    if (auto s = trajectories_section(file, results, figures))
+      page.sections.push_back(std::move(*s));
   }
   if (!notes.empty()) page.sections.push_back({"Notes", notes, {}, {}});
 
