@@ -4,7 +4,11 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <map>
+#include <memory>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "vo/reprojection_error.hpp"
 
@@ -31,12 +35,17 @@ struct Edge {
   bool outlier = false;
 };
 
-}  // namespace
-
-LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCamera& camera,
-                                      const LocalBAOptions& options) {
-  LocalBAReport report;
+// The keyframes and points an adjustment moves: the newest keyframe and its best covisible
+// ones (free), the points they see, and the other keyframes that see those points (fixed).
+struct LocalWindow {
   std::map<std::uint64_t, PoseBlock> poses;
+  std::map<std::uint64_t, std::pair<MapPoint*, std::array<double, 3>>> points;
+};
+
+LocalWindow local_window(Map& map, KeyFrame& newest, const LocalBAOptions& options) {
+  LocalWindow window;
+  auto& poses = window.poses;
+  auto& points = window.points;
   const auto add_pose = [&](KeyFrame* kf, bool fixed) {
     PoseBlock b;
     b.reference.R0 = kf->Tcw.linear();
@@ -50,7 +59,6 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
        newest.best_covisible(static_cast<std::size_t>(std::max(options.window - 1, 0))))
     if (auto* kf = map.keyframe(id); kf && !kf->bad) add_pose(kf, false);
 
-  std::map<std::uint64_t, std::pair<MapPoint*, std::array<double, 3>>> points;
   for (const auto& [id, block] : poses)
     for (const auto& p : block.kf->points)
       if (p && !p->bad && !points.contains(p->id))
@@ -63,37 +71,91 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
   bool any_fixed = false;
   for (const auto& [id, block] : poses) any_fixed = any_fixed || block.fixed;
   if (!any_fixed) poses.begin()->second.fixed = true;  // the oldest keyframe holds the gauge
+  return window;
+}
 
+// One edge per observation of a window's point, in the order of points then keyframes.
+std::vector<Edge> observation_edges(LocalWindow& window) {
   std::vector<Edge> edges;
-  for (auto& [id, entry] : points)
+  for (auto& [id, entry] : window.points)
     for (const auto& [kf_id, obs] : entry.first->observations) {
-      auto& block = poses.at(kf_id);
+      auto& block = window.poses.at(kf_id);
       const auto& kp = obs.first->keypoints[obs.second];
       const float ur = obs.first->right_u[obs.second];
       const double scale = (*obs.first->scales)[static_cast<std::size_t>(kp.octave)];
       edges.push_back({&block, entry.first, &entry.second,
                        Observation{kp.x, kp.y, ur > 0 ? ur : -1.0, 1.0 / scale}});
     }
-  report.points = static_cast<int>(points.size());
-  report.observations = static_cast<int>(edges.size());
-  for (const auto& [id, b] : poses) (b.fixed ? report.fixed_keyframes : report.keyframes) += 1;
-  if (edges.empty()) return report;
+  return edges;
+}
 
-  // The current pose of every block, composed once per evaluation of the errors below rather
-  // than once per observation.
-  const auto update_current = [&]() {
-    for (auto& [id, b] : poses) b.current = to_pose(b);
-  };
-  const auto rms = [&]() {
-    update_current();
-    double sum = 0;
-    for (const auto& e : edges) {
-      const Eigen::Vector3d x((*e.position)[0], (*e.position)[1], (*e.position)[2]);
-      sum += std::min(squared_error(camera, e.obs, e.pose->current, x), 1e6);
+// The current pose of every block, composed once per evaluation of the errors rather than once
+// per observation.
+void update_current(LocalWindow& window) {
+  for (auto& [id, b] : window.poses) b.current = to_pose(b);
+}
+
+// The RMS reprojection error over the edges (each squared error capped at 1e6).
+double rms_error(LocalWindow& window, const std::vector<Edge>& edges, const StereoCamera& camera) {
+  update_current(window);
+  double sum = 0;
+  for (const auto& e : edges) {
+    const Eigen::Vector3d x((*e.position)[0], (*e.position)[1], (*e.position)[2]);
+    sum += std::min(squared_error(camera, e.obs, e.pose->current, x), 1e6);
+  }
+  return std::sqrt(sum / static_cast<double>(edges.size()));
+}
+
+// An edge is an outlier when its point is behind the camera or its error passes the chi2 bound.
+void classify_outliers(LocalWindow& window, std::vector<Edge>& edges, const StereoCamera& camera,
+                       const LocalBAOptions& options) {
+  update_current(window);
+  for (auto& e : edges) {
+    const Eigen::Vector3d x((*e.position)[0], (*e.position)[1], (*e.position)[2]);
+    const Eigen::Isometry3d& pose = e.pose->current;
+    const double chi2 = e.obs.stereo() ? options.chi2_stereo : options.chi2_mono;
+    e.outlier = (pose * x).z() <= 0.0 || squared_error(camera, e.obs, pose, x) > chi2;
+  }
+}
+
+// Writes the adjusted poses and points back to the map, removes the outlier observations (a
+// point may lose its last one and disappear) and updates what depends on them.
+void write_back(Map& map, LocalWindow& window, const std::vector<Edge>& edges,
+                const LocalBAOptions& options, LocalBAReport& report) {
+  for (auto& [id, b] : window.poses)
+    if (!b.fixed) b.kf->Tcw = to_pose(b);
+  for (auto& [id, entry] : window.points)
+    entry.first->position = Eigen::Vector3d(entry.second[0], entry.second[1], entry.second[2]);
+  std::vector<std::pair<std::shared_ptr<MapPoint>, KeyFrame*>> remove;
+  for (const auto& e : edges)
+    if (e.outlier)
+      remove.emplace_back(map.points().count(e.point->id) ? map.points().at(e.point->id) : nullptr,
+                          e.pose->kf);
+  for (auto& [point, kf] : remove)
+    if (point && !point->bad) {
+      map.erase_observation(*point, *kf);
+      ++report.removed_observations;
     }
-    return std::sqrt(sum / static_cast<double>(edges.size()));
-  };
-  report.rms_before = rms();
+  for (auto& [id, entry] : window.points)
+    if (map.points().count(id) && !entry.first->bad)
+      map.update_point(*entry.first, options.scale_factor, options.n_levels);
+  for (auto& [id, b] : window.poses)
+    if (!b.fixed && !b.kf->bad) map.update_connections(*b.kf);
+}
+
+}  // namespace
+
+LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCamera& camera,
+                                      const LocalBAOptions& options) {
+  LocalBAReport report;
+  LocalWindow window = local_window(map, newest, options);
+  std::vector<Edge> edges = observation_edges(window);
+  report.points = static_cast<int>(window.points.size());
+  report.observations = static_cast<int>(edges.size());
+  for (const auto& [id, b] : window.poses)
+    (b.fixed ? report.fixed_keyframes : report.keyframes) += 1;
+  if (edges.empty()) return report;
+  report.rms_before = rms_error(window, edges, camera);
 
   // One Ceres problem serves both passes: building it (and Ceres' preprocessing of it) costs as
   // much as an iteration, and between the passes only the outlier residuals leave and the kernel
@@ -144,17 +206,8 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
     ceres::Solve(solver, &problem, &summary);
     report.iterations += static_cast<int>(summary.iterations.size()) - 1;
   };
-  const auto classify = [&]() {
-    update_current();
-    for (auto& e : edges) {
-      const Eigen::Vector3d x((*e.position)[0], (*e.position)[1], (*e.position)[2]);
-      const Eigen::Isometry3d& pose = e.pose->current;
-      const double chi2 = e.obs.stereo() ? options.chi2_stereo : options.chi2_mono;
-      e.outlier = (pose * x).z() <= 0.0 || squared_error(camera, e.obs, pose, x) > chi2;
-    }
-  };
   solve(options.iterations);
-  classify();
+  classify_outliers(window, edges, camera, options);
   if (options.refine_iterations > 0) {
     for (std::size_t k = 0; k < edges.size(); ++k)
       if (edges[k].outlier)
@@ -164,29 +217,9 @@ LocalBAReport local_bundle_adjustment(Map& map, KeyFrame& newest, const StereoCa
     stereo_loss.Reset(nullptr, ceres::TAKE_OWNERSHIP);
     solve(options.refine_iterations);
   }
-  report.rms_after = rms();
-  classify();
-
-  for (auto& [id, b] : poses)
-    if (!b.fixed) b.kf->Tcw = to_pose(b);
-  for (auto& [id, entry] : points)
-    entry.first->position = Eigen::Vector3d(entry.second[0], entry.second[1], entry.second[2]);
-  // Remove outlier observations (a point may lose its last one and disappear).
-  std::vector<std::pair<std::shared_ptr<MapPoint>, KeyFrame*>> remove;
-  for (const auto& e : edges)
-    if (e.outlier)
-      remove.emplace_back(map.points().count(e.point->id) ? map.points().at(e.point->id) : nullptr,
-                          e.pose->kf);
-  for (auto& [point, kf] : remove)
-    if (point && !point->bad) {
-      map.erase_observation(*point, *kf);
-      ++report.removed_observations;
-    }
-  for (auto& [id, entry] : points)
-    if (map.points().count(id) && !entry.first->bad)
-      map.update_point(*entry.first, options.scale_factor, options.n_levels);
-  for (auto& [id, b] : poses)
-    if (!b.fixed && !b.kf->bad) map.update_connections(*b.kf);
+  report.rms_after = rms_error(window, edges, camera);
+  classify_outliers(window, edges, camera, options);
+  write_back(map, window, edges, options, report);
   return report;
 }
 
