@@ -183,6 +183,53 @@ std::vector<char*> c_array(std::vector<std::string>& strings) {
   return pointers;
 }
 
+// Whether exec failed in the child: it reports (stage, errno) on the close-on-exec status pipe,
+// which closes without a report when exec succeeded. The failed child is reaped here.
+std::optional<std::string> exec_failure(const Fd& status_read, pid_t pid,
+                                        const std::string& program) {
+  int report[2] = {0, 0};
+  ssize_t got;
+  do got = ::read(status_read.get(), report, sizeof report);
+  while (got < 0 && errno == EINTR);
+  if (got != static_cast<ssize_t>(sizeof report)) return std::nullopt;
+  ::waitpid(pid, nullptr, 0);
+  static const char* const stages[] = {"", "chdir to workdir", "redirect output",
+                                       "set memory limit", "exec"};
+  return std::string(stages[std::clamp(report[0], 0, 4)]) + " failed for '" + program +
+         "': " + std::strerror(report[1]);
+}
+
+// Drains what is still buffered once the child has exited; a grandchild that escaped the group
+// could hold the pipes open, so it gives up after a short while rather than hang.
+void drain_after_exit(Capture& out, Capture& err, bool& out_open, bool& err_open) {
+  const auto drain_until = Clock::now() + std::chrono::milliseconds(500);
+  while ((out_open || err_open) && Clock::now() < drain_until) {
+    pollfd fds[2];
+    nfds_t count = 0;
+    const int out_index = out_open ? static_cast<int>(count) : -1;
+    if (out_open) fds[count++] = {out.pipe.get(), POLLIN, 0};
+    const int err_index = err_open ? static_cast<int>(count) : -1;
+    if (err_open) fds[count++] = {err.pipe.get(), POLLIN, 0};
+    if (::poll(fds, count, 100) <= 0) continue;
+    if (out_index >= 0 && fds[out_index].revents) out_open = out.drain();
+    if (err_index >= 0 && fds[err_index].revents) err_open = err.drain();
+  }
+}
+
+// The child's resource use and how it ended. A child we terminated (timeout, cancel) keeps the
+// termination set when we signalled it.
+void record_exit(ProcessResult& result, int status, const rusage& usage, bool terminated_by_us) {
+  const auto seconds = [](const timeval& tv) {
+    return static_cast<double>(tv.tv_sec) + static_cast<double>(tv.tv_usec) * 1e-6;
+  };
+  result.cpu_seconds = seconds(usage.ru_utime) + seconds(usage.ru_stime);
+  result.peak_rss_kb = usage.ru_maxrss;
+  if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
+  if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
+  if (!terminated_by_us)
+    result.termination = WIFSIGNALED(status) ? Termination::signaled : Termination::exited;
+}
+
 }  // namespace
 
 std::string signal_name(int signal) {
@@ -249,17 +296,8 @@ ProcessResult run_process(const ProcessOptions& options) {
   err_write.reset();
   status_write.reset();
 
-  // exec succeeded iff the close-on-exec status pipe closes without a report.
-  int report[2] = {0, 0};
-  ssize_t got;
-  do got = ::read(status_read.get(), report, sizeof report);
-  while (got < 0 && errno == EINTR);
-  if (got == static_cast<ssize_t>(sizeof report)) {
-    ::waitpid(pid, nullptr, 0);
-    static const char* const stages[] = {"", "chdir to workdir", "redirect output",
-                                         "set memory limit", "exec"};
-    result.start_error = std::string(stages[std::clamp(report[0], 0, 4)]) + " failed for '" +
-                         *program + "': " + std::strerror(report[1]);
+  if (auto error = exec_failure(status_read, pid, *program)) {
+    result.start_error = std::move(*error);
     result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return result;
   }
@@ -328,34 +366,13 @@ ProcessResult run_process(const ProcessOptions& options) {
   }
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
 
-  // Drain what is still buffered; a grandchild that escaped the group could hold the pipes
-  // open, so give up after a short while rather than hang.
-  const auto drain_until = Clock::now() + std::chrono::milliseconds(500);
-  while ((out_open || err_open) && Clock::now() < drain_until) {
-    pollfd fds[2];
-    nfds_t count = 0;
-    const int out_index = out_open ? static_cast<int>(count) : -1;
-    if (out_open) fds[count++] = {out.pipe.get(), POLLIN, 0};
-    const int err_index = err_open ? static_cast<int>(count) : -1;
-    if (err_open) fds[count++] = {err.pipe.get(), POLLIN, 0};
-    if (::poll(fds, count, 100) <= 0) continue;
-    if (out_index >= 0 && fds[out_index].revents) out_open = out.drain();
-    if (err_index >= 0 && fds[err_index].revents) err_open = err.drain();
-  }
+  drain_after_exit(out, err, out_open, err_open);
   out.finish();
   err.finish();
   result.stdout_bytes = out.total;
   result.stderr_bytes = err.total;
 
-  const auto seconds = [](const timeval& tv) {
-    return static_cast<double>(tv.tv_sec) + static_cast<double>(tv.tv_usec) * 1e-6;
-  };
-  result.cpu_seconds = seconds(usage.ru_utime) + seconds(usage.ru_stime);
-  result.peak_rss_kb = usage.ru_maxrss;
-  if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
-  if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
-  if (!kill_at)
-    result.termination = WIFSIGNALED(status) ? Termination::signaled : Termination::exited;
+  record_exit(result, status, usage, /*terminated_by_us=*/kill_at.has_value());
   return result;
 }
 
