@@ -4,8 +4,11 @@
 A function is a definition (a free function, or a member defined in its class or outside it)
 from its head to the closing brace at the head's indentation (the code is clang-formatted).
 Lambdas and local classes count towards the function that holds them. Usage:
-  scripts/function-lengths.py [--limit N] [--fail] [paths...]   (default: src/, limit 150)
+  scripts/function-lengths.py [--limit N] [--fail] [--exclude FILE]... [paths...]
+                                                       (default: src/, limit 150)
 With --fail, exits 1 when any function is longer than the limit (the ctest `function_lengths`).
+--exclude leaves a file out (its path as listed, e.g. src/core/search_space_yaml.cpp): for
+files whose split is under way elsewhere, so that the check still holds for every other file.
 """
 import argparse
 import pathlib
@@ -50,12 +53,16 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--limit", type=int, default=150)
     parser.add_argument("--fail", action="store_true")
+    parser.add_argument("--exclude", action="append", default=[], metavar="FILE")
     parser.add_argument("paths", nargs="*", default=["src"])
     args = parser.parse_args()
+    excluded = {pathlib.Path(e).as_posix() for e in args.exclude}
     found = []
     for root in args.paths:
         p = pathlib.Path(root)
         for f in sorted([p] if p.is_file() else p.rglob("*.cpp")):
+            if f.as_posix() in excluded:
+                continue
             for length, name, line in functions(f):
                 if length > args.limit:
                     found.append((length, f"{f}:{line}", name))
