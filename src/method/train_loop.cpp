@@ -164,7 +164,8 @@ std::vector<storage::TrialId> TrainLoop::tellable(
     order.push_back(it->record.id);
   }
   if (!order.empty()) return order;
-  const bool replaying = std::ranges::any_of(pending_, [](const auto& p) { return p.told; });
+  const bool replaying =
+      std::ranges::any_of(pending_, [](const auto& p) { return p.told.has_value(); });
   if (replaying) {
     // A trial told later than the next position is pending, the next one is not: the asks did
     // not replay (trials are checked by config, so only the order can differ).

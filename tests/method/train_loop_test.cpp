@@ -155,6 +155,24 @@ TEST(TrainLoop, ALiveWorkerKeepsRunningNewRunsWhileADeadWorkersRunIsInDoubt) {
   EXPECT_EQ(storage->list_trials(1, "rs").size(), 30u);
 }
 
+// A step started by an older slamtune (its batch stored, no telling order) resumes in whole
+// batches, as it was run, so that it replays: the loop of before, whose batch kept the live
+// worker idle for the rest of the stale limit (the defect the test above checks is gone).
+TEST(TrainLoop, AStepStartedInWholeBatchesResumesSoAndThenWaitedForADeadWorker) {
+  const auto file = studyfile::parse_study_file(
+      study_text("optimizer: {kind: random}, budget: {runs: 30}"), "/tmp/model.yaml");
+  auto storage = storage::open_storage("sqlite::memory:");
+  ModelCluster cluster(*storage, 1, true, 10);
+  std::ostringstream log;
+  Pipeline pipeline(file, model_setup(), *storage, cluster, log, false);
+  storage->set_study_value(pipeline.study_id(), "batch:rs", 2);
+  pipeline.run();
+  ASSERT_TRUE(cluster.died);
+  EXPECT_EQ(cluster.idle_in_doubt, 9);
+  expect_runs_exactly_once(*storage, 30);
+  EXPECT_FALSE(storage->study_value(pipeline.study_id(), "slots:rs").has_value());
+}
+
 TEST(TrainLoop, AGeneticGenerationIsQueuedWholeForFewerWorkers) {
   const auto file = studyfile::parse_study_file(
       study_text("optimizer: {kind: ga, population: 4, generations: 3}, budget: {runs: 100}"),
@@ -183,8 +201,10 @@ TEST(TrainLoop, OneSlotGivesTheTrialsOfAskingOneAtATime) {
     const auto stored = storage->list_trials(1, "rs");
     ASSERT_FALSE(stored.empty()) << optimizer;
 
+    // The pipeline's space: the whole of the setup's (`parameters: space`), in its order.
+    const exec::StudyInputs setup = model_setup();
     SearchSpace space;
-    for (const auto& p : model_setup().space.parameters()) space.add(p);
+    for (const auto& p : setup.space.parameters()) space.add(p);
     const auto& step = std::get<studyfile::TrainStep>(file.steps.front());
     auto sequential =
         optim::make_optimizer(step.optimizer, "/tmp/model.yaml", space, derive_seed(file.seed, 7));
