@@ -2,6 +2,13 @@
 function(slamtune_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                            -Wno-sign-conversion)
+  # GCC 12's -Wrestrict reports std::string appends inside libstdc++ (char_traits.h:431,
+  # "accessing 9223372036854775810 or more bytes") that cannot overlap: GCC bug 105651, fixed
+  # in GCC 13. It fires once -O3 code is also -fPIC (the Python module's layers), on code that
+  # was clean before, so it is off for GCC 12 only.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(SLAMTUNE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -8,14 +8,19 @@ endforeach()
 # shown to refuse an include that runs back up.
 add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layering.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME layering_refuses_upward_include COMMAND bash ${CMAKE_SOURCE_DIR}/tests/layering_test.sh)
-# No function under src/ longer than 150 lines (issue 33). The excluded files are the lead's to
-# split (issue 33: the study and target file parsers, the search-space entry, the dashboard's
-# routes); every other file fails the test with a function over the limit. Drop a file from
-# the list once its split has landed.
+# No function under src/ longer than 150 lines (issue 33). The dashboard's routes (157 lines)
+# are excluded until their split lands; every other file fails the test with a function over
+# the limit.
 add_test(NAME function_lengths
          COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/function-lengths.py --fail
-                 --exclude src/studyfile/study_file.cpp --exclude src/core/search_space_yaml.cpp
-                 --exclude src/target/target_spec.cpp --exclude src/serve/dashboard_server.cpp
+                 --exclude src/serve/dashboard_server.cpp
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+# The file parsers only build typed objects once the schema has checked the file: none of their
+# functions is longer than 80 lines (issue 33).
+add_test(NAME parser_function_lengths
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/function-lengths.py --fail --limit 80
+                 src/studyfile src/target/target_spec.cpp src/core/search_space_yaml.cpp
+                 src/core/located_yaml.cpp src/core/yaml_schema.cpp
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 # Every parser's fuzz harness, replayed over its corpus in every build (tests/fuzz/README.md).
 add_subdirectory(fuzz)

@@ -44,6 +44,14 @@ std::string escape(const std::string& key) {
   return out;
 }
 
+// pointer + "/" + token, built with += (GCC 12's -Wrestrict warns, wrongly, on the + chain).
+std::string child_pointer(const std::string& pointer, const std::string& token) {
+  std::string child = pointer;
+  child += '/';
+  child += token;
+  return child;
+}
+
 class Locator {
  public:
   Locator(LocatedYaml& out, const std::string& source) : out_(out), source_(source) {}
@@ -63,7 +71,7 @@ class Locator {
         nlohmann::json list = nlohmann::json::array();
         std::size_t i = 0;
         for (const auto& item : node)
-          list.push_back(convert(item, pointer + "/" + std::to_string(i++), depth + 1));
+          list.push_back(convert(item, child_pointer(pointer, std::to_string(i++)), depth + 1));
         return list;
       }
       case YAML::NodeType::Map:
@@ -87,7 +95,7 @@ class Locator {
                          "missing?)");
       }
       const std::string key = entry.first.Scalar();
-      const std::string child = pointer + "/" + escape(key);
+      const std::string child = child_pointer(pointer, escape(key));
       out_.keys[child] = position_of(entry.first);
       map[key] = convert(entry.second, child, depth + 1);
       // A null value has no mark of its own in yaml-cpp: it is where its key is.
@@ -139,7 +147,15 @@ std::string key_path(const std::string& pointer) {
     const bool index =
         !token.empty() &&
         std::all_of(token.begin(), token.end(), [](unsigned char c) { return std::isdigit(c); });
-    out += index ? "[" + token + "]" : (out.empty() ? "" : ".") + token;
+    // Appended piece by piece: GCC 12 warns, wrongly, on "literal" + std::string&& (-Wrestrict).
+    if (index) {
+      out += '[';
+      out += token;
+      out += ']';
+    } else {
+      if (!out.empty()) out += '.';
+      out += token;
+    }
     at = next == std::string::npos ? pointer.size() : next;
   }
   return out;
