@@ -3,7 +3,8 @@
 # safe to re-run.
 #   scripts/install-deps.sh             everything: build, tests (Chromium for the browser
 #                                       checks, a PostgreSQL server and a one-node Slurm
-#                                       cluster for the storage and cluster tests), benchmarks
+#                                       cluster for the storage and cluster tests, clang and
+#                                       libFuzzer for the fuzz harnesses), benchmarks
 #   scripts/install-deps.sh --main-job  only what building and running the main job needs, so a
 #                                       fresh machine's first command spends its time on the job
 set -euo pipefail
@@ -25,6 +26,7 @@ build_and_run=(
 )
 tests_and_bench=(
   clang-format libbenchmark-dev
+  clang libclang-rt-14-dev llvm
   time hyperfine
   chromium chromium-driver
   postgresql postgresql-client

@@ -4,7 +4,11 @@
 #     address,undefined (default)  AddressSanitizer + UndefinedBehaviorSanitizer, build-asan/
 #     thread                       ThreadSanitizer, build-tsan/ (give -R for the concurrent tests)
 # Any report fails the test that caused it (-fno-sanitize-recover=all, halt_on_error). The
-# benchmarks are not built. Suppressions, each with its reason, in scripts/sanitizer-*.supp.
+# benchmarks are not built; with TARGETS="test_study test_serve ..." only those targets are
+# (what the ctest regex given needs), e.g. for ThreadSanitizer:
+#   TARGETS="test_study test_method test_serve slamtune slamtune-full fake_slam" \
+#     scripts/test-sanitized.sh thread -R 'Executor|RunJob|Progress|Cluster|Serve'
+# Suppressions, each with its reason, in scripts/sanitizer-*.supp.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-address,undefined}
@@ -26,7 +30,9 @@ if [ ! -f "$dir/CMakeCache.txt" ]; then
   cmake -S . -B "$dir" "${generator[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g" -DSLAMTUNE_SANITIZE="$kind" -DSLAMTUNE_BUILD_BENCH=OFF
 fi
-cmake --build "$dir" --parallel "$(nproc)"
+targets=()
+for target in ${TARGETS:-}; do targets+=(--target "$target"); done
+cmake --build "$dir" --parallel "$(nproc)" "${targets[@]}"
 supp="$PWD/scripts"
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"

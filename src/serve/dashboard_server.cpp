@@ -17,6 +17,7 @@
 #include "report/html_page.hpp"
 #include "report/study_sections.hpp"
 #include "serve/access_token.hpp"
+#include "serve/byte_answering_server.hpp"
 #include "serve/dashboard_json.hpp"
 #include "serve/html_views.hpp"
 #include "serve/request_parsing.hpp"
@@ -78,7 +79,7 @@ struct DashboardServer::Impl {
   std::mutex views_mutex;
   std::map<storage::RunId, std::string> top_views;
   std::filesystem::path scratch;
-  httplib::Server server;
+  ByteAnsweringServer server;
   int port = 0;
 
   explicit Impl(const ServeOptions& given) : options(given) {
@@ -523,6 +524,10 @@ int DashboardServer::bind() {
 
 void DashboardServer::run() {
   impl_->server.listen_after_bind();
+}
+
+ConnectionAnswers DashboardServer::answer_bytes(std::string_view connection) {
+  return impl_->server.answer_bytes(connection);
 }
 
 void DashboardServer::stop() {

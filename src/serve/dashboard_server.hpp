@@ -7,7 +7,9 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 
+#include "serve/connection_answers.hpp"
 #include "serve/serve_options.hpp"
 
 namespace slamtune::serve {
@@ -26,6 +28,9 @@ class DashboardServer {
   // Serves until stop() (from another thread or a signal handler's thread).
   void run();
   void stop();
+  // What the server answers to the bytes a client sent on one connection, without a socket:
+  // the same parsing and routing as run()'s connections (the fuzz harness of its requests).
+  ConnectionAnswers answer_bytes(std::string_view connection);
   // "http://HOST:PORT" once bound.
   std::string url() const;
   // The storage URL being read.

@@ -4,14 +4,37 @@
 // name files there). Blocks of a page run in order in the same folder, so a later block uses
 // what an earlier one made. A block fails the test when any of its commands fails. A page with
 // no such block must say why here (kNotOffline): its commands need servers or a dataset.
+//
+// Under AddressSanitizer the programs of this build (stvo among them) reserve some 20 TB of
+// address space for ASan's shadow memory at start, so a target's `memory_limit:` (RLIMIT_AS,
+// e.g. examples/stvo.yaml's 4 GiB) makes every run abort before it begins. In such a build the
+// pages see a copy of examples/ whose target files have their memory_limit line commented out,
+// and the test says so in its output; the limit itself is tested with an uninstrumented child
+// (tests/target/process_test.cpp, target_test.cpp), which the sanitized suite runs too.
 #include <algorithm>
+#include <iostream>
 #include <map>
+#include <sstream>
 #include <vector>
 
 #include "cli_fixture.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define SLAMTUNE_ADDRESS_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SLAMTUNE_ADDRESS_SANITIZED 1
+#endif
+#endif
+
 namespace slamtune::cli_test {
 namespace {
+
+#ifdef SLAMTUNE_ADDRESS_SANITIZED
+constexpr bool kAddressSanitized = true;
+#else
+constexpr bool kAddressSanitized = false;
+#endif
 
 const std::string kMarker = "<!-- example: runs offline (tests/cli/doc_examples_test.cpp) -->";
 const std::filesystem::path kSource = SLAMTUNE_SOURCE_DIR;
@@ -61,6 +84,36 @@ std::vector<std::string> usage_pages() {
   return pages;
 }
 
+// examples/ as the pages see it under ASan: links to every entry, but a copy of each file that
+// sets memory_limit, with that line commented out (see the top of this file). Returns the files
+// changed.
+std::vector<std::string> examples_without_memory_limits(const std::filesystem::path& to) {
+  std::vector<std::string> changed;
+  std::filesystem::create_directory(to);
+  for (const auto& entry : std::filesystem::directory_iterator(kSource / "examples")) {
+    const auto name = entry.path().filename();
+    std::string text;
+    if (entry.is_regular_file()) text = read_file(entry.path());
+    std::istringstream in(text);
+    std::string kept;
+    bool limited = false;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("memory_limit:", 0) == 0) {
+        limited = true;
+        line = "# (ASan build: RLIMIT_AS leaves no room for ASan's shadow memory) " + line;
+      }
+      kept += line + "\n";
+    }
+    if (limited) {
+      write_file(to / name, kept);
+      changed.push_back(name.string());
+    } else {
+      std::filesystem::create_symlink(entry.path(), to / name);
+    }
+  }
+  return changed;
+}
+
 class DocExamples : public CliTest, public ::testing::WithParamInterface<std::string> {};
 
 TEST_P(DocExamples, EveryMarkedExampleRunsOffline) {
@@ -72,8 +125,15 @@ TEST_P(DocExamples, EveryMarkedExampleRunsOffline) {
         << ": mark the ones that run offline, or say in kNotOffline why none can";
     GTEST_SKIP() << page << ": " << kNotOffline.at(page);
   }
-  for (const char* shared : {"examples", "tests"})
-    std::filesystem::create_directory_symlink(kSource / shared, dir / shared);
+  std::filesystem::create_directory_symlink(kSource / "tests", dir / "tests");
+  if (kAddressSanitized) {
+    for (const auto& name : examples_without_memory_limits(dir / "examples"))
+      std::cout << "[ NOTE     ] AddressSanitizer build: examples/" << name
+                << " runs without its memory_limit (RLIMIT_AS leaves no room for ASan's shadow "
+                   "memory)\n";
+  } else {
+    std::filesystem::create_directory_symlink(kSource / "examples", dir / "examples");
+  }
   for (const auto& block : blocks) {
     write_file(dir / "block.sh", "set -e\n" + block.text);
     const auto out =

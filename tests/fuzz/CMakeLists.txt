@@ -13,7 +13,8 @@ set(SLAMTUNE_FUZZ_HARNESSES
     search_space:slamtune_core
     settings:slamtune_target
     score_tables:slamtune_method
-    stored_trial:slamtune_method)
+    stored_trial:slamtune_method
+    serve_request:slamtune_serve)
 
 add_library(slamtune_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(slamtune_fuzz_support PUBLIC slamtune_core)

@@ -43,8 +43,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     slamtune::dataset::open_stereo_sequence(folder);
   } catch (const InputError& e) {
-    slamtune::fuzz::check_rejection(e, calib_file.string(), calib);
-    slamtune::fuzz::check_rejection(e, times_file.string(), times);
+    slamtune::fuzz::check_rejection(e,
+                                    {{calib_file.string(), calib}, {times_file.string(), times}});
   }
   try {
     slamtune::dataset::read_kitti_raw_calibration(calib_file);

@@ -50,12 +50,18 @@ std::size_t line_count(std::string_view text) {
   return newlines + (text.empty() || text.back() != '\n' ? 1 : 0);
 }
 
-void check_rejection(const InputError& error, const std::string& source, std::string_view text) {
-  if (error.source() != source) return;  // about another file (or an option): its own check
-  // One past the last line is where an unexpected end of the input is reported.
-  if (error.line() > line_count(text) + 1) {
-    violated("the message names line " + std::to_string(error.line()) + " of " + source +
-             ", which has " + std::to_string(line_count(text)) + " lines: " + error.what());
+void check_rejection(const InputError& error, std::initializer_list<InputFile> inputs) {
+  for (const auto& input : inputs) {
+    if (error.source() != input.source) continue;
+    if (error.line() > line_count(input.text)) {
+      violated("the message names line " + std::to_string(error.line()) + " of " + input.source +
+               ", which has " + std::to_string(line_count(input.text)) + " lines: " + error.what());
+    }
+    return;
+  }
+  if (error.line() != 0) {
+    violated("the message names line " + std::to_string(error.line()) + " of " + error.source() +
+             ", a file not made of the input: " + error.what());
   }
 }
 

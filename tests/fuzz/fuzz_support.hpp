@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 
@@ -31,8 +32,19 @@ std::filesystem::path write_input(const std::string& name, std::string_view text
 // Lines of `text` as an editor counts them (a last line without a newline counts).
 std::size_t line_count(std::string_view text);
 
-// A rejection of `text`, read as `source`, must name a line of it (0: no line applies).
-void check_rejection(const InputError& error, const std::string& source, std::string_view text);
+// A file a harness wrote from the fuzzer's bytes, as the reader was told its name.
+struct InputFile {
+  std::string source;
+  std::string_view text;
+};
+// A rejection must name a line that exists in the file it blames: line 1..line_count(text) of
+// one of `inputs`, or 0 (the file as a whole: empty, unreadable). A rejection that names a file
+// the fuzzer did not write (a fixture's image, the folder) must not name a line of it.
+void check_rejection(const InputError& error, std::initializer_list<InputFile> inputs);
+inline void check_rejection(const InputError& error, const std::string& source,
+                            std::string_view text) {
+  check_rejection(error, {InputFile{source, text}});
+}
 
 // The input cut at the first "\n---\n" into two parts (the second empty when there is none):
 // harnesses whose entry point reads two files.
