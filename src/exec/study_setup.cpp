@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "core/input_error.hpp"
+#include "core/input_lines.hpp"
 #include "core/parameter_listing.hpp"
 #include "core/random.hpp"
 #include "dataset/frame_range.hpp"
@@ -97,8 +98,14 @@ PreparedStudy prepare_study(const studyfile::StudyFile& file, const PathMap& pat
     spec.parameters = stvo_listing(spec.executable);
   }
   const ParameterListing* listing = spec.parameters ? &*spec.parameters : nullptr;
-  if (file.space.IsMap())
-    prepared.setup.space = search_space_from_yaml(file.space, file.path.string(), listing);
+  if (file.space.IsMap()) {
+    try {
+      prepared.setup.space = search_space_from_yaml(file.space, file.path.string(), listing);
+    } catch (const InputError& e) {
+      // An empty value at the end of the file is marked past its last line: name the last.
+      throw within_lines_of_its_file(e);
+    }
+  }
 
   for (std::size_t i = 0; i < file.steps.size(); ++i) {
     const auto* sensitivity = std::get_if<studyfile::SensitivityStep>(&file.steps[i]);

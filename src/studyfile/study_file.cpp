@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/input_error.hpp"
+#include "core/input_lines.hpp"
 #include "core/located_yaml.hpp"
 #include "core/parse_number.hpp"
 #include "studyfile/race_sequences.hpp"
@@ -387,8 +388,13 @@ StudyFile parse_study_file(const std::string& yaml_text, const std::filesystem::
   } catch (const YAML::Exception& e) {
     // A value the schema allows but yaml-cpp cannot convert (a number too large for its type,
     // say): the node's own line, not a crash.
-    throw InputError(path.string(), static_cast<std::size_t>(e.mark.line + 1),
-                     "cannot read this value as the number or name it should be (" + e.msg + ")");
+    throw within_lines(
+        InputError(path.string(), static_cast<std::size_t>(e.mark.line + 1),
+                   "cannot read this value as the number or name it should be (" + e.msg + ")"),
+        path.string(), yaml_text);
+  } catch (const InputError& e) {
+    // A mark at the end of the text (an empty value, an unclosed flow) is on its last line.
+    throw within_lines(e, path.string(), yaml_text);
   }
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/input_error.hpp"
+#include "core/input_lines.hpp"
 
 namespace slamtune::target {
 namespace {
@@ -464,21 +465,26 @@ std::string patch_settings(std::string_view template_text, SettingsFormat format
                            const PatchOptions& options) {
   std::vector<Span> spans;
   std::optional<JsonScanner> json;
-  switch (format) {
-    case SettingsFormat::opencv_yaml:
-    case SettingsFormat::yaml:
-      spans = scan_yaml(template_text, source);
-      break;
-    case SettingsFormat::ini:
-      spans = scan_ini(template_text, source, true);
-      break;
-    case SettingsFormat::key_value:
-      spans = scan_ini(template_text, source, false);
-      break;
-    case SettingsFormat::json:
-      json.emplace(template_text, source);
-      spans = json->scan();
-      break;
+  try {
+    switch (format) {
+      case SettingsFormat::opencv_yaml:
+      case SettingsFormat::yaml:
+        spans = scan_yaml(template_text, source);
+        break;
+      case SettingsFormat::ini:
+        spans = scan_ini(template_text, source, true);
+        break;
+      case SettingsFormat::key_value:
+        spans = scan_ini(template_text, source, false);
+        break;
+      case SettingsFormat::json:
+        json.emplace(template_text, source);
+        spans = json->scan();
+        break;
+    }
+  } catch (const InputError& e) {
+    // An unexpected end of the template (an unterminated string) is on its last line.
+    throw within_lines(e, source, template_text);
   }
   std::set<std::string> found;
   std::vector<std::pair<Span, std::string>> edits;

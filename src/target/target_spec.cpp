@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/input_error.hpp"
+#include "core/input_lines.hpp"
 #include "core/located_yaml.hpp"
 #include "core/parse_number.hpp"
 #include "target/process.hpp"
@@ -448,10 +449,14 @@ TargetSpec parse_target_spec(const std::string& yaml_text, const std::string& so
     return read_target_spec(yaml_text, source, base_dir);
   } catch (const YAML::Exception& e) {
     // A node of another kind than the reader asked for, wherever it is: its line, not a crash.
-    throw InputError(source, static_cast<std::size_t>(e.mark.line + 1),
-                     "cannot read this value as a single name or number: is a list or mapping "
-                     "where one value belongs, or a ':' missing? (" +
-                         e.msg + ")");
+    throw within_lines(InputError(source, static_cast<std::size_t>(e.mark.line + 1),
+                                  "cannot read this value as a single name or number: is a list "
+                                  "or mapping where one value belongs, or a ':' missing? (" +
+                                      e.msg + ")"),
+                       source, yaml_text);
+  } catch (const InputError& e) {
+    // A mark at the end of the text (an empty value, an unclosed flow) is on its last line.
+    throw within_lines(e, source, yaml_text);
   }
 }
 

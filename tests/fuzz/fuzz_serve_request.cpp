@@ -111,9 +111,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::check_answers(answers, input, "server with a token");
   if (input.find(fuzz::kToken) == std::string_view::npos) {
     for (std::size_t i = 0; i < answers.statuses.size(); ++i) {
-      // 400, 413, 414: httplib refused the request before its token was looked at.
+      // 400, 413, 414, 416: httplib refused the request line, a header or a Range before the
+      // token was looked at.
       const int status = answers.statuses[i];
-      if (answers.routed[i] || (status != 401 && status != 400 && status != 413 && status != 414)) {
+      const bool refused_by_httplib =
+          status == 400 || status == 413 || status == 414 || status == 416;
+      if (answers.routed[i] || (status != 401 && !refused_by_httplib)) {
         fuzz::violated("status " + std::to_string(status) +
                        (answers.routed[i] ? " from a handler" : "") +
                        " of the server with a token, to a request without it:\n" +

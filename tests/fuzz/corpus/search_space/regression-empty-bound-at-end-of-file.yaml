@@ -1,0 +1,4 @@
+space:
+  a:
+    type: int
+    min:

@@ -1,0 +1,2 @@
+space:
+  a: {type: int, min: 1, max:

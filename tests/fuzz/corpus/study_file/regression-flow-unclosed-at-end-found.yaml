@@ -1,0 +1,2 @@
+study: s
+sequences: [a

@@ -1,0 +1,2 @@
+kind: command
+command: ["{executable}"
