@@ -5,7 +5,8 @@
 # executions/s, corpus size, findings (crash-*, leak-*, timeout-* files), and the line coverage
 # of the parser it fuzzes.
 #   bench/fuzz_long.sh [SECONDS] [HARNESS...]          (default 600 s, every harness)
-#   bench/fuzz_long.sh --runs RUNS [HARNESS...]        (e.g. --runs 1000000)
+#   bench/fuzz_long.sh --runs RUNS [--max-seconds S] [HARNESS...]
+#                                      (e.g. --runs 1000000: each stops at RUNS or S, if given)
 # The harnesses run one after another (one core); on a shared machine run it under nice.
 # Builds in build-fuzz/ (clang, -fsanitize=fuzzer,address,undefined) and build-fuzz-cov/
 # (clang, -fprofile-instr-generate -fcoverage-mapping). The grown corpora go to
@@ -15,17 +16,18 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=../tests/fuzz/harnesses.sh
 source tests/fuzz/harnesses.sh
-limit=(-max_total_time=600)
-if [ "${1:-}" = "--runs" ]; then
-  runs=${2:-}
-  case "$runs" in ''|*[!0-9]*) echo "fuzz_long: --runs needs a whole number, not '$runs'" >&2; exit 2;; esac
-  limit=(-runs="$runs")
-  shift 2
-elif [ $# -gt 0 ]; then
-  case "$1" in ''|*[!0-9]*) echo "fuzz_long: SECONDS must be a whole number, not '$1'" >&2; exit 2;; esac
-  limit=(-max_total_time="$1")
-  shift
-fi
+limit=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --runs|--max-seconds)
+      case "${2:-}" in ''|*[!0-9]*) echo "fuzz_long: $1 needs a whole number, not '${2:-}'" >&2; exit 2;; esac
+      if [ "$1" = --runs ]; then limit+=(-runs="$2"); else limit+=(-max_total_time="$2"); fi
+      shift 2 ;;
+    *[!0-9]*|'') break ;;
+    *) limit+=(-max_total_time="$1"); shift ;;
+  esac
+done
+[ ${#limit[@]} -gt 0 ] || limit=(-max_total_time=600)
 all=("${fuzz_harnesses[@]}")
 if [ $# -gt 0 ]; then harnesses=("$@"); else harnesses=("${all[@]}"); fi
 for h in "${harnesses[@]}"; do
@@ -40,24 +42,33 @@ fuzz_configure build-fuzz-cov -DCMAKE_CXX_FLAGS="-g -fprofile-instr-generate -fc
 targets=() cov_targets=()
 for h in "${harnesses[@]}"; do targets+=("fuzz_$h"); cov_targets+=("fuzz_replay_$h"); done
 cmake --build build-fuzz --parallel "$(nproc)" --target "${targets[@]}" >/dev/null
-cmake --build build-fuzz-cov --parallel "$(nproc)" --target "${cov_targets[@]}" >/dev/null
 
-printf '%-15s %12s %10s %8s %9s %s\n' harness executions exec/s corpus findings "line coverage"
+# The inputs the harnesses write go to memory, not to disk (the trajectory and sequence
+# harnesses write every input to a file).
+[ -d /dev/shm ] && export TMPDIR=/dev/shm
 for h in "${harnesses[@]}"; do
   corpus=build-fuzz/corpus/$h
   findings=build-fuzz/findings/$h
   mkdir -p "$corpus" "$findings"
   cp -n tests/fuzz/corpus/"$h"/* "$corpus"/ 2>/dev/null || true
-  log=build-fuzz/fuzz-$h.log
+  echo "fuzz_long: fuzz_$h ${limit[*]} (log build-fuzz/fuzz-$h.log)" >&2
   # -rss_limit_mb: a reader that needs more than 2 GB for a small input is itself a finding.
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
     build-fuzz/bin/fuzz_"$h" "$corpus" -dict="$(fuzz_dict_of "$h")" "${limit[@]}" \
     -max_len=8192 -rss_limit_mb=2048 -timeout=10 -artifact_prefix="$findings/" -print_final_stats=1 \
-    >"$log" 2>&1 || true
+    >build-fuzz/fuzz-"$h".log 2>&1 || true
+done
+
+# Coverage, once every harness has run (its build waits until the fuzzing is done): the replay
+# program of each harness (no fuzzing engine) over the corpus its run grew.
+cmake --build build-fuzz-cov --parallel "$(nproc)" --target "${cov_targets[@]}" >/dev/null
+printf '%-15s %12s %10s %8s %9s %s\n' harness executions exec/s corpus findings "line coverage"
+for h in "${harnesses[@]}"; do
+  corpus=build-fuzz/corpus/$h
+  log=build-fuzz/fuzz-$h.log
   executions=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
-  found=$(find "$findings" -type f | wc -l)
-  # Coverage: the replay program (no fuzzing engine) over the grown corpus.
+  found=$(find build-fuzz/findings/"$h" -type f | wc -l)
   LLVM_PROFILE_FILE=build-fuzz-cov/$h.profraw build-fuzz-cov/bin/fuzz_replay_"$h" "$corpus" >/dev/null 2>&1 || true
   llvm-profdata merge -sparse build-fuzz-cov/"$h".profraw -o build-fuzz-cov/"$h".profdata
   # shellcheck disable=SC2046
