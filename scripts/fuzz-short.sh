@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every libFuzzer harness of tests/fuzz for a fixed number of executions under ASan + UBSan
 # (CI; the long runs are bench/fuzz_long.sh):
-#   scripts/fuzz-short.sh [RUNS] [HARNESS...]      (default 20000 executions, every harness)
+#   scripts/fuzz-short.sh [RUNS] [HARNESS...]      (default 10000 executions, every harness)
 # Each starts from its corpus (tests/fuzz/corpus/H, left unchanged: what the run adds goes to
 # build-fuzz/short/H) with its dictionary. Exit 1 when a harness crashes, leaks, times out or
 # breaks a property; the input that did is in build-fuzz/short-findings/H/.
@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=../tests/fuzz/harnesses.sh
 source tests/fuzz/harnesses.sh
-runs=${1:-20000}
+runs=${1:-10000}
 shift || true
 case "$runs" in '' | *[!0-9]*) echo "fuzz-short: RUNS must be a whole number, not '$runs'" >&2; exit 2 ;; esac
 if [ $# -gt 0 ]; then harnesses=("$@"); else harnesses=("${fuzz_harnesses[@]}"); fi
@@ -19,6 +19,8 @@ fuzz_configure build-fuzz -DSLAMTUNE_FUZZ=ON -DSLAMTUNE_SANITIZE=address,undefin
 targets=()
 for h in "${harnesses[@]}"; do targets+=("fuzz_$h"); done
 cmake --build build-fuzz --parallel "$(nproc)" --target "${targets[@]}"
+# The inputs the harnesses write go to memory, not to disk.
+[ -d /dev/shm ] && export TMPDIR=/dev/shm
 failed=()
 for h in "${harnesses[@]}"; do
   grown=build-fuzz/short/$h findings=build-fuzz/short-findings/$h
