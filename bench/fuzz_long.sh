@@ -53,9 +53,10 @@ for h in "${harnesses[@]}"; do
   cp -n tests/fuzz/corpus/"$h"/* "$corpus"/ 2>/dev/null || true
   echo "fuzz_long: fuzz_$h ${limit[*]} (log build-fuzz/fuzz-$h.log)" >&2
   # -rss_limit_mb: a reader that needs more than 2 GB for a small input is itself a finding.
+  # -timeout=60 (wall clock): under nice on a shared machine an input of 0.2 s CPU can wait 12 s.
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
     build-fuzz/bin/fuzz_"$h" "$corpus" -dict="$(fuzz_dict_of "$h")" "${limit[@]}" \
-    -max_len=8192 -rss_limit_mb=2048 -timeout=10 -artifact_prefix="$findings/" -print_final_stats=1 \
+    -max_len=8192 -rss_limit_mb=2048 -timeout=60 -artifact_prefix="$findings/" -print_final_stats=1 \
     >build-fuzz/fuzz-"$h".log 2>&1 || true
 done
 

@@ -31,7 +31,7 @@ for h in "${harnesses[@]}"; do
   # New inputs go to the first folder given; the checked-in corpus is only read.
   if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
     build-fuzz/bin/fuzz_"$h" "$grown" tests/fuzz/corpus/"$h" -dict="$(fuzz_dict_of "$h")" \
-    -runs="$runs" -seed=1 -max_len=8192 -rss_limit_mb=2048 -timeout=10 \
+    -runs="$runs" -seed=1 -max_len=8192 -rss_limit_mb=2048 -timeout=30 \
     -artifact_prefix="$findings/" -print_final_stats=1 >"$log" 2>&1; then
     status=ok
   else
