@@ -7,6 +7,7 @@
 #   bench/fuzz_long.sh [SECONDS] [HARNESS...]          (default 600 s, every harness)
 #   bench/fuzz_long.sh --runs RUNS [--max-seconds S] [HARNESS...]
 #                                      (e.g. --runs 1000000: each stops at RUNS or S, if given)
+#   bench/fuzz_long.sh --coverage-only [HARNESS...]   (the table of the last runs, no fuzzing)
 # The harnesses run one after another (one core); on a shared machine run it under nice.
 # Builds in build-fuzz/ (clang, -fsanitize=fuzzer,address,undefined) and build-fuzz-cov/
 # (clang, -fprofile-instr-generate -fcoverage-mapping). The grown corpora go to
@@ -17,8 +18,10 @@ cd "$(dirname "$0")/.."
 # shellcheck source=../tests/fuzz/harnesses.sh
 source tests/fuzz/harnesses.sh
 limit=()
+fuzz=yes
 while [ $# -gt 0 ]; do
   case "$1" in
+    --coverage-only) fuzz=no; shift ;;
     --runs|--max-seconds)
       case "${2:-}" in ''|*[!0-9]*) echo "fuzz_long: $1 needs a whole number, not '${2:-}'" >&2; exit 2;; esac
       if [ "$1" = --runs ]; then limit+=(-runs="$2"); else limit+=(-max_total_time="$2"); fi
@@ -41,12 +44,13 @@ fuzz_configure build-fuzz-cov -DCMAKE_CXX_FLAGS="-g -fprofile-instr-generate -fc
   -DCMAKE_EXE_LINKER_FLAGS="-fprofile-instr-generate"
 targets=() cov_targets=()
 for h in "${harnesses[@]}"; do targets+=("fuzz_$h"); cov_targets+=("fuzz_replay_$h"); done
-cmake --build build-fuzz --parallel "$(nproc)" --target "${targets[@]}" >/dev/null
+[ "$fuzz" = no ] || cmake --build build-fuzz --parallel "$(nproc)" --target "${targets[@]}" >/dev/null
 
 # The inputs the harnesses write go to memory, not to disk (the trajectory and sequence
 # harnesses write every input to a file).
 [ -d /dev/shm ] && export TMPDIR=/dev/shm
 for h in "${harnesses[@]}"; do
+  [ "$fuzz" = yes ] || break
   corpus=build-fuzz/corpus/$h
   findings=build-fuzz/findings/$h
   mkdir -p "$corpus" "$findings"
@@ -67,6 +71,7 @@ printf '%-15s %12s %10s %8s %9s %s\n' harness executions exec/s corpus findings 
 for h in "${harnesses[@]}"; do
   corpus=build-fuzz/corpus/$h
   log=build-fuzz/fuzz-$h.log
+  [ -f "$log" ] || { echo "fuzz_long: no run of $h yet ($log)" >&2; continue; }
   executions=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   found=$(find build-fuzz/findings/"$h" -type f | wc -l)
