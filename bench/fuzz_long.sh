@@ -74,7 +74,9 @@ for h in "${harnesses[@]}"; do
   [ -f "$log" ] || { echo "fuzz_long: no run of $h yet ($log)" >&2; continue; }
   executions=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
-  found=$(find build-fuzz/findings/"$h" -type f | wc -l)
+  # slow-unit-* files are inputs libFuzzer found slow, not failures.
+  found=$(find build-fuzz/findings/"$h" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' \
+    -o -name 'oom-*' \) | wc -l)
   LLVM_PROFILE_FILE=build-fuzz-cov/$h.profraw build-fuzz-cov/bin/fuzz_replay_"$h" "$corpus" >/dev/null 2>&1 || true
   llvm-profdata merge -sparse build-fuzz-cov/"$h".profraw -o build-fuzz-cov/"$h".profdata
   # shellcheck disable=SC2046
