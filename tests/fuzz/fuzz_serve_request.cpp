@@ -18,7 +18,7 @@
 
 #include "fuzz_support.hpp"
 #include "serve/dashboard_server.hpp"
-#include "study/storage.hpp"
+#include "storage/storage.hpp"
 
 namespace slamtune::fuzz {
 namespace {
@@ -36,17 +36,17 @@ std::string make_storage() {
   std::ofstream(dir / "outside.txt") << "not a file of any run\n";
   std::filesystem::create_symlink(dir / "outside.txt", workdir / "escape.txt");
   const std::string url = "sqlite:" + (dir / "serve.db").string();
-  auto storage = study::open_storage(url);
-  const auto id = storage->open_study("api").id;
-  storage->open_study("a/b");
-  const auto worker = storage->register_worker(id).id;
+  auto store = storage::open_storage(url);
+  const auto id = store->open_study("api").id;
+  store->open_study("a/b");
+  const auto worker = store->register_worker(id).id;
   for (int i = 0; i < 3; ++i) {
-    const auto trial = storage->add_trial(id, {"train", Config{{"noise", 0.1 * (i + 1)}}, "", {}});
-    const study::RunSpec spec{"seq", "/nowhere/seq", 0, 10, 3, 1.0, 0};
-    storage->enqueue_runs(trial.id, std::span(&spec, 1));
+    const auto trial = store->add_trial(id, {"train", Config{{"noise", 0.1 * (i + 1)}}, "", {}});
+    const storage::RunSpec spec{"seq", "/nowhere/seq", 0, 10, 3, 1.0, 0};
+    store->enqueue_runs(trial.id, std::span(&spec, 1));
     if (i == 2) continue;  // pending: its run stays queued
-    const auto run = storage->claim_run(id, worker);
-    study::RunResultRecord result;
+    const auto run = store->claim_run(id, worker);
+    storage::RunResultRecord result;
     result.workdir = workdir.string();
     result.stderr_log = (workdir / "stderr.log").string();
     result.trajectory = (workdir / "trajectory.txt").string();
@@ -55,11 +55,11 @@ std::string make_storage() {
     result.outcome = i == 0 ? target::Outcome::ok : target::Outcome::crashed;
     if (i == 0) result.metrics = {{"ate_rmse", 2.5}};
     result.cause = i == 0 ? "" : "exit 3";
-    storage->finish_run(run->id, worker, result);
+    store->finish_run(run->id, worker, result);
     if (i == 0)
-      storage->set_trial_state(trial.id, study::TrialState::complete, 2.5);
+      store->set_trial_state(trial.id, storage::TrialState::complete, 2.5);
     else
-      storage->set_trial_state(trial.id, study::TrialState::failed);
+      store->set_trial_state(trial.id, storage::TrialState::failed);
   }
   return url;
 }

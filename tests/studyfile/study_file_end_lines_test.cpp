@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "core/input_error.hpp"
-#include "method/study_file.hpp"
+#include "studyfile/study_file.hpp"
 
-namespace slamtune::method {
+namespace slamtune::studyfile {
 namespace {
 
 TEST(StudyFileEndLines, AnUnclosedFlowListAtTheEndIsOnTheLastLine) {
@@ -20,4 +20,4 @@ TEST(StudyFileEndLines, AnUnclosedFlowListAtTheEndIsOnTheLastLine) {
 }
 
 }  // namespace
-}  // namespace slamtune::method
+}  // namespace slamtune::studyfile
