@@ -78,8 +78,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       slamtune::fuzz::violated(
           "an opened sequence has no pair or more pairs than the right camera");
   } catch (const InputError& e) {
-    slamtune::fuzz::check_rejection(e, sensor_file.string(), sensor);
-    slamtune::fuzz::check_rejection(e, csv_file.string(), csv);
+    slamtune::fuzz::check_rejection(e, {{sensor_file.string(), sensor}, {csv_file.string(), csv}});
   }
   try {
     check_round_trip(slamtune::dataset::read_asl_camera_sensor(sensor_file));

@@ -1,12 +1,13 @@
 # The harnesses of tests/fuzz and what belongs to each, for scripts/fuzz-short.sh (CI) and
 # bench/fuzz_long.sh (sourced, from the repository root). Keep in step with CMakeLists.txt.
-fuzz_harnesses=(trajectory kitti_sequence study_file target_spec search_space settings score_tables
+fuzz_harnesses=(trajectory kitti_sequence asl_sequence study_file target_spec search_space settings score_tables
   stored_trial serve_request)
 
 # The dictionary a harness's fuzzer mutates with.
 fuzz_dict_of() {
   case "$1" in
     trajectory|kitti_sequence) echo tests/fuzz/dict/trajectory.dict ;;
+    asl_sequence) echo tests/fuzz/dict/yaml.dict ;;
     score_tables) echo tests/fuzz/dict/csv.dict ;;
     stored_trial) echo tests/fuzz/dict/json.dict ;;
     serve_request) echo tests/fuzz/dict/http.dict ;;
@@ -19,6 +20,7 @@ fuzz_sources_of() {
   case "$1" in
     trajectory) echo src/traj/trajectory_io.cpp ;;
     kitti_sequence) echo src/dataset/stereo_sequence.cpp src/dataset/stereo_calibration.cpp ;;
+    asl_sequence) echo src/dataset/asl_sensor.cpp src/dataset/asl_sequence.cpp src/dataset/asl_stamps.cpp ;;
     study_file) echo src/studyfile/study_file.cpp ;;
     target_spec) echo src/target/target_spec.cpp ;;
     search_space) echo src/core/search_space_yaml.cpp src/core/search_space_json.cpp ;;
