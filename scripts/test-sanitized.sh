@@ -26,9 +26,12 @@ if command -v ccache >/dev/null 2>&1; then
   export CCACHE_BASEDIR="$PWD"
 fi
 if [ ! -f "$dir/CMakeCache.txt" ]; then
-  # -O1 -g: stacks a person can read at a speed the suite can bear.
+  # -O1 -g: stacks a person can read at a speed the suite can bear. No Python module: an
+  # instrumented extension cannot load into the uninstrumented python3 (the sanitizer runtime
+  # must come first), and the C++ it binds is in the suite already.
   cmake -S . -B "$dir" "${generator[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Release \
-    -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g" -DSLAMTUNE_SANITIZE="$kind" -DSLAMTUNE_BUILD_BENCH=OFF
+    -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g" -DSLAMTUNE_SANITIZE="$kind" -DSLAMTUNE_BUILD_BENCH=OFF \
+    -DSLAMTUNE_PYTHON=OFF
 fi
 targets=()
 for target in ${TARGETS:-}; do targets+=(--target "$target"); done
