@@ -25,6 +25,8 @@ function(slamtune_add_layer name)
   foreach(schema IN LISTS schemas)
     get_filename_component(schema_file ${schema} NAME)
     string(REPLACE ".schema.json" "" schema_name ${schema_file})
+    # file(READ) alone would not make an edited schema reconfigure: say that it must.
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${schema})
     file(READ ${schema} SLAMTUNE_EMBEDDED_TEXT)
     set(SLAMTUNE_EMBEDDED_NAME ${schema_name}_schema_json)
     configure_file(${PROJECT_SOURCE_DIR}/cmake/embedded_text.cpp.in
