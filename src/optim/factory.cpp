@@ -13,6 +13,8 @@
 #include "optim/genetic_algorithm.hpp"
 #include "optim/grid_search.hpp"
 #include "optim/hyperband.hpp"
+#include "optim/motpe.hpp"
+#include "optim/nsga2.hpp"
 #include "optim/random_search.hpp"
 #include "optim/tpe.hpp"
 
@@ -126,25 +128,38 @@ HyperbandOptions read_hyperband(Keys& keys) {
 }  // namespace
 
 const std::vector<std::string>& optimizer_kinds() {
-  static const std::vector<std::string> kinds = {"grid",      "random", "ga",
-                                                 "hyperband", "tpe",    "bohb"};
+  static const std::vector<std::string> kinds = {"grid", "random", "ga",    "hyperband",
+                                                 "tpe",  "bohb",   "nsga2", "motpe"};
   return kinds;
 }
 
 std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::string& source,
-                                          SearchSpace space, std::uint64_t seed) {
+                                          SearchSpace space, std::uint64_t seed,
+                                          std::size_t objectives) {
   if (!node.IsMap() || !node["kind"]) {
     throw InputError(source, line_of(node),
-                     "optimizer must be a mapping with a kind (grid, random, ga, hyperband, tpe "
-                     "or bohb), e.g. optimizer: {kind: ga, population: 200, generations: 15}");
+                     "optimizer must be a mapping with a kind (grid, random, ga, hyperband, tpe, "
+                     "bohb, nsga2 or motpe), e.g. optimizer: {kind: ga, population: 200, "
+                     "generations: 15}");
   }
   const std::string kind = node["kind"].Scalar();
   Keys keys(node, source, kind);
   const auto& kinds = optimizer_kinds();
   if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
-    keys.fail(node["kind"], "unknown kind (grid, random, ga, hyperband, tpe or bohb)");
+    keys.fail(node["kind"],
+              "unknown kind (grid, random, ga, hyperband, tpe, bohb, nsga2 or motpe)");
   }
   seed = keys.count("seed", seed);
+  // Before any option is read: a single-objective kind in a multi-objective study is refused
+  // at its kind, with the kinds that take several objectives.
+  const auto refuse_single = [&](const char* instead) {
+    if (objectives > 1) {
+      keys.fail(node["kind"],
+                fmt::format("optimises one objective and this study has {}; use kind: {} "
+                            "(random and grid also take several objectives)",
+                            objectives, instead));
+    }
+  };
 
   try {
     std::unique_ptr<Optimizer> optimizer;
@@ -158,6 +173,7 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
       read_confirmation(keys, *optimizer);
       keys.check_unknown();
     } else if (kind == "ga") {
+      refuse_single("nsga2, the GA's multi-objective form");
       GeneticOptions o;
       o.population = keys.count("population", o.population, 4);
       o.generations = keys.count("generations", o.generations, 1);
@@ -170,11 +186,13 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
       read_fixed_fidelity(keys, *optimizer);
       keys.check_unknown();
     } else if (kind == "hyperband") {
+      refuse_single("nsga2 or motpe (no multi-fidelity optimiser takes several objectives yet)");
       const auto o = read_hyperband(keys);
       optimizer = std::make_unique<Hyperband>(std::move(space), o, seed);
       read_confirmation(keys, *optimizer);
       keys.check_unknown();
     } else if (kind == "tpe") {
+      refuse_single("motpe, TPE's multi-objective form");
       TpeOptions o;
       o.n_startup = keys.count("n_startup", o.n_startup);
       o.gamma = keys.number("gamma", o.gamma);
@@ -188,7 +206,35 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
       read_fixed_fidelity(keys, *optimizer);
       read_confirmation(keys, *optimizer);
       keys.check_unknown();
+    } else if (kind == "nsga2") {
+      Nsga2Options o;
+      o.population = keys.count("population", o.population, 4);
+      o.generations = keys.count("generations", o.generations, 1);
+      o.crossover_probability = keys.number("crossover_probability", o.crossover_probability);
+      o.crossover_eta = keys.number("crossover_eta", o.crossover_eta);
+      o.mutation_probability = keys.number("mutation_probability", o.mutation_probability);
+      o.mutation_eta = keys.number("mutation_eta", o.mutation_eta);
+      if (o.population % 2 != 0) {
+        keys.fail(keys.get("population"), "population must be even (children come in pairs)");
+      }
+      optimizer = std::make_unique<Nsga2>(std::move(space), o, seed);
+      read_fixed_fidelity(keys, *optimizer);
+      keys.check_unknown();
+    } else if (kind == "motpe") {
+      TpeOptions o = motpe_default_options();
+      o.n_startup = keys.count("n_startup", o.n_startup);
+      o.gamma = keys.number("gamma", o.gamma);
+      o.max_good = keys.count("max_good", o.max_good, 1);
+      o.n_candidates = keys.count("n_candidates", o.n_candidates, 1);
+      o.prior_weight = keys.number("prior_weight", o.prior_weight);
+      o.constant_liar = keys.flag("constant_liar", o.constant_liar);
+      o.bins = keys.count("bins", o.bins, 8);
+      o.exact_limit = keys.count("exact_limit", o.exact_limit);
+      optimizer = std::make_unique<MoTpe>(std::move(space), o, seed);
+      read_fixed_fidelity(keys, *optimizer);
+      keys.check_unknown();
     } else {
+      refuse_single("nsga2 or motpe (no multi-fidelity optimiser takes several objectives yet)");
       BohbOptions o;
       o.hyperband = read_hyperband(keys);
       o.top_fraction = keys.number("top_fraction", o.top_fraction);
@@ -202,6 +248,7 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
       read_confirmation(keys, *optimizer);
       keys.check_unknown();
     }
+    optimizer->set_objectives(objectives);
     return optimizer;
   } catch (const std::invalid_argument& e) {
     keys.fail(node, e.what());

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+
+#include "optim/pareto.hpp"
 
 namespace slamtune::optim {
 namespace {
@@ -36,7 +39,23 @@ Outcome Outcome::success(double value) {
     throw std::invalid_argument("an outcome value must be finite; tell a failure instead");
   }
   Outcome o;
-  o.value_ = value;
+  o.values_ = {value};
+  return o;
+}
+
+Outcome Outcome::of_objectives(std::vector<double> values, double violation) {
+  if (values.empty()) throw std::invalid_argument("an outcome needs at least one objective value");
+  for (const double v : values) {
+    if (!std::isfinite(v)) {
+      throw std::invalid_argument("an outcome value must be finite; tell a failure instead");
+    }
+  }
+  if (!(std::isfinite(violation) && violation >= 0.0)) {
+    throw std::invalid_argument("a constraint violation must be finite and >= 0");
+  }
+  Outcome o;
+  o.values_ = std::move(values);
+  o.violation_ = violation;
   return o;
 }
 
@@ -47,8 +66,17 @@ Outcome Outcome::failure(std::string cause) {
 }
 
 double Outcome::value() const {
-  if (!value_) throw std::logic_error("a failed outcome has no value");
-  return *value_;
+  if (values_.empty()) throw std::logic_error("a failed outcome has no value");
+  if (values_.size() > 1) {
+    throw std::logic_error("an outcome of " + std::to_string(values_.size()) +
+                           " objectives has no single value");
+  }
+  return values_.front();
+}
+
+const std::vector<double>& Outcome::values() const {
+  if (values_.empty()) throw std::logic_error("a failed outcome has no value");
+  return values_;
 }
 
 nlohmann::json to_json(const Event& event) {
@@ -57,7 +85,13 @@ nlohmann::json to_json(const Event& event) {
   }
   nlohmann::json j = {{"tell", event.id}};
   if (event.outcome && event.outcome->ok()) {
-    j["value"] = event.outcome->value();
+    // One feasible objective is written as before, so single-objective logs do not change.
+    if (event.outcome->objectives() == 1 && event.outcome->feasible()) {
+      j["value"] = event.outcome->values().front();
+    } else {
+      j["values"] = event.outcome->values();
+      if (!event.outcome->feasible()) j["violation"] = event.outcome->violation();
+    }
   } else {
     j["failure"] = event.outcome ? event.outcome->cause() : std::string();
   }
@@ -85,6 +119,9 @@ std::vector<Event> events_from_json(const nlohmann::json& json) {
       e.id = j.at("tell").get<TrialId>();
       if (j.contains("value")) {
         e.outcome = Outcome::success(j.at("value").get<double>());
+      } else if (j.contains("values")) {
+        e.outcome = Outcome::of_objectives(j.at("values").get<std::vector<double>>(),
+                                           j.value("violation", 0.0));
       } else {
         e.outcome = Outcome::failure(j.value("failure", std::string()));
       }
@@ -134,6 +171,15 @@ void Optimizer::tell(TrialId id, const Outcome& outcome) {
   if (record.outcome) {
     throw std::invalid_argument("tell: trial " + std::to_string(id) + " was told before");
   }
+  if (outcome.ok() && outcome.objectives() != objectives_) {
+    throw std::invalid_argument("tell: trial " + std::to_string(id) + " has " +
+                                std::to_string(outcome.objectives()) + " objective values, the " +
+                                "optimiser " + std::to_string(objectives_));
+  }
+  if (outcome.ok() && !outcome.feasible() && !multi_objective()) {
+    throw std::invalid_argument("tell: the " + std::string(kind()) +
+                                " optimiser takes no constraints; use nsga2 or motpe");
+  }
   record.outcome = outcome;
   --outstanding_;
   events_.push_back({Event::Kind::kTell, 0, 0, 0, id, outcome});
@@ -176,19 +222,27 @@ void Optimizer::pool(const TrialRecord& record, const std::string& key) {
   }
   if (record.outcome->ok()) {
     const int repeats = std::max(record.request.fidelity.repeats, 1);
-    e.sum += record.outcome->value() * repeats;
+    if (objectives_ == 1) {
+      e.sum += record.outcome->value() * repeats;
+    } else {
+      const auto& values = record.outcome->values();
+      e.sums.resize(values.size(), 0.0);
+      for (std::size_t k = 0; k < values.size(); ++k) e.sums[k] += values[k] * repeats;
+      e.violation_sum += record.outcome->violation() * repeats;
+    }
     e.runs += repeats;
   } else {
     e.failed = true;
   }
-  if (ranked && !e.failed && e.runs > 0) {
+  // Several objectives rank no single incumbent: pareto_front() is their answer.
+  if (ranked && !e.failed && e.runs > 0 && objectives_ == 1) {
     ranked_all_.insert(ranking());
     if (e.runs >= qualifying_runs()) ranked_qualified_.insert(ranking());
   }
 }
 
 void Optimizer::queue_confirmation(const TrialRecord& record, const std::string& key) {
-  if (confirmation_runs_ <= 1 || !record.outcome->ok()) return;
+  if (confirmation_runs_ <= 1 || !record.outcome->ok() || objectives_ > 1) return;
   const double fraction = record.request.fidelity.frames_fraction;
   if (fraction != full_frames_fraction()) return;
   if (confirming_.contains(key)) return;
@@ -214,7 +268,29 @@ const ConfigEstimate* Optimizer::incumbent() const {
 void Optimizer::set_confirmation_runs(int runs) {
   if (!trials_.empty()) throw std::logic_error("set_confirmation_runs after the first ask");
   if (runs < 1) throw std::invalid_argument("confirmation runs must be >= 1");
+  if (runs > 1 && objectives_ > 1) {
+    throw std::invalid_argument(
+        "confirm_runs needs a single objective (it races one incumbent); several objectives "
+        "have a front instead");
+  }
   confirmation_runs_ = runs;
+}
+
+void Optimizer::set_objectives(std::size_t objectives) {
+  if (!trials_.empty()) throw std::logic_error("set_objectives after the first ask");
+  if (objectives < 1) throw std::invalid_argument("an optimiser needs at least one objective");
+  if (objectives > 1 && !multi_objective()) {
+    throw std::invalid_argument(
+        "the " + std::string(kind()) + " optimiser minimises one objective and this study has " +
+        std::to_string(objectives) +
+        "; use kind: nsga2 or motpe (random and grid also take several objectives)");
+  }
+  if (objectives > 1 && confirmation_runs_ > 1) {
+    throw std::invalid_argument(
+        "confirm_runs needs a single objective (it races one incumbent); several objectives "
+        "have a front instead");
+  }
+  objectives_ = objectives;
 }
 
 void Optimizer::replay(const std::vector<Event>& events) {
@@ -245,6 +321,7 @@ void Optimizer::set_fixed_fidelity(Fidelity fidelity) {
 }
 
 const TrialRecord* Optimizer::best() const {
+  if (objectives_ > 1) return nullptr;
   const TrialRecord* best = nullptr;
   for (const auto& t : trials_) {
     if (!t.outcome || !t.outcome->ok()) continue;
@@ -255,6 +332,24 @@ const TrialRecord* Optimizer::best() const {
     }
   }
   return best;
+}
+
+std::vector<const TrialRecord*> Optimizer::pareto_front() const {
+  double resource = -std::numeric_limits<double>::infinity();
+  for (const auto& t : trials_) {
+    if (t.outcome && t.outcome->ok()) resource = std::max(resource, t.request.fidelity.resource);
+  }
+  std::vector<const TrialRecord*> candidates;
+  std::vector<Evaluation> points;
+  for (const auto& t : trials_) {
+    if (!t.outcome || !t.outcome->ok() || t.request.fidelity.resource != resource) continue;
+    candidates.push_back(&t);
+    points.push_back({t.outcome->values(), t.outcome->violation()});
+  }
+  std::vector<const TrialRecord*> front;
+  if (points.empty()) return front;
+  for (const std::size_t i : non_dominated_fronts(points).front()) front.push_back(candidates[i]);
+  return front;
 }
 
 bool ranks_before(const TrialRecord& a, const TrialRecord& b) {

@@ -5,6 +5,12 @@
 //
 // Contract
 // - Objective values are minimised (ATE: lower is better). A failure carries no number.
+// - Several objectives (issue 34): set_objectives(m) before the first ask, then every success
+//   told carries m values (Outcome::of_objectives), each minimised, and may carry a constraint
+//   violation (> 0: infeasible, by how much). Only optimisers built for it accept m > 1 or a
+//   violation (nsga2, motpe; random and grid, which ignore values); the others refuse. With
+//   m > 1 there is no single best: incumbent() and best() are nullptr, pareto_front() is the
+//   answer. A single-objective study tells and logs exactly what it did before.
 // - ask(n) returns at most n new requests. It returns fewer, possibly none, when the optimiser
 //   must first learn outstanding outcomes (the GA's generation, a Hyperband rung) or when it is
 //   finished(); it never returns none while nothing is outstanding and it is not finished.
@@ -67,19 +73,31 @@ struct TrialRequest {
   bool confirms = false;
 };
 
-// The outcome of a trial: a value, or a failure (with an optional cause) that is not a number.
+// The outcome of a trial: its objective values (one, or one per objective), or a failure (with
+// an optional cause) that is not a number.
 class Outcome {
  public:
   static Outcome success(double value);  // throws std::invalid_argument for NaN/inf
+  // Several objectives, each minimised, and the total constraint violation (0: feasible; how
+  // far beyond its bounds otherwise). Throws std::invalid_argument for no value, a non-finite
+  // one, or a violation that is negative or not finite.
+  static Outcome of_objectives(std::vector<double> values, double violation = 0.0);
   static Outcome failure(std::string cause = {});
 
-  bool ok() const { return value_.has_value(); }
-  double value() const;  // throws std::logic_error for a failure
+  bool ok() const { return !values_.empty(); }
+  // The one objective's value; throws std::logic_error for a failure or several objectives.
+  double value() const;
+  // Every objective's value; throws std::logic_error for a failure.
+  const std::vector<double>& values() const;
+  std::size_t objectives() const { return values_.size(); }
+  double violation() const { return violation_; }
+  bool feasible() const { return violation_ == 0.0; }
   const std::string& cause() const { return cause_; }
   bool operator==(const Outcome&) const = default;
 
  private:
-  std::optional<double> value_;
+  std::vector<double> values_;  // empty: a failure
+  double violation_ = 0.0;
   std::string cause_;
 };
 
@@ -97,7 +115,11 @@ struct ConfigEstimate {
   int runs = 0;         // successful runs pooled
   bool failed = false;  // some trial of this config failed: it is never the incumbent
   TrialId first = 0;    // its first trial, for deterministic ties
+  // Several objectives: sums[k] of objective k's value * repeats, and of the violation.
+  std::vector<double> sums;
+  double violation_sum = 0.0;
   double mean() const { return sum / runs; }
+  double mean_of(std::size_t objective) const { return sums.at(objective) / runs; }
 };
 
 // One ask or tell, in order: the replay log.
@@ -154,6 +176,10 @@ class Optimizer {
   // frames fraction, the lowest mean over their runs, where only configs with qualifying_runs()
   // runs count once one has them. nullptr before any success at full fidelity.
   const ConfigEstimate* incumbent() const;
+  // The non-dominated successful trials (constraint domination: a feasible trial beats an
+  // infeasible one, and of two infeasible ones the smaller violation wins) among those at the
+  // highest resource that has a success, in trial order; ties and duplicates all belong.
+  std::vector<const TrialRecord*> pareto_front() const;
   // Every config's pooled estimate, by frames fraction then config_key.
   const std::map<double, std::map<std::string, ConfigEstimate>>& estimates() const {
     return estimates_;
@@ -168,6 +194,14 @@ class Optimizer {
   int qualifying_runs() const {
     return confirmation_runs_ > 1 ? confirmation_runs_ : full_evaluation_runs();
   }
+
+  // Objectives every success carries (1 unless set). Set before the first ask; m > 1 throws
+  // std::invalid_argument for an optimiser of one objective, naming those that take several,
+  // and for one with confirmation runs (a confirmation races a single incumbent).
+  void set_objectives(std::size_t objectives);
+  std::size_t objectives() const { return objectives_; }
+  // Whether it accepts several objectives and constraint violations.
+  virtual bool multi_objective() const { return false; }
 
   // Single-fidelity optimisers (grid, random, ga, tpe) run every trial at this fidelity, e.g.
   // 3 repeats averaged; Hyperband and BOHB set their own per rung. Set before the first ask.
@@ -202,6 +236,7 @@ class Optimizer {
   std::vector<Event> events_;
   std::size_t outstanding_ = 0;
   Fidelity fixed_fidelity_;
+  std::size_t objectives_ = 1;
 
   // `key` is config_key of the record's config.
   void pool(const TrialRecord& record, const std::string& key);

@@ -86,8 +86,19 @@ std::optional<Config> TpeModel::suggest(Rng& rng) const {
       std::clamp<std::size_t>(std::min(wanted, options_.max_good), 1, ranked_.size());
   std::vector<TrialId> good;
   for (auto it = ranked_.begin(); good.size() < n_good; ++it) good.push_back(it->second);
+  return suggest_given(good, rng);
+}
+
+std::optional<Config> TpeModel::suggest_given(std::span<const TrialId> good, Rng& rng) const {
+  if (good.empty()) return std::nullopt;
+  const std::size_t n_good = good.size();
   std::vector<bool> is_good(encoded_.size(), false);
-  for (const TrialId id : good) is_good[id] = true;
+  for (const TrialId id : good) {
+    if (id >= present_.size() || !present_[id] || is_good[id]) {
+      throw std::logic_error("TPE: the good group names an unknown or repeated trial");
+    }
+    is_good[id] = true;
+  }
   const std::size_t n_bad = pool_ - n_good;
   const bool bad_binned = n_bad > options_.exact_limit;
   const bool good_binned = n_good > options_.exact_limit;

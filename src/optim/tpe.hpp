@@ -14,6 +14,7 @@
 // O(n_candidates * bins-in-reach) rather than O(history): see parzen.hpp.
 
 #include <set>
+#include <span>
 
 #include "core/random.hpp"
 #include "optim/optimizer.hpp"
@@ -44,6 +45,9 @@ class TpeModel {
   std::size_t successes() const { return ranked_.size(); }
   // The config maximising l/g among n_candidates draws from l; nullopt without any success.
   std::optional<Config> suggest(Rng& rng) const;
+  // The same with the good group given (pooled trial ids, best first) and every other pooled
+  // config bad: MO-TPE ranks by non-domination and passes its own. nullopt for an empty group.
+  std::optional<Config> suggest_given(std::span<const TrialId> good, Rng& rng) const;
 
  private:
   struct Encoded {
