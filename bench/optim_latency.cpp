@@ -1,7 +1,11 @@
 // Ask + tell latency of every optimiser with 1,000 and 10,000 trials in its history.
-// Goal (issue 5): TPE ask <= 1 ms at 10,000 trials (Optuna's TPE takes ~85 ms at 1,000).
+// Goals: TPE ask <= 1 ms at 10,000 trials (issue 5; Optuna's TPE takes ~85 ms at 1,000);
+// MO-TPE ask <= 5 ms at 1,000 trials (issue 34).
 //
-//   optim_latency [measured_asks=200] [kinds=grid,random,ga,hyperband,tpe,bohb]   (--help)
+//   optim_latency [measured_asks=200] [kinds=grid,random,ga,hyperband,tpe,bohb,nsga2,motpe]
+//
+// nsga2 and motpe get two objectives: the smooth function below (accuracy) and a cost that
+// falls as the first parameter grows (speed), so the front is a real trade-off.
 //
 // The space is the thesis's: five parameters, 21 values each by the thesis rule, plus a
 // continuous log-scaled float so that nothing is accidentally finite. Outcomes are a smooth
@@ -23,6 +27,8 @@
 #include "optim/genetic_algorithm.hpp"
 #include "optim/grid_search.hpp"
 #include "optim/hyperband.hpp"
+#include "optim/motpe.hpp"
+#include "optim/nsga2.hpp"
 #include "optim/random_search.hpp"
 #include "optim/tpe.hpp"
 
@@ -50,14 +56,18 @@ SearchSpace thesis_space() {
        Parameter::range("Tracking.chi2", ParamType::kFloat, 0.5, 50, true)});
 }
 
-Outcome evaluate(const SearchSpace& space, const Config& c, Rng& rng) {
+Outcome evaluate(const SearchSpace& space, const Config& c, Rng& rng, std::size_t objectives) {
   if (draw_unit(rng) < 0.1) return Outcome::failure("lost");
   double sum = 0.0;
   for (const auto& p : space.parameters()) {
     const double u = p.to_unit(c.at(p.name())) - 0.4;
     sum += u * u;
   }
-  return Outcome::success(sum + 0.05 * draw_normal(rng));
+  const double accuracy = sum + 0.05 * draw_normal(rng);
+  if (objectives == 1) return Outcome::success(accuracy);
+  const double cost =
+      1.0 - space.parameters().front().to_unit(c.at(space.parameters().front().name()));
+  return Outcome::of_objectives({accuracy, cost + 0.05 * draw_normal(rng)});
 }
 
 std::unique_ptr<Optimizer> make(const std::string& kind, const SearchSpace& space) {
@@ -73,6 +83,18 @@ std::unique_ptr<Optimizer> make(const std::string& kind, const SearchSpace& spac
   h.iterations = 0;
   if (kind == "hyperband") return std::make_unique<Hyperband>(space, h, 1);
   if (kind == "tpe") return std::make_unique<Tpe>(space, TpeOptions{}, 1);
+  if (kind == "nsga2") {
+    Nsga2Options o;
+    o.generations = 1000;  // never finishes within the bench
+    auto nsga2 = std::make_unique<Nsga2>(space, o, 1);
+    nsga2->set_objectives(2);
+    return nsga2;
+  }
+  if (kind == "motpe") {
+    auto motpe = std::make_unique<MoTpe>(space, motpe_default_options(), 1);
+    motpe->set_objectives(2);
+    return motpe;
+  }
   BohbOptions b;
   b.hyperband = h;
   return std::make_unique<Bohb>(space, b, 1);
@@ -90,7 +112,7 @@ Timing measure(Optimizer& o, std::size_t history, std::size_t measured, Rng& rng
   while (o.trials().size() < history) {
     const auto r = o.ask(1);
     if (r.empty()) break;
-    o.tell(r[0].id, evaluate(o.space(), r[0].config, rng));
+    o.tell(r[0].id, evaluate(o.space(), r[0].config, rng, o.objectives()));
   }
   std::vector<double> asks;
   double tells = 0.0;
@@ -99,7 +121,7 @@ Timing measure(Optimizer& o, std::size_t history, std::size_t measured, Rng& rng
     const auto r = o.ask(1);
     const double t1 = thread_cpu_us();
     if (r.empty()) break;
-    const auto outcome = evaluate(o.space(), r[0].config, rng);
+    const auto outcome = evaluate(o.space(), r[0].config, rng, o.objectives());
     const double t2 = thread_cpu_us();
     o.tell(r[0].id, outcome);
     const double t3 = thread_cpu_us();
@@ -121,10 +143,12 @@ Timing measure(Optimizer& o, std::size_t history, std::size_t measured, Rng& rng
 int main(int argc, char** argv) {
   CLI::App app{
       "Ask + tell latency of every optimiser with 1,000 and 10,000 trials in its history, in "
-      "thread CPU time per call (goal: TPE ask <= 1 ms at 10,000 trials).",
+      "thread CPU time per call (goals: TPE ask <= 1 ms at 10,000 trials, MO-TPE ask <= 5 ms "
+      "at 1,000).",
       "optim_latency"};
   std::size_t measured = 200;
-  const std::vector<std::string> all_kinds = {"grid", "random", "ga", "hyperband", "tpe", "bohb"};
+  const std::vector<std::string> all_kinds = {"grid", "random", "ga",    "hyperband",
+                                              "tpe",  "bohb",   "nsga2", "motpe"};
   std::vector<std::string> kinds = all_kinds;
   app.add_option("measured_asks", measured,
                  "asks (and tells) timed per optimiser, after its history is filled")

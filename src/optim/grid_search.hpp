@@ -13,6 +13,8 @@ class GridSearch final : public Optimizer {
   explicit GridSearch(SearchSpace space);
 
   std::string_view kind() const override { return "grid"; }
+  // Values never steer it, so any number of objectives (and constraints) will do.
+  bool multi_objective() const override { return true; }
   bool search_finished() const override { return next_ >= size_; }
   std::uint64_t grid_size() const { return size_; }
 

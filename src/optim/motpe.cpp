@@ -24,9 +24,6 @@ std::vector<TrialId> MoTpe::good_group() {
       std::ceil(options_.gamma * static_cast<double>(std::max<std::size_t>(told_, 1))));
   const std::size_t n_good =
       std::clamp<std::size_t>(std::min(wanted, options_.max_good), 1, successes_.size());
-  std::vector<std::vector<double>> values;
-  values.reserve(successes_.size());
-  for (const auto& s : successes_) values.push_back(s.values);
   for (const auto& front : non_dominated_fronts(successes_)) {
     if (good_.size() + front.size() <= n_good) {
       for (const std::size_t i : front) good_.push_back(success_ids_[i]);
@@ -36,19 +33,22 @@ std::vector<TrialId> MoTpe::good_group() {
     // The front that does not fit: the members that together dominate the most, measured
     // against a point just beyond the front's worst in every objective (so that each member,
     // the extremes included, adds a positive volume).
-    std::vector<double> reference(values[front.front()].size(),
-                                  -std::numeric_limits<double>::infinity());
-    for (const std::size_t i : front) {
+    std::vector<std::vector<double>> values;
+    for (const std::size_t i : front) values.push_back(successes_[i].values);
+    std::vector<double> reference(values.front().size(), -std::numeric_limits<double>::infinity());
+    for (const auto& v : values) {
       for (std::size_t k = 0; k < reference.size(); ++k)
-        reference[k] = std::max(reference[k], values[i][k]);
+        reference[k] = std::max(reference[k], v[k]);
     }
     for (double& r : reference) {
       r = std::max(1.1 * r, 0.9 * r);
       if (r == 0.0) r = 1e-12;
     }
-    for (const std::size_t i :
-         greedy_hypervolume_subset(values, front, n_good - good_.size(), reference)) {
-      good_.push_back(success_ids_[i]);
+    std::vector<std::size_t> members(front.size());
+    for (std::size_t m = 0; m < members.size(); ++m) members[m] = m;
+    for (const std::size_t m :
+         greedy_hypervolume_subset(values, members, n_good - good_.size(), reference)) {
+      good_.push_back(success_ids_[front[m]]);
     }
     break;
   }

@@ -348,7 +348,8 @@ std::vector<const TrialRecord*> Optimizer::pareto_front() const {
   }
   std::vector<const TrialRecord*> front;
   if (points.empty()) return front;
-  for (const std::size_t i : non_dominated_fronts(points).front()) front.push_back(candidates[i]);
+  const auto fronts = non_dominated_fronts(points);
+  for (const std::size_t i : fronts.front()) front.push_back(candidates[i]);
   return front;
 }
 

@@ -15,6 +15,8 @@ class RandomSearch final : public Optimizer {
   RandomSearch(SearchSpace space, std::uint64_t seed);
 
   std::string_view kind() const override { return "random"; }
+  // Values never steer it, so any number of objectives (and constraints) will do.
+  bool multi_objective() const override { return true; }
   bool search_finished() const override;
 
  private:
