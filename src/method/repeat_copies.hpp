@@ -33,6 +33,8 @@ bool repeats_are_copies(const std::string& first_digest, const std::string& seco
 struct FinishedRun {
   std::optional<double> ate;  // nullopt: the run failed
   std::string digest;         // "" when unknown
+  // What it cost, for a race on speed (issue 34): CPU seconds per frame; nullopt when unknown.
+  std::optional<double> cost = std::nullopt;
 };
 // A config's finished runs: (sequence, repeat) -> run.
 using FinishedRuns = std::map<std::pair<std::string, std::int64_t>, FinishedRun>;

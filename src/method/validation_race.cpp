@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace slamtune::method {
 
@@ -32,6 +33,7 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // (+inf when one of them failed), or nothing when a run the look needs has not finished.
 struct LookValues {
   std::vector<double> mean_log_ate;
+  std::vector<double> mean_log_cost;  // NaN where a run the look uses has no cost
   std::vector<std::size_t> repeats_needed;
   std::size_t runs = 0;
   std::size_t failures = 0;
@@ -51,6 +53,7 @@ LookValues look_values(const FinishedRuns& runs, const std::vector<std::string>&
     const bool copies = n >= 2 && deterministic_on(runs, sequence);
     const std::size_t used = copies ? 1 : n;
     double sum = 0.0;
+    double cost_sum = 0.0;
     for (std::size_t r = 0; r < used; ++r) {
       const auto it = runs.find({sequence, static_cast<std::int64_t>(r)});
       if (it == runs.end()) {
@@ -58,6 +61,8 @@ LookValues look_values(const FinishedRuns& runs, const std::vector<std::string>&
         break;
       }
       ++out.runs;
+      const auto& cost = it->second.cost;
+      cost_sum += cost && *cost > 0.0 ? std::log(*cost) : std::numeric_limits<double>::quiet_NaN();
       if (!it->second.ate) {
         ++out.failures;
         sum = kInfinity;
@@ -67,6 +72,7 @@ LookValues look_values(const FinishedRuns& runs, const std::vector<std::string>&
     }
     out.deterministic_sequences += copies;
     out.mean_log_ate.push_back(sum / static_cast<double>(used));
+    out.mean_log_cost.push_back(cost_sum / static_cast<double>(used));
   }
   return out;
 }
@@ -207,6 +213,198 @@ RaceOutcome decide_race(const studyfile::ValidateStep& step, const FinishedRuns&
       outcome.winner = i;
   }
   outcome.deterministic = all_copies && any_ran && outcome.looks_done > 0;
+  return outcome;
+}
+
+std::string to_string(AccuracyVerdict verdict) {
+  switch (verdict) {
+    case AccuracyVerdict::better:
+      return "better";
+    case AccuracyVerdict::not_worse:
+      return "not_worse";
+    case AccuracyVerdict::inconclusive:
+      return "inconclusive";
+    case AccuracyVerdict::worse:
+      return "worse";
+  }
+  return "?";
+}
+
+std::string to_string(SpeedState state) {
+  switch (state) {
+    case SpeedState::undecided:
+      return "undecided";
+    case SpeedState::faster:
+      return "faster";
+    case SpeedState::slower:
+      return "slower";
+    case SpeedState::unknown:
+      return "unknown";
+  }
+  return "?";
+}
+
+namespace {
+
+std::vector<double> shifted(const std::vector<double>& values, double by) {
+  std::vector<double> out;
+  for (const double v : values) out.push_back(v + by);  // +-inf stay infinite
+  return out;
+}
+
+void check_margin(double margin) {
+  if (!(margin > 0.0 && margin < 1.0)) {
+    throw std::invalid_argument("a non-inferiority margin must be in (0, 100 %)");
+  }
+}
+
+}  // namespace
+
+MarginTest accuracy_within_margin(const std::vector<double>& log_ratios, double margin,
+                                  double alpha) {
+  check_margin(margin);
+  MarginTest t;
+  t.superiority = wilcoxon_signed_rank(log_ratios);
+  t.within_margin = wilcoxon_signed_rank(shifted(log_ratios, std::log1p(margin)));
+  if (t.superiority.p_greater < alpha) {
+    t.verdict = AccuracyVerdict::better;
+  } else if (t.within_margin.p_greater < alpha) {
+    t.verdict = AccuracyVerdict::not_worse;
+  } else if (t.within_margin.p_less < alpha) {
+    t.verdict = AccuracyVerdict::worse;
+  }
+  return t;
+}
+
+std::optional<Speedup> speedup_over_sequences(const std::vector<double>& log_cost_ratios,
+                                              double level) {
+  std::vector<double> finite;
+  for (const double e : log_cost_ratios) {
+    if (std::isfinite(e)) finite.push_back(e);
+  }
+  if (finite.size() < 2 || finite.size() != log_cost_ratios.size()) return std::nullopt;
+  // paired_reduction works on log ratios d with reduction 100 (1 - exp(-d)); the speed-up is
+  // exp(d) = 1 / (1 - reduction / 100).
+  const auto reduction = paired_reduction(finite, level);
+  if (!reduction) return std::nullopt;
+  const auto back = [](double percent) { return 1.0 / (1.0 - percent / 100.0); };
+  Speedup s;
+  s.speedup = back(reduction->reduction_percent);
+  s.lower = back(reduction->lower_percent);
+  s.upper = back(reduction->upper_percent);
+  s.test = wilcoxon_signed_rank(finite);
+  return s;
+}
+
+TradeOffOutcome decide_trade_off_race(const studyfile::ValidateStep& step, double margin,
+                                      const FinishedRuns& default_runs,
+                                      const std::vector<FinishedRuns>& candidates,
+                                      const std::vector<bool>& eligible) {
+  check_margin(margin);
+  TradeOffOutcome outcome;
+  outcome.margin = margin;
+  const auto looks = step.looks();
+  outcome.looks_planned = looks.size();
+  outcome.threshold = step.alpha / static_cast<double>(looks.size());
+  outcome.candidates.resize(candidates.size());
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (i < eligible.size() && !eligible[i]) outcome.candidates[i].state = RaceState::not_eligible;
+  }
+  // A candidate still needs runs while one of its claims is open.
+  const auto open = [](const TradeOffCandidate& c) {
+    if (!c.in_race()) return false;
+    const bool accuracy_done =
+        c.accuracy == AccuracyVerdict::better || c.accuracy == AccuracyVerdict::not_worse;
+    const bool speed_done = c.speed == SpeedState::faster || c.speed == SpeedState::slower ||
+                            c.speed == SpeedState::unknown;
+    return !(accuracy_done && speed_done);
+  };
+  const auto any_open = [&] {
+    return std::any_of(outcome.candidates.begin(), outcome.candidates.end(), open);
+  };
+  for (std::size_t look = 0; look < looks.size(); ++look) {
+    if (!any_open()) break;
+    const std::size_t n = looks[look];
+    const auto def = look_values(default_runs, step.sequences, n);
+    std::vector<LookValues> cand(candidates.size());
+    bool ready = def.ready;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (!open(outcome.candidates[i])) continue;
+      cand[i] = look_values(candidates[i], step.sequences, n);
+      ready = ready && cand[i].ready;
+    }
+    if (!ready) {
+      outcome.next_repeats = n;
+      outcome.repeats_needed.assign(candidates.size() + 1, {});
+      outcome.repeats_needed[0] = def.repeats_needed;
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        if (open(outcome.candidates[i])) outcome.repeats_needed[i + 1] = cand[i].repeats_needed;
+      }
+      return outcome;
+    }
+    std::vector<double> p_better(candidates.size(), 1.0);
+    std::vector<double> p_not_worse(candidates.size(), 1.0);
+    std::vector<double> p_faster(candidates.size(), 1.0);
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      auto& c = outcome.candidates[i];
+      if (!open(c)) continue;
+      c.sequence_log_ratios = differences(def.mean_log_ate, cand[i].mean_log_ate);
+      c.sequence_log_cost_ratios = differences(def.mean_log_cost, cand[i].mean_log_cost);
+      c.runs = cand[i].runs;
+      c.failures = cand[i].failures;
+      c.mean_log_ratio = mean_of_finite(c.sequence_log_ratios);
+      c.margin_test = accuracy_within_margin(c.sequence_log_ratios, margin, step.alpha);
+      c.speedup = speedup_over_sequences(c.sequence_log_cost_ratios);
+      // A claim shown at an earlier look stays shown (that look's test was at the threshold).
+      const bool shown =
+          c.accuracy == AccuracyVerdict::better || c.accuracy == AccuracyVerdict::not_worse;
+      if (c.failures > 0) {
+        c.state = RaceState::failed;
+      } else if (!shown && c.margin_test.within_margin.p_less < step.alpha) {
+        c.state = RaceState::worse_than_default;  // worse beyond the margin: out
+        c.accuracy = AccuracyVerdict::worse;
+      }
+      if (!c.in_race()) {
+        c.decided_at_look = look + 1;
+        continue;
+      }
+      p_better[i] = c.margin_test.superiority.p_greater;
+      p_not_worse[i] = c.margin_test.within_margin.p_greater;
+      if (c.speedup) {
+        p_faster[i] = c.speedup->test.p_greater;
+        if (c.speed == SpeedState::undecided && c.speedup->test.p_less < step.alpha)
+          c.speed = SpeedState::slower;
+      } else {
+        c.speed = SpeedState::unknown;
+      }
+    }
+    // Holm over every candidate that entered; those out count as p = 1 (conservative).
+    const auto holm_better = holm_adjust(p_better);
+    const auto holm_not_worse = holm_adjust(p_not_worse);
+    const auto holm_faster = holm_adjust(p_faster);
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      auto& c = outcome.candidates[i];
+      if (!open(c)) continue;
+      c.p_holm_better = holm_better[i];
+      c.p_holm_not_worse = holm_not_worse[i];
+      c.p_holm_faster = holm_faster[i];
+      if (holm_better[i] < outcome.threshold) {
+        c.accuracy = AccuracyVerdict::better;
+      } else if (holm_not_worse[i] < outcome.threshold) {
+        if (c.accuracy != AccuracyVerdict::better) c.accuracy = AccuracyVerdict::not_worse;
+      }
+      if (c.speed == SpeedState::undecided && holm_faster[i] < outcome.threshold)
+        c.speed = SpeedState::faster;
+      const bool accurate =
+          c.accuracy == AccuracyVerdict::better || c.accuracy == AccuracyVerdict::not_worse;
+      if (accurate && c.speed == SpeedState::faster) {
+        c.state = RaceState::survived;
+        c.decided_at_look = look + 1;
+      }
+    }
+    outcome.looks_done = look + 1;
+  }
+  outcome.finished = true;
   return outcome;
 }
 

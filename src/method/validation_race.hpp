@@ -95,4 +95,94 @@ RaceOutcome decide_race(const studyfile::ValidateStep& step, const FinishedRuns&
                         const std::vector<FinishedRuns>& candidates,
                         const std::vector<bool>& eligible);
 
+// --- Accuracy and speed together (issue 34): "as accurate, but faster"
+//
+// A config that trades accuracy for speed claims two things, each about sequences, so the
+// validation sequence stays the unit:
+// - accuracy non-inferior with a margin (`margin: 10%`): with d_s as above, the claim is that
+//   the config's ATE is at most (1 + margin) times the default's, i.e. d_s + log(1 + margin)
+//   leans above zero. One-sided: Wilcoxon's signed-rank test of d_s + log(1 + margin), whose
+//   inversion is the upper confidence bound of the log ratio log(ATE_config / ATE_default)
+//   lying below log(1 + margin);
+// - speed superior: e_s = mean_r log cost_default(s, r) - mean_r log cost_config(s, r) (cost:
+//   CPU seconds per frame) leans above zero, by the same test.
+// Each claim is Holm-adjusted over the candidates and Bonferroni over the looks, as survival
+// is, so the chance that a config truly worse than the margin is called not_worse is <= alpha.
+
+enum class AccuracyVerdict {
+  better,        // shown better than the default
+  not_worse,     // shown within the margin (not better)
+  inconclusive,  // neither shown
+  worse,         // shown worse beyond the margin
+};
+std::string to_string(AccuracyVerdict verdict);  // "better", "not_worse", "inconclusive", "worse"
+
+struct MarginTest {
+  AccuracyVerdict verdict = AccuracyVerdict::inconclusive;
+  WilcoxonTest superiority;    // of the d_s
+  WilcoxonTest within_margin;  // of the d_s + log(1 + margin)
+};
+// The verdict of one look at level alpha (per-test p-values, no adjustment): better when the
+// d_s lean above 0 (p_greater < alpha), else not_worse when d_s + log(1 + margin) lean above 0,
+// worse when they lean below 0, inconclusive otherwise. +inf/-inf d_s (one side failed) count
+// as the test counts them. Throws std::invalid_argument for a margin outside (0, 1).
+MarginTest accuracy_within_margin(const std::vector<double>& log_ratios, double margin,
+                                  double alpha);
+
+// The speed-up over sequences from e_s: exp(mean e_s) (the geometric mean of cost_default /
+// cost_config) with a 95 % Student-t interval of the mean, transformed back, and the signed-rank
+// test of the e_s. nullopt for fewer than 2 finite e_s.
+struct Speedup {
+  double speedup = 1.0;
+  double lower = 1.0;
+  double upper = 1.0;
+  WilcoxonTest test;
+};
+std::optional<Speedup> speedup_over_sequences(const std::vector<double>& log_cost_ratios,
+                                              double level = 0.95);
+
+enum class SpeedState { undecided, faster, slower, unknown };
+std::string to_string(SpeedState state);
+
+struct TradeOffCandidate {
+  RaceState state = RaceState::undecided;  // survived: both claims shown; out: failed or worse
+  AccuracyVerdict accuracy = AccuracyVerdict::inconclusive;
+  SpeedState speed = SpeedState::undecided;
+  std::size_t decided_at_look = 0;
+  std::size_t runs = 0;
+  std::size_t failures = 0;
+  std::vector<double> sequence_log_ratios;       // d_s
+  std::vector<double> sequence_log_cost_ratios;  // e_s (NaN where a run's cost is unknown)
+  MarginTest margin_test;
+  std::optional<Speedup> speedup;
+  double p_holm_better = 1.0;     // Holm-adjusted superiority of accuracy
+  double p_holm_not_worse = 1.0;  // Holm-adjusted non-inferiority
+  double p_holm_faster = 1.0;     // Holm-adjusted superiority of speed
+  double mean_log_ratio = 0.0;
+  bool in_race() const { return state == RaceState::undecided || state == RaceState::survived; }
+};
+
+struct TradeOffOutcome {
+  std::vector<TradeOffCandidate> candidates;
+  double margin = 0.1;
+  std::size_t looks_done = 0;
+  std::size_t looks_planned = 0;
+  double threshold = 0.0;  // alpha / looks planned
+  bool finished = false;
+  std::size_t next_repeats = 0;
+  std::vector<std::vector<std::size_t>> repeats_needed;  // as RaceOutcome's
+};
+
+// The race of candidates that may trade accuracy for speed, on the looks of `step`: at each
+// look every candidate still racing gets its accuracy verdict (Holm over the candidates, the
+// threshold alpha / looks) and its speed state (faster: Holm-adjusted p_greater below the
+// threshold; slower: p_less < alpha; unknown: a run without a cost). A failed run or a
+// worse-beyond-the-margin verdict puts it out; it survives once its accuracy is better or
+// not_worse and it is faster; the race ends when every candidate's two claims are decided or
+// after the last look. Which survivor to recommend (accuracy, speed, balanced) is the caller's.
+TradeOffOutcome decide_trade_off_race(const studyfile::ValidateStep& step, double margin,
+                                      const FinishedRuns& default_runs,
+                                      const std::vector<FinishedRuns>& candidates,
+                                      const std::vector<bool>& eligible);
+
 }  // namespace slamtune::method
