@@ -55,6 +55,26 @@ bool is_speed_metric(ObjectiveMetric metric) {
          metric == ObjectiveMetric::wall_seconds_per_frame;
 }
 
+std::optional<double> run_metric(ObjectiveMetric metric, const study::RunSpec& spec,
+                                 const study::RunResultRecord& result) {
+  const auto frames = static_cast<double>(spec.end_frame - spec.first_frame);
+  switch (metric) {
+    case ObjectiveMetric::ate_rmse:
+      return result.ate_rmse();
+    case ObjectiveMetric::cpu_seconds_per_frame:
+      if (frames <= 0.0) return std::nullopt;
+      return result.cpu_seconds / frames;
+    case ObjectiveMetric::wall_seconds_per_frame:
+      if (frames <= 0.0) return std::nullopt;
+      return result.wall_seconds / frames;
+    case ObjectiveMetric::peak_memory_mb:
+      return static_cast<double>(result.peak_rss_kb) / 1024.0;
+    case ObjectiveMetric::failure_rate:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
 bool StudyObjectives::has(ObjectiveMetric metric) const {
   for (const auto& o : objectives) {
     if (o.metric == metric) return true;

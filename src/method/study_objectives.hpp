@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "study/storage.hpp"
+
 namespace YAML {
 class Node;
 }
@@ -34,6 +36,11 @@ std::string to_string(ObjectiveMetric metric);
 std::optional<ObjectiveMetric> objective_metric_from_string(const std::string& text);
 // A metric of speed (CPU or wall seconds per frame), what prefer: speed trades for.
 bool is_speed_metric(ObjectiveMetric metric);
+// One finished run's value of a metric: its ATE (nullopt when it failed), its CPU or wall
+// seconds over the frames it was given, its peak resident memory in MiB; nullopt for a run
+// without frames and for failure_rate (a rate over runs, not a run's value).
+std::optional<double> run_metric(ObjectiveMetric metric, const study::RunSpec& spec,
+                                 const study::RunResultRecord& result);
 
 struct ObjectiveSpec {
   ObjectiveMetric metric = ObjectiveMetric::ate_rmse;

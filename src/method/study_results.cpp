@@ -11,6 +11,7 @@
 #include "core/distinct_configs.hpp"
 #include "core/random.hpp"
 #include "method/selection.hpp"
+#include "method/study_objectives.hpp"
 #include "method/train_trial_reader.hpp"
 #include "method/trial_run_summary.hpp"
 #include "storage/parallel_trial_reads.hpp"
@@ -548,7 +549,10 @@ ValidationResult collect_validation(const studyfile::ValidateStep& step, storage
     }
     ++result.runs;
     const auto key = std::make_pair(run.spec.sequence, run.spec.repeat);
-    const FinishedRun finished{run.result->ate_rmse(), stored_digest(*run.result)};
+    // The cost a trade-off race weighs against accuracy: CPU seconds per frame.
+    const FinishedRun finished{
+        run.result->ate_rmse(), stored_digest(*run.result),
+        run_metric(ObjectiveMetric::cpu_seconds_per_frame, run.spec, *run.result)};
     if (result.default_trial && run.trial == *result.default_trial) {
       default_runs[key] = finished;
     } else if (const auto it = index_of.find(run.trial); it != index_of.end()) {
