@@ -9,7 +9,7 @@ namespace {
 TEST(NonDominatedSelection, KeepsTheFrontOrderedByAccuracy) {
   // (ATE ratio, CPU s per frame)
   const std::vector<ConfigObjectives> configs = {
-      {{1.00, 0.040}},                     // 0: the most accurate
+      {{1.00, 0.040}},                     // 0: the most accurate of those passing eq. 4.1
       {{1.05, 0.020}},                     // 1
       {{1.05, 0.025}},                     // 2: dominated by 1
       {{1.20, 0.010}},                     // 3: the fastest
@@ -18,7 +18,8 @@ TEST(NonDominatedSelection, KeepsTheFrontOrderedByAccuracy) {
       {{0.95, 0.030}, 0.0, false, false},  // 6: dominates 0, but failed eq. 4.1
       {{1.05, 0.020}},                     // 7: a copy of 1: on the front too
   };
-  EXPECT_EQ(select_non_dominated(configs, false, 0), (std::vector<std::size_t>{6, 0, 1, 7, 5, 3}));
+  // Without eq. 4.1, 6 competes and dominates 0.
+  EXPECT_EQ(select_non_dominated(configs, false, 0), (std::vector<std::size_t>{6, 1, 7, 5, 3}));
   EXPECT_EQ(select_non_dominated(configs, true, 0), (std::vector<std::size_t>{0, 1, 7, 5, 3}));
 }
 
