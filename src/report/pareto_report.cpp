@@ -1,0 +1,131 @@
+#include "report/pareto_report.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "optim/pareto.hpp"
+#include "plot/figure.hpp"
+
+namespace slamtune::report {
+
+std::vector<ParetoPoint> pareto_front_of(const std::vector<ParetoPoint>& points) {
+  std::vector<optim::Evaluation> evaluations;
+  for (const auto& p : points) evaluations.push_back({{p.accuracy, p.cost}, 0.0});
+  std::vector<ParetoPoint> front;
+  if (points.empty()) return front;
+  const auto fronts = optim::non_dominated_fronts(evaluations);
+  for (const std::size_t i : fronts.front()) front.push_back(points[i]);
+  std::stable_sort(front.begin(), front.end(), [](const ParetoPoint& a, const ParetoPoint& b) {
+    return a.accuracy != b.accuracy ? a.accuracy < b.accuracy : a.cost < b.cost;
+  });
+  return front;
+}
+
+void plot_pareto(const std::vector<ParetoStage>& stages,
+                 const std::optional<ParetoPoint>& default_point,
+                 const std::optional<ParetoPoint>& recommended, const std::string& accuracy_label,
+                 const std::string& cost_label, const std::filesystem::path& file) {
+  plot::Figure figure(720, 540);
+  auto& axes = figure.axes();
+  axes.set_title("Accuracy against cost: every stage's configs and its front");
+  axes.set_xlabel(accuracy_label);
+  axes.set_ylabel(cost_label);
+  axes.set_grid(true);
+  for (std::size_t s = 0; s < stages.size(); ++s) {
+    const auto color = plot::palette(s);
+    std::vector<double> xs, ys;
+    for (const auto& p : stages[s].points) {
+      xs.push_back(p.accuracy);
+      ys.push_back(p.cost);
+    }
+    axes.scatter(xs, ys, {.color = color.with_alpha(0.45), .size = 2.5}, stages[s].name);
+    // The front as a staircase: from each point right to the next one's accuracy, then down.
+    const auto front = pareto_front_of(stages[s].points);
+    std::vector<double> fx, fy;
+    for (std::size_t i = 0; i < front.size(); ++i) {
+      fx.push_back(front[i].accuracy);
+      fy.push_back(front[i].cost);
+      if (i + 1 < front.size()) {
+        fx.push_back(front[i + 1].accuracy);
+        fy.push_back(front[i].cost);
+      }
+    }
+    if (fx.size() >= 2)
+      axes.line(fx, fy, {.color = color, .width = 1.5}, stages[s].name + " front");
+  }
+  if (default_point) {
+    const double x[] = {default_point->accuracy};
+    const double y[] = {default_point->cost};
+    axes.scatter(x, y, {.color = plot::kBlack, .size = 6.0}, "default");
+  }
+  if (recommended) {
+    const double x[] = {recommended->accuracy};
+    const double y[] = {recommended->cost};
+    axes.scatter(x, y, {.color = plot::palette(3), .size = 8.0}, "recommended");
+  }
+  axes.legend(plot::LegendCorner::top_right);
+  figure.save(file);
+}
+
+HypervolumeCurve hypervolume_curve(std::string optimizer, const std::vector<double>& runs,
+                                   const std::vector<std::optional<ParetoPoint>>& trials,
+                                   const ParetoPoint& reference) {
+  HypervolumeCurve curve;
+  curve.optimizer = std::move(optimizer);
+  const std::vector<double> ref = {reference.accuracy, reference.cost};
+  std::vector<std::vector<double>> front;  // non-dominated so far: the hypervolume is theirs
+  for (std::size_t i = 0; i < trials.size() && i < runs.size(); ++i) {
+    if (trials[i]) {
+      const std::vector<double> p = {trials[i]->accuracy, trials[i]->cost};
+      bool dominated = false;
+      for (const auto& q : front) dominated = dominated || optim::dominates(q, p) || q == p;
+      if (!dominated) {
+        std::erase_if(front, [&](const std::vector<double>& q) { return optim::dominates(p, q); });
+        front.push_back(p);
+      }
+    }
+    curve.runs.push_back(runs[i]);
+    curve.hypervolume.push_back(optim::hypervolume(front, ref));
+  }
+  return curve;
+}
+
+void plot_hypervolume(const std::vector<HypervolumeCurve>& curves,
+                      const std::filesystem::path& file) {
+  plot::Figure figure(720, 480);
+  auto& axes = figure.axes();
+  axes.set_title("Hypervolume of the training front against runs");
+  axes.set_xlabel("target runs");
+  axes.set_ylabel("hypervolume");
+  axes.set_grid(true);
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    axes.line(curves[c].runs, curves[c].hypervolume, {.color = plot::palette(c), .width = 1.8},
+              curves[c].optimizer);
+  }
+  axes.legend(plot::LegendCorner::bottom_right);
+  figure.save(file);
+}
+
+Table non_dominated_table(const ParetoStage& stage, const std::optional<ParetoPoint>& default_point,
+                          const std::string& accuracy_name, const std::string& cost_name) {
+  Table table;
+  table.name = "pareto_" + stage.name;
+  table.title = fmt::format("The non-dominated configs of {}, most accurate first", stage.name);
+  table.columns = {"config", accuracy_name, cost_name};
+  if (default_point) table.columns.insert(table.columns.end(), {"error_ratio", "speedup"});
+  for (const auto& p : pareto_front_of(stage.points)) {
+    std::vector<Cell> row = {p.config, p.accuracy, p.cost};
+    if (default_point) {
+      // Ratios only where they are defined; an empty cell otherwise.
+      row.resize(5);
+      if (default_point->accuracy > 0.0) row[3] = p.accuracy / default_point->accuracy;
+      if (p.cost > 0.0) row[4] = default_point->cost / p.cost;
+    }
+    table.add_row(std::move(row));
+  }
+  return table;
+}
+
+}  // namespace slamtune::report

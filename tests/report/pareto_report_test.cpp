@@ -1,0 +1,94 @@
+// The multi-objective report's parts (issue 34): the front of a stage, the hypervolume curve by
+// hand, the non-dominated table, and the two figures drawn.
+#include "report/pareto_report.hpp"
+
+#include <cairo.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace slamtune::report {
+namespace {
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::path(SLAMTUNE_BINARY_DIR) / "test-scratch" / "report";
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+// Pixels that are not white.
+int inked(const std::filesystem::path& png) {
+  cairo_surface_t* surface = cairo_image_surface_create_from_png(png.c_str());
+  EXPECT_EQ(cairo_surface_status(surface), CAIRO_STATUS_SUCCESS);
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  int count = 0;
+  for (int y = 0; y < cairo_image_surface_get_height(surface); ++y) {
+    const auto* row = reinterpret_cast<const std::uint32_t*>(data + y * stride);
+    for (int x = 0; x < cairo_image_surface_get_width(surface); ++x)
+      count += (row[x] & 0xffffffu) != 0xffffffu;
+  }
+  cairo_surface_destroy(surface);
+  return count;
+}
+
+const ParetoStage kTraining = {"training",
+                               {{"a=1", 1.0, 0.04},
+                                {"a=2", 1.1, 0.02},
+                                {"a=3", 1.2, 0.03},  // dominated by a=2
+                                {"a=4", 1.5, 0.01},
+                                {"a=5", 0.9, 0.05}}};
+
+TEST(ParetoReport, FrontOfAStage) {
+  std::vector<std::string> front;
+  for (const auto& p : pareto_front_of(kTraining.points)) front.push_back(p.config);
+  EXPECT_EQ(front, (std::vector<std::string>{"a=5", "a=1", "a=2", "a=4"}));
+  EXPECT_TRUE(pareto_front_of({}).empty());
+}
+
+TEST(ParetoReport, HypervolumeCurveByHand) {
+  // Against (4, 4): (1, 3) -> 3; a failure -> 3; (3, 3) dominated -> 3; (2, 2) -> 3 + 2;
+  // (3, 1) -> 6; (0.5, 0.5) dominates all -> 3.5 x 3.5.
+  const std::vector<std::optional<ParetoPoint>> trials = {
+      ParetoPoint{"", 1, 3}, std::nullopt,          ParetoPoint{"", 3, 3},
+      ParetoPoint{"", 2, 2}, ParetoPoint{"", 3, 1}, ParetoPoint{"", 0.5, 0.5}};
+  const auto curve =
+      hypervolume_curve("nsga2", {1, 2, 3, 4, 5, 6}, trials, ParetoPoint{"", 4.0, 4.0});
+  EXPECT_EQ(curve.optimizer, "nsga2");
+  EXPECT_EQ(curve.runs, (std::vector<double>{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(curve.hypervolume, (std::vector<double>{3, 3, 3, 5, 6, 12.25}));
+}
+
+TEST(ParetoReport, NonDominatedTableWithRatiosToTheDefault) {
+  const auto table =
+      non_dominated_table(kTraining, ParetoPoint{"", 1.0, 0.04}, "ate_rmse", "cpu_s_per_frame");
+  EXPECT_EQ(table.name, "pareto_training");
+  EXPECT_EQ(table.columns, (std::vector<std::string>{"config", "ate_rmse", "cpu_s_per_frame",
+                                                     "error_ratio", "speedup"}));
+  ASSERT_EQ(table.rows.size(), 4u);
+  EXPECT_EQ(std::get<std::string>(table.rows[0][0]), "a=5");
+  EXPECT_DOUBLE_EQ(std::get<double>(table.rows[2][3]), 1.1);  // a=2: 10 % worse
+  EXPECT_DOUBLE_EQ(std::get<double>(table.rows[2][4]), 2.0);  // twice as fast
+  EXPECT_EQ(non_dominated_table(kTraining, std::nullopt, "a", "c").columns.size(), 3u);
+}
+
+TEST(ParetoReport, FiguresAreDrawn) {
+  const auto pareto = scratch("pareto.png");
+  const ParetoStage test = {"test", {{"a=2", 1.05, 0.021}, {"default", 1.0, 0.041}}};
+  plot_pareto({kTraining, test}, ParetoPoint{"default", 1.0, 0.04}, ParetoPoint{"a=2", 1.1, 0.02},
+              "ATE RMSE (m)", "CPU seconds per frame", pareto);
+  EXPECT_GT(inked(pareto), 2000);
+  const auto hv = scratch("hypervolume.png");
+  plot_hypervolume(
+      {hypervolume_curve("nsga2", {1, 2, 3},
+                         {ParetoPoint{"", 1, 3}, ParetoPoint{"", 2, 2}, ParetoPoint{"", 3, 1}},
+                         ParetoPoint{"", 4, 4}),
+       hypervolume_curve("random", {1, 2, 3},
+                         {ParetoPoint{"", 2, 3}, std::nullopt, ParetoPoint{"", 3, 2}},
+                         ParetoPoint{"", 4, 4})},
+      hv);
+  EXPECT_GT(inked(hv), 2000);
+}
+
+}  // namespace
+}  // namespace slamtune::report
