@@ -74,6 +74,8 @@ struct TrainTrialView {
   std::size_t runs = 0;
   double run_seconds = 0.0;  // sum of the trial's run wall times
   double finished_at = 0.0;  // latest run end, unix seconds
+  // CPU seconds per frame over its runs (a speed objective); nullopt when unknown.
+  std::optional<double> cpu_seconds_per_frame;
   // (Its mean ATE per training sequence is in TrainResult::sequence_means.)
   bool full_fidelity() const { return frames_fraction >= 1.0; }
 };

@@ -66,6 +66,12 @@ TrialRunSummary summary_of(od::object object) {
       s.finished_at = number(value);
     } else if (key == "failure") {
       s.failure = std::string(value.get_string().value());
+    } else if (key == "cpu_seconds") {
+      s.cpu_seconds = number(value);
+    } else if (key == "frames") {
+      s.frames = integer(value);
+    } else if (key == "peak_rss_kb") {
+      s.peak_rss_kb = integer(value);
     } else if (key == "sequence_means") {
       for (auto mean : value.get_object()) {
         std::string sequence(mean.unescaped_key().value());
@@ -136,6 +142,7 @@ void apply_summary(TrainTrialView& view, TrialRunSummary&& summary,
   view.runs = summary.runs;
   view.run_seconds = summary.run_seconds;
   view.finished_at = summary.finished_at;
+  view.cpu_seconds_per_frame = summary.cpu_seconds_per_frame();
   view.failure = std::move(summary.failure);
   // nullopt for a training sequence the stored means lack (the study file gained one); a mean
   // of a sequence the file no longer trains on is not read.

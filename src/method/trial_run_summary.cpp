@@ -19,6 +19,9 @@ void TrialRunSummaryBuilder::add(const storage::RunRecord& run) {
   if (!run_counts(run)) return;
   ++summary_.runs;
   summary_.run_seconds += run.result->wall_seconds;
+  summary_.cpu_seconds += run.result->cpu_seconds;
+  summary_.frames += std::max<std::int64_t>(run.spec.end_frame - run.spec.first_frame, 0);
+  summary_.peak_rss_kb = std::max(summary_.peak_rss_kb, run.result->peak_rss_kb);
   summary_.finished_at = std::max(summary_.finished_at, run.finished_at);
   if (const auto ate = run.result->ate_rmse()) {
     auto& [sum, count] = sums_[run.spec.sequence];
@@ -57,7 +60,10 @@ nlohmann::json summary_json(const TrialRunSummary& summary) {
           {"started_at", summary.started_at},
           {"finished_at", summary.finished_at},
           {"sequence_means", means},
-          {"failure", summary.failure}};
+          {"failure", summary.failure},
+          {"cpu_seconds", summary.cpu_seconds},
+          {"frames", summary.frames},
+          {"peak_rss_kb", summary.peak_rss_kb}};
 }
 
 }  // namespace slamtune::method

@@ -30,6 +30,16 @@ struct TrialRunSummary {
   // Mean ATE per sequence; nullopt when a run there failed or none counts yet.
   std::map<std::string, std::optional<double>> sequence_means;
   std::string failure;  // the first failed run, "crashed on seq: cause"; "" when none failed
+  // What the counting runs cost (issue 34: a study may trade accuracy for speed): CPU seconds
+  // and frames summed, and the largest peak resident memory. 0 in a summary stored before.
+  double cpu_seconds = 0.0;
+  std::int64_t frames = 0;
+  std::int64_t peak_rss_kb = 0;
+  // CPU seconds per frame over the counting runs; nullopt without frames.
+  std::optional<double> cpu_seconds_per_frame() const {
+    if (frames <= 0) return std::nullopt;
+    return cpu_seconds / static_cast<double>(frames);
+  }
 };
 
 // Adds runs one at a time (in id order, as storage returns them), so a whole step can be

@@ -96,5 +96,49 @@ TEST(TrainTrialReader, MalformedJsonNamesTheTrial) {
   }
 }
 
+// What the runs cost (issue 34) is summarised and read back; a summary stored before has none.
+TEST(TrainTrialReader, SummaryCarriesTheRunsCost) {
+  TrialRunSummaryBuilder builder;
+  for (const auto& [cpu, rss] : {std::pair{2.0, 1000}, std::pair{4.0, 3000}}) {
+    study::RunRecord run;
+    run.state = study::RunState::finished;
+    run.spec.sequence = "a";
+    run.spec.first_frame = 50;
+    run.spec.end_frame = 150;
+    study::RunResultRecord result;
+    result.outcome = target::Outcome::ok;
+    result.metrics = {{"ate_rmse", 0.2}};
+    result.cpu_seconds = cpu;
+    result.peak_rss_kb = rss;
+    run.result = result;
+    builder.add(run);
+  }
+  const auto summary = builder.finish({"a"});
+  EXPECT_EQ(summary.frames, 200);
+  EXPECT_EQ(summary.peak_rss_kb, 3000);
+  EXPECT_DOUBLE_EQ(*summary.cpu_seconds_per_frame(), 0.03);
+  const std::string config = R"({"x":1})";
+  const std::string attributes =
+      nlohmann::json{{"optimizer_id", 0}, {kRunsSummaryAttribute, summary_json(summary)}}.dump();
+  TrainTrialReader reader;
+  auto read = reader.read(row_of(config, attributes));
+  ASSERT_TRUE(read.summary);
+  EXPECT_EQ(read.summary->frames, 200);
+  EXPECT_EQ(read.summary->peak_rss_kb, 3000);
+  std::vector<std::optional<double>> means(1);
+  auto view = read.view;
+  apply_summary(view, std::move(*read.summary), {"a"}, means.data());
+  ASSERT_TRUE(view.cpu_seconds_per_frame);
+  EXPECT_DOUBLE_EQ(*view.cpu_seconds_per_frame, 0.03);
+
+  const std::string old_attributes =
+      R"({"optimizer_id":1,"runs_summary":{"failure":"","finished_at":2.0,"run_seconds":1.0,)"
+      R"("runs":1,"sequence_means":{"a":0.2},"started_at":1.0}})";
+  auto old = reader.read(row_of(config, old_attributes));
+  auto old_view = old.view;
+  apply_summary(old_view, std::move(*old.summary), {"a"}, means.data());
+  EXPECT_FALSE(old_view.cpu_seconds_per_frame);
+}
+
 }  // namespace
 }  // namespace slamtune::method
