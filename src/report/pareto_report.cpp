@@ -10,6 +10,17 @@
 
 namespace slamtune::report {
 
+ParetoStage training_stage(const method::TrainResult& train) {
+  ParetoStage stage;
+  stage.name = train.name;
+  for (const auto& t : train.trials) {
+    if (!t.finished || !t.full_fidelity() || t.confirms || !t.objective || !t.cpu_seconds_per_frame)
+      continue;
+    stage.points.push_back({config_key(t.config), *t.objective, *t.cpu_seconds_per_frame});
+  }
+  return stage;
+}
+
 std::vector<ParetoPoint> pareto_front_of(const std::vector<ParetoPoint>& points) {
   std::vector<optim::Evaluation> evaluations;
   for (const auto& p : points) evaluations.push_back({{p.accuracy, p.cost}, 0.0});

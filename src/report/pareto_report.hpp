@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "method/study_results.hpp"
 #include "report/table.hpp"
 
 namespace slamtune::report {
@@ -23,6 +24,11 @@ struct ParetoStage {
   std::string name;  // "training", "validation", "test"
   std::vector<ParetoPoint> points;
 };
+
+// A train step's trials as (training objective, CPU seconds per frame): the finished trials of
+// the whole sequence (no prefix, no confirming re-run) that have both; a failed trial has no
+// objective and is left out. Its name is the step's.
+ParetoStage training_stage(const method::TrainResult& train);
 
 // The points of `points` no other point dominates, by accuracy then cost (the staircase order).
 std::vector<ParetoPoint> pareto_front_of(const std::vector<ParetoPoint>& points);

@@ -9,6 +9,7 @@
 #include "method/recommendation.hpp"
 #include "method/study_results.hpp"
 #include "report/html_page.hpp"
+#include "report/pareto_report.hpp"
 #include "report/study_sections.hpp"
 
 namespace slamtune::serve {
@@ -130,6 +131,33 @@ FigureSnapshot StudyFigures::draw(const Entry& entry, const std::string& token) 
       training.figures.push_back(report::convergence_figure(*entry.file, results, files));
       out.html += section_html(training, figures);
     }
+    // The accuracy-speed front of every train step, as it grows (issue 34): each trial's
+    // training objective against its CPU seconds per frame.
+    Json fronts = Json::array();
+    std::vector<report::ParetoStage> stages;
+    for (const auto& train : results.trains) {
+      auto stage = report::training_stage(train);
+      if (stage.points.empty()) continue;
+      Json front = Json::array();
+      for (const auto& p : report::pareto_front_of(stage.points)) {
+        front.push_back(Json{
+            {"config", p.config}, {"objective", p.accuracy}, {"cpu_seconds_per_frame", p.cost}});
+      }
+      fronts.push_back(Json{{"step", train.name}, {"front", std::move(front)}});
+      stages.push_back(std::move(stage));
+    }
+    if (!stages.empty()) {
+      report::Section front{"Accuracy and speed", {}, {}, {}};
+      front.paragraphs.push_back(
+          "Every finished training trial's objective (lower is more accurate) against its CPU "
+          "seconds per frame, and each step's front: the trials no other beats in both.");
+      front.figures.push_back(
+          report::draw_figure(files, "pareto", "Training front", [&](const auto& f) {
+            report::plot_pareto(stages, std::nullopt, std::nullopt, "training objective",
+                                "CPU seconds per frame", f);
+          }));
+      out.html += section_html(front, figures);
+    }
     if (auto sensitivity = report::sensitivity_section(results, files)) {
       out.html += section_html(*sensitivity, figures);
     }
@@ -147,7 +175,9 @@ FigureSnapshot StudyFigures::draw(const Entry& entry, const std::string& token) 
       }
       tests.push_back(Json{{"name", test.name}, {"candidates", std::move(candidates)}});
     }
-    out.json = Json{{"recommendation", std::move(recommendation)}, {"tests", std::move(tests)}};
+    out.json = Json{{"recommendation", std::move(recommendation)},
+                    {"tests", std::move(tests)},
+                    {"fronts", std::move(fronts)}};
   } catch (const std::exception& e) {
     out.error = std::string("figures could not be drawn: ") + e.what();
     storage_.reset();  // a fresh connection next time
