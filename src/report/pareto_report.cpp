@@ -139,4 +139,60 @@ Table non_dominated_table(const ParetoStage& stage, const std::optional<ParetoPo
   return table;
 }
 
+std::optional<Section> accuracy_speed_section(const std::vector<method::TrainResult>& trains,
+                                              const FigureFiles& files) {
+  std::vector<ParetoStage> stages;
+  std::vector<const method::TrainResult*> of;
+  ParetoPoint worst{"", 0.0, 0.0};
+  for (const auto& train : trains) {
+    auto stage = training_stage(train);
+    if (stage.points.empty()) continue;
+    for (const auto& p : stage.points) {
+      worst.accuracy = std::max(worst.accuracy, p.accuracy);
+      worst.cost = std::max(worst.cost, p.cost);
+    }
+    stages.push_back(std::move(stage));
+    of.push_back(&train);
+  }
+  if (stages.empty()) return std::nullopt;
+  Section s{"Accuracy and speed", {}, {}, {}};
+  s.paragraphs.push_back(
+      "Every finished training trial's objective (lower is more accurate) against its CPU "
+      "seconds per frame, and each step's front: the trials no other beats in both.");
+  s.figures.push_back(draw_figure(files, "pareto",
+                                  "Training objective against CPU seconds per "
+                                  "frame, with each step's front",
+                                  [&](const auto& f) {
+                                    plot_pareto(stages, std::nullopt, std::nullopt,
+                                                "training objective", "CPU seconds per frame", f);
+                                  }));
+  const ParetoPoint reference{"", 1.1 * worst.accuracy, 1.1 * worst.cost};
+  std::vector<HypervolumeCurve> curves;
+  for (const auto* train : of) {
+    std::vector<double> runs;
+    std::vector<std::optional<ParetoPoint>> points;
+    double spent = 0.0;
+    for (const auto& t : train->trials) {
+      spent += static_cast<double>(t.runs);
+      runs.push_back(spent);
+      if (t.finished && t.full_fidelity() && !t.confirms && t.objective &&
+          t.cpu_seconds_per_frame) {
+        points.push_back(ParetoPoint{"", *t.objective, *t.cpu_seconds_per_frame});
+      } else {
+        points.push_back(std::nullopt);
+      }
+    }
+    curves.push_back(hypervolume_curve(fmt::format("{} ({})", train->name, train->optimizer), runs,
+                                       points, reference));
+  }
+  s.figures.push_back(draw_figure(files, "hypervolume",
+                                  "Hypervolume of each step's front against its runs",
+                                  [&](const auto& f) { plot_hypervolume(curves, f); }));
+  for (const auto& stage : stages) {
+    s.tables.push_back(
+        non_dominated_table(stage, std::nullopt, "training_objective", "cpu_seconds_per_frame"));
+  }
+  return s;
+}
+
 }  // namespace slamtune::report

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "method/study_results.hpp"
+#include "report/html_page.hpp"
+#include "report/study_sections.hpp"
 #include "report/table.hpp"
 
 namespace slamtune::report {
@@ -57,5 +59,12 @@ void plot_hypervolume(const std::vector<HypervolumeCurve>& curves,
 // ratios to the default's when given (ATE ratio, speed-up = default cost / cost).
 Table non_dominated_table(const ParetoStage& stage, const std::optional<ParetoPoint>& default_point,
                           const std::string& accuracy_name, const std::string& cost_name);
+
+// The report's and the dashboard's "Accuracy and speed" section: every train step's trials and
+// front (plot_pareto), the hypervolume of each step's front against its runs (reference: 10 %
+// beyond the worst objective and CPU time of any step's trials, so the steps compare), and each
+// step's non-dominated table. nullopt when no train step has a trial with both values.
+std::optional<Section> accuracy_speed_section(const std::vector<method::TrainResult>& trains,
+                                              const FigureFiles& files);
 
 }  // namespace slamtune::report

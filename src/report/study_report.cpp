@@ -13,6 +13,7 @@
 #include "method/recommendation.hpp"
 #include "report/exports.hpp"
 #include "report/html_page.hpp"
+#include "report/pareto_report.hpp"
 #include "report/plots.hpp"
 #include "report/study_sections.hpp"
 #include "report/study_tables.hpp"
@@ -625,6 +626,9 @@ std::filesystem::path write_study_report(const studyfile::StudyFile& file,
   }
   if (!results.trains.empty()) {
     page.sections.push_back(training_section(file, results, figures, options, notes));
+  }
+  if (auto front = accuracy_speed_section(results.trains, {figures, true})) {
+    page.sections.push_back(std::move(*front));
   }
   for (const auto& train : results.trains) {
     page.sections.push_back(importance_section(train, results, figures, options, notes));

@@ -134,9 +134,8 @@ FigureSnapshot StudyFigures::draw(const Entry& entry, const std::string& token) 
     // The accuracy-speed front of every train step, as it grows (issue 34): each trial's
     // training objective against its CPU seconds per frame.
     Json fronts = Json::array();
-    std::vector<report::ParetoStage> stages;
     for (const auto& train : results.trains) {
-      auto stage = report::training_stage(train);
+      const auto stage = report::training_stage(train);
       if (stage.points.empty()) continue;
       Json front = Json::array();
       for (const auto& p : report::pareto_front_of(stage.points)) {
@@ -144,19 +143,9 @@ FigureSnapshot StudyFigures::draw(const Entry& entry, const std::string& token) 
             {"config", p.config}, {"objective", p.accuracy}, {"cpu_seconds_per_frame", p.cost}});
       }
       fronts.push_back(Json{{"step", train.name}, {"front", std::move(front)}});
-      stages.push_back(std::move(stage));
     }
-    if (!stages.empty()) {
-      report::Section front{"Accuracy and speed", {}, {}, {}};
-      front.paragraphs.push_back(
-          "Every finished training trial's objective (lower is more accurate) against its CPU "
-          "seconds per frame, and each step's front: the trials no other beats in both.");
-      front.figures.push_back(
-          report::draw_figure(files, "pareto", "Training front", [&](const auto& f) {
-            report::plot_pareto(stages, std::nullopt, std::nullopt, "training objective",
-                                "CPU seconds per frame", f);
-          }));
-      out.html += section_html(front, figures);
+    if (auto front = report::accuracy_speed_section(results.trains, files)) {
+      out.html += section_html(*front, figures);
     }
     if (auto sensitivity = report::sensitivity_section(results, files)) {
       out.html += section_html(*sensitivity, figures);

@@ -90,5 +90,37 @@ TEST(ParetoReport, FiguresAreDrawn) {
   EXPECT_GT(inked(hv), 2000);
 }
 
+TEST(ParetoReport, AccuracySpeedSectionOfTheTrainSteps) {
+  method::TrainResult train;
+  train.name = "rs";
+  train.optimizer = "random";
+  const auto trial = [](double a, std::optional<double> objective, std::optional<double> cpu) {
+    method::TrainTrialView t;
+    t.config = {{"a", ParamValue{a}}};
+    t.objective = objective;
+    t.finished = true;
+    t.runs = 2;
+    t.cpu_seconds_per_frame = cpu;
+    return t;
+  };
+  train.trials = {trial(1.0, 1.0, 0.04), trial(2.0, 1.1, 0.02), trial(3.0, std::nullopt, 0.01),
+                  trial(4.0, 1.2, 0.03), trial(5.0, 0.9, std::nullopt)};
+  train.trials[3].confirms = true;  // a confirming re-run is not a point of its own
+  const auto stage = training_stage(train);
+  ASSERT_EQ(stage.points.size(), 2u);  // the failed, the confirming and the unknown one are out
+  const auto dir = scratch("").parent_path() / "accuracy-speed";
+  std::filesystem::create_directories(dir);
+  const auto section = accuracy_speed_section({train}, FigureFiles{dir, true});
+  ASSERT_TRUE(section);
+  EXPECT_EQ(section->heading, "Accuracy and speed");
+  EXPECT_EQ(section->figures.size(), 2u);  // the front and the hypervolume
+  ASSERT_EQ(section->tables.size(), 1u);
+  EXPECT_EQ(section->tables[0].rows.size(), 2u);  // both are on the front
+  EXPECT_GT(inked(dir / "hypervolume.png"), 1000);
+  method::TrainResult unknown = train;
+  for (auto& t : unknown.trials) t.cpu_seconds_per_frame.reset();
+  EXPECT_FALSE(accuracy_speed_section({unknown}, FigureFiles{dir, false}));
+}
+
 }  // namespace
 }  // namespace slamtune::report
