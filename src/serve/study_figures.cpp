@@ -132,8 +132,10 @@ FigureSnapshot StudyFigures::draw(const Entry& entry, const std::string& token) 
       out.html += section_html(training, figures);
     }
     // The accuracy-speed front of every train step, as it grows (issue 34): each trial's
-    // training objective against its CPU seconds per frame.
+    // training objective against its CPU seconds per frame. The page shows it as a table (a
+    // few rows, redrawn with every change); the report draws the figures.
     Json fronts = Json::array();
+    report::Section front_section{"Accuracy and speed: the training front", {}, {}, {}};
     for (const auto& train : results.trains) {
       const auto stage = report::training_stage(train);
       if (stage.points.empty()) continue;
@@ -143,10 +145,10 @@ FigureSnapshot StudyFigures::draw(const Entry& entry, const std::string& token) 
             {"config", p.config}, {"objective", p.accuracy}, {"cpu_seconds_per_frame", p.cost}});
       }
       fronts.push_back(Json{{"step", train.name}, {"front", std::move(front)}});
+      front_section.tables.push_back(report::non_dominated_table(
+          stage, std::nullopt, "training_objective", "cpu_seconds_per_frame"));
     }
-    if (auto front = report::accuracy_speed_section(results.trains, files)) {
-      out.html += section_html(*front, figures);
-    }
+    if (!front_section.tables.empty()) out.html += section_html(front_section, figures);
     if (auto sensitivity = report::sensitivity_section(results, files)) {
       out.html += section_html(*sensitivity, figures);
     }

@@ -122,5 +122,28 @@ TEST(ParetoReport, AccuracySpeedSectionOfTheTrainSteps) {
   EXPECT_FALSE(accuracy_speed_section({unknown}, FigureFiles{dir, false}));
 }
 
+// A target whose runs report no CPU time (a stand-in, a system that does not say): every cost
+// is 0 and every hypervolume 0. The figures are still drawn, in finite time.
+TEST(ParetoReport, FiguresOfZeroCostsAreDrawn) {
+  const ParetoStage flat = {"training", {{"a=1", 1.0, 0.0}, {"a=2", 1.1, 0.0}}};
+  const auto pareto = scratch("pareto-flat.png");
+  plot_pareto({flat}, std::nullopt, std::nullopt, "objective", "CPU seconds per frame", pareto);
+  EXPECT_GT(inked(pareto), 1000);
+  const auto hv = scratch("hypervolume-flat.png");
+  plot_hypervolume(
+      {hypervolume_curve("random", {1, 2}, {ParetoPoint{"", 1.0, 0.0}, ParetoPoint{"", 1.1, 0.0}},
+                         ParetoPoint{"", 1.21, 0.0})},
+      hv);
+  EXPECT_GT(inked(hv), 1000);
+  // The first trial of a study: one point, one hypervolume.
+  const ParetoStage one = {"training", {{"a=1", 1.0, 0.02}}};
+  plot_pareto({one}, std::nullopt, std::nullopt, "objective", "CPU seconds per frame", pareto);
+  EXPECT_GT(inked(pareto), 1000);
+  plot_hypervolume(
+      {hypervolume_curve("random", {2}, {ParetoPoint{"", 1.0, 0.02}}, ParetoPoint{"", 1.1, 0.022})},
+      hv);
+  EXPECT_GT(inked(hv), 1000);
+}
+
 }  // namespace
 }  // namespace slamtune::report
