@@ -299,6 +299,17 @@ StepSpec read_validate(const StepContext& c, const YAML::Node& body, const YAML:
   }
   if (body["alpha"]) s.alpha = r.number(body["alpha"]);
   if (body["require_eq_4_1"]) s.require_eq_4_1 = r.flag(body["require_eq_4_1"]);
+  // A margin and a preference only mean something where accuracy is traded for another
+  // objective (issue 34).
+  for (const char* key : {"margin", "prefer"}) {
+    if (body[key] && c.study.objective_count() < 2) {
+      r.fail(body[key], fmt::format("'{}' needs several 'objectives' (e.g. ate_rmse and "
+                                    "cpu_seconds_per_frame) at the top of the study file",
+                                    key));
+    }
+  }
+  if (body["margin"]) s.margin = read_margin(body["margin"], r.source());
+  if (body["prefer"]) s.prefer = read_prefer(body["prefer"], r.source(), *c.study.objectives);
   require_race_can_succeed(r, at, s);
   return s;
 }
@@ -374,6 +385,16 @@ StudyFile read_study_file(const std::string& yaml_text, const std::filesystem::p
   if (root["space"]) study.space = root["space"];
   if (const auto objective = root["objective"]; objective && objective["align"])
     study.align = r.text(objective["align"]);
+  if (const auto objectives = root["objectives"]) {
+    if (root["objective"]) {
+      r.fail(objectives,
+             "give either 'objective' (one) or 'objectives' (several, issue 34), not both");
+    }
+    study.objectives = read_study_objectives(objectives, source);
+    for (const auto& o : study.objectives->objectives) {
+      if (o.metric == ObjectiveMetric::ate_rmse) study.align = o.align;
+    }
+  }
   read_steps(r, root["steps"], study);
   check_step_order(study);
   return study;

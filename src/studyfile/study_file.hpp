@@ -34,6 +34,7 @@
 
 #include "core/config.hpp"
 #include "core/statistics.hpp"
+#include "method/study_objectives.hpp"
 
 namespace slamtune::studyfile {
 
@@ -125,7 +126,15 @@ struct ValidateStep {
   std::size_t repeats_step = 2;  // seeds added per look
   double alpha = 0.05;           // family-wise error over candidates and looks
   bool require_eq_4_1 = true;    // race only configs that passed thesis eq. 4.1
+  // A study of several objectives (issue 34): accuracy within this margin of the default's
+  // counts as not worse (`margin: 10%`), and which survivor `recommend` names (`prefer:`).
+  double margin = kDefaultMargin;
+  std::optional<Prefer> prefer;
   std::size_t line = 0;
+
+  // The default margin: what 8-12 validation sequences at 4-12 seeds resolve for a target
+  // whose runs vary by about 10 % (tests/method/trade_off_race_test.cpp, docs/usage/method.md).
+  static constexpr double kDefaultMargin = 0.10;
 
   // Seeds per sequence at each look: min, min + step, ..., max.
   std::vector<std::size_t> looks() const;
@@ -161,10 +170,14 @@ struct StudyFile {
   std::vector<SequenceEntry> sequences;
   YAML::Node space;
   std::string align = "se3";
+  // `objectives:` (issue 34); nullopt: the one objective, ATE (`objective:`).
+  std::optional<StudyObjectives> objectives;
   std::vector<StepSpec> steps;
   std::vector<std::size_t> step_lines;
 
   const SequenceEntry* find_sequence(const std::string& name) const;
+  // The objectives an optimiser of this study is told (1 without `objectives:`).
+  std::size_t objective_count() const { return objectives ? objectives->objectives.size() : 1; }
 };
 
 // Reads and checks a study file (InputError naming file:line and the key at fault).
