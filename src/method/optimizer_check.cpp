@@ -22,7 +22,7 @@ void check_train_optimizers(const studyfile::StudyFile& file, const SearchSpace&
     }
     if (tuned.size() > 0)
       (void)optim::make_optimizer(train->optimizer, file.path.string(), tuned,
-                                  derive_seed(file.seed, 7));
+                                  derive_seed(file.seed, 7), file.objective_count());
   }
 }
 

@@ -465,8 +465,8 @@ void Pipeline::run_train(const studyfile::TrainStep& step) {
   // Readers of the trials (the importance analysis) need the space itself, not only the
   // configs: its bounds, log scales and category order. Rewritten on resume (it is the same).
   storage_.set_study_value(study_, train_space_key(step.name), to_json(space));
-  auto optimizer =
-      optim::make_optimizer(step.optimizer, file_.path.string(), space, derive_seed(file_.seed, 7));
+  auto optimizer = optim::make_optimizer(step.optimizer, file_.path.string(), space,
+                                         derive_seed(file_.seed, 7), file_.objective_count());
   TrainLoopInputs inputs;
   inputs.file = &file_;
   inputs.step = &step;

@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <map>
 #include <set>
 
 #include "core/input_error.hpp"
 #include "core/parse_number.hpp"
+#include "method/non_dominated_selection.hpp"
 
 namespace slamtune::method {
 namespace {
@@ -73,6 +75,30 @@ std::optional<double> run_metric(ObjectiveMetric metric, const study::RunSpec& s
       return std::nullopt;
   }
   return std::nullopt;
+}
+
+std::optional<TrialObjectives> trial_objectives(const StudyObjectives& objectives, double accuracy,
+                                                const TrialRunSummary& summary,
+                                                std::string& missing) {
+  std::map<ObjectiveMetric, double> known = {{ObjectiveMetric::ate_rmse, accuracy},
+                                             {ObjectiveMetric::failure_rate, 0.0}};
+  if (summary.frames > 0) {
+    const auto frames = static_cast<double>(summary.frames);
+    known[ObjectiveMetric::cpu_seconds_per_frame] = summary.cpu_seconds / frames;
+    known[ObjectiveMetric::wall_seconds_per_frame] = summary.run_seconds / frames;
+  }
+  known[ObjectiveMetric::peak_memory_mb] = static_cast<double>(summary.peak_rss_kb) / 1024.0;
+  TrialObjectives out;
+  for (const auto& o : objectives.objectives) {
+    const auto it = known.find(o.metric);
+    if (it == known.end()) {
+      missing = fmt::format("{} is unknown: its runs had no frames", to_string(o.metric));
+      return std::nullopt;
+    }
+    out.values.push_back(o.lower_is_better ? it->second : -it->second);
+  }
+  out.violation = constraint_violation(objectives.constraints, known);
+  return out;
 }
 
 bool StudyObjectives::has(ObjectiveMetric metric) const {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "method/trial_run_summary.hpp"
 #include "study/storage.hpp"
 
 namespace YAML {
@@ -72,5 +73,19 @@ Prefer read_prefer(const YAML::Node& node, const std::string& source,
                    const StudyObjectives& objectives);
 // The same check for a value given on the command line; returns the message, empty when fine.
 std::string prefer_problem(Prefer prefer, const StudyObjectives& objectives);
+
+// What a training trial tells a multi-objective optimiser: each objective's value, minimised
+// (`better: higher` negated), in the file's order, and the constraints' violation
+// (constraint_violation in method/non_dominated_selection.hpp). `accuracy` is the trial's
+// training objective (its ATE, or its ATE over the default's on several sequences); the others
+// come from its runs. A trial is only told this when none of its runs failed, so its failure
+// rate is 0. nullopt, with `missing` set, when a value is unknown (runs without frames).
+struct TrialObjectives {
+  std::vector<double> values;
+  double violation = 0.0;
+};
+std::optional<TrialObjectives> trial_objectives(const StudyObjectives& objectives, double accuracy,
+                                                const TrialRunSummary& summary,
+                                                std::string& missing);
 
 }  // namespace slamtune::method

@@ -8,6 +8,7 @@
 #include "core/random.hpp"
 #include "method/objective.hpp"
 #include "method/pipeline.hpp"
+#include "method/study_objectives.hpp"
 #include "method/study_results.hpp"
 #include "method/trial_run_summary.hpp"
 #include "target/outcome.hpp"
@@ -218,12 +219,26 @@ TrainLoop::Told TrainLoop::score(const Pending& pending,
   TrialRunSummaryBuilder summary;
   for (const auto& run : runs) summary.add(run);
   nlohmann::json attributes = pending.record.attributes;
-  attributes[kRunsSummaryAttribute] = summary_json(summary.finish(step.sequences));
+  const auto finished = summary.finish(step.sequences);
+  attributes[kRunsSummaryAttribute] = summary_json(finished);
   const auto objective = training_objective(scores, in_.default_means);
-  if (objective.value) {
+  // Several objectives (issue 34): the trial's accuracy and what its runs cost, and the
+  // constraints' violation; the stored value stays the accuracy.
+  const std::size_t objectives = in_.file->objective_count();
+  std::string missing;
+  const auto several =
+      objectives > 1 && objective.value
+          ? trial_objectives(*in_.file->objectives, *objective.value, finished, missing)
+          : std::nullopt;
+  if (objective.value && objectives > 1 && !several) {
+    told.change = {pending.record.id, storage::TrialState::failed, std::nullopt,
+                   std::move(attributes)};
+    told.outcome = optim::Outcome::failure(missing);
+  } else if (objective.value) {
     told.change = {pending.record.id, storage::TrialState::complete, objective.value,
                    std::move(attributes)};
-    told.outcome = optim::Outcome::success(*objective.value);
+    told.outcome = several ? optim::Outcome::of_objectives(several->values, several->violation)
+                           : optim::Outcome::success(*objective.value);
   } else {
     told.change = {pending.record.id, storage::TrialState::failed, std::nullopt,
                    std::move(attributes)};
