@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "method/study_objectives.hpp"
+#include "method/objective_values.hpp"
 
 namespace slamtune::method {
 

@@ -1,5 +1,7 @@
 #include "method/pipeline.hpp"
 
+#include "method/objective_values.hpp"
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 

@@ -11,7 +11,7 @@
 #include "core/distinct_configs.hpp"
 #include "core/random.hpp"
 #include "method/selection.hpp"
-#include "method/study_objectives.hpp"
+#include "method/objective_values.hpp"
 #include "method/train_trial_reader.hpp"
 #include "method/trial_run_summary.hpp"
 #include "storage/parallel_trial_reads.hpp"

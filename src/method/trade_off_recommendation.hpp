@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "method/repeat_copies.hpp"
-#include "method/study_objectives.hpp"
+#include "method/objective_values.hpp"
 #include "method/validation_race.hpp"
 
 namespace slamtune::method {

@@ -34,7 +34,7 @@
 
 #include "core/config.hpp"
 #include "core/statistics.hpp"
-#include "method/study_objectives.hpp"
+#include "studyfile/study_objectives.hpp"
 
 namespace slamtune::studyfile {
 

@@ -18,16 +18,16 @@ namespace {
 using ::testing::HasSubstr;
 
 // ATE grows as `a` leaves 0.7, CPU time falls as `a` grows: a real trade-off.
-class TradeOffTarget : public RunExecutor {
+class TradeOffTarget : public exec::RunExecutor {
  public:
-  explicit TradeOffTarget(study::Storage& storage) : storage_(storage) {}
-  bool execute(study::StudyId study, const std::string& step) override {
+  explicit TradeOffTarget(storage::Storage& storage) : storage_(storage) {}
+  bool execute(storage::StudyId study, const std::string& step) override {
     const auto worker = storage_.register_worker(study);
     while (const auto run = storage_.claim_run(study, worker.id, step)) {
       const auto trial = storage_.trial(run->trial);
       const auto it = trial.config.find("a");
       const double a = it == trial.config.end() ? 1.0 : to_double(it->second);
-      study::RunResultRecord result;
+      storage::RunResultRecord result;
       result.outcome = target::Outcome::ok;
       const double noise = 1.0 + 0.01 * static_cast<double>(run->spec.seed % 7);
       result.metrics = {{"ate_rmse", (0.5 + (a - 0.7) * (a - 0.7)) * noise},
@@ -44,7 +44,7 @@ class TradeOffTarget : public RunExecutor {
   std::size_t runs = 0;
 
  private:
-  study::Storage& storage_;
+  storage::Storage& storage_;
 };
 
 std::string study_text(const std::string& runs, const std::string& extra = "") {
@@ -67,14 +67,14 @@ steps:
                      runs, extra);
 }
 
-PipelineSetup setup() {
-  PipelineSetup s;
+exec::StudyInputs setup() {
+  exec::StudyInputs s;
   s.space.add(Parameter::range("a", ParamType::kFloat, 0.5, 2.0));
   s.sequences["train"] = {"train", "/data/train", 0, 100, 100};
   return s;
 }
 
-std::vector<Config> trained_configs(study::Storage& storage) {
+std::vector<Config> trained_configs(storage::Storage& storage) {
   std::vector<Config> out;
   for (const auto& t : storage.list_trials(storage.find_study("mo")->id, "mo"))
     out.push_back(t.config);
@@ -82,10 +82,10 @@ std::vector<Config> trained_configs(study::Storage& storage) {
 }
 
 TEST(MultiObjectiveStudy, TrainTellsNsga2AccuracyAndSpeedAndResumesWithTheSameAsks) {
-  const auto file = parse_study_file(study_text("32"), "/tmp/mo.yaml");
+  const auto file = studyfile::parse_study_file(study_text("32"), "/tmp/mo.yaml");
   ASSERT_TRUE(file.objectives);
   EXPECT_EQ(file.objective_count(), 2u);
-  auto straight = study::open_storage("sqlite::memory:");
+  auto straight = storage::open_storage("sqlite::memory:");
   TradeOffTarget target(*straight);
   std::ostringstream log;
   Pipeline(file, setup(), *straight, target, log, false).run();
@@ -101,10 +101,11 @@ TEST(MultiObjectiveStudy, TrainTellsNsga2AccuracyAndSpeedAndResumesWithTheSameAs
 
   // Killed after 12 runs (a budget that stops the step), then resumed with the full budget:
   // the same asks, so the same 32 configs in the same order.
-  auto killed = study::open_storage("sqlite::memory:");
+  auto killed = storage::open_storage("sqlite::memory:");
   TradeOffTarget again(*killed);
   std::ostringstream log2;
-  Pipeline(parse_study_file(study_text("12"), "/tmp/mo.yaml"), setup(), *killed, again, log2, false)
+  Pipeline(studyfile::parse_study_file(study_text("12"), "/tmp/mo.yaml"), setup(), *killed, again,
+           log2, false)
       .run();
   EXPECT_LT(trained_configs(*killed).size(), 32u);
   Pipeline(file, setup(), *killed, again, log2, true).run();
@@ -113,7 +114,7 @@ TEST(MultiObjectiveStudy, TrainTellsNsga2AccuracyAndSpeedAndResumesWithTheSameAs
 
 std::string error_of(const std::string& text) {
   try {
-    parse_study_file(text, "/tmp/mo.yaml");
+    studyfile::parse_study_file(text, "/tmp/mo.yaml");
   } catch (const InputError& e) {
     return e.what();
   }

@@ -78,8 +78,8 @@ struct TradeOffModel {
 // leave room for a sequence or two on the wrong side.
 constexpr int kSequences = 12;
 
-ValidateStep race_step() {
-  ValidateStep step;
+studyfile::ValidateStep race_step() {
+  studyfile::ValidateStep step;
   for (int s = 0; s < kSequences; ++s) step.sequences.push_back(fmt::format("v{}", s));
   step.candidates = 3;
   step.min_repeats = 4;

@@ -100,12 +100,12 @@ TEST(TrainTrialReader, MalformedJsonNamesTheTrial) {
 TEST(TrainTrialReader, SummaryCarriesTheRunsCost) {
   TrialRunSummaryBuilder builder;
   for (const auto& [cpu, rss] : {std::pair{2.0, 1000}, std::pair{4.0, 3000}}) {
-    study::RunRecord run;
-    run.state = study::RunState::finished;
+    storage::RunRecord run;
+    run.state = storage::RunState::finished;
     run.spec.sequence = "a";
     run.spec.first_frame = 50;
     run.spec.end_frame = 150;
-    study::RunResultRecord result;
+    storage::RunResultRecord result;
     result.outcome = target::Outcome::ok;
     result.metrics = {{"ate_rmse", 0.2}};
     result.cpu_seconds = cpu;

@@ -1,6 +1,6 @@
 // The objectives, margin and prefer of a multi-objective study (issue 34): what is read, and
 // every refusal naming its line.
-#include "method/study_objectives.hpp"
+#include "studyfile/study_objectives.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 
 #include "core/input_error.hpp"
 
-namespace slamtune::method {
+namespace slamtune::studyfile {
 namespace {
 
 using ::testing::HasSubstr;
@@ -107,24 +107,5 @@ TEST(StudyObjectives, PreferNeedsWhatItPrefers) {
   EXPECT_EQ(prefer_problem(Prefer::speed, speed_only), "");
 }
 
-TEST(StudyObjectives, RunMetricsPerFrame) {
-  study::RunSpec spec;
-  spec.first_frame = 100;
-  spec.end_frame = 300;
-  study::RunResultRecord result;
-  result.outcome = target::Outcome::ok;
-  result.metrics = {{"ate_rmse", 0.5}};
-  result.cpu_seconds = 4.0;
-  result.wall_seconds = 2.0;
-  result.peak_rss_kb = 2048;
-  EXPECT_DOUBLE_EQ(*run_metric(ObjectiveMetric::ate_rmse, spec, result), 0.5);
-  EXPECT_DOUBLE_EQ(*run_metric(ObjectiveMetric::cpu_seconds_per_frame, spec, result), 0.02);
-  EXPECT_DOUBLE_EQ(*run_metric(ObjectiveMetric::wall_seconds_per_frame, spec, result), 0.01);
-  EXPECT_DOUBLE_EQ(*run_metric(ObjectiveMetric::peak_memory_mb, spec, result), 2.0);
-  EXPECT_FALSE(run_metric(ObjectiveMetric::failure_rate, spec, result));
-  spec.end_frame = spec.first_frame;
-  EXPECT_FALSE(run_metric(ObjectiveMetric::cpu_seconds_per_frame, spec, result));
-}
-
 }  // namespace
-}  // namespace slamtune::method
+}  // namespace slamtune::studyfile

@@ -1,16 +1,14 @@
-#include "method/study_objectives.hpp"
+#include "studyfile/study_objectives.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include <map>
 #include <set>
 
 #include "core/input_error.hpp"
 #include "core/parse_number.hpp"
-#include "method/non_dominated_selection.hpp"
 
-namespace slamtune::method {
+namespace slamtune::studyfile {
 namespace {
 
 std::size_t line_of(const YAML::Node& node) {
@@ -55,50 +53,6 @@ std::optional<ObjectiveMetric> objective_metric_from_string(const std::string& t
 bool is_speed_metric(ObjectiveMetric metric) {
   return metric == ObjectiveMetric::cpu_seconds_per_frame ||
          metric == ObjectiveMetric::wall_seconds_per_frame;
-}
-
-std::optional<double> run_metric(ObjectiveMetric metric, const study::RunSpec& spec,
-                                 const study::RunResultRecord& result) {
-  const auto frames = static_cast<double>(spec.end_frame - spec.first_frame);
-  switch (metric) {
-    case ObjectiveMetric::ate_rmse:
-      return result.ate_rmse();
-    case ObjectiveMetric::cpu_seconds_per_frame:
-      if (frames <= 0.0) return std::nullopt;
-      return result.cpu_seconds / frames;
-    case ObjectiveMetric::wall_seconds_per_frame:
-      if (frames <= 0.0) return std::nullopt;
-      return result.wall_seconds / frames;
-    case ObjectiveMetric::peak_memory_mb:
-      return static_cast<double>(result.peak_rss_kb) / 1024.0;
-    case ObjectiveMetric::failure_rate:
-      return std::nullopt;
-  }
-  return std::nullopt;
-}
-
-std::optional<TrialObjectives> trial_objectives(const StudyObjectives& objectives, double accuracy,
-                                                const TrialRunSummary& summary,
-                                                std::string& missing) {
-  std::map<ObjectiveMetric, double> known = {{ObjectiveMetric::ate_rmse, accuracy},
-                                             {ObjectiveMetric::failure_rate, 0.0}};
-  if (summary.frames > 0) {
-    const auto frames = static_cast<double>(summary.frames);
-    known[ObjectiveMetric::cpu_seconds_per_frame] = summary.cpu_seconds / frames;
-    known[ObjectiveMetric::wall_seconds_per_frame] = summary.run_seconds / frames;
-  }
-  known[ObjectiveMetric::peak_memory_mb] = static_cast<double>(summary.peak_rss_kb) / 1024.0;
-  TrialObjectives out;
-  for (const auto& o : objectives.objectives) {
-    const auto it = known.find(o.metric);
-    if (it == known.end()) {
-      missing = fmt::format("{} is unknown: its runs had no frames", to_string(o.metric));
-      return std::nullopt;
-    }
-    out.values.push_back(o.lower_is_better ? it->second : -it->second);
-  }
-  out.violation = constraint_violation(objectives.constraints, known);
-  return out;
 }
 
 bool StudyObjectives::has(ObjectiveMetric metric) const {
@@ -248,4 +202,4 @@ Prefer read_prefer(const YAML::Node& node, const std::string& source,
   return *prefer;
 }
 
-}  // namespace slamtune::method
+}  // namespace slamtune::studyfile

@@ -17,14 +17,11 @@
 #include <string>
 #include <vector>
 
-#include "method/trial_run_summary.hpp"
-#include "study/storage.hpp"
-
 namespace YAML {
 class Node;
 }
 
-namespace slamtune::method {
+namespace slamtune::studyfile {
 
 enum class ObjectiveMetric {
   ate_rmse,
@@ -37,12 +34,6 @@ std::string to_string(ObjectiveMetric metric);
 std::optional<ObjectiveMetric> objective_metric_from_string(const std::string& text);
 // A metric of speed (CPU or wall seconds per frame), what prefer: speed trades for.
 bool is_speed_metric(ObjectiveMetric metric);
-// One finished run's value of a metric: its ATE (nullopt when it failed), its CPU or wall
-// seconds over the frames it was given, its peak resident memory in MiB; nullopt for a run
-// without frames and for failure_rate (a rate over runs, not a run's value).
-std::optional<double> run_metric(ObjectiveMetric metric, const study::RunSpec& spec,
-                                 const study::RunResultRecord& result);
-
 struct ObjectiveSpec {
   ObjectiveMetric metric = ObjectiveMetric::ate_rmse;
   std::string align = "se3";      // ate_rmse only
@@ -74,18 +65,4 @@ Prefer read_prefer(const YAML::Node& node, const std::string& source,
 // The same check for a value given on the command line; returns the message, empty when fine.
 std::string prefer_problem(Prefer prefer, const StudyObjectives& objectives);
 
-// What a training trial tells a multi-objective optimiser: each objective's value, minimised
-// (`better: higher` negated), in the file's order, and the constraints' violation
-// (constraint_violation in method/non_dominated_selection.hpp). `accuracy` is the trial's
-// training objective (its ATE, or its ATE over the default's on several sequences); the others
-// come from its runs. A trial is only told this when none of its runs failed, so its failure
-// rate is 0. nullopt, with `missing` set, when a value is unknown (runs without frames).
-struct TrialObjectives {
-  std::vector<double> values;
-  double violation = 0.0;
-};
-std::optional<TrialObjectives> trial_objectives(const StudyObjectives& objectives, double accuracy,
-                                                const TrialRunSummary& summary,
-                                                std::string& missing);
-
-}  // namespace slamtune::method
+}  // namespace slamtune::studyfile
