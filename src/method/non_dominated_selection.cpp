@@ -39,6 +39,18 @@ std::vector<std::size_t> select_non_dominated(std::span<const ConfigObjectives> 
   return out;
 }
 
+std::vector<std::size_t> non_dominated(std::span<const std::vector<double>> points) {
+  if (points.empty()) return {};
+  std::vector<optim::Evaluation> evaluations;
+  for (const auto& p : points) evaluations.push_back({p, 0.0});
+  return optim::non_dominated_fronts(evaluations).front();
+}
+
+double dominated_hypervolume(std::span<const std::vector<double>> points,
+                             std::span<const double> reference) {
+  return optim::hypervolume(points, reference);
+}
+
 double minimised(const ObjectiveSpec& objective, double value) {
   return objective.lower_is_better ? value : -value;
 }

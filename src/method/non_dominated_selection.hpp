@@ -31,6 +31,12 @@ struct ConfigObjectives {
 std::vector<std::size_t> select_non_dominated(std::span<const ConfigObjectives> configs,
                                               bool require_eq_4_1, std::size_t top);
 
+// For the layers above (the report): the indices of the points no other dominates (all
+// minimised, ascending), and the hypervolume they dominate up to `reference` (optim/pareto.hpp).
+std::vector<std::size_t> non_dominated(std::span<const std::vector<double>> points);
+double dominated_hypervolume(std::span<const std::vector<double>> points,
+                             std::span<const double> reference);
+
 // An objective's value as selection minimises it.
 double minimised(const ObjectiveSpec& objective, double value);
 

@@ -5,10 +5,18 @@
 #include <algorithm>
 #include <limits>
 
-#include "optim/pareto.hpp"
+#include "method/non_dominated_selection.hpp"
 #include "plot/figure.hpp"
 
 namespace slamtune::report {
+namespace {
+
+// a no worse in both, better in one (both minimised).
+bool dominates(const std::vector<double>& a, const std::vector<double>& b) {
+  return a[0] <= b[0] && a[1] <= b[1] && (a[0] < b[0] || a[1] < b[1]);
+}
+
+}  // namespace
 
 ParetoStage training_stage(const method::TrainResult& train) {
   ParetoStage stage;
@@ -22,12 +30,10 @@ ParetoStage training_stage(const method::TrainResult& train) {
 }
 
 std::vector<ParetoPoint> pareto_front_of(const std::vector<ParetoPoint>& points) {
-  std::vector<optim::Evaluation> evaluations;
-  for (const auto& p : points) evaluations.push_back({{p.accuracy, p.cost}, 0.0});
+  std::vector<std::vector<double>> values;
+  for (const auto& p : points) values.push_back({p.accuracy, p.cost});
   std::vector<ParetoPoint> front;
-  if (points.empty()) return front;
-  const auto fronts = optim::non_dominated_fronts(evaluations);
-  for (const std::size_t i : fronts.front()) front.push_back(points[i]);
+  for (const std::size_t i : method::non_dominated(values)) front.push_back(points[i]);
   std::stable_sort(front.begin(), front.end(), [](const ParetoPoint& a, const ParetoPoint& b) {
     return a.accuracy != b.accuracy ? a.accuracy < b.accuracy : a.cost < b.cost;
   });
@@ -91,14 +97,14 @@ HypervolumeCurve hypervolume_curve(std::string optimizer, const std::vector<doub
     if (trials[i]) {
       const std::vector<double> p = {trials[i]->accuracy, trials[i]->cost};
       bool dominated = false;
-      for (const auto& q : front) dominated = dominated || optim::dominates(q, p) || q == p;
+      for (const auto& q : front) dominated = dominated || dominates(q, p) || q == p;
       if (!dominated) {
-        std::erase_if(front, [&](const std::vector<double>& q) { return optim::dominates(p, q); });
+        std::erase_if(front, [&](const std::vector<double>& q) { return dominates(p, q); });
         front.push_back(p);
       }
     }
     curve.runs.push_back(runs[i]);
-    curve.hypervolume.push_back(optim::hypervolume(front, ref));
+    curve.hypervolume.push_back(method::dominated_hypervolume(front, ref));
   }
   return curve;
 }
