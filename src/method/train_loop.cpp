@@ -8,7 +8,7 @@
 #include "core/random.hpp"
 #include "method/objective.hpp"
 #include "method/pipeline.hpp"
-#include "method/study_objectives.hpp"
+#include "method/objective_values.hpp"
 #include "method/study_results.hpp"
 #include "method/trial_run_summary.hpp"
 #include "target/outcome.hpp"
