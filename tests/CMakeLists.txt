@@ -8,12 +8,9 @@ endforeach()
 # shown to refuse an include that runs back up.
 add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layering.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME layering_refuses_upward_include COMMAND bash ${CMAKE_SOURCE_DIR}/tests/layering_test.sh)
-# No function under src/ longer than 150 lines (issue 33). The dashboard's routes (157 lines)
-# are excluded until their split lands; every other file fails the test with a function over
-# the limit.
+# No function under src/ longer than 150 lines (issue 33).
 add_test(NAME function_lengths
          COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/function-lengths.py --fail
-                 --exclude src/serve/dashboard_server.cpp
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 # The file parsers only build typed objects once the schema has checked the file: none of their
 # functions is longer than 80 lines (issue 33).

@@ -331,6 +331,15 @@ struct DashboardServer::Impl {
   }
 
   void routes() {
+    handlers();
+    static_routes();
+    json_routes();
+    page_routes();
+  }
+
+  // Limits, the token check before any route, the headers after every answer, and the error
+  // pages.
+  void handlers() {
     server.new_task_queue = [] { return new httplib::ThreadPool(kServerThreads); };
     server.set_payload_max_length(64 * 1024);
     server.set_read_timeout(5, 0);
@@ -380,7 +389,9 @@ struct DashboardServer::Impl {
         [](const httplib::Request& req, httplib::Response& res, std::exception_ptr) {
           send_error(res, 500, "internal error", req.path.starts_with("/api/"));
         });
+  }
 
+  void static_routes() {
     server.Get("/static/live.js", [](const httplib::Request&, httplib::Response& res) {
       res.set_content(std::string(kLiveScript), "text/javascript; charset=utf-8");
     });
@@ -388,7 +399,9 @@ struct DashboardServer::Impl {
       res.set_content(report::page_style() + std::string(kDashboardStyle),
                       "text/css; charset=utf-8");
     });
+  }
 
+  void json_routes() {
     // --- JSON. A study name may hold a slash, so it is matched greedily and the longer
     // routes come first (httplib tries them in order, each against the whole path).
     server.Get("/api/studies",
@@ -421,7 +434,9 @@ struct DashboardServer::Impl {
     server.Get(R"(/api/runs/([^/]+))", guarded(true, [this](const auto& req, auto& res) {
                  send_json(res, run_json(run_of(req.matches[1])));
                }));
+  }
 
+  void page_routes() {
     // --- pages
     server.Get("/", guarded(false, [this](const auto&, auto& res) {
                  send_html(res,
