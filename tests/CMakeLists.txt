@@ -17,7 +17,7 @@ add_test(NAME function_lengths
 add_test(NAME parser_function_lengths
          COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/function-lengths.py --fail --limit 80
                  src/studyfile src/target/target_spec.cpp src/core/search_space_yaml.cpp
-                 src/core/located_yaml.cpp src/core/yaml_schema.cpp
+                 src/core/located_yaml.cpp src/core/yaml_schema.cpp src/optim/factory.cpp
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 # Every parser's fuzz harness, replayed over its corpus in every build (tests/fuzz/README.md).
 add_subdirectory(fuzz)

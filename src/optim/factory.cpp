@@ -125,6 +125,58 @@ HyperbandOptions read_hyperband(Keys& keys) {
   return o;
 }
 
+GeneticOptions read_ga(Keys& keys) {
+  GeneticOptions o;
+  o.population = keys.count("population", o.population, 4);
+  o.generations = keys.count("generations", o.generations, 1);
+  o.mutation_rate = keys.number("mutation_rate", o.mutation_rate);
+  o.reevaluate_parents = keys.flag("reevaluate_parents", o.reevaluate_parents);
+  if (o.population % 4 != 0) {
+    keys.fail(keys.get("population"), "population must be a multiple of 4 (pairs of halves)");
+  }
+  return o;
+}
+
+Nsga2Options read_nsga2(Keys& keys) {
+  Nsga2Options o;
+  o.population = keys.count("population", o.population, 4);
+  o.generations = keys.count("generations", o.generations, 1);
+  o.crossover_probability = keys.number("crossover_probability", o.crossover_probability);
+  o.crossover_eta = keys.number("crossover_eta", o.crossover_eta);
+  o.mutation_probability = keys.number("mutation_probability", o.mutation_probability);
+  o.mutation_eta = keys.number("mutation_eta", o.mutation_eta);
+  if (o.population % 2 != 0) {
+    keys.fail(keys.get("population"), "population must be even (children come in pairs)");
+  }
+  return o;
+}
+
+// TPE's keys, over `o`'s defaults (MO-TPE has its own).
+TpeOptions read_tpe(Keys& keys, TpeOptions o) {
+  o.n_startup = keys.count("n_startup", o.n_startup);
+  o.gamma = keys.number("gamma", o.gamma);
+  o.max_good = keys.count("max_good", o.max_good, 1);
+  o.n_candidates = keys.count("n_candidates", o.n_candidates, 1);
+  o.prior_weight = keys.number("prior_weight", o.prior_weight);
+  o.constant_liar = keys.flag("constant_liar", o.constant_liar);
+  o.bins = keys.count("bins", o.bins, 8);
+  o.exact_limit = keys.count("exact_limit", o.exact_limit);
+  return o;
+}
+
+BohbOptions read_bohb(Keys& keys) {
+  BohbOptions o;
+  o.hyperband = read_hyperband(keys);
+  o.top_fraction = keys.number("top_fraction", o.top_fraction);
+  o.random_fraction = keys.number("random_fraction", o.random_fraction);
+  o.n_samples = keys.count("n_samples", o.n_samples, 1);
+  o.bandwidth_factor = keys.number("bandwidth_factor", o.bandwidth_factor);
+  o.min_bandwidth = keys.number("min_bandwidth", o.min_bandwidth);
+  o.min_points = keys.count("min_points", o.min_points);
+  o.max_kde_points = keys.count("max_kde_points", o.max_kde_points, 2);
+  return o;
+}
+
 }  // namespace
 
 const std::vector<std::string>& optimizer_kinds() {
@@ -165,89 +217,32 @@ std::unique_ptr<Optimizer> make_optimizer(const YAML::Node& node, const std::str
     std::unique_ptr<Optimizer> optimizer;
     if (kind == "grid") {
       optimizer = std::make_unique<GridSearch>(std::move(space));
-      read_fixed_fidelity(keys, *optimizer);
-      keys.check_unknown();
     } else if (kind == "random") {
       optimizer = std::make_unique<RandomSearch>(std::move(space), seed);
-      read_fixed_fidelity(keys, *optimizer);
-      read_confirmation(keys, *optimizer);
-      keys.check_unknown();
     } else if (kind == "ga") {
       refuse_single("nsga2, the GA's multi-objective form");
-      GeneticOptions o;
-      o.population = keys.count("population", o.population, 4);
-      o.generations = keys.count("generations", o.generations, 1);
-      o.mutation_rate = keys.number("mutation_rate", o.mutation_rate);
-      o.reevaluate_parents = keys.flag("reevaluate_parents", o.reevaluate_parents);
-      if (o.population % 4 != 0) {
-        keys.fail(keys.get("population"), "population must be a multiple of 4 (pairs of halves)");
-      }
-      optimizer = std::make_unique<GeneticAlgorithm>(std::move(space), o, seed);
-      read_fixed_fidelity(keys, *optimizer);
-      keys.check_unknown();
+      optimizer = std::make_unique<GeneticAlgorithm>(std::move(space), read_ga(keys), seed);
     } else if (kind == "hyperband") {
       refuse_single("nsga2 or motpe (no multi-fidelity optimiser takes several objectives yet)");
-      const auto o = read_hyperband(keys);
-      optimizer = std::make_unique<Hyperband>(std::move(space), o, seed);
-      read_confirmation(keys, *optimizer);
-      keys.check_unknown();
+      optimizer = std::make_unique<Hyperband>(std::move(space), read_hyperband(keys), seed);
     } else if (kind == "tpe") {
       refuse_single("motpe, TPE's multi-objective form");
-      TpeOptions o;
-      o.n_startup = keys.count("n_startup", o.n_startup);
-      o.gamma = keys.number("gamma", o.gamma);
-      o.max_good = keys.count("max_good", o.max_good, 1);
-      o.n_candidates = keys.count("n_candidates", o.n_candidates, 1);
-      o.prior_weight = keys.number("prior_weight", o.prior_weight);
-      o.constant_liar = keys.flag("constant_liar", o.constant_liar);
-      o.bins = keys.count("bins", o.bins, 8);
-      o.exact_limit = keys.count("exact_limit", o.exact_limit);
-      optimizer = std::make_unique<Tpe>(std::move(space), o, seed);
-      read_fixed_fidelity(keys, *optimizer);
-      read_confirmation(keys, *optimizer);
-      keys.check_unknown();
+      optimizer = std::make_unique<Tpe>(std::move(space), read_tpe(keys, TpeOptions{}), seed);
     } else if (kind == "nsga2") {
-      Nsga2Options o;
-      o.population = keys.count("population", o.population, 4);
-      o.generations = keys.count("generations", o.generations, 1);
-      o.crossover_probability = keys.number("crossover_probability", o.crossover_probability);
-      o.crossover_eta = keys.number("crossover_eta", o.crossover_eta);
-      o.mutation_probability = keys.number("mutation_probability", o.mutation_probability);
-      o.mutation_eta = keys.number("mutation_eta", o.mutation_eta);
-      if (o.population % 2 != 0) {
-        keys.fail(keys.get("population"), "population must be even (children come in pairs)");
-      }
-      optimizer = std::make_unique<Nsga2>(std::move(space), o, seed);
-      read_fixed_fidelity(keys, *optimizer);
-      keys.check_unknown();
+      optimizer = std::make_unique<Nsga2>(std::move(space), read_nsga2(keys), seed);
     } else if (kind == "motpe") {
-      TpeOptions o = motpe_default_options();
-      o.n_startup = keys.count("n_startup", o.n_startup);
-      o.gamma = keys.number("gamma", o.gamma);
-      o.max_good = keys.count("max_good", o.max_good, 1);
-      o.n_candidates = keys.count("n_candidates", o.n_candidates, 1);
-      o.prior_weight = keys.number("prior_weight", o.prior_weight);
-      o.constant_liar = keys.flag("constant_liar", o.constant_liar);
-      o.bins = keys.count("bins", o.bins, 8);
-      o.exact_limit = keys.count("exact_limit", o.exact_limit);
-      optimizer = std::make_unique<MoTpe>(std::move(space), o, seed);
-      read_fixed_fidelity(keys, *optimizer);
-      keys.check_unknown();
+      optimizer =
+          std::make_unique<MoTpe>(std::move(space), read_tpe(keys, motpe_default_options()), seed);
     } else {
       refuse_single("nsga2 or motpe (no multi-fidelity optimiser takes several objectives yet)");
-      BohbOptions o;
-      o.hyperband = read_hyperband(keys);
-      o.top_fraction = keys.number("top_fraction", o.top_fraction);
-      o.random_fraction = keys.number("random_fraction", o.random_fraction);
-      o.n_samples = keys.count("n_samples", o.n_samples, 1);
-      o.bandwidth_factor = keys.number("bandwidth_factor", o.bandwidth_factor);
-      o.min_bandwidth = keys.number("min_bandwidth", o.min_bandwidth);
-      o.min_points = keys.count("min_points", o.min_points);
-      o.max_kde_points = keys.count("max_kde_points", o.max_kde_points, 2);
-      optimizer = std::make_unique<Bohb>(std::move(space), o, seed);
-      read_confirmation(keys, *optimizer);
-      keys.check_unknown();
+      optimizer = std::make_unique<Bohb>(std::move(space), read_bohb(keys), seed);
     }
+    // repeats: for the single-fidelity kinds; confirm_runs: for those whose search tolerates
+    // re-runs between its own trials (not grid's fixed order, the GAs' generations or MO-TPE).
+    const bool multi_fidelity = kind == "hyperband" || kind == "bohb";
+    if (!multi_fidelity) read_fixed_fidelity(keys, *optimizer);
+    if (kind == "random" || kind == "tpe" || multi_fidelity) read_confirmation(keys, *optimizer);
+    keys.check_unknown();
     optimizer->set_objectives(objectives);
     return optimizer;
   } catch (const std::invalid_argument& e) {
