@@ -146,7 +146,10 @@ TEST_P(DocExamples, EveryMarkedExampleRunsOffline) {
 
 INSTANTIATE_TEST_SUITE_P(UsagePages, DocExamples, ::testing::ValuesIn(usage_pages()),
                          [](const ::testing::TestParamInfo<std::string>& page) {
-                           return page.param.substr(0, page.param.find('.'));
+                           // A test name is letters, digits and '_': study-file.md -> study_file.
+                           auto name = page.param.substr(0, page.param.find('.'));
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
                          });
 
 }  // namespace
