@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schema/study.schema.json
 # ORB-SLAM2 on EuRoC MAV (stereo, ASL folders). Every path below is a placeholder: point them at
 # your build of ORB-SLAM2 (its Examples/Stereo/stereo_euroc, the ORBvoc.txt vocabulary and its
 # Examples/Stereo/EuRoC.yaml, whose ORBextractor values the tuner patches per run) and at your

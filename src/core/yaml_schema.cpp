@@ -141,6 +141,7 @@ std::string range_words(const Json& s) {
   if (s.contains("exclusiveMinimum")) parts.push_back("> " + number_text(s["exclusiveMinimum"]));
   if (s.contains("maximum")) parts.push_back("<= " + number_text(s["maximum"]));
   if (s.contains("exclusiveMaximum")) parts.push_back("< " + number_text(s["exclusiveMaximum"]));
+  if (s.contains("multipleOf")) parts.push_back("a multiple of " + number_text(s["multipleOf"]));
   std::string out;
   for (const auto& p : parts) out += (out.empty() ? " " : " and ") + p;
   return out;
@@ -337,7 +338,9 @@ const Json* YamlSchema::describe(const Json& document, const std::string& pointe
 }
 
 std::vector<SchemaProblem> YamlSchema::problems(const LocatedYaml& document) const {
-  valijson::Validator validator(valijson::Validator::kStrongTypes);
+  // Weak types: a quoted "3" is also a number, as slamtune always read one. (valijson's weak
+  // types do not make a plain 10 text: schemas list the number types where a word may be one.)
+  valijson::Validator validator(valijson::Validator::kWeakTypes);
   valijson::ValidationResults results;
   valijson::adapters::NlohmannJsonAdapter target(document.value);
   if (validator.validate(compiled_->schema, target, &results)) return {};

@@ -42,6 +42,12 @@ const std::filesystem::path kSource = SLAMTUNE_SOURCE_DIR;
 // Pages whose examples cannot run here, and where their commands are tested instead.
 const std::map<std::string, std::string> kNotOffline = {
     {"cluster.md", "PostgreSQL and Slurm: tests/method/cluster_test.cpp"},
+    {"python.md",
+     "Python, not shell: its walk-through runs in tests/python/test_docs_walkthrough.py"},
+    {"study-file.md",
+     "a reference page generated from the schema (tests/cli/schema_verb_test.cpp)"},
+    {"target-file.md",
+     "a reference page generated from the schema (tests/cli/schema_verb_test.cpp)"},
     {"serve.md", "a server that runs until stopped: tests/serve, tests/cli/serve_port_test.cpp"},
     {"optim.md",
      "study-file syntax only: method.md's example study runs an optimiser, tests/optim "

@@ -25,10 +25,14 @@ TEST_F(StudyChecks, ABadOptimiserIsReportedBeforeTheBaselineRuns) {
     const char* optimizer;
     const char* message;
   } cases[] = {
-      {"{kind: annealing}", "study.yaml:10: optimizer annealing: unknown kind"},
-      {"{kind: ga, population: 30}", "study.yaml:10: optimizer ga: population must be a multiple"},
-      {"{kind: tpe, gamma: 2}", "study.yaml:10: optimizer tpe: TPE gamma must be in (0, 1]"},
-      {"{kind: random, populaton: 8}", "study.yaml:10: optimizer random: unknown key 'populaton'"},
+      {"{kind: annealing}", "study.yaml:10:25: steps[1].train.optimizer.kind: must be one of grid"},
+      {"{kind: ga, population: 30}",
+       "study.yaml:10:41: steps[1].train.optimizer.population: must be a whole number >= 4 and a "
+       "multiple of 4 (got 30)"},
+      {"{kind: tpe, gamma: 2}",
+       "study.yaml:10:37: steps[1].train.optimizer.gamma: must be a number strictly between 0 and "
+       "1 (got 2)"},
+      {"{kind: random, populaton: 8}", "unknown key 'populaton' in steps[1].train.optimizer"},
   };
   for (const auto& c : cases) {
     write_study(c.optimizer);

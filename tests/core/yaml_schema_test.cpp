@@ -80,8 +80,15 @@ TEST(YamlSchema, AMissingKeyIsNamedWithItsMapping) {
   EXPECT_THAT(problems_of("seed: 1\n")[0].message, HasSubstr("the file needs 'study'"));
 }
 
-TEST(YamlSchema, AQuotedNumberIsTextAndAHintFollowsTheProblem) {
-  EXPECT_THAT(problems_of("study: a\nseed: \"3\"\n")[0].message, HasSubstr("(got '3')"));
+// Weak types, as slamtune always read its files: a quoted "3" is a number. (A plain 10 is not
+// text: the schemas list the number types where a word may be one, as in a command's argv.)
+TEST(YamlSchema, AQuotedNumberIsANumber) {
+  EXPECT_TRUE(problems_of("study: a\nseed: \"3\"\n").empty());
+  EXPECT_FALSE(problems_of("study: 10\n").empty());
+  EXPECT_THAT(problems_of("study: a\nseed: \"three\"\n")[0].message, HasSubstr("(got 'three')"));
+}
+
+TEST(YamlSchema, AHintFollowsTheProblem) {
   EXPECT_THAT(
       problems_of("study: a\nalpha: 2\n")[0].message,
       HasSubstr("alpha: must be a number strictly between 0 and 1 (got 2): the test's level"));
