@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/input_error.hpp"
+#include "core/input_lines.hpp"
 
 namespace slamtune::dataset {
 namespace {
@@ -71,9 +72,8 @@ std::string number_text(double v) {
   return fmt::format("{}", v);  // the shortest text that reads back as the same double
 }
 
-}  // namespace
-
-AslCameraSensor read_asl_camera_sensor(const std::filesystem::path& file) {
+// read_asl_camera_sensor without its last guard (below).
+AslCameraSensor read_sensor_file(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file))
     throw InputError(file.string(), 0, "the camera's sensor.yaml does not exist");
   YAML::Node root;
@@ -162,6 +162,18 @@ AslCameraSensor read_asl_camera_sensor(const std::filesystem::path& file) {
                  "the model");
   }
   return sensor;
+}
+
+}  // namespace
+
+// yaml-cpp marks an unclosed flow or an empty value at the end of a file one line past its
+// last: the message names a line the file has (core/input_lines).
+AslCameraSensor read_asl_camera_sensor(const std::filesystem::path& file) {
+  try {
+    return read_sensor_file(file);
+  } catch (const InputError& e) {
+    throw within_lines_of_its_file(e);
+  }
 }
 
 std::string asl_camera_sensor_yaml(const AslCameraSensor& s, const std::string& comment) {

@@ -78,7 +78,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       slamtune::fuzz::violated(
           "an opened sequence has no pair or more pairs than the right camera");
   } catch (const InputError& e) {
-    slamtune::fuzz::check_rejection(e, {{sensor_file.string(), sensor}, {csv_file.string(), csv}});
+    // The right camera's sensor.yaml is the harness's own, a file of known lines too.
+    const auto right = (folder / "mav0" / "cam1" / "sensor.yaml").string();
+    slamtune::fuzz::check_rejection(
+        e, {{sensor_file.string(), sensor}, {csv_file.string(), csv}, {right, kRightSensor}});
   }
   try {
     check_round_trip(slamtune::dataset::read_asl_camera_sensor(sensor_file));
