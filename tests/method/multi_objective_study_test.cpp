@@ -128,7 +128,9 @@ TEST(MultiObjectiveStudy, BadKeysAreRefusedNamingTheLine) {
   EXPECT_THAT(error_of(twice), HasSubstr("mo.yaml:10: the objective ate_rmse is listed twice"));
   auto unknown = text;
   unknown.replace(unknown.find("cpu_seconds_per_frame"), 21, "fps");
-  EXPECT_THAT(error_of(unknown), HasSubstr("mo.yaml:10: unknown metric 'fps'"));
+  EXPECT_THAT(error_of(unknown),
+              HasSubstr("mo.yaml:10:14: objectives[1].metric: must be one of ate_rmse, "
+                        "cpu_seconds_per_frame"));
   EXPECT_THAT(error_of(text + "  - select: {top: 2}\n  - validate: {sequences: [train], "
                               "margin: 150%}\n"),
               HasSubstr("margin must be in (0, 100 %)"));
