@@ -506,7 +506,10 @@ TEST(StudyFileSelect, AnUnknownFallbackIsAnErrorNamingTheChoices) {
     studyfile::parse_study_file(text, "/tmp/model.yaml");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("fallback: none"), std::string::npos) << e.what();
+    EXPECT_NE(
+        std::string(e.what()).find("select.fallback: must be one of none, best (got 'maybe')"),
+        std::string::npos)
+        << e.what();
     EXPECT_EQ(e.line(), 15u);
   }
 }

@@ -84,7 +84,8 @@ TEST(SensitivityFailures, UnknownRankByIsAnErrorNamingTheChoices) {
     studyfile::parse_study_file(text, "/tmp/crashes.yaml");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/tmp/crashes.yaml:9: rank_by: rho"));
+    EXPECT_THAT(e.what(), HasSubstr("/tmp/crashes.yaml:9:83: steps[0].sensitivity.rank_by: must be "
+                                    "one of rho, failure_aware (got 'crashes')"));
   }
 }
 

@@ -630,8 +630,10 @@ TEST(StudyFileValidate, ARaceMustBeAbleToReachSignificance) {
               HasSubstr("a race on 1 validation sequence cannot succeed"));
   EXPECT_THAT(file_error(with_steps(race_of("val", "repeats: {min: 9, max: 3}"))),
               HasSubstr("repeats: min 9 is above max 3"));
-  EXPECT_THAT(file_error(with_steps(race_of("val", "repeats: 12, require_eq_4_1: maybe"))),
-              HasSubstr("/tmp/s.yaml:18: 'require_eq_4_1': true or false"));
+  EXPECT_THAT(
+      file_error(with_steps(race_of("val", "repeats: 12, require_eq_4_1: maybe"))),
+      HasSubstr("/tmp/s.yaml:18:78: steps[3].validate.require_eq_4_1: must be true or false "
+                "(got 'maybe')"));
 }
 
 TEST(StudyFileValidate, RecommendBeforeTheRaceSaysWhatToRun) {
