@@ -11,6 +11,7 @@
 #include "core/input_error.hpp"
 #include "dataset/image_file.hpp"
 #include "synth/lens_render.hpp"
+#include "synth/output_folder.hpp"
 #include "synth/photo_textures.hpp"
 #include "synth/ray_caster.hpp"
 #include "synth/sensor_model.hpp"
@@ -23,20 +24,6 @@ namespace {
 constexpr std::int64_t kFrameStepNs = 50'000'000;       // 20 Hz
 constexpr std::int64_t kGroundTruthStepNs = 5'000'000;  // 200 Hz
 constexpr int kGroundTruthPerFrame = 10;
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-void make_folder(const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw InputError(dir.string(), 0,
-                     "--out folder cannot be created (" + (ec ? ec.message() : "not a folder") +
-                         "): choose a writable path");
-}
 
 void write_text(const std::filesystem::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);

@@ -9,6 +9,7 @@
 #include "dataset/image_file.hpp"
 #include "synth/euroc_sequence.hpp"
 #include "synth/kitti_files.hpp"
+#include "synth/output_folder.hpp"
 #include "synth/photo_textures.hpp"
 #include "synth/ray_caster.hpp"
 #include "synth/sensor_model.hpp"
@@ -22,20 +23,6 @@ namespace {
 
 constexpr double kMotionBlurExposure = 0.02;  // seconds the shutter is open with --motion-blur
 constexpr int kMotionBlurSubframes = 4;
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-void make_folder(const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw InputError(dir.string(), 0,
-                     "--out folder cannot be created (" + (ec ? ec.message() : "not a folder") +
-                         "): choose a writable path");
-}
 
 void write_png(const std::filesystem::path& file, const StereoRig& rig,
                const std::vector<std::uint8_t>& pixels) {
