@@ -12,7 +12,7 @@ set -euo pipefail
 build_and_run=(
   build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
-  libvalijson-dev
+  libvalijson-dev libutfcpp-dev
   libopencv-dev libceres-dev
   libsqlite3-dev sqlite3 libpqxx-dev libxlsxwriter-dev libpng-dev libjpeg62-turbo-dev libdeflate-dev
   libcairo2-dev libboost-dev

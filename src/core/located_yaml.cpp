@@ -1,6 +1,7 @@
 #include "core/located_yaml.hpp"
 
 #include <fmt/format.h>
+#include <utf8cpp/utf8.h>
 
 #include <algorithm>
 #include <cctype>
@@ -52,6 +53,22 @@ std::string child_pointer(const std::string& pointer, const std::string& token) 
   return child;
 }
 
+// JSON text is UTF-8, and the schema checker counts characters on that promise (valijson
+// reads past a string on a long run of continuation bytes): a scalar that is not UTF-8 is
+// refused where it was written.
+void require_utf8(const std::string& text, const SourcePosition& at, const std::string& source) {
+  const auto bad = utf8::find_invalid(text.begin(), text.end());
+  if (bad == text.end()) return;
+  // The 20 bytes before it, widened to start on a character (they are valid: the bad byte is
+  // the first).
+  auto start = bad - std::min<std::ptrdiff_t>(bad - text.begin(), 20);
+  while (start != text.begin() && (static_cast<unsigned char>(*start) & 0xC0) == 0x80) --start;
+  throw InputError(source, at.line, at.column,
+                   fmt::format("byte 0x{:02X} after '{}' is not UTF-8 text: save the file as "
+                               "UTF-8 (YAML files are UTF-8)",
+                               static_cast<unsigned char>(*bad), std::string(start, bad)));
+}
+
 class Locator {
  public:
   Locator(LocatedYaml& out, const std::string& source) : out_(out), source_(source) {}
@@ -65,6 +82,7 @@ class Locator {
     }
     switch (node.Type()) {
       case YAML::NodeType::Scalar:
+        require_utf8(node.Scalar(), position_of(node), source_);
         // A quoted scalar has the tag "!", a plain one "?": only a plain one is typed.
         return node.Tag() == "!" ? nlohmann::json(node.Scalar()) : plain_scalar(node.Scalar());
       case YAML::NodeType::Sequence: {
@@ -95,6 +113,7 @@ class Locator {
                          "missing?)");
       }
       const std::string key = entry.first.Scalar();
+      require_utf8(key, position_of(entry.first), source_);
       const std::string child = child_pointer(pointer, escape(key));
       out_.keys[child] = position_of(entry.first);
       map[key] = convert(entry.second, child, depth + 1);

@@ -138,5 +138,23 @@ TEST(LocatedYaml, RefusesAMappingAsAKey) {
   EXPECT_THROW(locate_yaml(YAML::Load("{a: 1, {b: 2}: 3}"), "x"), InputError);
 }
 
+// valijson counts a string's characters assuming UTF-8 and reads past the string on a long run of
+// continuation bytes (the fuzz_target_spec finding): such text is refused first, where it is.
+TEST(LocatedYaml, RefusesTextThatIsNotUtf8NamingLineAndByte) {
+  const std::string text = "name: ok\nexecutable: /opt/S" + std::string(40, '\xa2') + "ter\n";
+  try {
+    locate_yaml(YAML::Load(text), "t.yaml");
+    FAIL() << "accepted text that is not UTF-8";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("t.yaml:2:"), std::string::npos) << what;
+    EXPECT_NE(what.find("0xA2 after '/opt/S'"), std::string::npos) << what;
+    EXPECT_NE(what.find("UTF-8"), std::string::npos) << what;
+  }
+  // A key too, and valid multi-byte text is kept.
+  EXPECT_THROW(locate_yaml(YAML::Load("k\xa2y: 1\n"), "t.yaml"), InputError);
+  EXPECT_EQ(locate_yaml(YAML::Load("name: caf\xc3\xa9\n"), "t.yaml").value["name"], "caf\xc3\xa9");
+}
+
 }  // namespace
 }  // namespace slamtune
