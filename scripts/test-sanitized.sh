@@ -26,11 +26,13 @@ if command -v ccache >/dev/null 2>&1; then
   export CCACHE_BASEDIR="$PWD"
 fi
 if [ ! -f "$dir/CMakeCache.txt" ]; then
-  # -O1 -g: stacks a person can read at a speed the suite can bear. No Python module: an
-  # instrumented extension cannot load into the uninstrumented python3 (the sanitizer runtime
-  # must come first), and the C++ it binds is in the suite already.
+  # -O1 -g1: stacks a person can read (functions, files and lines: -g1 is the line tables,
+  # without the types and variables of -g, which make CI's cold build slower) at a speed the
+  # suite can bear. No Python module: an instrumented extension cannot load into the
+  # uninstrumented python3 (the sanitizer runtime must come first), and the C++ it binds is in
+  # the suite already.
   cmake -S . -B "$dir" "${generator[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Release \
-    -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g" -DSLAMTUNE_SANITIZE="$kind" -DSLAMTUNE_BUILD_BENCH=OFF \
+    -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1" -DSLAMTUNE_SANITIZE="$kind" -DSLAMTUNE_BUILD_BENCH=OFF \
     -DSLAMTUNE_PYTHON=OFF
 fi
 targets=()

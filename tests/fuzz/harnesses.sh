@@ -40,6 +40,6 @@ fuzz_configure() {
   local launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   [ -f "$dir/CMakeCache.txt" ] || CXX=clang++ CC=clang cmake -S . -B "$dir" -G Ninja \
-    -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="-g" -DSLAMTUNE_BUILD_BENCH=OFF -DSLAMTUNE_PYTHON=OFF "${launcher[@]}" \
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="-gline-tables-only" -DSLAMTUNE_BUILD_BENCH=OFF -DSLAMTUNE_PYTHON=OFF "${launcher[@]}" \
     "$@" >/dev/null
 }
