@@ -1,5 +1,7 @@
 // slamtune recommend: the study's answer, one config or "keep the default", with the held-out
 // evidence per test sequence; --write puts the config in the target's own settings format.
+#include <fmt/format.h>
+
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -18,7 +20,7 @@ namespace {
 const slamtune::cli::VerbRegistrar reg{
     47, "recommend", [](CLI::App& app, int& exit_code) {
       struct Args {
-        std::string file, storage, write;
+        std::string file, storage, write, prefer;
         bool json = false;
       };
       auto args = std::make_shared<Args>();
@@ -29,6 +31,10 @@ const slamtune::cli::VerbRegistrar reg{
       sub->add_option("file", args->file, "study file (YAML)")->required();
       sub->add_option("--storage", args->storage, "storage URL (default: the file's storage:)");
       sub->add_flag("--json", args->json, "print one JSON object");
+      sub->add_option("--prefer", args->prefer,
+                      "in a study that trades accuracy for speed: which survivor of the race to "
+                      "recommend, accuracy, speed or balanced (default: the validate step's "
+                      "prefer:, else balanced)");
       sub->add_option("--write", args->write,
                       "write the recommended config (or the default) as the target's settings "
                       "file (ORB-SLAM2: its template patched; stvo: a parameter file)");
@@ -36,7 +42,16 @@ const slamtune::cli::VerbRegistrar reg{
         namespace method = slamtune::method;
         const auto file = studyfile::load_study_file(args->file);
         const auto results = method::load_study_results(file, args->storage);
-        const auto rec = method::recommend(file, results);
+        std::optional<studyfile::Prefer> prefer;
+        if (!args->prefer.empty()) {
+          prefer = studyfile::prefer_from_string(args->prefer);
+          if (!prefer) {
+            throw slamtune::InputError(
+                fmt::format("--prefer '{}' is not a preference: use accuracy, speed or balanced",
+                            args->prefer));
+          }
+        }
+        const auto rec = method::recommend(file, results, 0.05, prefer);
         if (args->json) {
           std::cout << method::recommendation_json(rec).dump(2) << "\n";
         } else {

@@ -16,6 +16,7 @@
 
 #include "core/input_error.hpp"
 #include "core/random.hpp"
+#include "method/non_dominated_selection.hpp"
 #include "method/objective.hpp"
 #include "method/optimizer_check.hpp"
 #include "method/recommendation.hpp"
@@ -606,16 +607,32 @@ std::vector<SelectedConfig> Pipeline::candidates_for_test(const studyfile::TestS
     if (const auto* v = std::get_if<studyfile::ValidateStep>(&s)) validate = v;
   }
   if (!validate) return current_selection();
-  return survivors(collect_validation(*validate, storage_, study_));
+  return survivors(collect_validation(*validate, storage_, study_, trade_off_speed(file_)));
 }
 
 void Pipeline::run_validate(const studyfile::ValidateStep& step) {
+  const auto speed = trade_off_speed(file_);
   auto selection = current_selection();
-  if (selection.size() > step.candidates) selection.resize(step.candidates);
+  if (selection.size() > step.candidates) {
+    if (speed && !selection.front().objectives.empty()) {
+      // The race's entrants spread along the trained front (its extremes always), not its
+      // most accurate end only.
+      std::vector<ConfigObjectives> front;
+      for (const auto& s : selection) front.push_back({s.objectives, s.violation, false, true});
+      std::vector<SelectedConfig> spread;
+      for (const auto i : select_non_dominated(front, false, step.candidates))
+        spread.push_back(selection[i]);
+      selection = std::move(spread);
+    } else {
+      selection.resize(step.candidates);
+    }
+  }
   storage_.add_trial(study_, {step.name, Config{}, kDefaultTrialKey, {{"default", true}}});
   for (std::size_t i = 0; i < selection.size(); ++i) {
     const auto& s = selection[i];
-    const bool eligible = !step.require_eq_4_1 || s.passed;
+    // A trade-off race tests accuracy for non-inferiority itself: eq. 4.1, which asks for
+    // better accuracy, is not its entry rule.
+    const bool eligible = speed || !step.require_eq_4_1 || s.passed;
     storage_.add_trial(study_, {step.name,
                                 s.config,
                                 s.key,
@@ -630,18 +647,28 @@ void Pipeline::run_validate(const studyfile::ValidateStep& step) {
                       s.from, s.optimizer_id));
     }
   }
-  say(fmt::format(
-      "[{}] racing {} candidates against the default on {}; the sequence is the unit of "
-      "evidence, and a survivor needs Holm-adjusted p < {:.3g} (alpha {} over {} looks)\n",
-      step.name, selection.size(), fmt::join(step.sequences, ", "),
-      step.alpha / static_cast<double>(step.looks().size()), step.alpha, step.looks().size()));
-  ValidationResult result = collect_validation(step, storage_, study_);
+  const double threshold = step.alpha / static_cast<double>(step.looks().size());
+  if (speed) {
+    say(fmt::format(
+        "[{}] racing {} candidates against the default on {}: a survivor is as accurate within "
+        "{:g} % (or better) and faster in {}, each shown with Holm-adjusted p < {:.3g} (alpha {} "
+        "over {} looks); the sequence is the unit of evidence\n",
+        step.name, selection.size(), fmt::join(step.sequences, ", "), 100.0 * step.margin,
+        studyfile::to_string(*speed), threshold, step.alpha, step.looks().size()));
+  } else {
+    say(fmt::format(
+        "[{}] racing {} candidates against the default on {}; the sequence is the unit of "
+        "evidence, and a survivor needs Holm-adjusted p < {:.3g} (alpha {} over {} looks)\n",
+        step.name, selection.size(), fmt::join(step.sequences, ", "), threshold, step.alpha,
+        step.looks().size()));
+  }
+  ValidationResult result = collect_validation(step, storage_, study_, speed);
   std::size_t announced_look = 0;
-  while (!result.race.finished) {
+  for (auto progress = result.progress(); !progress.finished; progress = result.progress()) {
     // The default and every candidate still in the race run the same seeds of the validation
     // family on every validation sequence: repeat r of each is paired with the default's. A
     // config runs its first two seeds first, and more only where those were not copies.
-    const auto& needed = result.race.repeats_needed;
+    const auto& needed = progress.repeats_needed;
     const auto queue = [&](storage::TrialId trial, const std::vector<std::size_t>& repeats) {
       std::vector<storage::RunSpec> runs;
       for (std::size_t s = 0; s < step.sequences.size(); ++s) {
@@ -656,19 +683,27 @@ void Pipeline::run_validate(const studyfile::ValidateStep& step) {
     queue(*result.default_trial, needed.at(0));
     std::size_t racing = 0;
     for (std::size_t i = 0; i < result.candidates.size(); ++i) {
-      if (!result.race.candidates[i].in_race()) continue;
+      if (!progress.in_race[i]) continue;
       queue(result.candidates[i].trial, needed.at(i + 1));
       ++racing;
     }
-    if (announced_look != result.race.looks_done + 1) {
-      announced_look = result.race.looks_done + 1;
+    if (announced_look != progress.looks_done + 1) {
+      announced_look = progress.looks_done + 1;
       say(fmt::format("[{}] look {} of {}: {} candidates in the race, {} seeds per sequence\n",
-                      step.name, announced_look, result.race.looks_planned, racing,
-                      result.race.next_repeats));
+                      step.name, announced_look, progress.looks_planned, racing,
+                      progress.next_repeats));
     }
     execute(step.name);
-    result = collect_validation(step, storage_, study_);
+    result = collect_validation(step, storage_, study_, speed);
   }
+  if (result.trade_off) {
+    finish_trade_off_race(step, result);
+  } else {
+    finish_race(step, result);
+  }
+}
+
+void Pipeline::finish_race(const studyfile::ValidateStep& step, const ValidationResult& result) {
   if (result.race.deterministic) {
     say(
         fmt::format("[{}] the target is deterministic: every config's first two repeats on every "
@@ -721,6 +756,49 @@ void Pipeline::run_validate(const studyfile::ValidateStep& step) {
              {"deterministic_target", result.race.deterministic},
              {"deterministic",
               {{"deterministic_pairs", copies}, {"pairs", raced * step.sequences.size()}}}});
+}
+
+void Pipeline::finish_trade_off_race(const studyfile::ValidateStep& step,
+                                     const ValidationResult& result) {
+  const auto& race = *result.trade_off;
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < result.candidates.size(); ++i) {
+    const auto& c = result.candidates[i].config;
+    const auto& t = race.candidates[i];
+    const std::string speedup = t.speedup
+                                    ? fmt::format("{:.2f}x ({:.2f}-{:.2f})", t.speedup->speedup,
+                                                  t.speedup->lower, t.speedup->upper)
+                                    : std::string("unknown");
+    say(fmt::format("[{}] {}#{}: {}{}, accuracy {} (error ratio {:.3f}), speed {} {}, {} runs\n",
+                    step.name, c.from, c.optimizer_id, to_string(t.state),
+                    t.decided_at_look > 0 ? fmt::format(" (look {})", t.decided_at_look)
+                                          : fmt::format(" after {} looks", race.looks_done),
+                    to_string(t.accuracy), std::exp(-t.mean_log_ratio), to_string(t.speed), speedup,
+                    t.runs));
+    list.push_back({{"config", to_json(c.config)},
+                    {"from", c.from},
+                    {"trial", c.optimizer_id},
+                    {"state", to_string(t.state)},
+                    {"accuracy", to_string(t.accuracy)},
+                    {"speed", to_string(t.speed)},
+                    {"error_ratio", std::exp(-t.mean_log_ratio)},
+                    {"speedup", t.speedup ? nlohmann::json(t.speedup->speedup) : nlohmann::json()},
+                    {"runs", t.runs},
+                    {"p_holm_not_worse", t.p_holm_not_worse},
+                    {"p_holm_faster", t.p_holm_faster}});
+  }
+  const auto winners = survivors(result);
+  say(winners.empty()
+          ? fmt::format("[{}] no candidate is shown as accurate within {:g} % and faster: keep "
+                        "the default\n",
+                        step.name, 100.0 * race.margin)
+          : fmt::format("[{}] {} survived; preferred ({}) {}#{}\n", step.name, winners.size(),
+                        studyfile::to_string(result.prefer), winners.front().from,
+                        winners.front().optimizer_id));
+  mark_done(step.name, {{"candidates", list},
+                        {"looks", race.looks_done},
+                        {"margin", race.margin},
+                        {"prefer", studyfile::to_string(result.prefer)}});
 }
 
 void Pipeline::run_ablation(const studyfile::AblationStep& step) {

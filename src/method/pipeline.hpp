@@ -49,6 +49,9 @@ class Pipeline {
   void run_train(const studyfile::TrainStep& step);
   void run_select(const studyfile::SelectStep& step);
   void run_validate(const studyfile::ValidateStep& step);
+  // What the race decided, said and stored as the step's summary.
+  void finish_race(const studyfile::ValidateStep& step, const ValidationResult& result);
+  void finish_trade_off_race(const studyfile::ValidateStep& step, const ValidationResult& result);
   void run_ablation(const studyfile::AblationStep& step);
   void run_test(const studyfile::TestStep& step);
 

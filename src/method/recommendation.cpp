@@ -88,10 +88,108 @@ HeldOutSequence held_out(const std::string& sequence, const std::vector<RunView>
   return out;
 }
 
+// The last test step after the race that measured `key` with repeated runs, and its entry.
+std::pair<const TestResult*, const TestCandidate*> tested_after(const studyfile::StudyFile& file,
+                                                                const StudyResults& results,
+                                                                std::size_t validate_index,
+                                                                const std::string& key) {
+  std::pair<const TestResult*, const TestCandidate*> found{nullptr, nullptr};
+  for (std::size_t i = validate_index + 1; i < file.steps.size(); ++i) {
+    const auto* test = std::get_if<studyfile::TestStep>(&file.steps[i]);
+    if (!test || test->repeats < 2) continue;
+    for (const auto& r : results.tests) {
+      if (r.name != test->name || r.queued > 0) continue;
+      for (const auto& c : r.candidates) {
+        if (c.config.key == key && !c.run_views.empty() &&
+            std::any_of(c.run_views.begin(), c.run_views.end(),
+                        [](const auto& v) { return !v.empty(); })) {
+          found = {&r, &c};
+        }
+      }
+    }
+  }
+  return found;
+}
+
+// A config's runs as the trade-off decisions read them, with the speed objective's cost.
+void add_finished(FinishedRuns& out, const std::vector<RunView>& runs, ObjectiveMetric speed) {
+  for (const auto& run : runs)
+    out[{run.sequence, run.repeat}] = {run.ate, run.digest, per_frame_cost(run, speed)};
+}
+
+// "As accurate, but faster": the survivor `prefer` ranks first, then the held-out evidence.
+Recommendation recommend_trade_off(const studyfile::StudyFile& file, const StudyResults& results,
+                                   const ValidationResult& validation, std::size_t validate_index,
+                                   Prefer prefer, Recommendation rec) {
+  const auto& race = *validation.trade_off;
+  const ObjectiveMetric speed = *validation.speed;
+  rec.prefer = prefer;
+  rec.margin = race.margin;
+  rec.speed = speed;
+  const auto winners = survivors(validation, prefer);
+  if (winners.empty()) {
+    std::size_t raced = 0;
+    for (const auto& c : race.candidates) raced += c.state != RaceState::not_eligible;
+    rec.reason = fmt::format(
+        "keep the default: no candidate is shown as accurate within {:g} % (or better) and "
+        "faster in {} ({} raced on {}; each claim needs Holm-adjusted p < {:.3g} across the {} "
+        "sequences)",
+        100.0 * race.margin, studyfile::to_string(speed), raced,
+        fmt::join(validation.sequences, ", "), race.threshold, validation.sequences.size());
+    return rec;
+  }
+  rec.candidate = winners.front();
+  const auto [test_result, tested] =
+      tested_after(file, results, validate_index, rec.candidate->key);
+  if (!tested || !results.baseline) {
+    rec.use_config = true;
+    rec.reason = fmt::format(
+        "use the validated config ({} preferred): it is as accurate within {:g} % and faster on "
+        "the validation sequences; no test step with repeated runs has measured it on held-out "
+        "test sequences yet",
+        studyfile::to_string(prefer), 100.0 * race.margin);
+    return rec;
+  }
+  rec.test_step = test_result->name;
+  std::vector<std::string> sequences;
+  FinishedRuns default_runs, config_runs;
+  for (std::size_t s = 0; s < test_result->references.size(); ++s) {
+    const auto& sequence = test_result->references[s].sequence;
+    sequences.push_back(sequence);
+    if (const auto it = results.baseline->sequences.find(sequence);
+        it != results.baseline->sequences.end()) {
+      add_finished(default_runs, it->second.runs, speed);
+    }
+    if (s < tested->run_views.size()) add_finished(config_runs, tested->run_views[s], speed);
+  }
+  rec.trade_off = trade_off_test(sequences, default_runs, config_runs, race.margin, rec.alpha);
+  const auto& t = *rec.trade_off;
+  if (!t.recommendable) {
+    rec.reason = fmt::format(
+        "keep the default: the validated candidate {}#{} is not "
+        "recommendable on the held-out test sequences of '{}': {}",
+        rec.candidate->from, rec.candidate->optimizer_id, rec.test_step, t.reason);
+    return rec;
+  }
+  rec.use_config = true;
+  const auto better = std::count_if(t.sequences.begin(), t.sequences.end(), [](const auto& x) {
+    return x.verdict == AccuracyVerdict::better;
+  });
+  rec.reason = fmt::format(
+      "use the config ({} preferred): as accurate within {:g} % and faster on the validation "
+      "sequences, and on the {} held-out test sequences better on {} and not worse on the "
+      "rest{}",
+      studyfile::to_string(prefer), 100.0 * race.margin, t.sequences.size(), better,
+      t.speedup ? fmt::format(", {:.2f}x faster (95 % CI {:.2f}-{:.2f})", t.speedup->speedup,
+                              t.speedup->lower, t.speedup->upper)
+                : std::string());
+  return rec;
+}
+
 }  // namespace
 
 Recommendation recommend(const studyfile::StudyFile& file, const StudyResults& results,
-                         double alpha) {
+                         double alpha, std::optional<Prefer> prefer) {
   Recommendation rec;
   rec.alpha = alpha;
   std::size_t validate_index = file.steps.size();
@@ -116,6 +214,20 @@ Recommendation recommend(const studyfile::StudyFile& file, const StudyResults& r
                     step.name, validation && validation->started() ? "finished" : "run",
                     file.path.string()));
   }
+  if (prefer && !validation->trade_off) {
+    throw InputError(file.path.string(), step.line,
+                     fmt::format("--prefer chooses between configs that trade accuracy for "
+                                 "speed, and the validate step '{}' raced on accuracy alone: give "
+                                 "the study a speed objective (objectives: [{{metric: ate_rmse}}, "
+                                 "{{metric: cpu_seconds_per_frame}}]) or leave --prefer out",
+                                 step.name));
+  }
+  if (validation->trade_off) {
+    const Prefer by = prefer.value_or(validation->prefer);
+    if (const auto problem = studyfile::prefer_problem(by, *file.objectives); !problem.empty())
+      throw InputError(file.path.string(), step.line, problem);
+    return recommend_trade_off(file, results, *validation, validate_index, by, rec);
+  }
   rec.deterministic = validation->race.deterministic;
   const auto winners = survivors(*validation);
   if (winners.empty()) {
@@ -132,23 +244,8 @@ Recommendation recommend(const studyfile::StudyFile& file, const StudyResults& r
   }
   rec.candidate = winners.front();
   // The last test step after the race that measured the winner with repeated runs.
-  const TestCandidate* tested = nullptr;
-  const TestResult* test_result = nullptr;
-  for (std::size_t i = validate_index + 1; i < file.steps.size(); ++i) {
-    const auto* test = std::get_if<studyfile::TestStep>(&file.steps[i]);
-    if (!test || test->repeats < 2) continue;
-    for (const auto& r : results.tests) {
-      if (r.name != test->name || r.queued > 0) continue;
-      for (const auto& c : r.candidates) {
-        if (c.config.key == rec.candidate->key && !c.run_views.empty() &&
-            std::any_of(c.run_views.begin(), c.run_views.end(),
-                        [](const auto& v) { return !v.empty(); })) {
-          tested = &c;
-          test_result = &r;
-        }
-      }
-    }
-  }
+  const auto [test_result, tested] =
+      tested_after(file, results, validate_index, rec.candidate->key);
   if (!tested) {
     rec.use_config = true;
     rec.reason =
@@ -257,6 +354,19 @@ nlohmann::ordered_json recommendation_json(const Recommendation& rec) {
     test.push_back(std::move(entry));
   }
   out["test"] = std::move(test);
+  if (rec.prefer) {
+    out["prefer"] = studyfile::to_string(*rec.prefer);
+    out["margin"] = rec.margin;
+    out["speed_metric"] = rec.speed ? studyfile::to_string(*rec.speed) : "";
+    out["speedup"] = nullptr;
+    out["speedup_ci"] = nullptr;
+    if (rec.trade_off) {
+      const auto t = trade_off_json(*rec.trade_off, *rec.prefer);
+      out["speedup"] = t["speedup"];
+      out["speedup_ci"] = t["speedup_ci"];
+      out["test"] = t["test"];
+    }
+  }
   return out;
 }
 
@@ -272,6 +382,17 @@ std::vector<std::string> recommendation_lines(const Recommendation& rec) {
     lines.push_back("Recommendation: keep the default.");
   }
   lines.push_back(rec.reason);
+  if (rec.trade_off) {
+    for (const auto& t : rec.trade_off->sequences) {
+      lines.push_back(fmt::format(
+          "  {}: accuracy {} (error ratio {:.3f}, margin {:g} %), {}, {} pairs", t.sequence,
+          to_string(t.verdict), t.error_ratio, 100.0 * rec.margin,
+          t.speedup ? fmt::format("{:.2f}x faster (95 % CI {:.2f}-{:.2f})", t.speedup->speedup,
+                                  t.speedup->lower, t.speedup->upper)
+                    : std::string("speed unknown"),
+          t.pairs));
+    }
+  }
   for (const auto& t : rec.test) {
     if (t.deterministic) {
       lines.push_back(

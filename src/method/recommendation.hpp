@@ -22,6 +22,7 @@
 
 #include "core/paired_tests.hpp"
 #include "method/study_results.hpp"
+#include "method/trade_off_recommendation.hpp"
 
 namespace slamtune::method {
 
@@ -54,17 +55,28 @@ struct Recommendation {
   std::vector<HeldOutSequence> test;
   double alpha = 0.05;
   bool deterministic = false;  // the race found every config's repeats copies of one run
+  // A study that trades accuracy for speed (its validate step ran the trade-off race): the
+  // preference the candidate was chosen by, the margin, and the held-out evidence (verdict and
+  // speed-up per test sequence; `test` above stays empty).
+  std::optional<Prefer> prefer;
+  double margin = 0.0;
+  std::optional<ObjectiveMetric> speed;
+  std::optional<TradeOffTest> trade_off;
 };
 
 // From what the study holds. InputError (naming the study file) when the file has no validate
-// step or its validation has not run: the message says what to run.
+// step or its validation has not run: the message says what to run. `prefer` overrides the
+// validate step's preference in a trade-off study (`recommend --prefer`); InputError when the
+// study trades nothing or the preference needs an objective it lacks.
 Recommendation recommend(const studyfile::StudyFile& file, const StudyResults& results,
-                         double alpha = 0.05);
+                         double alpha = 0.05, std::optional<Prefer> prefer = std::nullopt);
 
 // {"recommendation": "config"|"default", "config": {...}, "reason": "...", "test": [{"sequence",
 //  "error_reduction_percent", "ci_percent": [lo, hi], "p_value", "p_holm", "deterministic",
 //  "verdict"}], ...}; ci_percent, p_value and p_holm are null where the sequence is
-//  deterministic.
+//  deterministic. A trade-off study's adds "prefer", "margin", "speed_metric", "speedup" and
+//  "speedup_ci" over the test sequences, and per test entry "verdict" (better, not_worse,
+//  inconclusive, worse), "error_ratio", "speedup", "speedup_ci".
 nlohmann::ordered_json recommendation_json(const Recommendation& recommendation);
 // The lines a person reads first (the CLI's and the report's opening).
 std::vector<std::string> recommendation_lines(const Recommendation& recommendation);

@@ -10,8 +10,10 @@
 
 #include "core/distinct_configs.hpp"
 #include "core/random.hpp"
-#include "method/selection.hpp"
+#include "method/non_dominated_selection.hpp"
 #include "method/objective_values.hpp"
+#include "method/selection.hpp"
+#include "method/trade_off_recommendation.hpp"
 #include "method/train_trial_reader.hpp"
 #include "method/trial_run_summary.hpp"
 #include "storage/parallel_trial_reads.hpp"
@@ -64,8 +66,20 @@ RunView run_view(const storage::RunRecord& run) {
     view.wall_seconds = run.result->wall_seconds;
     view.trajectory = run.result->trajectory;
     view.digest = stored_digest(*run.result);
+    view.cpu_seconds = run.result->cpu_seconds;
   }
   return view;
+}
+
+std::optional<ObjectiveMetric> trade_off_speed(const studyfile::StudyFile& file) {
+  return file.objectives ? file.objectives->speed_objective() : std::nullopt;
+}
+
+std::optional<double> per_frame_cost(const RunView& run, ObjectiveMetric speed) {
+  const auto frames = static_cast<double>(run.end_frame - run.first_frame);
+  if (frames <= 0.0 || !run.ate) return std::nullopt;
+  return (speed == ObjectiveMetric::wall_seconds_per_frame ? run.wall_seconds : run.cpu_seconds) /
+         frames;
 }
 
 bool deterministic_runs(const std::vector<RunView>& runs) {
@@ -315,43 +329,89 @@ TrainResult collect_train(const studyfile::TrainStep& step, storage::Storage& st
   return result;
 }
 
+namespace {
+
+// Each config once, at its best trial, in the order first met: a step of a million trials
+// is one pass, then best_of_each_config's sort of their hashes (no key text per trial). A
+// config is its best trial's view until it is chosen; only the chosen few are copied out.
+struct Entry {
+  const TrainTrialView* trial;
+  const std::string* from;  // train step
+  bool passed = true;       // thesis eq. 4.1 on every training sequence
+  double objective() const { return *trial->objective; }
+  SelectedConfig selected(bool passed_eq_4_1) const {
+    SelectedConfig out;
+    out.key = config_key(trial->config);
+    out.config = trial->config;
+    out.objective = objective();
+    out.from = *from;
+    out.optimizer_id = trial->optimizer_id;
+    out.passed = passed_eq_4_1;
+    return out;
+  }
+};
+struct Offers {
+  std::vector<Entry> offered;
+  std::vector<const Config*> configs;
+  std::vector<double> objectives;
+  void offer(const TrainTrialView& trial, const std::string& from, bool passed) {
+    offered.push_back({&trial, &from, passed});
+    configs.push_back(&trial.config);
+    objectives.push_back(*trial.objective);
+  }
+  std::vector<Entry> best_of_each() const {
+    std::vector<Entry> entries;
+    for (const auto& d : best_of_each_config(configs, objectives))
+      entries.push_back(offered[d.best]);
+    return entries;
+  }
+};
+
+// A multi-objective study's selection (method/non_dominated_selection.hpp): the configs no
+// other beats in every objective, among those that ran without failure. Thesis eq. 4.1 (better
+// accuracy than the default's interval) is not asked: a config that trades accuracy for speed
+// is not more accurate, and the trade-off race's non-inferiority test is its accuracy check.
+std::vector<SelectedConfig> select_non_dominated_configs(
+    const studyfile::StudyObjectives& objectives, const studyfile::SelectStep& step,
+    const std::vector<Entry>& ran) {
+  std::vector<const Entry*> entries;
+  std::vector<ConfigObjectives> values;
+  std::vector<TrialObjectives> told;
+  for (const auto& e : ran) {
+    TrialRunSummary summary;
+    summary.runs = e.trial->runs;
+    summary.run_seconds = e.trial->run_seconds;
+    summary.cpu_seconds = e.trial->cpu_seconds;
+    summary.frames = e.trial->frames;
+    summary.peak_rss_kb = e.trial->peak_rss_kb;
+    std::string missing;
+    const auto o = trial_objectives(objectives, e.objective(), summary, missing);
+    if (!o) continue;  // a value unknown (no frames): it cannot be placed on the front
+    entries.push_back(&e);
+    values.push_back({o->values, o->violation, false, e.passed});
+    told.push_back(*o);
+  }
+  std::vector<SelectedConfig> out;
+  for (const std::size_t i : select_non_dominated(values, false, step.top)) {
+    out.push_back(entries[i]->selected(values[i].passed_eq_4_1));
+    out.back().objectives = told[i].values;
+    out.back().violation = told[i].violation;
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<SelectedConfig> select_configs(const studyfile::StudyFile& file,
                                            const studyfile::SelectStep& step,
                                            const BaselineResult& baseline,
                                            const std::vector<TrainResult>& trains) {
-  (void)file;
-  // Each config once, at its best trial, in the order first met: a step of a million trials
-  // is one pass, then best_of_each_config's sort of their hashes (no key text per trial). A
-  // config is its best trial's view until it is chosen; only the chosen few are copied out.
-  struct Entry {
-    const TrainTrialView* trial;
-    const std::string* from;  // train step
-    double objective() const { return *trial->objective; }
-    SelectedConfig selected(bool passed) const {
-      return {config_key(trial->config), trial->config, objective(), *from,
-              trial->optimizer_id,       passed};
-    }
-  };
-  struct Offers {
-    std::vector<Entry> offered;
-    std::vector<const Config*> configs;
-    std::vector<double> objectives;
-    void offer(const TrainTrialView& trial, const std::string& from) {
-      offered.push_back({&trial, &from});
-      configs.push_back(&trial.config);
-      objectives.push_back(*trial.objective);
-    }
-    std::vector<Entry> best_of_each() const {
-      std::vector<Entry> entries;
-      for (const auto& d : best_of_each_config(configs, objectives))
-        entries.push_back(offered[d.best]);
-      return entries;
-    }
-  };
   Offers passing_offers;
   // Configs that ran without failure but missed eq. 4.1, their best trial each: for
   // `fallback: best`.
   Offers not_passing_offers;
+  // Every config that ran without failure (a multi-objective study selects among these).
+  Offers ran_offers;
   for (const auto& train : trains) {
     if (!step.from.empty() &&
         std::find(step.from.begin(), step.from.end(), train.name) == step.from.end()) {
@@ -377,11 +437,15 @@ std::vector<SelectedConfig> select_configs(const studyfile::StudyFile& file,
         if (!mean_ate || !lower[s] || *mean_ate > *lower[s]) passes = false;
       }
       if (passes) {
-        passing_offers.offer(trial, train.name);
+        passing_offers.offer(trial, train.name, true);
       } else if (!trial_failed) {
-        not_passing_offers.offer(trial, train.name);
+        not_passing_offers.offer(trial, train.name, false);
       }
+      if (!trial_failed && file.objectives) ran_offers.offer(trial, train.name, passes);
     }
+  }
+  if (file.objectives) {
+    return select_non_dominated_configs(*file.objectives, step, ran_offers.best_of_each());
   }
   const std::vector<Entry> passing = passing_offers.best_of_each();
   // Objectives of several training sequences are ratios; eq. 4.1 was checked per sequence.
@@ -499,7 +563,8 @@ StudyResults collect_results(const studyfile::StudyFile& file, storage::Storage&
       results.selection = select_configs(file, *s, baseline, results.trains);
       candidates = *results.selection;
     } else if (const auto* v = std::get_if<studyfile::ValidateStep>(&step)) {
-      results.validations.push_back(collect_validation(*v, storage, info->id));
+      results.validations.push_back(
+          collect_validation(*v, storage, info->id, trade_off_speed(file)));
       candidates = survivors(results.validations.back());
     } else if (const auto* test = std::get_if<studyfile::TestStep>(&step)) {
       results.tests.push_back(collect_test(file, *test, baseline, candidates, storage, info->id));
@@ -515,9 +580,11 @@ StudyResults collect_results(const studyfile::StudyFile& file, storage::Storage&
 }
 
 ValidationResult collect_validation(const studyfile::ValidateStep& step, storage::Storage& storage,
-                                    storage::StudyId study) {
+                                    storage::StudyId study, std::optional<ObjectiveMetric> speed) {
   ValidationResult result;
   result.name = step.name;
+  result.speed = speed;
+  result.prefer = step.prefer.value_or(Prefer::balanced);
   result.sequences = step.sequences;
   result.done = step_done(storage, study, step.name);
   std::map<storage::TrialId, std::size_t> index_of;  // candidate trial -> position
@@ -549,10 +616,10 @@ ValidationResult collect_validation(const studyfile::ValidateStep& step, storage
     }
     ++result.runs;
     const auto key = std::make_pair(run.spec.sequence, run.spec.repeat);
-    // The cost a trade-off race weighs against accuracy: CPU seconds per frame.
+    // The cost a trade-off race weighs against accuracy: the speed objective's, per frame.
     const FinishedRun finished{
         run.result->ate_rmse(), stored_digest(*run.result),
-        run_metric(ObjectiveMetric::cpu_seconds_per_frame, run.spec, *run.result)};
+        run_metric(speed.value_or(ObjectiveMetric::cpu_seconds_per_frame), run.spec, *run.result)};
     if (result.default_trial && run.trial == *result.default_trial) {
       default_runs[key] = finished;
     } else if (const auto it = index_of.find(run.trial); it != index_of.end()) {
@@ -561,12 +628,52 @@ ValidationResult collect_validation(const studyfile::ValidateStep& step, storage
   }
   std::vector<bool> eligible;
   for (const auto& c : result.candidates) eligible.push_back(c.eligible);
-  result.race = decide_race(step, default_runs, candidate_runs, eligible);
+  if (speed) {
+    result.trade_off =
+        decide_trade_off_race(step, step.margin, default_runs, candidate_runs, eligible);
+  } else {
+    result.race = decide_race(step, default_runs, candidate_runs, eligible);
+  }
   return result;
 }
 
-std::vector<SelectedConfig> survivors(const ValidationResult& validation) {
+RaceProgress ValidationResult::progress() const {
+  RaceProgress p;
+  const auto fill = [&](const auto& outcome) {
+    p.finished = outcome.finished;
+    p.looks_done = outcome.looks_done;
+    p.looks_planned = outcome.looks_planned;
+    p.next_repeats = outcome.next_repeats;
+    p.repeats_needed = outcome.repeats_needed;
+    for (const auto& c : outcome.candidates) p.in_race.push_back(c.in_race());
+  };
+  if (trade_off) {
+    fill(*trade_off);
+  } else {
+    fill(race);
+  }
+  return p;
+}
+
+std::vector<SelectedConfig> survivors(const ValidationResult& validation,
+                                      std::optional<Prefer> prefer) {
   std::vector<std::size_t> order;
+  if (validation.trade_off) {
+    // By the preference's score (the winner first), ties in the selection's order.
+    const auto& race = *validation.trade_off;
+    const Prefer by = prefer.value_or(validation.prefer);
+    std::vector<double> score(race.candidates.size(), 0.0);
+    for (std::size_t i = 0; i < race.candidates.size(); ++i) {
+      if (race.candidates[i].state != RaceState::survived) continue;
+      score[i] = trade_off_score(race.candidates[i], by);
+      order.push_back(i);
+    }
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
+    std::vector<SelectedConfig> out;
+    for (const auto i : order) out.push_back(validation.candidates[i].config);
+    return out;
+  }
   for (std::size_t i = 0; i < validation.candidates.size(); ++i) {
     if (validation.race.candidates[i].state == RaceState::survived) order.push_back(i);
   }

@@ -16,6 +16,7 @@
 #include "core/search_space.hpp"
 #include "core/significance.hpp"
 #include "method/default_interval.hpp"
+#include "method/objective_values.hpp"
 #include "method/rates.hpp"
 #include "method/validation_race.hpp"
 #include "storage/parallel_trial_reads.hpp"
@@ -35,6 +36,7 @@ struct RunView {
   double finished_at = 0.0;  // unix seconds
   std::string trajectory;    // estimate file of the run (may be gone)
   std::string digest;        // of its trajectory ("" when unknown): equal digests are copies
+  double cpu_seconds = 0.0;
   std::int64_t first_frame = 0;
   std::int64_t end_frame = 0;
 };
@@ -76,6 +78,11 @@ struct TrainTrialView {
   double finished_at = 0.0;  // latest run end, unix seconds
   // CPU seconds per frame over its runs (a speed objective); nullopt when unknown.
   std::optional<double> cpu_seconds_per_frame;
+  // What its runs cost, summed (the objectives of a multi-objective study are made from these,
+  // method/objective_values.hpp): 0 when the trial was stored before they were recorded.
+  double cpu_seconds = 0.0;
+  std::int64_t frames = 0;
+  std::int64_t peak_rss_kb = 0;
   // (Its mean ATE per training sequence is in TrainResult::sequence_means.)
   bool full_fidelity() const { return frames_fraction >= 1.0; }
 };
@@ -121,6 +128,10 @@ struct SelectedConfig {
   std::string from;  // train step
   std::int64_t optimizer_id = 0;
   bool passed = true;  // false: chosen by `fallback: best`, it did not pass eq. 4.1
+  // A multi-objective study's selection (the non-dominated set): the config's objective values,
+  // minimised, in the file's order, and its constraint violation; empty with one objective.
+  std::vector<double> objectives;
+  double violation = 0.0;
 };
 
 struct TestCandidate {
@@ -149,11 +160,29 @@ struct ValidationCandidate {
   bool eligible = true;  // may race (passed eq. 4.1, or the step does not require it)
 };
 
+// The progress of either race, as the pipeline drives it: what the next look needs.
+struct RaceProgress {
+  bool finished = false;
+  std::size_t looks_done = 0;
+  std::size_t looks_planned = 0;
+  std::size_t next_repeats = 0;
+  std::vector<std::vector<std::size_t>> repeats_needed;  // as RaceOutcome's
+  std::vector<bool> in_race;                             // per candidate
+};
+
 struct ValidationResult {
   std::string name;
   std::vector<std::string> sequences;
   std::vector<ValidationCandidate> candidates;  // in the selection's order
-  RaceOutcome race;                             // race.candidates parallel to candidates
+  // The race of a study with one objective, or of several without a speed objective:
+  // race.candidates parallel to candidates. Empty (no candidates) when trade_off is set.
+  RaceOutcome race;
+  // A study whose objectives include speed (issue 34): the trade-off race ("as accurate within
+  // the margin, and faster"), on the speed objective's cost, and the step's preference.
+  std::optional<TradeOffOutcome> trade_off;
+  std::optional<ObjectiveMetric> speed;
+  Prefer prefer = Prefer::balanced;
+  RaceProgress progress() const;
   std::optional<storage::TrialId> default_trial;
   std::size_t runs = 0;    // finished runs of the step
   std::size_t queued = 0;  // runs not finished yet
@@ -226,13 +255,21 @@ TestResult collect_test(const studyfile::StudyFile& file, const studyfile::TestS
                         storage::StudyId study);
 
 RunView run_view(const storage::RunRecord& run);
+// A successful run's cost per frame on a speed metric (CPU or wall seconds); nullopt for a
+// failed run or one without frames.
+std::optional<double> per_frame_cost(const RunView& run, ObjectiveMetric speed);
+// The speed objective a study trades accuracy for (its validate step then runs the trade-off
+// race); nullopt with one objective or none of speed.
+std::optional<ObjectiveMetric> trade_off_speed(const studyfile::StudyFile& file);
 // Whether the runs of one config on one sequence hold repeats 0 and 1, both successful, with
 // bit-identical trajectories: the config is deterministic there, and its runs are one value.
 bool deterministic_runs(const std::vector<RunView>& runs);
 
-// The validate step's race as storage holds it (its entrants are its trials).
+// The validate step's race as storage holds it (its entrants are its trials): the trade-off
+// race on `speed`'s cost when given (trade_off_speed), else the race on accuracy.
 ValidationResult collect_validation(const studyfile::ValidateStep& step, storage::Storage& storage,
-                                    storage::StudyId study);
+                                    storage::StudyId study,
+                                    std::optional<ObjectiveMetric> speed = std::nullopt);
 // The ablation step's path as storage holds it; the target config is what the step stored
 // when it started (ablation_target_key).
 std::string ablation_target_key(const std::string& step);
@@ -243,7 +280,9 @@ AblationResult collect_ablation(const studyfile::StudyFile& file,
                                 const studyfile::AblationStep& step, storage::Storage& storage,
                                 storage::StudyId study);
 // The survivors of a race, the winner first, then the others by mean log ratio: what a test
-// step after the validate step tests.
-std::vector<SelectedConfig> survivors(const ValidationResult& validation);
+// step after the validate step tests. A trade-off race's survivors are ordered by `prefer`
+// (the step's when not given; method/trade_off_recommendation.hpp's pick_trade_off scores).
+std::vector<SelectedConfig> survivors(const ValidationResult& validation,
+                                      std::optional<Prefer> prefer = std::nullopt);
 
 }  // namespace slamtune::method

@@ -3,10 +3,19 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/paired_tests.hpp"
 
 namespace slamtune::method {
+
+double trade_off_score(const TradeOffCandidate& c, Prefer prefer) {
+  if (!c.speedup) return -std::numeric_limits<double>::infinity();
+  const double speed = std::log(c.speedup->speedup);
+  return prefer == Prefer::accuracy ? c.mean_log_ratio
+         : prefer == Prefer::speed  ? speed
+                                    : c.mean_log_ratio + speed;
+}
 
 std::optional<std::size_t> pick_trade_off(const TradeOffOutcome& race, Prefer prefer) {
   std::optional<std::size_t> best;
@@ -14,10 +23,7 @@ std::optional<std::size_t> pick_trade_off(const TradeOffOutcome& race, Prefer pr
   for (std::size_t i = 0; i < race.candidates.size(); ++i) {
     const auto& c = race.candidates[i];
     if (c.state != RaceState::survived || !c.speedup) continue;
-    const double speed = std::log(c.speedup->speedup);
-    const double score = prefer == Prefer::accuracy ? c.mean_log_ratio
-                         : prefer == Prefer::speed  ? speed
-                                                    : c.mean_log_ratio + speed;
+    const double score = trade_off_score(c, prefer);
     if (!best || score > best_score) {
       best = i;
       best_score = score;
@@ -136,6 +142,14 @@ TradeOffTest trade_off_test(const std::vector<std::string>& sequences,
                                 to_string(t.verdict), 100.0 * margin);
       break;
     }
+  }
+  if (test.recommendable && test.speedup && test.speedup->upper < 1.0) {
+    // "As accurate, but faster" that is shown slower where it was never tuned is neither.
+    test.recommendable = false;
+    test.reason = fmt::format(
+        "it is slower on the test sequences (speed-up {:.2f}x, 95 % CI "
+        "{:.2f}-{:.2f})",
+        test.speedup->speedup, test.speedup->lower, test.speedup->upper);
   }
   if (test.sequences.empty()) test.reason = "no test sequence measured it";
   return test;

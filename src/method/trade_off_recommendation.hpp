@@ -24,11 +24,15 @@
 #include <string>
 #include <vector>
 
-#include "method/repeat_copies.hpp"
 #include "method/objective_values.hpp"
+#include "method/repeat_copies.hpp"
 #include "method/validation_race.hpp"
 
 namespace slamtune::method {
+
+// What `prefer` ranks a survivor by: its mean log ratio of the default's ATE to its own
+// (accuracy), the log of its speed-up (speed), or their sum (balanced); -inf without a speed-up.
+double trade_off_score(const TradeOffCandidate& candidate, Prefer prefer);
 
 // The survivor to recommend under `prefer`; nullopt when none survived.
 std::optional<std::size_t> pick_trade_off(const TradeOffOutcome& race, Prefer prefer);

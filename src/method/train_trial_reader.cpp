@@ -143,6 +143,9 @@ void apply_summary(TrainTrialView& view, TrialRunSummary&& summary,
   view.run_seconds = summary.run_seconds;
   view.finished_at = summary.finished_at;
   view.cpu_seconds_per_frame = summary.cpu_seconds_per_frame();
+  view.cpu_seconds = summary.cpu_seconds;
+  view.frames = summary.frames;
+  view.peak_rss_kb = summary.peak_rss_kb;
   view.failure = std::move(summary.failure);
   // nullopt for a training sequence the stored means lack (the study file gained one); a mean
   // of a sequence the file no longer trains on is not read.

@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
+#include "core/input_error.hpp"
 #include "method/non_dominated_selection.hpp"
+#include "method/recommendation.hpp"
 #include "plot/figure.hpp"
 
 namespace slamtune::report {
@@ -145,8 +148,67 @@ Table non_dominated_table(const ParetoStage& stage, const std::optional<ParetoPo
   return table;
 }
 
-std::optional<Section> accuracy_speed_section(const std::vector<method::TrainResult>& trains,
+namespace {
+
+// The validation and test stages of the held-out plane, in ratios to the default's.
+void add_held_out_plane(const studyfile::StudyFile& file, const method::StudyResults& results,
+                        const FigureFiles& files, Section& s) {
+  const method::ValidationResult* validation = nullptr;
+  for (const auto& v : results.validations) {
+    if (v.trade_off) validation = &v;
+  }
+  if (!validation) return;
+  ParetoStage raced{"validation", {}};
+  for (std::size_t i = 0; i < validation->candidates.size(); ++i) {
+    const auto& c = validation->trade_off->candidates[i];
+    if (!c.speedup || c.sequence_log_ratios.empty()) continue;
+    raced.points.push_back({validation->candidates[i].config.key, std::exp(-c.mean_log_ratio),
+                            1.0 / c.speedup->speedup});
+  }
+  ParetoStage tested{"test", {}};
+  std::optional<ParetoPoint> recommended;
+  try {
+    const auto rec = method::recommend(file, results);
+    if (rec.trade_off && rec.candidate) {
+      double log_sum = 0.0;
+      for (const auto& t : rec.trade_off->sequences) {
+        log_sum += std::log(t.error_ratio);
+        if (t.speedup)
+          tested.points.push_back({t.sequence, t.error_ratio, 1.0 / t.speedup->speedup});
+      }
+      if (rec.use_config && rec.trade_off->speedup && !rec.trade_off->sequences.empty()) {
+        recommended =
+            ParetoPoint{rec.candidate->key,
+                        std::exp(log_sum / static_cast<double>(rec.trade_off->sequences.size())),
+                        1.0 / rec.trade_off->speedup->speedup};
+      }
+    }
+  } catch (const InputError&) {
+    // The race has not finished: the validation points so far are drawn alone.
+  }
+  if (raced.points.empty()) return;
+  std::vector<ParetoStage> stages = {raced};
+  if (!tested.points.empty()) stages.push_back(tested);
+  s.paragraphs.push_back(fmt::format(
+      "Held out: each raced candidate's ATE ratio to the default's against its cost ratio on the "
+      "validation sequences (geometric means over them), and the recommended config's on each "
+      "test sequence; the default is at (1, 1), and a config below 1 + margin ({:g}) and left "
+      "of 1 is as accurate, but faster.",
+      1.0 + validation->trade_off->margin));
+  s.figures.push_back(
+      draw_figure(files, "pareto-held-out", "ATE ratio against cost ratio to the default, held out",
+                  [&](const auto& f) {
+                    plot_pareto(stages, ParetoPoint{"default", 1.0, 1.0}, recommended,
+                                "ATE / default's ATE", "cost per frame / default's", f);
+                  }));
+}
+
+}  // namespace
+
+std::optional<Section> accuracy_speed_section(const studyfile::StudyFile& file,
+                                              const method::StudyResults& results,
                                               const FigureFiles& files) {
+  const auto& trains = results.trains;
   std::vector<ParetoStage> stages;
   std::vector<const method::TrainResult*> of;
   ParetoPoint worst{"", 0.0, 0.0};
@@ -198,6 +260,7 @@ std::optional<Section> accuracy_speed_section(const std::vector<method::TrainRes
     s.tables.push_back(
         non_dominated_table(stage, std::nullopt, "training_objective", "cpu_seconds_per_frame"));
   }
+  add_held_out_plane(file, results, files, s);
   return s;
 }
 

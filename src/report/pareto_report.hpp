@@ -64,7 +64,11 @@ Table non_dominated_table(const ParetoStage& stage, const std::optional<ParetoPo
 // front (plot_pareto), the hypervolume of each step's front against its runs (reference: 10 %
 // beyond the worst objective and CPU time of any step's trials, so the steps compare), and each
 // step's non-dominated table. nullopt when no train step has a trial with both values.
-std::optional<Section> accuracy_speed_section(const std::vector<method::TrainResult>& trains,
+// A study whose validate step ran the trade-off race adds the held-out plane: each raced
+// candidate's error ratio against its cost ratio to the default on the validation sequences,
+// and the recommended config's on each test sequence, the default at (1, 1).
+std::optional<Section> accuracy_speed_section(const studyfile::StudyFile& file,
+                                              const method::StudyResults& results,
                                               const FigureFiles& files);
 
 }  // namespace slamtune::report

@@ -285,6 +285,20 @@ void add_held_out_trajectories(const studyfile::StudyFile& file,
 namespace {
 
 std::vector<std::string> validation_paragraphs(const method::ValidationResult& validation) {
+  if (validation.trade_off) {
+    const auto& race = *validation.trade_off;
+    return {fmt::format(
+        "{} look(s) of {} done{}; each candidate still in the race and the default run the same "
+        "seeds on {}. A candidate may trade accuracy for speed: it survives when its ATE is "
+        "shown at most {:g} % above the default's (or below it) and its {} shown lower, each "
+        "with Wilcoxon's signed-rank test across the {} sequences of their per-sequence mean "
+        "log ratios, Holm-adjusted over the candidates, below {:.3g} (alpha over the looks). "
+        "Which survivor is recommended: prefer {}.",
+        race.looks_done, race.looks_planned, validation.done ? "" : " (not finished)",
+        fmt::join(validation.sequences, ", "), 100.0 * race.margin,
+        validation.speed ? studyfile::to_string(*validation.speed) : "cost",
+        validation.sequences.size(), race.threshold, studyfile::to_string(validation.prefer))};
+  }
   const auto& race = validation.race;
   std::vector<std::string> out = {fmt::format(
       "{} look(s) of {} done{}; each candidate still in the race and the default run the same "
@@ -627,7 +641,7 @@ std::filesystem::path write_study_report(const studyfile::StudyFile& file,
   if (!results.trains.empty()) {
     page.sections.push_back(training_section(file, results, figures, options, notes));
   }
-  if (auto front = accuracy_speed_section(results.trains, {figures, true})) {
+  if (auto front = accuracy_speed_section(file, results, {figures, true})) {
     page.sections.push_back(std::move(*front));
   }
   for (const auto& train : results.trains) {

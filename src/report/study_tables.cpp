@@ -206,7 +206,62 @@ Table selection_table(const std::vector<method::SelectedConfig>& selection) {
   return t;
 }
 
+namespace {
+
+// The trade-off race (issue 34): per candidate its accuracy verdict within the margin, its
+// speed state and speed-up, and each sequence's error ratio.
+Table trade_off_table(const method::ValidationResult& validation) {
+  const auto& race = *validation.trade_off;
+  std::vector<std::string> columns = {"from",         "trial",        "state",
+                                      "look",         "runs",         "failures",
+                                      "accuracy",     "error_ratio",  "p_holm_not_worse",
+                                      "speed",        "speedup",      "speedup_low",
+                                      "speedup_high", "p_holm_faster"};
+  for (const auto& sequence : validation.sequences)
+    columns.push_back(fmt::format("{}_error_ratio", sequence));
+  columns.push_back("config");
+  Table t{validation.name,
+          fmt::format("Trade-off race on {} against the default (the sequence is the unit): a "
+                      "survivor is as accurate within {:g} % or better, and faster, each with "
+                      "Holm-adjusted p < {:.3g}",
+                      fmt::join(validation.sequences, ", "), 100.0 * race.margin, race.threshold),
+          columns,
+          {}};
+  for (std::size_t i = 0; i < validation.candidates.size(); ++i) {
+    const auto& c = validation.candidates[i].config;
+    const auto& r = race.candidates[i];
+    // Cell by cell (an initializer list of variants trips GCC 12's -Wmaybe-uninitialized).
+    std::vector<Cell> row;
+    row.push_back(text(c.from));
+    row.emplace_back(c.optimizer_id);
+    row.push_back(text(method::to_string(r.state)));
+    row.push_back(count(r.decided_at_look));
+    row.push_back(count(r.runs));
+    row.push_back(count(r.failures));
+    row.push_back(text(method::to_string(r.accuracy)));
+    row.emplace_back(std::exp(-r.mean_log_ratio));
+    row.emplace_back(r.p_holm_not_worse);
+    row.push_back(text(method::to_string(r.speed)));
+    for (const double method::Speedup::*field :
+         {&method::Speedup::speedup, &method::Speedup::lower, &method::Speedup::upper}) {
+      row.push_back(r.speedup ? Cell{(*r.speedup).*field} : Cell{std::monostate{}});
+    }
+    row.emplace_back(r.p_holm_faster);
+    for (std::size_t s = 0; s < validation.sequences.size(); ++s) {
+      const bool known =
+          s < r.sequence_log_ratios.size() && std::isfinite(r.sequence_log_ratios[s]);
+      row.emplace_back(known ? Cell{std::exp(-r.sequence_log_ratios[s])} : Cell{std::monostate{}});
+    }
+    row.push_back(text(c.key));
+    t.add_row(std::move(row));
+  }
+  return t;
+}
+
+}  // namespace
+
 Table validation_table(const method::ValidationResult& validation) {
+  if (validation.trade_off) return trade_off_table(validation);
   std::vector<std::string> columns = {"from",
                                       "trial",
                                       "state",

@@ -62,6 +62,13 @@ bool StudyObjectives::has(ObjectiveMetric metric) const {
   return false;
 }
 
+std::optional<ObjectiveMetric> StudyObjectives::speed_objective() const {
+  for (const auto& o : objectives) {
+    if (is_speed_metric(o.metric) && o.lower_is_better) return o.metric;
+  }
+  return std::nullopt;
+}
+
 StudyObjectives read_study_objectives(const YAML::Node& node, const std::string& source) {
   if (!node.IsSequence() || node.size() == 0) {
     fail(source, node,

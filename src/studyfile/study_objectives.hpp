@@ -46,6 +46,10 @@ struct StudyObjectives {
   std::vector<ObjectiveSpec> objectives;   // in the file's order, each metric once
   std::vector<ObjectiveSpec> constraints;  // the entries with at_most
   bool has(ObjectiveMetric metric) const;
+  // The speed objective accuracy may be traded for (the first CPU or wall seconds per frame
+  // among the objectives; a constraint does not count): what makes the validate step a
+  // trade-off race. nullopt when the study has none.
+  std::optional<ObjectiveMetric> speed_objective() const;
 };
 
 // The `objectives:` list; throws InputError (source:line) for the bad input above, or for an

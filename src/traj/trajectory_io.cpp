@@ -260,7 +260,9 @@ std::string_view format_name(TrajectoryFormat format) {
 Eigen::Quaterniond unit_quaternion(double w, double x, double y, double z,
                                    const BlockLineReader& reader) {
   Eigen::Quaterniond q(w, x, y, z);
-  const double norm = q.norm();
+  // stableNorm: a component near the largest double (1e308) squares to infinity in norm(), and
+  // the quaternion divided by it would be zero (fuzz_trajectory's round trip found one).
+  const double norm = q.coeffs().stableNorm();
   if (!(norm > 1e-12)) {
     throw InputError(reader.file_name(), reader.line_number(),
                      "the quaternion is zero; write a unit quaternion (for no rotation: qx qy qz "

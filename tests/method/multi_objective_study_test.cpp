@@ -11,41 +11,14 @@
 #include "core/input_error.hpp"
 #include "method/pipeline.hpp"
 #include "method/study_results.hpp"
+#include "trade_off_target.hpp"
 
 namespace slamtune::method {
 namespace {
 
 using ::testing::HasSubstr;
 
-// ATE grows as `a` leaves 0.7, CPU time falls as `a` grows: a real trade-off.
-class TradeOffTarget : public exec::RunExecutor {
- public:
-  explicit TradeOffTarget(storage::Storage& storage) : storage_(storage) {}
-  bool execute(storage::StudyId study, const std::string& step) override {
-    const auto worker = storage_.register_worker(study);
-    while (const auto run = storage_.claim_run(study, worker.id, step)) {
-      const auto trial = storage_.trial(run->trial);
-      const auto it = trial.config.find("a");
-      const double a = it == trial.config.end() ? 1.0 : to_double(it->second);
-      storage::RunResultRecord result;
-      result.outcome = target::Outcome::ok;
-      const double noise = 1.0 + 0.01 * static_cast<double>(run->spec.seed % 7);
-      result.metrics = {{"ate_rmse", (0.5 + (a - 0.7) * (a - 0.7)) * noise},
-                        {kTrajectoryDigestMetric, std::to_string(run->spec.seed)}};
-      result.cpu_seconds =
-          2.0 / a * static_cast<double>(run->spec.end_frame - run->spec.first_frame) / 100.0;
-      result.wall_seconds = result.cpu_seconds;
-      storage_.finish_run(run->id, worker.id, result);
-      ++runs;
-    }
-    storage_.unregister_worker(worker.id);
-    return true;
-  }
-  std::size_t runs = 0;
-
- private:
-  storage::Storage& storage_;
-};
+using testing::TradeOffTarget;
 
 std::string study_text(const std::string& runs, const std::string& extra = "") {
   return fmt::format(R"(study: mo

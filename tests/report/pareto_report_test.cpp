@@ -7,6 +7,8 @@
 
 #include <filesystem>
 
+#include "report_test_files.hpp"
+
 namespace slamtune::report {
 namespace {
 
@@ -16,21 +18,7 @@ std::filesystem::path scratch(const std::string& name) {
   return dir / name;
 }
 
-// Pixels that are not white.
-int inked(const std::filesystem::path& png) {
-  cairo_surface_t* surface = cairo_image_surface_create_from_png(png.c_str());
-  EXPECT_EQ(cairo_surface_status(surface), CAIRO_STATUS_SUCCESS);
-  const unsigned char* data = cairo_image_surface_get_data(surface);
-  const int stride = cairo_image_surface_get_stride(surface);
-  int count = 0;
-  for (int y = 0; y < cairo_image_surface_get_height(surface); ++y) {
-    const auto* row = reinterpret_cast<const std::uint32_t*>(data + y * stride);
-    for (int x = 0; x < cairo_image_surface_get_width(surface); ++x)
-      count += (row[x] & 0xffffffu) != 0xffffffu;
-  }
-  cairo_surface_destroy(surface);
-  return count;
-}
+using testing::inked;
 
 const ParetoStage kTraining = {"training",
                                {{"a=1", 1.0, 0.04},
@@ -110,7 +98,10 @@ TEST(ParetoReport, AccuracySpeedSectionOfTheTrainSteps) {
   ASSERT_EQ(stage.points.size(), 2u);  // the failed, the confirming and the unknown one are out
   const auto dir = scratch("").parent_path() / "accuracy-speed";
   std::filesystem::create_directories(dir);
-  const auto section = accuracy_speed_section({train}, FigureFiles{dir, true});
+  studyfile::StudyFile file;
+  method::StudyResults results;
+  results.trains = {train};
+  const auto section = accuracy_speed_section(file, results, FigureFiles{dir, true});
   ASSERT_TRUE(section);
   EXPECT_EQ(section->heading, "Accuracy and speed");
   EXPECT_EQ(section->figures.size(), 2u);  // the front and the hypervolume
@@ -119,7 +110,8 @@ TEST(ParetoReport, AccuracySpeedSectionOfTheTrainSteps) {
   EXPECT_GT(inked(dir / "hypervolume.png"), 1000);
   method::TrainResult unknown = train;
   for (auto& t : unknown.trials) t.cpu_seconds_per_frame.reset();
-  EXPECT_FALSE(accuracy_speed_section({unknown}, FigureFiles{dir, false}));
+  results.trains = {unknown};
+  EXPECT_FALSE(accuracy_speed_section(file, results, FigureFiles{dir, false}));
 }
 
 // A target whose runs report no CPU time (a stand-in, a system that does not say): every cost

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -220,6 +221,18 @@ TEST(TrajectoryIoBadInput, ZeroQuaternion) {
   const auto dir = scratch_dir();
   const auto file = write_file(dir / "a.tum", "1 0 0 0 0 0 0 1\n2 1 1 1 0 0 0 0\n");
   EXPECT_THAT(read_error(file), HasSubstr("a.tum:2: the quaternion is zero"));
+}
+
+// A component near the largest double: its square overflows, so the norm must be computed
+// without squaring it (fuzz_trajectory found the quaternion divided to zero, and the trajectory
+// written could not be read back).
+TEST(TrajectoryIo, AQuaternionWithAHugeComponentIsNormalisedToUnitLength) {
+  const auto dir = scratch_dir();
+  const auto file = write_file(dir / "h.tum", "1 0 0 0 0.5 0 0 -1.5e308\n");
+  const Trajectory t = read_trajectory(file);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_NEAR(t.orientations[0].norm(), 1.0, 1e-12);
+  EXPECT_NEAR(std::abs(t.orientations[0].w()), 1.0, 1e-12);
 }
 
 TEST(TrajectoryIoBadInput, SingularKittiRotation) {
