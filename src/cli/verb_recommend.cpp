@@ -40,17 +40,17 @@ const slamtune::cli::VerbRegistrar reg{
                       "file (ORB-SLAM2: its template patched; stvo: a parameter file)");
       sub->callback([args, &exit_code] {
         namespace method = slamtune::method;
-        const auto file = studyfile::load_study_file(args->file);
-        const auto results = method::load_study_results(file, args->storage);
         std::optional<studyfile::Prefer> prefer;
         if (!args->prefer.empty()) {
           prefer = studyfile::prefer_from_string(args->prefer);
           if (!prefer) {
             throw slamtune::InputError(
-                fmt::format("--prefer '{}' is not a preference: use accuracy, speed or balanced",
+                fmt::format("--prefer: '{}' is not a preference: use accuracy, speed or balanced",
                             args->prefer));
           }
         }
+        const auto file = studyfile::load_study_file(args->file);
+        const auto results = method::load_study_results(file, args->storage);
         const auto rec = method::recommend(file, results, 0.05, prefer);
         if (args->json) {
           std::cout << method::recommendation_json(rec).dump(2) << "\n";

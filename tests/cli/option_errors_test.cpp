@@ -30,6 +30,14 @@ TEST_F(OptionErrors, ParserErrorsFollowTheHouseFormat) {
       << params.text;
 }
 
+TEST_F(OptionErrors, AnUnknownPreferenceIsRefusedBeforeTheStudyIsRead) {
+  const auto prefer = slamtune("recommend /missing/study.yaml --prefer fast");
+  EXPECT_EQ(prefer.exit_code, 2) << prefer.text;
+  EXPECT_TRUE(prefer.has(
+      "slamtune: error: --prefer: 'fast' is not a preference: use accuracy, speed or balanced"))
+      << prefer.text;
+}
+
 TEST_F(OptionErrors, NegativeSeedsAreRefused) {
   const auto synth = slamtune("synth --out s --frames 4 --seed -1");
   EXPECT_EQ(synth.exit_code, 2) << synth.text;
