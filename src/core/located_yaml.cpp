@@ -115,6 +115,13 @@ class Locator {
       const std::string key = entry.first.Scalar();
       require_utf8(key, position_of(entry.first), source_);
       const std::string child = child_pointer(pointer, escape(key));
+      // YAML keys are unique, and yaml-cpp would answer the first while the schema saw the
+      // last: a key given twice is refused, naming both places.
+      if (map.contains(key)) {
+        throw InputError(source_, position_of(entry.first).line, position_of(entry.first).column,
+                         fmt::format("'{}' is given twice (first on line {}): keep one", key,
+                                     out_.keys[child].line));
+      }
       out_.keys[child] = position_of(entry.first);
       map[key] = convert(entry.second, child, depth + 1);
       // A null value has no mark of its own in yaml-cpp: it is where its key is.

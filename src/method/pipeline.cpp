@@ -548,8 +548,16 @@ std::vector<SelectedConfig> Pipeline::current_selection() const {
 void Pipeline::run_select(const studyfile::SelectStep& step) {
   const auto selection = current_selection();
   nlohmann::json list = nlohmann::json::array();
-  const bool fell_back = !selection.empty() && !selection.front().passed;
-  if (fell_back || selection.empty()) {
+  // A study of several objectives selects its front without eq. 4.1 (study_results.hpp).
+  const bool front = file_.objectives.has_value();
+  const bool fell_back = !front && !selection.empty() && !selection.front().passed;
+  if (front) {
+    say(
+        fmt::format("[select] the trained front: {} configs no other beats in every objective "
+                    "(eq. 4.1 is not asked of a trade-off)\n",
+                    selection.size()));
+  }
+  if (!front && (fell_back || selection.empty())) {
     // Why nothing passed, when the reference itself is the reason: an l_d below zero can never
     // be met, and one from a handful of runs is mostly noise.
     const auto baseline = collect_baseline(file_, storage_, study_);
@@ -588,9 +596,9 @@ void Pipeline::run_select(const studyfile::SelectStep& step) {
                     {"trial", s.optimizer_id},
                     {"passed_eq_4_1", s.passed}});
     say(fmt::format("[select] {}#{}  objective {:.5f}  {}{}\n", s.from, s.optimizer_id, s.objective,
-                    s.key, s.passed ? "" : "  (did not pass eq. 4.1)"));
+                    s.key, s.passed || front ? "" : "  (did not pass eq. 4.1)"));
   }
-  if (selection.empty()) {
+  if (selection.empty() && !front) {
     say(fmt::format(
         "[select] no trained config passed eq. 4.1 (training ATE <= l_d, no failure): nothing "
         "to test; a longer training budget may find one, or `fallback: best` tests the best {} "
@@ -683,7 +691,9 @@ void Pipeline::run_validate(const studyfile::ValidateStep& step) {
     queue(*result.default_trial, needed.at(0));
     std::size_t racing = 0;
     for (std::size_t i = 0; i < result.candidates.size(); ++i) {
-      if (!progress.in_race[i]) continue;
+      // No repeats asked: the race needs nothing more of it (a trade-off survivor whose two
+      // claims are shown waits for the others).
+      if (!progress.in_race[i] || needed.at(i + 1).empty()) continue;
       queue(result.candidates[i].trial, needed.at(i + 1));
       ++racing;
     }

@@ -32,6 +32,19 @@ std::optional<std::size_t> pick_trade_off(const TradeOffOutcome& race, Prefer pr
   return best;
 }
 
+AccuracyVerdict held_out_accuracy(const std::vector<double>& log_ratios, double margin,
+                                  double alpha) {
+  // A two-sided 1 - 2 alpha interval: each of its bounds is a one-sided bound at alpha.
+  const auto r = paired_reduction(log_ratios, 1.0 - 2.0 * alpha);
+  if (!r) return AccuracyVerdict::inconclusive;
+  // In reductions (100 (1 - exp(-d))): the margin's bound d = -log(1 + margin) is -100 margin.
+  const double margin_percent = -100.0 * margin;
+  if (r->lower_percent > 0.0) return AccuracyVerdict::better;
+  if (r->lower_percent > margin_percent) return AccuracyVerdict::not_worse;
+  if (r->upper_percent < margin_percent) return AccuracyVerdict::worse;
+  return AccuracyVerdict::inconclusive;
+}
+
 TradeOffTestSequence trade_off_test_sequence(const std::string& sequence,
                                              const FinishedRuns& default_runs,
                                              const FinishedRuns& config_runs, double margin,
@@ -95,7 +108,7 @@ TradeOffTestSequence trade_off_test_sequence(const std::string& sequence,
                 : mean_log_ratio > -std::log1p(margin) ? AccuracyVerdict::not_worse
                                                        : AccuracyVerdict::worse;
   } else {
-    t.verdict = accuracy_within_margin(log_ratios, margin, alpha).verdict;
+    t.verdict = held_out_accuracy(log_ratios, margin, alpha);
   }
   if (costs_known && !cost_ratios.empty()) {
     if (cost_ratios.size() == 1) {

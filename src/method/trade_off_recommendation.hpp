@@ -9,8 +9,9 @@
 // Ties: the earlier candidate.
 //
 // On a test sequence the seeds are the evidence, paired run by run with the default's (same
-// sequence, same seed), as the single-objective recommendation has it: the accuracy verdict is
-// the margin test of the paired log ratios at alpha (better, not_worse, inconclusive, worse);
+// sequence, same seed), as the single-objective recommendation has it, and tested as it tests
+// them, with Student-t: the accuracy verdict is held_out_accuracy of the paired log ratios at
+// alpha (better, not_worse, inconclusive, worse);
 // when both sides gave one run copied (a deterministic target) the exact ratio decides (better
 // above 1, not_worse within the margin, worse beyond). The speed-up is the geometric mean of the
 // paired CPU-second ratios with a Student-t 95 % interval. Over all test sequences the speed-up
@@ -33,6 +34,14 @@ namespace slamtune::method {
 // What `prefer` ranks a survivor by: its mean log ratio of the default's ATE to its own
 // (accuracy), the log of its speed-up (speed), or their sum (balanced); -inf without a speed-up.
 double trade_off_score(const TradeOffCandidate& candidate, Prefer prefer);
+
+// The verdict on one test sequence from its paired log ratios d = log(ATE_default / ATE_config)
+// over the seeds: the one-sided Student-t bounds at alpha of the mean d (a 1 - 2 alpha interval)
+// say better when the lower bound is above 0, not_worse when it is above -log(1 + margin) (the
+// upper bound of log(ATE_config / ATE_default) below log(1 + margin)), worse when the upper bound
+// is below -log(1 + margin), inconclusive otherwise (and with fewer than 2 finite ratios).
+AccuracyVerdict held_out_accuracy(const std::vector<double>& log_ratios, double margin,
+                                  double alpha = 0.05);
 
 // The survivor to recommend under `prefer`; nullopt when none survived.
 std::optional<std::size_t> pick_trade_off(const TradeOffOutcome& race, Prefer prefer);

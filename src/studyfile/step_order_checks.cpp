@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
-
 #include <algorithm>
 #include <limits>
 #include <set>
@@ -120,17 +118,6 @@ class StepOrder {
     if (!has_select_) fail("test needs an earlier select step");
     require_held_out(test.sequences, "test", tuned_, "tunes the parameters");
     require_held_out(test.sequences, "test", validated_, "validates the candidates");
-    // A trade-off's held-out verdict per test sequence is Wilcoxon's signed-rank test over the
-    // sequence's paired seeds (method/trade_off_recommendation.hpp): n seeds give at best
-    // p = 2^-n, so fewer than 5 could never show a config not worse at alpha 0.05.
-    const bool trades = study_.objectives && study_.objectives->speed_objective();
-    if (trades && !validated_.empty() && test.repeats >= 2 && test.repeats < 5) {
-      fail(fmt::format(
-          "in a study that trades accuracy for speed, test '{}' needs repeats: 5 or more (the "
-          "verdict on each test sequence is Wilcoxon's signed-rank test over its paired seeds, "
-          "and {} seeds give a smallest p of 2^-{} = {:.3g}, not below 0.05)",
-          test.name, test.repeats, test.repeats, std::ldexp(1.0, -static_cast<int>(test.repeats))));
-    }
     for (const auto& seq : test.sequences) {
       if (!baselined_.contains(seq)) {
         fail(

@@ -134,6 +134,19 @@ TEST(LocatedYaml, TypesPlainScalarsAndKeepsQuotedOnesText) {
   EXPECT_EQ(doc.value_at("/e").line, 5u);  // a null value is where its key is
 }
 
+// The study-file fuzzer's finding: two `steps:` keys, the schema checking the last and the
+// parser reading the first.
+TEST(LocatedYaml, RefusesAKeyGivenTwiceNamingBothLines) {
+  try {
+    locate_yaml(YAML::Load("study: s\nsteps: [a]\nseed: 1\nsteps: [b]\n"), "d.yaml");
+    FAIL() << "a duplicated key accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "d.yaml:4:1: 'steps' is given twice (first on line 2): keep one");
+  }
+  EXPECT_THROW(locate_yaml(YAML::Load("a: {b: 1, b: 2}\n"), "d.yaml"), InputError);
+  EXPECT_NO_THROW(locate_yaml(YAML::Load("a: {b: 1}\nc: {b: 2}\n"), "d.yaml"));
+}
+
 TEST(LocatedYaml, RefusesAMappingAsAKey) {
   EXPECT_THROW(locate_yaml(YAML::Load("{a: 1, {b: 2}: 3}"), "x"), InputError);
 }

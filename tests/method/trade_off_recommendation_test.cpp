@@ -67,11 +67,17 @@ TEST(TradeOffRecommendation, VerdictOfATestSequence) {
             AccuracyVerdict::better);
   EXPECT_EQ(trade_off_test_sequence("t", def, runs_on("t", 8, 1.3, 1.0, kNoise), 0.1).verdict,
             AccuracyVerdict::worse);
-  // Two seeds cannot show anything.
-  EXPECT_EQ(trade_off_test_sequence("t", runs_on("t", 2, 1.0, 1.0, kNoise),
-                                    runs_on("t", 2, 1.03, 2.0, kNoise), 0.1)
-                .verdict,
-            AccuracyVerdict::inconclusive);
+  // The held-out test is Student-t's, as the single-objective one: by hand, d = {0.02, -0.01,
+  // 0.03, 0} has mean 0.01 and standard error 0.0091287, so with t(0.95, 3) = 2.353363 the
+  // one-sided lower bound is -0.011483, a reduction of -1.155 %: within a 10 % margin, not
+  // better; within 1 % neither shown (upper bound +3.1 %): inconclusive.
+  EXPECT_EQ(held_out_accuracy({0.02, -0.01, 0.03, 0.0}, 0.1), AccuracyVerdict::not_worse);
+  EXPECT_EQ(held_out_accuracy({0.02, -0.01, 0.03, 0.0}, 0.01), AccuracyVerdict::inconclusive);
+  // Two noisy seeds show nothing (t(0.95, 1) = 6.31); one shows nothing at all.
+  EXPECT_EQ(held_out_accuracy({0.05, -0.08}, 0.1), AccuracyVerdict::inconclusive);
+  EXPECT_EQ(held_out_accuracy({0.05}, 0.1), AccuracyVerdict::inconclusive);
+  // 20 % worse on every seed, give or take 1 %: worse beyond the margin.
+  EXPECT_EQ(held_out_accuracy({-0.18, -0.19, -0.17, -0.185}, 0.1), AccuracyVerdict::worse);
   // A failed run: worse, whatever the rest.
   auto failing = runs_on("t", 8, 0.8, 2.0, kNoise);
   failing[{"t", 3}].ate.reset();

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <cstdint>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -22,12 +23,12 @@ inline const std::vector<std::string> kValidation = {"val-a", "val-b", "val-c", 
 inline const std::vector<std::string> kTest = {"test-a", "test-b", "test-c"};
 
 inline std::string study_text(const std::string& validate_extra,
-                              const std::string& a_default = "1.0") {
+                              const std::string& a_default = "1.0", std::uint64_t seed = 5) {
   std::string sequences = "  train: /data/train\n";
   for (const auto& s : kValidation) sequences += fmt::format("  {}: /data/{}\n", s, s);
   for (const auto& s : kTest) sequences += fmt::format("  {}: /data/{}\n", s, s);
   return fmt::format(R"(study: fast
-seed: 5
+seed: {}
 target: {{kind: stvo}}
 sequences:
 {}space:
@@ -43,7 +44,7 @@ steps:
   - validate: {{sequences: [{}], candidates: 5, repeats: {{min: 2, max: 4, step: 2}}{}}}
   - test: {{name: held-out, sequences: [test-a, test-b, test-c], repeats: 8}}
 )",
-                     sequences, a_default, fmt::join(kValidation, ", "), validate_extra);
+                     seed, sequences, a_default, fmt::join(kValidation, ", "), validate_extra);
 }
 
 inline exec::StudyInputs inputs() {
@@ -66,19 +67,27 @@ struct RanStudy {
   std::string log;
 };
 
-inline RanStudy run_trade_off_study(const std::string& text, double default_a = 1.0) {
+// The whole study on the target `make(storage)` returns, in a storage of its own in memory.
+template <class MakeTarget>
+RanStudy run_study_on(const std::string& text, MakeTarget make) {
   RanStudy out{studyfile::parse_study_file(text, "/tmp/fast.yaml"),
                storage::open_storage("sqlite::memory:"),
                {},
                {}};
-  // ATE = 0.5 + 0.2 (a - 0.7)^2: the default a = 1 has 0.518; within a 10 % margin (0.570)
-  // lie a <= 1.29, and every a > 1 is faster (CPU time 2 / a).
-  TradeOffTarget target(*out.storage, 0.2, default_a);
+  auto target = make(*out.storage);
   std::ostringstream log;
-  Pipeline(out.file, inputs(), *out.storage, target, log, false).run();
+  Pipeline(out.file, inputs(), *out.storage, *target, log, false).run();
   out.log = log.str();
   out.results = collect_results(out.file, *out.storage);
   return out;
+}
+
+inline RanStudy run_trade_off_study(const std::string& text, double default_a = 1.0) {
+  // ATE = 0.5 + 0.2 (a - 0.7)^2: the default a = 1 has 0.518; within a 10 % margin (0.570)
+  // lie a <= 1.29, and every a > 1 is faster (CPU time 2 / a).
+  return run_study_on(text, [&](storage::Storage& storage) {
+    return std::make_unique<TradeOffTarget>(storage, 0.2, default_a);
+  });
 }
 
 }  // namespace slamtune::method::testing

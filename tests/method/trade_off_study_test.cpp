@@ -108,19 +108,6 @@ TEST(TradeOffStudy, KeepsTheDefaultWhenNothingFasterIsAccurateEnough) {
   EXPECT_THAT(rec.reason, HasSubstr("keep the default"));
 }
 
-TEST(TradeOffStudy, ATestStepTooShortToShowAVerdictIsRefused) {
-  auto text = study_text(", margin: 10%");
-  const std::string eight = "sequences: [test-a, test-b, test-c], repeats: 8}";
-  text.replace(text.rfind(eight), eight.size(), "sequences: [test-a, test-b, test-c], repeats: 4}");
-  try {
-    studyfile::parse_study_file(text, "/tmp/fast.yaml");
-    FAIL() << "a test of 4 seeds accepted";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("test 'held-out' needs repeats: 5 or more"));
-    EXPECT_THAT(e.what(), HasSubstr("4 seeds give a smallest p of 2^-4 = 0.0625"));
-  }
-}
-
 TEST(TradeOffStudy, PreferOnAStudyThatTradesNothingIsRefused) {
   // Without a speed objective the race is on accuracy alone, so --prefer has nothing to choose.
   auto text = study_text("");
