@@ -14,8 +14,8 @@
 #   validate    5 of the front, spread along it, raced against the default on eight sequences:
 #               each survivor shown within the margin (or better) and faster, each claim with
 #               Holm-adjusted p < 0.05 / 2 looks, the sequence as the unit of evidence
-#   test        the survivors on four test sequences, 8 runs each (5 at least: each test
-#               sequence's verdict is a signed-rank test over its seeds), paired with the default's
+#   test        the survivors on four test sequences, 8 runs each, paired with the default's
+#               runs of the same seeds (each test sequence's verdict: a Student-t bound)
 #   recommend   the survivor `prefer: speed` ranks first (`slamtune recommend --prefer
 #               accuracy|balanced` asks for another), with its speed-up and 95 % interval
 study: fast-and-accurate
