@@ -28,9 +28,23 @@ const slamtune::cli::VerbRegistrar reg{
           "Run one config of a SLAM target N times on a sequence; print ATE mean, std and 95% CI "
           "over the successful runs and the count of each outcome (failures are never scored)");
       sub->add_option("--target", job.target_file, "target description (YAML)")->required();
-      sub->add_option("--sequence", job.sequence, "sequence folder (KITTI odometry or raw layout)")
+      sub->add_option("--sequence", job.sequence,
+                      "sequence folder (KITTI odometry or raw layout, or ASL: a folder with mav0/)")
           ->required();
       sub->add_option("--frames", job.frames, "frame range A:B (half-open, e.g. 0:120)");
+      sub->add_option("--rectify-alpha", job.sequence_options.rectify_alpha,
+                      "ASL sequences: how much of the distorted images rectification keeps, 0 "
+                      "(only pixels both cameras see) to 1 (every pixel)")
+          ->check(CLI::Range(0.0, 1.0))
+          ->capture_default_str();
+      sub->add_option("--gt-offset", job.ground_truth_association.offset,
+                      "ASL sequences: seconds added to the frames' stamps before they are "
+                      "associated with the ground truth's")
+          ->capture_default_str();
+      sub->add_option("--gt-max-diff", job.ground_truth_association.max_diff,
+                      "ASL sequences: largest stamp difference of a frame and its ground-truth "
+                      "pose, seconds (default: evo's 0.01)")
+          ->check(CLI::PositiveNumber);
       sub->add_option("--set", job.assignments, "parameter value name=value (repeatable)");
       sub->add_option("--repeats", job.repeats, "runs of the config, each with its own seed")
           ->default_val(1);

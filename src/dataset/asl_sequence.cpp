@@ -42,6 +42,7 @@ StereoSequence open_asl_sequence(const fs::path& folder, const FrameRangeSpec& r
   StereoSequence seq;
   seq.path = folder;
   seq.layout = SequenceLayout::asl;
+  seq.options = options;
   seq.calibration = rectifier->calibration();
   seq.calibration_file = left_sensor.file;
   seq.total_frames = pairing.pairs.size();

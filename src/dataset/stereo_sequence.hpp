@@ -46,6 +46,9 @@ struct StereoSequence {
   // poses.txt beside the images, or ../poses/NN.txt (KITTI odometry's dataset/poses/NN.txt).
   std::optional<std::filesystem::path> ground_truth;
   std::filesystem::path calibration_file;
+  // How it was opened: a program that opens it again (stvo run by a target, ORB-SLAM2's
+  // settings) must use the same options, or its rectification is another one.
+  SequenceOptions options;
 
   // ASL only. Per used frame, the stamp in nanoseconds as data.csv has it (times holds the same
   // in seconds, which a double cannot hold to the nanosecond).

@@ -93,10 +93,20 @@ RunJobResult run_job(const RunJobOptions& options) {
     config[name] = value;
   }
   const dataset::StereoSequence opened = dataset::open_stereo_sequence(
-      options.sequence, dataset::parse_frame_range(options.frames, "--frames"));
+      options.sequence, dataset::parse_frame_range(options.frames, "--frames"),
+      options.sequence_options);
+  if (opened.layout != dataset::SequenceLayout::asl &&
+      options.sequence_options.rectify_alpha != 0.0)
+    throw InputError("--rectify-alpha", 0,
+                     "applies to ASL (EuRoC/TUM-VI) sequences only, and " + opened.path.string() +
+                         " is a " + dataset::to_string(opened.layout) + " sequence");
+  if (options.sequence_options.rectify_alpha != 0.0 && !target::passes_rectify_alpha(spec))
+    throw InputError("--rectify-alpha", 0,
+                     "cannot reach the target: its command passes no {rectify_alpha}");
 
   RunJobResult result;
   result.sequence = target::sequence_ref(opened);
+  result.sequence.ground_truth_association = options.ground_truth_association;
   result.target_kind = std::string(target::to_string(spec.kind));
   target::ScoreOptions score;
   score.alignment = traj::parse_alignment(options.alignment, "--align");
@@ -143,12 +153,14 @@ RunJobResult run_job(const RunJobOptions& options) {
         if (run.spec.sequence_path != std::filesystem::absolute(opened.path).string() ||
             run.spec.first_frame != static_cast<std::int64_t>(sequence.first_frame) ||
             run.spec.end_frame != static_cast<std::int64_t>(sequence.end_frame)) {
-          // A run of another sequence queued in the same study: open its own.
+          // A run of another sequence queued in the same study: open its own, as this job's.
           const auto other = dataset::open_stereo_sequence(
               run.spec.sequence_path,
               dataset::FrameRangeSpec{static_cast<std::size_t>(run.spec.first_frame),
-                                      static_cast<std::size_t>(run.spec.end_frame)});
+                                      static_cast<std::size_t>(run.spec.end_frame)},
+              options.sequence_options);
           context.sequence = target::sequence_ref(other, run.spec.sequence);
+          context.sequence.ground_truth_association = options.ground_truth_association;
         }
         return context;
       });

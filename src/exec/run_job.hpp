@@ -12,15 +12,21 @@
 #include "core/statistics.hpp"
 
 #include "core/parameter_listing.hpp"
+#include "dataset/stereo_sequence.hpp"
 #include "exec/executor.hpp"
 #include "exec/run_statistics.hpp"
+#include "traj/association.hpp"
 
 namespace slamtune::exec {
 
 struct RunJobOptions {
   std::filesystem::path target_file;
   std::filesystem::path sequence;
-  std::string frames;                    // "A:B" (half-open), "" = all
+  std::string frames;  // "A:B" (half-open), "" = all
+  // ASL sequences: the rectification's alpha, and how the stamped ground truth is associated
+  // with the frames (a study file's rectify_alpha and ground_truth: {offset, max_diff}).
+  dataset::SequenceOptions sequence_options;
+  traj::AssociationOptions ground_truth_association;
   std::vector<std::string> assignments;  // "key=value", typed by the target's listing
   std::int64_t repeats = 1;
   // The ATE interval: log-t by default (positive, fits few skewed runs); t is the thesis's.

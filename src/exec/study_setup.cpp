@@ -11,6 +11,7 @@
 #include "core/random.hpp"
 #include "dataset/frame_range.hpp"
 #include "dataset/stereo_sequence.hpp"
+#include "studyfile/study_sequence.hpp"
 #include "target/process.hpp"
 #include "target/settings_writer.hpp"
 #include "target/startable_program.hpp"
@@ -157,20 +158,23 @@ PreparedStudy prepare_study(const studyfile::StudyFile& file, const PathMap& pat
     if (std::find(used.begin(), used.end(), entry.name) == used.end()) continue;
     const auto range =
         dataset::parse_frame_range(entry.frames, "sequences." + entry.name + ".frames");
-    dataset::StereoSequence sequence;
-    try {
-      sequence = dataset::open_stereo_sequence(paths.apply(entry.path), range);
-    } catch (const InputError& e) {
-      throw InputError(file.path.string(), entry.line,
-                       fmt::format("sequence '{}': {}", entry.name, e.what()));
-    }
-    if (!sequence.ground_truth) {
+    // The entry's options (rectify_alpha, ground_truth) travel in the ref to every run, here
+    // and on a worker, which prepares the study from the same file.
+    auto ref =
+        studyfile::open_study_sequence(entry, paths.apply(entry.path), range, file.path.string());
+    if (!ref.ground_truth) {
       throw InputError(file.path.string(), entry.line,
                        fmt::format("sequence '{}' ({}) has no ground truth (poses.txt beside the "
                                    "images or ../poses/NN.txt): ATE cannot be scored",
                                    entry.name, entry.path.string()));
     }
-    auto ref = target::sequence_ref(sequence, entry.name);
+    if (entry.rectify_alpha_line != 0 && !target::passes_rectify_alpha(spec)) {
+      throw InputError(file.path.string(), entry.rectify_alpha_line,
+                       fmt::format("sequence '{}': rectify_alpha cannot reach the target: its "
+                                   "command passes no {{rectify_alpha}} (add it, as stvo's "
+                                   "--rectify-alpha {{rectify_alpha}}, or remove the key)",
+                                   entry.name));
+    }
     prepared.setup.sequences[entry.name] = {entry.name, paths.apply(entry.path), ref.first_frame,
                                             ref.end_frame, ref.total_frames};
     prepared.sequences.emplace(entry.name, std::move(ref));

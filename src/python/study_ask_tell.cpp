@@ -11,6 +11,7 @@
 #include "exec/executor.hpp"
 #include "python/json_to_python.hpp"
 #include "python/trajectory_arrays.hpp"
+#include "studyfile/study_sequence.hpp"
 #include "target/pose_frames.hpp"
 #include "traj/alignment.hpp"
 
@@ -31,6 +32,10 @@ AskTellWorker::AskTellWorker(const std::string& storage_url, const std::string& 
   const auto info = storage_->find_study(study_name);
   if (!info) throw InputError(storage_url, 0, fmt::format("holds no study '{}'", study_name));
   study_ = *info;
+  if (const auto file = study_.attributes.find("study_file");
+      file != study_.attributes.end() && file->is_string() &&
+      std::filesystem::exists(file->get<std::string>()))
+    file_ = studyfile::load_study_file(file->get<std::string>());
   worker_ = storage_->register_worker(study_.id).id;
   heartbeat_ = std::thread([this] {
     std::unique_lock lock(mutex_);
@@ -94,6 +99,18 @@ py::object AskTellWorker::claim() {
   return d;
 }
 
+target::SequenceRef AskTellWorker::sequence_of(const storage::RunRecord& record) const {
+  const dataset::FrameRangeSpec range{static_cast<std::size_t>(record.spec.first_frame),
+                                      static_cast<std::size_t>(record.spec.end_frame)};
+  if (file_) {
+    if (const auto* entry = file_->find_sequence(record.spec.sequence))
+      return studyfile::open_study_sequence(*entry, record.spec.sequence_path, range,
+                                            file_->path.string());
+  }
+  return target::sequence_ref(dataset::open_stereo_sequence(record.spec.sequence_path, range),
+                              record.spec.sequence);
+}
+
 double AskTellWorker::seconds_since_claim(storage::RunId run) {
   const auto found = claimed_at_.find(run);
   if (found == claimed_at_.end()) return 0.0;
@@ -117,12 +134,7 @@ py::object AskTellWorker::tell_trajectory(storage::RunId run, py::handle stamps,
   {
     py::gil_scoped_release release;
     const storage::RunRecord record = storage_->run(run);
-    // The run's sequence and frame range, as a worker running a target opens it.
-    const dataset::StereoSequence opened = dataset::open_stereo_sequence(
-        record.spec.sequence_path,
-        dataset::FrameRangeSpec{static_cast<std::size_t>(record.spec.first_frame),
-                                static_cast<std::size_t>(record.spec.end_frame)});
-    const target::SequenceRef sequence = target::sequence_ref(opened, record.spec.sequence);
+    const target::SequenceRef sequence = sequence_of(record);
     target::RunResult result;
     result.outcome = target::Outcome::ok;
     result.frames_expected = sequence.frame_count();

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "storage/storage.hpp"
+#include "studyfile/study_file.hpp"
 #include "target/run_scoring.hpp"
 
 namespace slamtune::python {
@@ -48,10 +49,14 @@ class AskTellWorker {
 
  private:
   void finish(storage::RunId run, storage::RunResultRecord record);
+  // The run's sequence and frame range, opened as the study's setup opens it for a worker.
+  target::SequenceRef sequence_of(const storage::RunRecord& record) const;
   double seconds_since_claim(storage::RunId run);
 
   std::unique_ptr<storage::Storage> storage_;
   storage::StudyInfo study_;
+  // The study file the driver recorded (its sequences' rectify_alpha and ground_truth), if any.
+  std::optional<studyfile::StudyFile> file_;
   storage::WorkerId worker_ = 0;
   target::ScoreOptions score_;
   target::GroundTruthCache truths_;

@@ -17,6 +17,7 @@
 #include "report/plots.hpp"
 #include "report/study_sections.hpp"
 #include "report/study_tables.hpp"
+#include "studyfile/study_sequence.hpp"
 #include "target/pose_frames.hpp"
 #include "traj/ape.hpp"
 #include "traj/trajectory_io.hpp"
@@ -78,7 +79,8 @@ std::variant<Figure, std::string> top_view_figure(const studyfile::StudyFile& fi
   if (!entry) return fmt::format("the study file names no sequence '{}'", sequence);
   std::vector<std::string> skipped;
   try {
-    const auto whole = dataset::open_stereo_sequence(entry->path);
+    const auto whole =
+        dataset::open_stereo_sequence(entry->path, {}, studyfile::sequence_options(*entry));
     if (!whole.ground_truth)
       return fmt::format("sequence {} ({}) has no ground truth", sequence, entry->path.string());
     // KITTI: a pose per frame; ASL: a stamped body-frame trajectory (EuRoC CSV, ~200 Hz).
@@ -108,8 +110,9 @@ std::variant<Figure, std::string> top_view_figure(const studyfile::StudyFile& fi
       }
       auto [at, added] = ranges.try_emplace({first, end});
       if (added) {
-        at->second = target::sequence_ref(dataset::open_stereo_sequence(entry->path, {first, end}),
-                                          sequence);
+        // As the runs were scored: the entry's rectification and ground-truth association.
+        at->second =
+            studyfile::open_study_sequence(*entry, entry->path, {first, end}, file.path.string());
       }
       const target::SequenceRef& range = at->second;
       auto estimate = target::read_run_estimate(run->trajectory, traj::TrajectoryFormat::automatic);

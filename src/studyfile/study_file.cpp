@@ -177,6 +177,19 @@ void read_target(const Reader& r, const YAML::Node& target, const std::filesyste
   study.target_source = file.string();
 }
 
+// The keys of an ASL sequence (schema-checked: alpha in [0, 1], max_diff > 0, numbers finite).
+void read_asl_keys(const Reader& r, const YAML::Node& value, SequenceEntry& seq) {
+  if (const auto alpha = value["rectify_alpha"]) {
+    seq.rectify_alpha = r.number(alpha);
+    seq.rectify_alpha_line = r.line(alpha);
+  }
+  if (const auto truth = value["ground_truth"]) {
+    if (truth["offset"]) seq.ground_truth_offset = r.number(truth["offset"]);
+    if (truth["max_diff"]) seq.ground_truth_max_diff = r.number(truth["max_diff"]);
+    seq.ground_truth_line = r.line(truth);
+  }
+}
+
 void read_sequences(const Reader& r, const YAML::Node& sequences, const std::filesystem::path& base,
                     StudyFile& study) {
   for (const auto& entry : sequences) {
@@ -189,6 +202,7 @@ void read_sequences(const Reader& r, const YAML::Node& sequences, const std::fil
     } else {
       seq.path = resolve(base, r.text(value["path"]));
       if (value["frames"]) seq.frames = r.text(value["frames"]);
+      read_asl_keys(r, value, seq);
     }
     study.sequences.push_back(seq);
   }

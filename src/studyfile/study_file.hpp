@@ -43,6 +43,13 @@ struct SequenceEntry {
   std::filesystem::path path;  // absolute (relative paths resolve against the study file)
   std::string frames;          // "A:B" or "" for the whole sequence
   std::size_t line = 0;
+  // ASL (EuRoC/TUM-VI) sequences only; a study refuses them on any other sequence when it opens
+  // it (studyfile/study_sequence.hpp), since the layout is only known from the folder.
+  double rectify_alpha = 0.0;           // how much of the distorted images rectification keeps
+  double ground_truth_offset = 0.0;     // seconds added to the frames' stamps
+  double ground_truth_max_diff = 0.01;  // seconds; evo's default
+  std::size_t rectify_alpha_line = 0;   // the keys' lines, 0 when not given
+  std::size_t ground_truth_line = 0;
 };
 
 struct BaselineStep {

@@ -119,7 +119,8 @@ class ProcessTarget final : public Target {
     std::optional<dataset::StereoSequence> asl;
     if (spec_.kind == TargetKind::orbslam2 && dataset::is_asl_folder(sequence.path))
       asl = dataset::open_stereo_sequence(
-          sequence.path, dataset::FrameRangeSpec{sequence.first_frame, sequence.end_frame});
+          sequence.path, dataset::FrameRangeSpec{sequence.first_frame, sequence.end_frame},
+          sequence.open_options);
     if (uses_config_file_)
       write_text_file(settings_path, asl ? orbslam2_euroc_settings(settings_text(file_values), *asl)
                                          : settings_text(file_values));
@@ -134,6 +135,10 @@ class ProcessTarget final : public Target {
     } else if (spec_.kind == TargetKind::orbslam2 && !sequence.is_whole()) {
       sequence_path = make_sequence_view(sequence, result.workdir);
     }
+    // stvo opens an ASL sequence itself: it rectifies as the study's sequence says.
+    if (spec_.kind == TargetKind::stvo && command == preset_command(TargetKind::stvo) &&
+        dataset::is_asl_folder(sequence.path))
+      command.insert(command.end(), {"--rectify-alpha", "{rectify_alpha}"});
 
     CommandContext context;
     context.executable = spec_.executable;
@@ -146,6 +151,7 @@ class ProcessTarget final : public Target {
     context.sequence_name = sequence.name;
     context.seed = options.seed;
     context.fidelity = options.fidelity;
+    context.rectify_alpha = sequence.open_options.rectify_alpha;
     // orbslam2 sees a view that starts at 0; the others get the range in file indices.
     const bool viewed = sequence_path != sequence.path;
     context.first_frame = viewed ? 0 : sequence.first_frame;
@@ -346,6 +352,16 @@ std::vector<std::string> command_parameters(const std::vector<std::string>& comm
   return names;
 }
 
+bool passes_rectify_alpha(const TargetSpec& spec) {
+  if (spec.kind == TargetKind::orbslam2) return true;
+  if (spec.kind == TargetKind::stvo &&
+      (spec.command.empty() || spec.command == preset_command(TargetKind::stvo)))
+    return true;
+  return std::any_of(spec.command.begin(), spec.command.end(), [](const std::string& arg) {
+    return arg.find("{rectify_alpha}") != std::string::npos;
+  });
+}
+
 std::vector<std::string> expand_command(const std::vector<std::string>& command,
                                         const CommandContext& context, const std::string& source) {
   auto lookup = [&](const std::string& name) -> std::string {
@@ -359,6 +375,7 @@ std::vector<std::string> expand_command(const std::vector<std::string>& command,
     if (name == "stats") return context.stats;
     if (name == "seed") return std::to_string(context.seed);
     if (name == "fidelity") return slamtune::to_string(ParamValue{context.fidelity});
+    if (name == "rectify_alpha") return slamtune::to_string(ParamValue{context.rectify_alpha});
     if (name == "first_frame") return std::to_string(context.first_frame);
     if (name == "last_frame")
       return std::to_string(context.end_frame == 0 ? 0 : context.end_frame - 1);

@@ -16,6 +16,7 @@ SequenceRef sequence_ref(const dataset::StereoSequence& sequence, std::string na
   ref.ground_truth = sequence.ground_truth;
   ref.ground_truth_stamped = sequence.ground_truth_stamped;
   ref.body_from_camera = sequence.body_from_camera;
+  ref.open_options = sequence.options;
   return ref;
 }
 

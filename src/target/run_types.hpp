@@ -11,14 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "dataset/stereo_sequence.hpp"
 #include "target/outcome.hpp"
 #include "target/process.hpp"
 #include "traj/association.hpp"
 #include "traj/trajectory.hpp"
-
-namespace slamtune::dataset {
-struct StereoSequence;
-}
 
 namespace slamtune::target {
 
@@ -38,6 +35,9 @@ struct SequenceRef {
   bool ground_truth_stamped = false;
   traj::AssociationOptions ground_truth_association;
   std::optional<Eigen::Isometry3d> body_from_camera;
+  // How the sequence was opened (ASL: the rectification's alpha): a target that opens it again,
+  // or has its program open it (stvo --rectify-alpha), uses the same.
+  dataset::SequenceOptions open_options;
 
   std::size_t frame_count() const { return end_frame - first_frame; }
   bool is_whole() const { return first_frame == 0 && end_frame == total_frames; }

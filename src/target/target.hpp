@@ -40,6 +40,7 @@ struct CommandContext {
   std::uint64_t seed = 0;
   double fidelity = 1.0;
   std::size_t first_frame = 0, end_frame = 0;
+  double rectify_alpha = 0.0;  // the sequence's (ASL; SequenceRef::open_options)
   const Config* parameters = nullptr;
 };
 // Expands {name} and {param:NAME} inside each argument (an argument never splits in two);
@@ -48,5 +49,9 @@ std::vector<std::string> expand_command(const std::vector<std::string>& command,
                                         const CommandContext& context, const std::string& source);
 // The parameters a template passes as {param:NAME}.
 std::vector<std::string> command_parameters(const std::vector<std::string>& command);
+// Whether the target's program learns an ASL sequence's rectify_alpha: stvo's preset command
+// passes --rectify-alpha, the orbslam2 target writes the rectification into the settings, and
+// any other command must pass {rectify_alpha} itself, or the program rectifies with its own.
+bool passes_rectify_alpha(const TargetSpec& spec);
 
 }  // namespace slamtune::target

@@ -61,8 +61,9 @@ struct Reader {
 // Placeholders a command template may use; {param:NAME} passes one parameter's value.
 const std::set<std::string>& known_placeholders() {
   static const std::set<std::string> names{
-      "executable", "config",    "sequence", "output",   "seed",       "workdir", "first_frame",
-      "last_frame", "end_frame", "frames",   "fidelity", "vocabulary", "stats",   "sequence_name"};
+      "executable", "config",      "sequence",   "output",        "seed",
+      "workdir",    "first_frame", "last_frame", "end_frame",     "frames",
+      "fidelity",   "vocabulary",  "stats",      "sequence_name", "rectify_alpha"};
   return names;
 }
 
@@ -86,7 +87,8 @@ void check_template(const std::vector<std::string>& command, const std::string& 
                          "unknown placeholder {" + name + "} in '" + arg +
                              "'; known: {config} {sequence} {output} {seed} {workdir} "
                              "{first_frame} {last_frame} {end_frame} {frames} {fidelity} "
-                             "{executable} {vocabulary} {stats} {sequence_name} {param:NAME}");
+                             "{executable} {vocabulary} {stats} {sequence_name} {rectify_alpha} "
+                             "{param:NAME}");
       i = close;
     }
   }

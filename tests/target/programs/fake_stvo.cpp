@@ -1,7 +1,9 @@
 // A stand-in for slamtune's own `stvo`, honouring its command line exactly:
 //   stvo --sequence DIR [--frames A:B] [--params F.yaml] [--set k=v]... [--seed N] [--threads N]
-//        --output TRAJ [--format kitti|tum] [--stats STATS.json]
+//        [--rectify-alpha A] --output TRAJ [--format kitti|tum] [--stats STATS.json]
 //   stvo --print-params --json
+// The stats say which --rectify-alpha it was given (0 when none), so that a test sees the
+// rectification a study's ASL sequence asks for reach the program.
 // Exit 0 ok, 2 bad parameters, 3 tracking lost. Its "tracking" copies DIR/poses.txt with noise.
 #include <signal.h>
 
@@ -36,7 +38,7 @@ int main(int argc, char** argv) {
                                             {"work_ms", "0"},
                                             {"crash", "false"},
                                             {"fail_frames", "0"}};
-  std::string sequence, frames, output, format = "kitti", stats, params_file;
+  std::string sequence, frames, output, format = "kitti", stats, params_file, alpha = "0";
   unsigned long seed = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -62,6 +64,8 @@ int main(int argc, char** argv) {
       seed = std::stoul(next());
     else if (arg == "--threads")
       next();
+    else if (arg == "--rectify-alpha")
+      alpha = next();
     else if (arg == "--output")
       output = next();
     else if (arg == "--format")
@@ -116,6 +120,6 @@ int main(int argc, char** argv) {
   if (!stats.empty())
     std::ofstream(stats) << "{\"frames\": " << count << ", \"seed\": " << seed
                          << ", \"tracked_frames\": " << count - std::stoul(params["fail_frames"])
-                         << "}\n";
+                         << ", \"rectify_alpha\": " << alpha << "}\n";
   return count < end - first ? 3 : 0;
 }
