@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 
+#include "../studyfile/tiny_sequences.hpp"
 #include "../target/fixture.hpp"
 #include "core/input_error.hpp"
 
@@ -118,6 +119,47 @@ TEST_F(RunJobTest, AssignmentsAreTypedByTheListing) {
   EXPECT_EQ(std::get<std::string>(parse_assignment("x=1; rm -rf ~", std::nullopt).second),
             "1; rm -rf ~");
   EXPECT_THROW(parse_assignment("=3", std::nullopt), InputError);
+}
+
+// `slamtune run --rectify-alpha A --gt-offset S --gt-max-diff S` on an ASL sequence: stvo is
+// told the alpha, and every run is scored with the association (the truth is 7 ms after the
+// frames: an offset of 7 ms within 5 ms pairs all 4 frames; without the offset none would pair).
+TEST_F(RunJobTest, AnAslSequencesAlphaAndAssociationReachEveryRun) {
+  const slamtune::testing::TinyAsl asl(6, 0.007);
+  std::ofstream poses(asl.root() / "poses.txt");  // what fake_stvo "tracks"
+  for (int i = 0; i < 6; ++i)
+    poses << "1 0 0 " << 0.1 * i << " 0 1 0 " << 0.02 * i * i << " 0 0 1 " << 0.01 * i << "\n";
+  poses.close();
+  RunJobOptions o = options();
+  o.sequence = asl.root();
+  o.frames = "1:5";
+  o.repeats = 2;
+  o.sequence_options.rectify_alpha = 0.5;
+  o.ground_truth_association.offset = 0.007;
+  o.ground_truth_association.max_diff = 0.005;
+  const RunJobResult result = run_job(o);
+  EXPECT_DOUBLE_EQ(result.sequence.open_options.rectify_alpha, 0.5);
+  EXPECT_DOUBLE_EQ(result.sequence.ground_truth_association.offset, 0.007);
+  ASSERT_EQ(result.runs.size(), 2u);
+  for (const auto& run : result.runs) {
+    ASSERT_TRUE(run.result);
+    ASSERT_EQ(run.result->outcome, target::Outcome::ok) << run.result->cause;
+    EXPECT_DOUBLE_EQ(run.result->metrics.at("target_stats").at("rectify_alpha").get<double>(), 0.5);
+    EXPECT_EQ(run.result->metrics.at("ate_n").get<std::size_t>(), 4u);
+  }
+
+  // On a KITTI sequence the alpha would change nothing: refused.
+  RunJobOptions kitti = options();
+  kitti.sequence_options.rectify_alpha = 0.5;
+  try {
+    run_job(kitti);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), "--rectify-alpha");
+    EXPECT_NE(std::string(e.what()).find("applies to ASL (EuRoC/TUM-VI) sequences only"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

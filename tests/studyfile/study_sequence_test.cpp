@@ -72,24 +72,24 @@ TEST(StudySequence, TheStudyFileReadsRectifyAlphaAndTheGroundTruthAssociation) {
 
 TEST(StudySequence, BadValuesAreRefusedWithLineColumnAndWhatTheyMustBe) {
   auto error = error_of("{path: a/mav0, rectify_alpha: 1.5}");
-  EXPECT_NE(error.find("/tmp/study.yaml:4:33: sequences.mh01.rectify_alpha: must be a number from "
+  EXPECT_NE(error.find("/tmp/study.yaml:4:39: sequences.mh01.rectify_alpha: must be a number from "
                        "0 to 1 (got 1.5)"),
             std::string::npos)
       << error;
   error = error_of("{path: a/mav0, rectify_alpha: -0.1}");
-  EXPECT_NE(error.find("/tmp/study.yaml:4:33:"), std::string::npos) << error;
+  EXPECT_NE(error.find("/tmp/study.yaml:4:39:"), std::string::npos) << error;
   error = error_of("{path: a/mav0, ground_truth: {max_diff: 0}}");
-  EXPECT_NE(error.find("/tmp/study.yaml:4:43: sequences.mh01.ground_truth.max_diff: must be a "
+  EXPECT_NE(error.find("/tmp/study.yaml:4:49: sequences.mh01.ground_truth.max_diff: must be a "
                        "number > 0 (got 0)"),
             std::string::npos)
       << error;
   error = error_of("{path: a/mav0, ground_truth: {offset: x}}");
   EXPECT_NE(
-      error.find("/tmp/study.yaml:4:41: sequences.mh01.ground_truth.offset: must be a number"),
+      error.find("/tmp/study.yaml:4:47: sequences.mh01.ground_truth.offset: must be a number"),
       std::string::npos)
       << error;
   error = error_of("{path: a/mav0, ground_truth: {offset: .inf}}");
-  EXPECT_NE(error.find("/tmp/study.yaml:4:41:"), std::string::npos) << error;
+  EXPECT_NE(error.find("/tmp/study.yaml:4:47:"), std::string::npos) << error;
   error = error_of("{path: a/mav0, ground_truth: {max_dif: 0.02}}");
   EXPECT_NE(error.find("max_diff"), std::string::npos) << error;  // did you mean
 }
