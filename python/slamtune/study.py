@@ -170,6 +170,18 @@ class Trial:
                 f"on {self.sequence}>")
 
 
+def _sequence_entry(value):
+    """A study file's sequence entry: a folder, or a dict with `path` and the entry's other
+    keys (frames; an ASL sequence's ground_truth: {offset, max_diff}, docs/usage/sequences.md),
+    its path resolved."""
+    import pathlib
+    if isinstance(value, dict):
+        if "path" not in value:
+            raise InputError("sequences: an entry given as a dict needs 'path' (the folder)")
+        return {**value, "path": str(pathlib.Path(value["path"]).resolve())}
+    return str(pathlib.Path(value).resolve())
+
+
 def _create(cls, storage, name, **keywords):
     import json
     import pathlib
@@ -225,8 +237,8 @@ def _create(cls, storage, name, **keywords):
                                "raise SystemExit('this study is run by a Python ask/tell "
                                "loop: slamtune.Study.open(...).ask()')"],
                    "parameters": _target_parameters(space)},
-        "sequences": {key: str(pathlib.Path(path).resolve())
-                      for key, path in {**sequences, **validation}.items()},
+        "sequences": {key: _sequence_entry(value)
+                      for key, value in {**sequences, **validation}.items()},
         "space": space,
         "objective": {"metric": "ate_rmse", "align": keywords.get("align", "se3")},
         "steps": [{"train": train}],
@@ -397,7 +409,8 @@ def _close(self):
 
 
 _create.__doc__ = """Creates a study for ask/tell from this process: Study.create(storage,
-name, space={...}, optimizer={"kind": "tpe"}, seed=1, sequences={name: folder}, budget=runs,
+name, space={...}, optimizer={"kind": "tpe"}, seed=1, sequences={name: folder or {path: folder,
+...}}, budget=runs,
 align="se3", repeats=1, validation={name: folder}, study_file=PATH). With validation
 sequences, the best configs then race the default on them (select and validate steps, whose
 runs ask() hands out too), and `slamtune recommend` answers. Writes its study file (beside a SQLite storage by

@@ -1,5 +1,7 @@
 #include "target/pose_frames.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -102,7 +104,21 @@ PosePairs pair_with_ground_truth(const traj::Trajectory& truth, const SequenceRe
   traj::AssociationOptions options = sequence.ground_truth_association;
   options.method = traj::AssociationMethod::evo;
   options.force_index = false;
-  const auto association = traj::associate(truth, stamped, options);
+  traj::Association association;
+  try {
+    association = traj::associate(truth, stamped, options);
+  } catch (const InputError& e) {
+    // traj's wording names ape's options; a run's association is the sequence's setting.
+    throw InputError(source, 0,
+                     fmt::format("no frame of sequence '{}' has a ground-truth pose within {} s "
+                                 "of its stamp plus {} s: set the sequence's ground_truth: "
+                                 "{{offset, max_diff}} in the study file (slamtune run: "
+                                 "--gt-offset, --gt-max-diff) to pair them ({})",
+                                 sequence.name,
+                                 options.max_diff < 0 ? traj::default_max_diff(options.method)
+                                                      : options.max_diff,
+                                 options.offset, e.what()));
+  }
   pairs.reference = traj::associated_reference(truth, association);
   pairs.estimate = traj::associated_estimate(stamped, association);
   pairs.reference.stamps.clear();

@@ -104,6 +104,33 @@ def test_a_told_trajectory_is_scored_like_a_run(tmp_path, sequence):
     assert runs["seed"].tolist() == [trial.seed, second.seed]
 
 
+def test_an_asl_sequences_ground_truth_keys_decide_what_a_told_trajectory_pairs_with(tmp_path):
+    """The study file's ground_truth: {offset, max_diff} of an ASL sequence reach the scoring of
+    a told trajectory (the worker reads them from the study file, as `slamtune worker` does)."""
+    asl = tmp_path / "asl"
+    run_cli("synth", "--preset", "small", "--layout", "euroc", "--frames", 8, "--quiet",
+            "--seed", 7, "--out", asl)
+    truth = slamtune.read_trajectory(asl / "mav0" / "state_groundtruth_estimate0" / "data.csv")
+    # The truth's poses at the frames' stamps (200 Hz truth, 20 Hz frames, the same first stamp).
+    estimate = slamtune.Trajectory(None, truth.positions[::10][:8], truth.orientations[::10][:8])
+
+    def told(name, ground_truth):
+        study = slamtune.Study.create(f"sqlite:{tmp_path / 'asl.db'}", name, space=SPACE,
+                                      optimizer={"kind": "random"}, seed=1, budget=1,
+                                      sequences={"mh": {"path": asl,
+                                                        "ground_truth": ground_truth}})
+        try:
+            return study.tell(study.ask(), trajectory=estimate)
+        finally:
+            study.close()
+
+    metrics = told("on-time", {"max_diff": 0.001})
+    assert metrics["ate_n"] == 8 and metrics["ate_rmse"] < 1e-6
+    # The frames moved 2.5 ms (offset) against a truth every 5 ms: none within 1 ms.
+    with pytest.raises(slamtune.InputError, match="state_groundtruth_estimate0.*within 0.001 s of its stamp plus 0.0025 s"):
+        told("late", {"offset": 0.0025, "max_diff": 0.001})
+
+
 def test_the_cli_verbs_work_on_an_ask_tell_study(tmp_path, sequence, validation):
     study = slamtune.Study.create(f"sqlite:{tmp_path / 'ask.db'}", "verbs", space=SPACE,
                                   optimizer={"kind": "tpe"}, seed=1, sequences={"seq": sequence},

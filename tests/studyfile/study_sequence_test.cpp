@@ -127,7 +127,18 @@ TEST(StudySequence, TheOffsetAndMaximumDifferenceDecideWhichGroundTruthPosesPair
     return target::pair_with_ground_truth(truth, ref, estimate, frame_of).reference.size();
   };
   EXPECT_EQ(pairs_of(""), 6u);
-  EXPECT_THROW(pairs_of(", ground_truth: {max_diff: 0.005}"), InputError);
+  try {
+    pairs_of(", ground_truth: {max_diff: 0.005}");
+    ADD_FAILURE() << "paired";
+  } catch (const InputError& e) {
+    // The error names the ground truth and the study file's keys that would pair them.
+    const std::string what = e.what();
+    EXPECT_NE(what.find("state_groundtruth_estimate0/data.csv"), std::string::npos) << what;
+    EXPECT_NE(what.find("no frame of sequence 'mh01' has a ground-truth pose within 0.005 s"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("ground_truth: {offset, max_diff}"), std::string::npos) << what;
+  }
   EXPECT_EQ(pairs_of(", ground_truth: {offset: 0.007, max_diff: 0.005}"), 6u);
   // An offset that moves the frames half a frame away pairs none.
   EXPECT_THROW(pairs_of(", ground_truth: {offset: 0.025}"), InputError);
