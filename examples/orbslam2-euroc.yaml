@@ -25,7 +25,11 @@ target:
     - {name: ORBextractor.minThFAST, type: int, default: 7, min: 1, max: 100}
     - {name: ThDepth, type: float, default: 35.0, min: 5.0, max: 200.0}
 sequences:
-  train-MH01m: {path: /data/euroc/MH_01_easy, frames: "0:1200"}
+  # rectify_alpha: how much of the distorted images the rectification (LEFT/RIGHT R and P of
+  # every run's settings) keeps; ground_truth: how the 200 Hz ground truth pairs with the frames
+  # (docs/usage/sequences.md). These are the defaults.
+  train-MH01m: {path: /data/euroc/MH_01_easy, frames: "0:1200", rectify_alpha: 0.0,
+                ground_truth: {offset: 0.0, max_diff: 0.01}}
   MH03: /data/euroc/MH_03_medium
   V101: /data/euroc/V1_01_easy
   V202m: {path: /data/euroc/V2_02_medium, frames: "0:1500"}
