@@ -552,10 +552,10 @@ void Pipeline::run_select(const studyfile::SelectStep& step) {
   const bool front = file_.objectives.has_value();
   const bool fell_back = !front && !selection.empty() && !selection.front().passed;
   if (front) {
-    say(
-        fmt::format("[select] the trained front: {} configs no other beats in every objective "
-                    "(eq. 4.1 is not asked of a trade-off)\n",
-                    selection.size()));
+    say(fmt::format("[select] the trained front: {} configs no other beats in every objective{}\n",
+                    selection.size(),
+                    step.require_eq_4_1 ? ", among the configs that pass eq. 4.1 (require_eq_4_1)"
+                                        : " (eq. 4.1 is not asked of a trade-off)"));
   }
   if (!front && (fell_back || selection.empty())) {
     // Why nothing passed, when the reference itself is the reason: an l_d below zero can never

@@ -369,8 +369,9 @@ struct Offers {
 
 // A multi-objective study's selection (method/non_dominated_selection.hpp): the configs no
 // other beats in every objective, among those that ran without failure. Thesis eq. 4.1 (better
-// accuracy than the default's interval) is not asked: a config that trades accuracy for speed
-// is not more accurate, and the trade-off race's non-inferiority test is its accuracy check.
+// accuracy than the default's interval) is asked only with `require_eq_4_1`: a config that
+// trades accuracy for speed is not more accurate, and the trade-off race's non-inferiority
+// test is its accuracy check.
 std::vector<SelectedConfig> select_non_dominated_configs(
     const studyfile::StudyObjectives& objectives, const studyfile::SelectStep& step,
     const std::vector<Entry>& ran) {
@@ -392,7 +393,7 @@ std::vector<SelectedConfig> select_non_dominated_configs(
     told.push_back(*o);
   }
   std::vector<SelectedConfig> out;
-  for (const std::size_t i : select_non_dominated(values, false, step.top)) {
+  for (const std::size_t i : select_non_dominated(values, step.require_eq_4_1, step.top)) {
     out.push_back(entries[i]->selected(values[i].passed_eq_4_1));
     out.back().objectives = told[i].values;
     out.back().violation = told[i].violation;

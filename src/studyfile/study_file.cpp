@@ -262,6 +262,14 @@ StepSpec read_select(const StepContext& c, const YAML::Node& body, const YAML::N
   if (body["top"]) s.top = c.r.count(body["top"]);
   if (body["from"]) s.from = c.r.names(body["from"]);
   if (body["fallback"] && c.r.text(body["fallback"]) == "best") s.fallback = SelectFallback::best;
+  if (body["require_eq_4_1"]) {
+    if (c.study.objective_count() < 2) {
+      c.r.fail(body["require_eq_4_1"],
+               "select's 'require_eq_4_1' chooses for a study of several objectives; with one, "
+               "eq. 4.1 always applies: leave the key out");
+    }
+    s.require_eq_4_1 = c.r.flag(body["require_eq_4_1"]);
+  }
   return s;
 }
 

@@ -107,6 +107,8 @@ struct SelectStep {
   std::vector<std::string> from;  // train step names; empty: all
   SelectFallback fallback = SelectFallback::none;
   std::size_t fallback_count = 3;  // with `best` and top 0: how many to test
+  // Several objectives: the front only among configs that pass eq. 4.1 (`require_eq_4_1`).
+  bool require_eq_4_1 = false;
 };
 
 struct TestStep {

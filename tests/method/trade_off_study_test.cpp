@@ -108,6 +108,39 @@ TEST(TradeOffStudy, KeepsTheDefaultWhenNothingFasterIsAccurateEnough) {
   EXPECT_THAT(rec.reason, HasSubstr("keep the default"));
 }
 
+TEST(TradeOffStudy, TheFrontIsTakenAmongConfigsThatPassEq41WhenTheSelectStepAsks) {
+  // A default at a = 1.3 (ATE 0.572): the configs nearer a = 0.7 are more accurate and can pass.
+  auto text = study_text(", margin: 10%", "1.3");
+  text.replace(text.find("  - select: {}"), 14, "  - select: {require_eq_4_1: true}");
+  const auto study = run_trade_off_study(text, 1.3);
+  ASSERT_TRUE(study.results.selection);
+  ASSERT_FALSE(study.results.selection->empty()) << study.log;
+  for (const auto& s : *study.results.selection) {
+    EXPECT_TRUE(s.passed) << s.key;
+    // Below the default's interval means more accurate than a = 1.3: nearer 0.7, so slower.
+    EXPECT_LT(a_of(s.config), 1.3) << s.key;
+  }
+  EXPECT_THAT(study.log, HasSubstr("among the configs that pass eq. 4.1"));
+  // With one objective eq. 4.1 always applies: the key is refused there.
+  const std::string one = R"(study: s
+target: {kind: stvo}
+sequences: {train: /data/train}
+space:
+  a: {type: float, default: 1.0, min: 0.5, max: 2.0}
+steps:
+  - baseline: {sequences: [train], repeats: 2}
+  - train: {name: rs, sequences: [train], optimizer: {kind: random}, budget: {runs: 4}}
+  - select: {require_eq_4_1: true}
+)";
+  try {
+    studyfile::parse_study_file(one, "/tmp/one.yaml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/tmp/one.yaml:9:"));
+    EXPECT_THAT(e.what(), HasSubstr("with one, eq. 4.1 always applies"));
+  }
+}
+
 TEST(TradeOffStudy, PreferOnAStudyThatTradesNothingIsRefused) {
   // Without a speed objective the race is on accuracy alone, so --prefer has nothing to choose.
   auto text = study_text("");
