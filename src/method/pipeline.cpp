@@ -691,9 +691,9 @@ void Pipeline::run_validate(const studyfile::ValidateStep& step) {
     queue(*result.default_trial, needed.at(0));
     std::size_t racing = 0;
     for (std::size_t i = 0; i < result.candidates.size(); ++i) {
-      // No repeats asked: the race needs nothing more of it (a trade-off survivor whose two
-      // claims are shown waits for the others).
-      if (!progress.in_race[i] || needed.at(i + 1).empty()) continue;
+      // No repeats asked: the race needs nothing more of it (out of the race, or a trade-off
+      // survivor whose two claims are shown and waits for the others).
+      if (needed.at(i + 1).empty()) continue;
       queue(result.candidates[i].trial, needed.at(i + 1));
       ++racing;
     }

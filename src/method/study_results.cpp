@@ -646,7 +646,6 @@ RaceProgress ValidationResult::progress() const {
     p.looks_planned = outcome.looks_planned;
     p.next_repeats = outcome.next_repeats;
     p.repeats_needed = outcome.repeats_needed;
-    for (const auto& c : outcome.candidates) p.in_race.push_back(c.in_race());
   };
   if (trade_off) {
     fill(*trade_off);

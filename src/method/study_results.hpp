@@ -166,8 +166,9 @@ struct RaceProgress {
   std::size_t looks_done = 0;
   std::size_t looks_planned = 0;
   std::size_t next_repeats = 0;
-  std::vector<std::vector<std::size_t>> repeats_needed;  // as RaceOutcome's
-  std::vector<bool> in_race;                             // per candidate
+  // As RaceOutcome's: index 0 the default, i + 1 candidate i; empty where the race asks no
+  // more runs of a config (out of the race, or a trade-off survivor whose claims are shown).
+  std::vector<std::vector<std::size_t>> repeats_needed;
 };
 
 struct ValidationResult {

@@ -170,7 +170,8 @@ struct TradeOffOutcome {
   double threshold = 0.0;  // alpha / looks planned
   bool finished = false;
   std::size_t next_repeats = 0;
-  std::vector<std::vector<std::size_t>> repeats_needed;  // as RaceOutcome's
+  // As RaceOutcome's; also empty for a survivor whose two claims are shown (it runs no more).
+  std::vector<std::vector<std::size_t>> repeats_needed;
 };
 
 // The race of candidates that may trade accuracy for speed, on the looks of `step`: at each
